@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.22)
+project(awefarm VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BUILD_TESTING "Build the GoogleTest suite" ON)
+option(BUILD_BENCHMARKS "Build the benchmarks in bench/" ON)
+option(BUILD_EXAMPLES "Build the examples in examples/" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(AwefarmHelpers)
+
+# --- dependencies: Debian packages only (scripts/setup.sh installs them) ---
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
+
+set(AWEFARM_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# --- the library: one static library per layer, data flows one way ---
+# core -> ad -> physics -> model -> ocp -> solver -> study -> io
+awefarm_add_layer(core)
+target_link_libraries(awefarm_core PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads)
+awefarm_add_layer(ad core)
+awefarm_add_layer(physics ad)
+awefarm_add_layer(model physics)
+awefarm_add_layer(ocp model)
+awefarm_add_layer(solver ocp)
+if(TARGET awefarm_solver)
+  target_link_libraries(awefarm_solver PRIVATE PkgConfig::IPOPT)
+endif()
+awefarm_add_layer(study solver)
+awefarm_add_layer(io study)
+target_link_libraries(awefarm_io PUBLIC nlohmann_json::nlohmann_json PRIVATE PkgConfig::TOMLPLUSPLUS PkgConfig::PLPLOT)
+
+add_library(awefarm INTERFACE)
+target_link_libraries(awefarm INTERFACE awefarm_io)
+add_library(awefarm::awefarm ALIAS awefarm)
+
+add_subdirectory(apps/awefarm)
+
+if(BUILD_TESTING)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
+if(BUILD_EXAMPLES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/examples/CMakeLists.txt)
+  add_subdirectory(examples)
+endif()

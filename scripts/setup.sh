@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs awefarm's dependencies (Debian packages only, idempotent: present packages are skipped)
+# and builds the project into build/. Used by scripts/run.sh, scripts/test.sh and .ci/run.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+packages=(
+  cmake g++ make pkg-config
+  libeigen3-dev libfmt-dev nlohmann-json3-dev libcli11-dev libtomlplusplus-dev
+  coinor-libipopt-dev libopenblas-dev libsundials-dev
+  libplplot-dev plplot-driver-cairo
+  libgtest-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if ((${#missing[@]})); then
+  echo "awefarm setup: installing ${missing[*]}" >&2
+  sudo_cmd=()
+  if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi
+build="${AWEFARM_BUILD_DIR:-$here/build}"
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >&2
+cmake --build "$build" -j "$(nproc)" >&2
