@@ -31,19 +31,15 @@ set(AWEFARM_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 # --- the library: one static library per layer, data flows one way ---
 # core -> ad -> physics -> model -> ocp -> solver -> study -> io
-awefarm_add_layer(core)
-target_link_libraries(awefarm_core PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads)
-awefarm_add_layer(ad core)
-awefarm_add_layer(physics ad)
-awefarm_add_layer(model physics)
-awefarm_add_layer(ocp model)
-awefarm_add_layer(solver ocp)
-if(TARGET awefarm_solver)
-  target_link_libraries(awefarm_solver PRIVATE PkgConfig::IPOPT)
-endif()
-awefarm_add_layer(study solver)
-awefarm_add_layer(io study)
-target_link_libraries(awefarm_io PUBLIC nlohmann_json::nlohmann_json PRIVATE PkgConfig::TOMLPLUSPLUS PkgConfig::PLPLOT)
+awefarm_add_layer(core PUBLIC_LIBS Eigen3::Eigen fmt::fmt Threads::Threads)
+awefarm_add_layer(ad DEPS core)
+awefarm_add_layer(physics DEPS ad PRIVATE_LIBS PkgConfig::TOMLPLUSPLUS)
+awefarm_add_layer(model DEPS physics)
+awefarm_add_layer(ocp DEPS model)
+awefarm_add_layer(solver DEPS ocp PRIVATE_LIBS PkgConfig::IPOPT)
+awefarm_add_layer(study DEPS solver)
+awefarm_add_layer(io DEPS study PUBLIC_LIBS nlohmann_json::nlohmann_json
+                  PRIVATE_LIBS PkgConfig::TOMLPLUSPLUS PkgConfig::PLPLOT)
 
 add_library(awefarm INTERFACE)
 target_link_libraries(awefarm INTERFACE awefarm_io)

@@ -1,18 +1,19 @@
-# awefarm_add_layer(<layer> [<lower layers>...])
+# awefarm_add_layer(<layer> [DEPS <lower layers>...] [PUBLIC_LIBS ...] [PRIVATE_LIBS ...])
 # Builds src/<layer>/*.cpp into the static library awefarm_<layer> (public headers in
 # include/awefarm/<layer>/). A layer links only the layers below it, so the one-way data flow of
 # the architecture is enforced by the linker. A layer with no sources yet is an INTERFACE library.
 function(awefarm_add_layer layer)
+  cmake_parse_arguments(L "" "" "DEPS;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
   file(GLOB_RECURSE _srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${layer}/*.cpp)
-  set(_deps)
-  foreach(_d IN LISTS ARGN)
+  set(_deps ${L_PUBLIC_LIBS})
+  foreach(_d IN LISTS L_DEPS)
     list(APPEND _deps awefarm_${_d})
   endforeach()
   if(_srcs)
     add_library(awefarm_${layer} STATIC ${_srcs})
     target_include_directories(awefarm_${layer} PUBLIC ${PROJECT_SOURCE_DIR}/include
                                                 PRIVATE ${PROJECT_SOURCE_DIR}/src)
-    target_link_libraries(awefarm_${layer} PUBLIC ${_deps})
+    target_link_libraries(awefarm_${layer} PUBLIC ${_deps} PRIVATE ${L_PRIVATE_LIBS})
     target_compile_options(awefarm_${layer} PRIVATE -Wall -Wextra -Wpedantic)
     target_compile_definitions(awefarm_${layer} PRIVATE AWEFARM_DATA_DIR="${AWEFARM_DATA_DIR}")
   else()
