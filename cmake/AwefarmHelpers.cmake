@@ -45,5 +45,5 @@ function(awefarm_add_test file)
   target_compile_definitions(${_name} PRIVATE AWEFARM_DATA_DIR="${AWEFARM_DATA_DIR}"
                                               AWEFARM_CLI="$<TARGET_FILE:awefarm_cli>"
                                               AWEFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${_layer};${T_LABELS}")
+  gtest_discover_tests(${_name} TEST_PREFIX "${_name}." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${_layer};${T_LABELS}")
 endfunction()

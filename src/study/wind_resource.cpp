@@ -1,0 +1,87 @@
+#include "awefarm/study/wind_resource.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "awefarm/core/error.hpp"
+
+namespace awefarm::study {
+
+std::string to_string(WindResourceKind kind) {
+  switch (kind) {
+    case WindResourceKind::kCubicMean: return "cubic_mean";
+    case WindResourceKind::kWeibull: return "weibull";
+    case WindResourceKind::kTable: return "table";
+  }
+  throw InternalError("unknown WindResourceKind");
+}
+
+WindResourceKind wind_resource_kind_from_string(const std::string& name, const std::string& field) {
+  for (auto k : {WindResourceKind::kCubicMean, WindResourceKind::kWeibull, WindResourceKind::kTable})
+    if (to_string(k) == name) return k;
+  throw InputError(field, "\"" + name + "\"", "must be one of \"cubic_mean\", \"weibull\", \"table\"");
+}
+
+void WindResource::validate() const {
+  switch (kind) {
+    case WindResourceKind::kCubicMean:
+      require(std::isfinite(speed) && speed > 0, "site.wind.speed", speed, "must be > 0 [m/s]");
+      break;
+    case WindResourceKind::kWeibull:
+      require(std::isfinite(weibull_k) && weibull_k > 0, "site.wind.k", weibull_k, "must be > 0");
+      require(std::isfinite(weibull_a) && weibull_a > 0, "site.wind.A", weibull_a,
+              "must be > 0 [m/s]");
+      break;
+    case WindResourceKind::kTable: {
+      if (speeds.empty())
+        throw InputError("site.wind.speeds", "[]", "must list at least one speed");
+      if (speeds.size() != frequencies.size())
+        throw InputError("site.wind.frequencies", fmt::format("{} entries", frequencies.size()),
+                         fmt::format("must have as many entries as site.wind.speeds ({})",
+                                     speeds.size()));
+      double total = 0;
+      for (std::size_t i = 0; i < speeds.size(); ++i) {
+        require(std::isfinite(speeds[i]) && speeds[i] >= 0, fmt::format("site.wind.speeds[{}]", i),
+                speeds[i], "must be >= 0 [m/s]");
+        require(std::isfinite(frequencies[i]) && frequencies[i] >= 0,
+                fmt::format("site.wind.frequencies[{}]", i), frequencies[i], "must be >= 0");
+        total += frequencies[i];
+      }
+      require(total > 0, "site.wind.frequencies", total, "must have a positive sum");
+      require(mean_cube() > 0, "site.wind.speeds", 0.0, "must contain a positive speed with positive frequency");
+      break;
+    }
+  }
+}
+
+double WindResource::mean_cube() const {
+  switch (kind) {
+    case WindResourceKind::kCubicMean: return speed * speed * speed;
+    case WindResourceKind::kWeibull:  // E[v³] of Weibull(k, A) = A³ Γ(1 + 3/k)
+      return std::pow(weibull_a, 3) * std::tgamma(1.0 + 3.0 / weibull_k);
+    case WindResourceKind::kTable: {
+      double num = 0, den = 0;
+      for (std::size_t i = 0; i < speeds.size(); ++i) {
+        num += frequencies[i] * std::pow(speeds[i], 3);
+        den += frequencies[i];
+      }
+      return num / den;
+    }
+  }
+  throw InternalError("unknown WindResourceKind");
+}
+
+double WindResource::cubic_mean_speed() const { return std::cbrt(mean_cube()); }
+
+std::string WindResource::describe() const {
+  switch (kind) {
+    case WindResourceKind::kCubicMean: return fmt::format("cubic-mean speed {:g} m/s", speed);
+    case WindResourceKind::kWeibull:
+      return fmt::format("Weibull(k = {:g}, A = {:g} m/s)", weibull_k, weibull_a);
+    case WindResourceKind::kTable: return fmt::format("table of {} speed bins", speeds.size());
+  }
+  throw InternalError("unknown WindResourceKind");
+}
+
+}  // namespace awefarm::study
