@@ -1,0 +1,92 @@
+// `awefarm farm [scenario.toml] [options] --out DIR`: farm-level analysis of paper Sec. II.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <memory>
+#include <numbers>
+#include <optional>
+
+#include "awefarm/io/farm_io.hpp"
+#include "awefarm/io/output_dir.hpp"
+#include "commands.hpp"
+
+namespace awefarm::cli {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+
+struct FarmOptions {
+  std::string scenario;
+  std::string out = "awefarm-out/farm";
+  std::optional<double> wind_speed, elevation_deg, wind_direction_deg, park_diameter,
+      unit_diameter, l_min, packing_density;
+  std::optional<int> unit_count;
+};
+
+void add_farm_options(CLI::App* sub, FarmOptions& o) {
+  sub->add_option("scenario", o.scenario, "farm scenario (TOML); default: paper Fig. 1")
+      ->check(CLI::ExistingFile);
+  sub->add_option("-o,--out", o.out, "output folder (farm.json, farm.svg/.png/.pdf)");
+  sub->add_option("--wind-speed", o.wind_speed, "cubic-mean wind speed [m/s]");
+  sub->add_option("--elevation", o.elevation_deg, "tether elevation theta_e [deg]");
+  sub->add_option("--wind-direction", o.wind_direction_deg, "direction the wind blows to [deg]");
+  sub->add_option("--park-diameter", o.park_diameter, "park diameter D [m]");
+  sub->add_option("--units", o.unit_count, "number of units N (0: sizing rule)");
+  sub->add_option("--unit-diameter", o.unit_diameter, "ground-circle diameter d [m] (0: sizing rule)");
+  sub->add_option("--l-min", o.l_min, "tether length to the sky ellipse's lowest point [m]");
+  sub->add_option("--packing-density", o.packing_density, "rho_circle of the sizing rule");
+}
+
+int run_farm(const FarmOptions& o, const GlobalOptions& g, const char* title) {
+  study::FarmStudyInput in = o.scenario.empty() ? study::FarmStudyInput{}
+                                                : io::load_farm_scenario(o.scenario);
+  if (o.wind_speed) {
+    in.wind = study::WindResource{};
+    in.wind.speed = *o.wind_speed;
+  }
+  if (o.elevation_deg) in.layout.elevation = *o.elevation_deg * kDeg;
+  if (o.wind_direction_deg) in.layout.wind_direction = *o.wind_direction_deg * kDeg;
+  if (o.park_diameter) in.layout.park_diameter = *o.park_diameter;
+  if (o.unit_count) in.layout.unit_count = *o.unit_count;
+  if (o.unit_diameter) in.layout.unit_diameter = *o.unit_diameter;
+  if (o.l_min) in.layout.l_min = *o.l_min;
+  if (o.packing_density) in.layout.packing_density = *o.packing_density;
+  in.validate();  // all input checked before anything is written
+
+  if (!g.quiet) fmt::print(stderr, "[farm] packing {} units and computing the layout\n",
+                           in.layout.resolved().unit_count);
+  const auto result = study::run_farm_study(in);
+  io::OutputDir out(o.out);
+  io::write_text(out.stage("farm.json"), io::to_json(result).dump(2) + "\n");
+  if (!g.quiet) fmt::print(stderr, "[farm] drawing the farm figure\n");
+  for (const auto& f : io::farm_figure(result).save(out.staging() / "farm")) out.add(f);
+  const auto files = out.commit();
+  fmt::print("{}\n{}", title, io::farm_summary(result));
+  fmt::print("  files                   ");
+  for (const auto& f : files) fmt::print(" {}", f.string());
+  fmt::print("\n");
+  return 0;
+}
+
+}  // namespace
+
+Command* add_farm_command(CLI::App& app, const GlobalOptions& global) {
+  auto* sub = app.add_subcommand("farm", "farm-level power-density bound and layout (paper Sec. II)");
+  auto opts = std::make_shared<FarmOptions>();
+  add_farm_options(sub, *opts);
+  return register_command(sub, [opts, &global] { return run_farm(*opts, global, "awefarm farm"); });
+}
+
+Command* add_run_command(CLI::App& app, const GlobalOptions& global) {
+  auto* sub = app.add_subcommand(
+      "run", "the main job with its embedded default scenario (now: the farm analysis of paper "
+             "Sec. II with the paper's numbers)");
+  auto opts = std::make_shared<FarmOptions>();
+  opts->out = "awefarm-out/run";
+  sub->add_option("-o,--out", opts->out, "output folder");
+  return register_command(sub, [opts, &global] {
+    return run_farm(*opts, global, "awefarm run: default scenario (paper Sec. II, Fig. 1)");
+  });
+}
+
+}  // namespace awefarm::cli

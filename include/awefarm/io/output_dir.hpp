@@ -1,0 +1,40 @@
+#pragma once
+/// @file output_dir.hpp
+/// All-or-nothing output: files are written into a hidden staging folder inside the target
+/// folder and moved into place by commit(); if commit() is never reached (an error), the
+/// staging folder is removed and nothing half-written is left behind.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace awefarm::io {
+
+class OutputDir {
+ public:
+  /// @throws InputError if `dir` exists and is not a folder, or cannot be created.
+  explicit OutputDir(std::filesystem::path dir);
+  ~OutputDir();
+  OutputDir(const OutputDir&) = delete;
+  OutputDir& operator=(const OutputDir&) = delete;
+
+  /// Where to write `name` now (inside the staging folder); registers it for commit().
+  std::filesystem::path stage(const std::string& name);
+  /// Registers files written under the staging folder by other means (e.g. Figure::save).
+  void add(const std::filesystem::path& staged_file);
+  /// Moves every staged file into the target folder (replacing older files of the same name).
+  /// Returns the final paths.
+  std::vector<std::filesystem::path> commit();
+  const std::filesystem::path& dir() const { return dir_; }
+  const std::filesystem::path& staging() const { return staging_; }
+
+ private:
+  std::filesystem::path dir_, staging_;
+  std::vector<std::string> names_;
+  bool created_dir_ = false, committed_ = false;
+};
+
+/// Writes `text` to `path` (whole file).
+void write_text(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace awefarm::io

@@ -1,0 +1,65 @@
+#include "awefarm/io/output_dir.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <random>
+
+#include "awefarm/core/error.hpp"
+
+namespace awefarm::io {
+namespace fs = std::filesystem;
+
+OutputDir::OutputDir(fs::path dir) : dir_(std::move(dir)) {
+  std::error_code ec;
+  if (fs::exists(dir_, ec) && !fs::is_directory(dir_, ec))
+    throw InputError("--out", dir_.string(), "exists and is not a folder");
+  if (!fs::exists(dir_, ec)) {
+    fs::create_directories(dir_, ec);
+    if (ec) throw InputError("--out", dir_.string(), "cannot be created: " + ec.message());
+    created_dir_ = true;
+  }
+  std::random_device rd;
+  staging_ = dir_ / fmt::format(".awefarm-staging-{}-{:08x}", ::getpid(), rd());
+  fs::create_directory(staging_, ec);
+  if (ec) throw InputError("--out", dir_.string(), "is not writable: " + ec.message());
+}
+
+OutputDir::~OutputDir() {
+  std::error_code ec;
+  fs::remove_all(staging_, ec);
+  if (!committed_ && created_dir_ && fs::is_empty(dir_, ec)) fs::remove(dir_, ec);
+}
+
+fs::path OutputDir::stage(const std::string& name) {
+  names_.push_back(name);
+  const auto p = staging_ / name;
+  fs::create_directories(p.parent_path());
+  return p;
+}
+
+void OutputDir::add(const fs::path& staged_file) {
+  names_.push_back(fs::relative(staged_file, staging_).string());
+}
+
+std::vector<fs::path> OutputDir::commit() {
+  std::vector<fs::path> out;
+  for (const auto& n : names_) {
+    const auto from = staging_ / n, to = dir_ / n;
+    if (!fs::exists(from)) throw InternalError("staged file " + from.string() + " missing");
+    fs::create_directories(to.parent_path());
+    fs::rename(from, to);  // same file system: atomic per file
+    out.push_back(to);
+  }
+  committed_ = true;
+  return out;
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  if (!f) throw std::runtime_error("cannot write " + path.string());
+}
+
+}  // namespace awefarm::io

@@ -1,0 +1,55 @@
+#include "awefarm/io/figure.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <fstream>
+
+namespace awefarm::io {
+namespace {
+
+/// Width and height from a PNG's IHDR chunk (bytes 16..23, big endian).
+std::pair<std::uint32_t, std::uint32_t> png_size(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  unsigned char h[24];
+  in.read(reinterpret_cast<char*>(h), 24);
+  auto be = [&](int o) {
+    return (std::uint32_t(h[o]) << 24) | (std::uint32_t(h[o + 1]) << 16) |
+           (std::uint32_t(h[o + 2]) << 8) | std::uint32_t(h[o + 3]);
+  };
+  EXPECT_EQ(h[1], 'P');
+  EXPECT_EQ(h[2], 'N');
+  return {be(16), be(20)};
+}
+
+TEST(Figure, WritesSvgPngPdfOfTheRequestedSize) {
+  const auto dir = std::filesystem::temp_directory_path() / "awefarm_figure_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  Figure fig(640, 360, 1, 2);
+  auto& a = fig.panel(0, 0);
+  a.set_limits(-1, 1, -1, 1, true);
+  a.set_labels("x [m]", "y [m]", "circle");
+  a.ellipse(0, 0, 0.8, 0.4, 30, colors::kBlue);
+  a.arrow(-0.9, -0.9, 0.5, -0.9, colors::kRed);
+  a.text(0, 0.9, "label");
+  auto& b = fig.panel(0, 1);
+  b.set_limits(0, 10, 0, 100);
+  std::vector<double> x, y;
+  for (int i = 0; i <= 10; ++i) { x.push_back(i); y.push_back(i * i); }
+  b.line(x, y, colors::kOrange, 2.0, LineStyle::kSolid, "x^2");
+  b.markers(x, y, colors::kGreen, "samples");
+  const auto files = fig.save(dir / "test");
+  ASSERT_EQ(files.size(), 3u);
+  for (const auto& f : files) EXPECT_GT(std::filesystem::file_size(f), 500u) << f;
+  const auto [w, h] = png_size(dir / "test.png");
+  EXPECT_EQ(w, 640u);
+  EXPECT_EQ(h, 360u);
+  std::ifstream svg(dir / "test.svg");
+  std::string head((std::istreambuf_iterator<char>(svg)), {});
+  EXPECT_NE(head.find("<svg"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace awefarm::io
