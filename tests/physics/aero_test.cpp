@@ -80,6 +80,23 @@ TEST(KiteAero, ControlFrameAndForceLaw) {  // model.md §3.6: F_control = q S C,
   EXPECT_NEAR(r.m_body(0), -qs * 5.5 * r.c_moment(0), 1e-12);
 }
 
+TEST(KiteAero, WindFrameCoefficients) {  // model.md §3.1 outputs
+  const auto r = unit_case(SideSlipSign::head);
+  // orthonormal frame: |(CL, CD, CS)| = |(CX, CY, CZ)|
+  EXPECT_NEAR(r.c_wind.norm(), r.c_force.norm(), 1e-12);
+  // by hand for R = I: D̂ = u/V, L̂ = (−1.5, 0, 30)/|.|, Ŝ = L̂ × D̂; F/(qS) = (−CX, CY, −CZ)
+  const Eigen::Vector3d c_e(-r.c_force(0), r.c_force(1), -r.c_force(2));
+  const Eigen::Vector3d d_hat = kU.normalized();
+  const Eigen::Vector3d l_hat = Eigen::Vector3d(-1.5, 0.0, 30.0).normalized();
+  const Eigen::Vector3d s_hat = l_hat.cross(d_hat).normalized();
+  EXPECT_NEAR(r.c_wind(0), c_e.dot(l_hat), 1e-12);
+  EXPECT_NEAR(r.c_wind(1), c_e.dot(d_hat), 1e-12);
+  EXPECT_NEAR(r.c_wind(2), c_e.dot(s_hat), 1e-12);
+  EXPECT_GT(r.c_wind(0), 0.7);  // lift ≈ −CZ ≈ 0.77
+  EXPECT_GT(r.c_wind(1), 0.0);  // drag along the apparent wind
+  EXPECT_LT(r.c_wind(1), 0.05);
+}
+
 TEST(KiteAero, MomentFactorScalesOnlyDeflectionMomentTerms) {
   AircraftParams ac = ap2();
   ac.moment_factor = 2.0;

@@ -25,7 +25,19 @@ using Mat3 = Eigen::Matrix<T, 3, 3>;
 /// Smoothing of the α/β denominator sqrt((u·e1)² + ε) [m^2/s^2] (model.md §3.3, §11.1).
 inline constexpr double kAlphaBetaEps = 1e-16;
 
+/// Smoothing of the wind-frame unit vectors v/sqrt(v·v + ε) (model.md §3.1, §11.1).
+inline constexpr double kWindFrameEps = 1e-16;
+
 namespace detail {
+
+template <class T>
+Vec3<T> cross3(const Vec3<T>& a, const Vec3<T>& b) {
+  Vec3<T> c;
+  c(0) = a(1) * b(2) - a(2) * b(1);
+  c(1) = a(2) * b(0) - a(0) * b(2);
+  c(2) = a(0) * b(1) - a(1) * b(0);
+  return c;
+}
 
 template <class T>
 T dot3(const Vec3<T>& a, const Vec3<T>& b) {
@@ -78,6 +90,10 @@ struct KiteAero {
   Vec3<T> f_earth;    ///< aerodynamic force F_earth = R_EB D F_control [N]
   Vec3<T> m_control;  ///< aerodynamic moment about the CoM, control frame [N m]
   Vec3<T> m_body;     ///< aerodynamic moment M_body = D M_control [N m]
+  /// Wind-frame coefficients (CL, CD, CS) = F_earth·(L̂, D̂, Ŝ)/(q_dyn S) [-] (outputs only,
+  /// model.md §3.1): D̂ = u/|u|, L̂ = (u × e2)/|u × e2|, Ŝ = (L̂ × D̂)/|L̂ × D̂|, each |v|
+  /// smoothed as sqrt(v·v + 1e-16).
+  Vec3<T> c_wind;
 };
 
 /// Apparent air velocity u_k = (1 − a) u∞(z_k) e_x − q̇_k [m/s] (model.md §3.2; paper eq. for
@@ -177,6 +193,21 @@ KiteAero<T> kite_aero_from_air_velocity(const AircraftParams& ac, const Vec3<T>&
   for (int r = 0; r < 3; ++r)
     out.f_earth(r) = R_EB(r, 0) * f_body(0) + R_EB(r, 1) * f_body(1) + R_EB(r, 2) * f_body(2);
   out.m_body = detail::flip_d(out.m_control);
+
+  // model.md §3.1: wind-frame outputs, each normalization smoothed
+  const auto unit = [](const Vec3<T>& v) -> Vec3<T> {
+    const T inv = 1.0 / sqrt(detail::dot3(v, v) + kWindFrameEps);
+    Vec3<T> w;
+    for (int k = 0; k < 3; ++k) w(k) = v(k) * inv;
+    return w;
+  };
+  const Vec3<T> d_hat = unit(u_air_E);
+  const Vec3<T> l_hat = unit(detail::cross3(u_air_E, detail::column(R_EB, 1)));
+  const Vec3<T> s_hat = unit(detail::cross3(l_hat, d_hat));
+  const T inv_qs = 1.0 / qs;
+  out.c_wind(0) = detail::dot3(out.f_earth, l_hat) * inv_qs;
+  out.c_wind(1) = detail::dot3(out.f_earth, d_hat) * inv_qs;
+  out.c_wind(2) = detail::dot3(out.f_earth, s_hat) * inv_qs;
   return out;
 }
 
