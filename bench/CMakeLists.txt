@@ -1,0 +1,4 @@
+# Benchmarks: plain executables (std::chrono, median of repetitions).
+add_executable(ad_bench ad_bench.cpp)
+target_link_libraries(ad_bench PRIVATE awefarm_ad)
+target_compile_options(ad_bench PRIVATE -Wall -Wextra -Wpedantic)
