@@ -170,6 +170,58 @@ Graph graph_from_bits(const BitRows& adj, std::uint32_t n) {
   return g;
 }
 
+/// Per-slot ranges of possibly non-zero directions of the tangents (forward: union of the
+/// operands) and of the adjoint tangents (reverse: union over the uses of the result's adjoint
+/// tangent and, for nonlinear uses, of the tangents involved).
+void compute_ranges(const FunctionData& d, SweepPlan& plan) {
+  const std::size_t S = plan.stride;
+  const std::size_t words = (S + 63) / 64;
+  std::vector<std::uint64_t> mt(d.n_slots * words, 0), ma(d.n_slots * words, 0);
+  auto row = [&](std::vector<std::uint64_t>& m, std::size_t s) { return m.data() + s * words; };
+  auto unite = [&](std::uint64_t* dst, const std::uint64_t* src) {
+    for (std::size_t i = 0; i < words; ++i) dst[i] |= src[i];
+  };
+  for (std::uint32_t j = 0; j < d.n_in; ++j)
+    for (std::size_t q = 0; q < S; ++q)
+      if (plan.seeds[j * S + q] != 0.0) row(mt, j)[q / 64] |= std::uint64_t{1} << (q % 64);
+  for (std::size_t k = 0; k < d.ops.size(); ++k) {
+    const Op& op = d.ops[k];
+    if (op.code == OpCode::kConst) continue;
+    std::uint64_t* dst = row(mt, d.n_in + k);
+    unite(dst, row(mt, op.a));
+    if (is_binary(op.code)) unite(dst, row(mt, op.b));
+  }
+  for (std::size_t k = d.ops.size(); k-- > 0;) {
+    const Op& op = d.ops[k];
+    if (op.code == OpCode::kConst) continue;
+    const std::size_t s = d.n_in + k;
+    const bool nl = is_nonlinear(op.code);
+    unite(row(ma, op.a), row(ma, s));
+    if (nl) unite(row(ma, op.a), row(mt, s));
+    if (is_binary(op.code)) {
+      unite(row(ma, op.b), row(ma, s));
+      if (nl) unite(row(ma, op.b), row(mt, s));
+    }
+  }
+  auto to_range = [&](const std::uint64_t* m) {
+    int lo = -1, hi = -1;
+    for (std::size_t i = 0; i < words; ++i) {
+      if (m[i] == 0) continue;
+      if (lo < 0) lo = static_cast<int>(i * 64 + std::countr_zero(m[i]));
+      hi = static_cast<int>(i * 64 + 63 - std::countl_zero(m[i]));
+    }
+    if (lo < 0) return DirRange{};
+    return DirRange{static_cast<std::uint16_t>(lo / 4 * 4),
+                    static_cast<std::uint16_t>((hi + 4) / 4 * 4)};
+  };
+  plan.t_range.resize(d.n_slots);
+  plan.a_range.resize(d.n_slots);
+  for (std::size_t s = 0; s < d.n_slots; ++s) {
+    plan.t_range[s] = to_range(row(mt, s));
+    plan.a_range[s] = to_range(row(ma, s));
+  }
+}
+
 }  // namespace
 
 FunctionData build_function(const Tape& tape, const std::vector<std::uint32_t>& outputs) {
@@ -359,7 +411,10 @@ FunctionData build_function(const Tape& tape, const std::vector<std::uint32_t>& 
     AWEFARM_DEMAND(build_plan(cat, best_h_n + best_j_n, n_in, d.out_slot, &d.jac, jac_rows,
                               &d.hess, hess_rows, d.plan_all));
   }
-  d.max_stride = std::max({d.plan_jac.stride, d.plan_hess.stride, d.plan_all.stride});
+  AWEFARM_DEMAND(d.plan_all.stride <= 65532);
+  compute_ranges(d, d.plan_jac);
+  compute_ranges(d, d.plan_hess);
+  compute_ranges(d, d.plan_all);
   return d;
 }
 

@@ -18,6 +18,15 @@ using detail::SweepPlan;
 
 namespace {
 
+/// Four doubles (one AVX register; two SSE2 registers on the default target). Direction rows
+/// are 32-byte aligned and their ranges multiples of 4, so whole vectors are loaded and stored.
+typedef double V4 __attribute__((vector_size(32), may_alias));
+#pragma GCC diagnostic ignored "-Wpsabi"  // V4 never crosses a non-inlined call
+
+[[gnu::always_inline]] inline V4 ld(const double* p) { return *reinterpret_cast<const V4*>(p); }
+[[gnu::always_inline]] inline void st(double* p, V4 v) { *reinterpret_cast<V4*>(p) = v; }
+[[gnu::always_inline]] inline V4 bc(double x) { return V4{x, x, x, x}; }
+
 /// Values of all slots; with Partials, also d result/d a and d result/d b of every operation.
 template <bool Partials>
 void forward(const FunctionData& d, const double* x, double* __restrict v,
@@ -99,7 +108,7 @@ void forward(const FunctionData& d, const double* x, double* __restrict v,
         break;
       case OpCode::kPowC:
         r = std::pow(a, op.c);
-        if (Partials) p0 = op.c * std::pow(a, op.c - 1.0);
+        if (Partials) p0 = a != 0.0 ? op.c * r / a : op.c * std::pow(a, op.c - 1.0);
         break;
       case OpCode::kCPow:
         r = std::pow(op.c, a);
@@ -158,14 +167,24 @@ void forward(const FunctionData& d, const double* x, double* __restrict v,
   }
 }
 
-/// Tangents of all slots for the plan's seed directions (slot-major rows of `stride`).
-void forward_tangents(const FunctionData& d, const SweepPlan& plan, const double* __restrict pd,
-                      double* __restrict t) {
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define AWEFARM_AD_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define AWEFARM_AD_CLONES
+#endif
+
+/// Tangents of all non-input slots for the plan's seed directions (slot-major rows of
+/// `stride`; input rows hold the seeds from make_workspace() on). Only the directions of each
+/// row's range are written; the rest stay zero.
+AWEFARM_AD_CLONES void forward_tangents(const FunctionData& d, const SweepPlan& plan,
+                                        const double* __restrict pd, double* __restrict t) {
   const std::size_t S = plan.stride;
   if (S == 0) return;
-  std::memcpy(t, plan.seeds.data(), sizeof(double) * d.n_in * S);
   const std::size_t n_ops = d.ops.size();
+  const detail::DirRange* range = plan.t_range.data() + d.n_in;
   for (std::size_t k = 0; k < n_ops; ++k) {
+    const std::size_t lo = range[k].lo, hi = range[k].hi;
+    if (lo == hi) continue;
     const Op& op = d.ops[k];
     double* __restrict tc = t + (d.n_in + k) * S;
     const double p0 = pd[2 * k];
@@ -173,41 +192,47 @@ void forward_tangents(const FunctionData& d, const SweepPlan& plan, const double
     if (detail::is_binary(op.code)) {
       const double p1 = pd[2 * k + 1];
       const double* __restrict tb = t + std::size_t{op.b} * S;
-      for (std::size_t j = 0; j < S; ++j) tc[j] = p0 * ta[j] + p1 * tb[j];
-    } else if (op.code == OpCode::kConst) {
-      for (std::size_t j = 0; j < S; ++j) tc[j] = 0.0;
+      const V4 b0 = bc(p0), b1 = bc(p1);
+      for (std::size_t j = lo; j < hi; j += 4) st(tc + j, b0 * ld(ta + j) + b1 * ld(tb + j));
     } else {
-      for (std::size_t j = 0; j < S; ++j) tc[j] = p0 * ta[j];
+      const V4 b0 = bc(p0);
+      for (std::size_t j = lo; j < hi; j += 4) st(tc + j, b0 * ld(ta + j));
     }
   }
 }
 
-// dst (=|+=) p * c
+// dst (=|+=) p * c over [lo, hi)
 inline void upd1(double* __restrict dst, bool assign, double p, const double* __restrict c,
-                 std::size_t S) {
+                 std::size_t lo, std::size_t hi) {
+  const V4 vp = bc(p);
   if (assign) {
-    for (std::size_t j = 0; j < S; ++j) dst[j] = p * c[j];
+    for (std::size_t j = lo; j < hi; j += 4) st(dst + j, vp * ld(c + j));
   } else {
-    for (std::size_t j = 0; j < S; ++j) dst[j] += p * c[j];
+    for (std::size_t j = lo; j < hi; j += 4) st(dst + j, ld(dst + j) + vp * ld(c + j));
   }
 }
-// dst (=|+=) p * c + q * t
+// dst (=|+=) p * c + r * t over [lo, hi)
 inline void upd2(double* __restrict dst, bool assign, double p, const double* __restrict c,
-                 double q, const double* __restrict t, std::size_t S) {
+                 double r, const double* __restrict t, std::size_t lo, std::size_t hi) {
+  const V4 vp = bc(p), vr = bc(r);
   if (assign) {
-    for (std::size_t j = 0; j < S; ++j) dst[j] = p * c[j] + q * t[j];
+    for (std::size_t j = lo; j < hi; j += 4) st(dst + j, vp * ld(c + j) + vr * ld(t + j));
   } else {
-    for (std::size_t j = 0; j < S; ++j) dst[j] += p * c[j] + q * t[j];
+    for (std::size_t j = lo; j < hi; j += 4)
+      st(dst + j, ld(dst + j) + vp * ld(c + j) + vr * ld(t + j));
   }
 }
-// dst (=|+=) p * c + q * t + r * u
+// dst (=|+=) p * c + r * t + u * v over [lo, hi)
 inline void upd3(double* __restrict dst, bool assign, double p, const double* __restrict c,
-                 double q, const double* __restrict t, double r, const double* __restrict u,
-                 std::size_t S) {
+                 double r, const double* __restrict t, double u, const double* __restrict v,
+                 std::size_t lo, std::size_t hi) {
+  const V4 vp = bc(p), vr = bc(r), vu = bc(u);
   if (assign) {
-    for (std::size_t j = 0; j < S; ++j) dst[j] = p * c[j] + q * t[j] + r * u[j];
+    for (std::size_t j = lo; j < hi; j += 4)
+      st(dst + j, vp * ld(c + j) + vr * ld(t + j) + vu * ld(v + j));
   } else {
-    for (std::size_t j = 0; j < S; ++j) dst[j] += p * c[j] + q * t[j] + r * u[j];
+    for (std::size_t j = lo; j < hi; j += 4)
+      st(dst + j, ld(dst + j) + vp * ld(c + j) + vr * ld(t + j) + vu * ld(v + j));
   }
 }
 inline void upd_scalar(double& dst, bool assign, double value) {
@@ -219,19 +244,23 @@ inline void upd_scalar(double& dst, bool assign, double value) {
 }
 
 /// Reverse sweep of the adjoints (weights w on the outputs) and of their derivatives along the
-/// plan's seed directions: at the end, row j of `at` holds (sum_i w_i H_i S)[j, :].
-void reverse(const FunctionData& d, const SweepPlan& plan, const double* w,
-             const double* __restrict v, const double* __restrict pd, const double* __restrict t,
-             double* __restrict ab, double* __restrict at) {
+/// plan's seed directions: at the end, row j of `at` holds (sum_i w_i H_i S)[j, :]. Each row
+/// is written inside its a_range only (reads outside a row's range see its zeros).
+AWEFARM_AD_CLONES void reverse(const FunctionData& d, const SweepPlan& plan, const double* w,
+                               const double* __restrict v, const double* __restrict pd,
+                               const double* __restrict t, double* __restrict ab,
+                               double* __restrict at) {
   const std::size_t S = plan.stride;
   const std::uint32_t n_in = d.n_in;
+  const detail::DirRange* ar = plan.a_range.data();
   std::memset(ab, 0, sizeof(double) * n_in);
-  if (S != 0) std::memset(at, 0, sizeof(double) * n_in * S);
+  for (std::size_t j = 0; j < n_in; ++j)
+    for (std::size_t q = ar[j].lo; q < ar[j].hi; ++q) at[j * S + q] = 0.0;
   for (std::size_t i = 0; i < d.n_out; ++i) {
     const std::uint32_t s = d.out_slot[i];
     if (d.out_first[i]) {
       ab[s] = w[i];
-      for (std::size_t j = 0; j < S; ++j) at[s * S + j] = 0.0;
+      for (std::size_t q = ar[s].lo; q < ar[s].hi; ++q) at[s * S + q] = 0.0;
     } else {
       ab[s] += w[i];
     }
@@ -246,6 +275,7 @@ void reverse(const FunctionData& d, const SweepPlan& plan, const double* w,
     const bool asg_a = d.assign[k] & detail::kAssignA;
     double* __restrict aa = at + std::size_t{op.a} * S;
     const double* __restrict ta = t + std::size_t{op.a} * S;
+    const std::size_t alo = ar[op.a].lo, ahi = ar[op.a].hi;
     const double va = v[op.a];
     const double r = v[s];
     if (detail::is_binary(op.code)) {
@@ -253,17 +283,18 @@ void reverse(const FunctionData& d, const SweepPlan& plan, const double* w,
       const bool asg_b = d.assign[k] & detail::kAssignB;
       double* __restrict bb = at + std::size_t{op.b} * S;
       const double* __restrict tb = t + std::size_t{op.b} * S;
+      const std::size_t blo = ar[op.b].lo, bhi = ar[op.b].hi;
       upd_scalar(ab[op.a], asg_a, p0 * cb);
       upd_scalar(ab[op.b], asg_b, p1 * cb);
       switch (op.code) {
         case OpCode::kAdd:
         case OpCode::kSub:
-          upd1(aa, asg_a, p0, cs, S);
-          upd1(bb, asg_b, p1, cs, S);
+          upd1(aa, asg_a, p0, cs, alo, ahi);
+          upd1(bb, asg_b, p1, cs, blo, bhi);
           break;
         case OpCode::kMul:
-          upd2(aa, asg_a, p0, cs, cb, tb, S);
-          upd2(bb, asg_b, p1, cs, cb, ta, S);
+          upd2(aa, asg_a, p0, cs, cb, tb, alo, ahi);
+          upd2(bb, asg_b, p1, cs, cb, ta, blo, bhi);
           break;
         default: {
           double faa = 0.0, fab = 0.0, fbb = 0.0;
@@ -282,8 +313,8 @@ void reverse(const FunctionData& d, const SweepPlan& plan, const double* w,
             fbb = -faa;
             fab = (va * va - vb * vb) * q * q;
           }
-          upd3(aa, asg_a, p0, cs, cb * faa, ta, cb * fab, tb, S);
-          upd3(bb, asg_b, p1, cs, cb * fab, ta, cb * fbb, tb, S);
+          upd3(aa, asg_a, p0, cs, cb * faa, ta, cb * fab, tb, alo, ahi);
+          upd3(bb, asg_b, p1, cs, cb * fab, ta, cb * fbb, tb, blo, bhi);
           break;
         }
       }
@@ -298,13 +329,13 @@ void reverse(const FunctionData& d, const SweepPlan& plan, const double* w,
       case OpCode::kDivC:
       case OpCode::kNeg:
       case OpCode::kAbs:
-        upd1(aa, asg_a, p0, cs, S);
+        upd1(aa, asg_a, p0, cs, alo, ahi);
         continue;
       case OpCode::kCDiv:
         faa = -2.0 * p0 / va;
         break;
       case OpCode::kPowC:
-        faa = op.c * (op.c - 1.0) * std::pow(va, op.c - 2.0);
+        faa = va != 0.0 ? (op.c - 1.0) * p0 / va : op.c * (op.c - 1.0) * std::pow(va, op.c - 2.0);
         break;
       case OpCode::kCPow:
         faa = p0 * std::log(op.c);
@@ -337,8 +368,14 @@ void reverse(const FunctionData& d, const SweepPlan& plan, const double* w,
       default:
         break;
     }
-    upd2(aa, asg_a, p0, cs, cb * faa, ta, S);
+    upd2(aa, asg_a, p0, cs, cb * faa, ta, alo, ahi);
   }
+}
+
+/// The 32-byte aligned start of a buffer allocated with 4 doubles of slack.
+double* aligned(std::vector<double>& v) {
+  const auto p = reinterpret_cast<std::uintptr_t>(v.data());
+  return reinterpret_cast<double*>((p + 31) & ~std::uintptr_t{31});
 }
 
 void gather(const std::vector<std::uint32_t>& offsets, const double* src, std::span<double> dst) {
@@ -370,9 +407,15 @@ Workspace Function::make_workspace() const {
   ws.owner_ = &d;
   ws.values_.assign(d.n_slots, 0.0);
   ws.partials_.assign(2 * d.ops.size(), 0.0);
-  ws.tangents_.assign(std::size_t{d.n_slots} * d.max_stride, 0.0);
   ws.adjoints_.assign(d.n_slots, 0.0);
-  ws.adjoint_tangents_.assign(std::size_t{d.n_slots} * d.max_stride, 0.0);
+  const SweepPlan* plans[3] = {&d.plan_jac, &d.plan_hess, &d.plan_all};
+  for (int p = 0; p < 3; ++p) {
+    const std::size_t size = std::size_t{d.n_slots} * plans[p]->stride;
+    auto& b = ws.plans_[p];
+    b.tangents.assign(size + 4, 0.0);
+    std::copy(plans[p]->seeds.begin(), plans[p]->seeds.end(), aligned(b.tangents));
+    if (p > 0) b.adjoint_tangents.assign(size + 4, 0.0);
+  }
   return ws;
 }
 
@@ -398,8 +441,9 @@ void Function::eval_jacobian(std::span<const double> x, std::span<double> f, std
   double* v = ws.values_.data();
   forward<true>(d, x.data(), v, ws.partials_.data());
   for (std::size_t i = 0; i < d.n_out; ++i) f[i] = v[d.out_slot[i]];
-  forward_tangents(d, d.plan_jac, ws.partials_.data(), ws.tangents_.data());
-  gather(d.plan_jac.jac_offsets, ws.tangents_.data(), jac);
+  double* t = aligned(ws.plans_[0].tangents);
+  forward_tangents(d, d.plan_jac, ws.partials_.data(), t);
+  gather(d.plan_jac.jac_offsets, t, jac);
 }
 
 void Function::eval_hessian(std::span<const double> x, std::span<const double> w,
@@ -408,10 +452,11 @@ void Function::eval_hessian(std::span<const double> x, std::span<const double> w
   check_workspace(ws);
   AWEFARM_DEMAND(x.size() == d.n_in && w.size() == d.n_out && hess.size() == d.hess.nnz());
   forward<true>(d, x.data(), ws.values_.data(), ws.partials_.data());
-  forward_tangents(d, d.plan_hess, ws.partials_.data(), ws.tangents_.data());
-  reverse(d, d.plan_hess, w.data(), ws.values_.data(), ws.partials_.data(), ws.tangents_.data(),
-          ws.adjoints_.data(), ws.adjoint_tangents_.data());
-  gather(d.plan_hess.hess_offsets, ws.adjoint_tangents_.data(), hess);
+  auto& b = ws.plans_[1];
+  forward_tangents(d, d.plan_hess, ws.partials_.data(), aligned(b.tangents));
+  reverse(d, d.plan_hess, w.data(), ws.values_.data(), ws.partials_.data(), aligned(b.tangents),
+          ws.adjoints_.data(), aligned(b.adjoint_tangents));
+  gather(d.plan_hess.hess_offsets, aligned(b.adjoint_tangents), hess);
 }
 
 void Function::eval_all(std::span<const double> x, std::span<const double> w, std::span<double> f,
@@ -423,11 +468,12 @@ void Function::eval_all(std::span<const double> x, std::span<const double> w, st
   double* v = ws.values_.data();
   forward<true>(d, x.data(), v, ws.partials_.data());
   for (std::size_t i = 0; i < d.n_out; ++i) f[i] = v[d.out_slot[i]];
-  forward_tangents(d, d.plan_all, ws.partials_.data(), ws.tangents_.data());
-  gather(d.plan_all.jac_offsets, ws.tangents_.data(), jac);
-  reverse(d, d.plan_all, w.data(), v, ws.partials_.data(), ws.tangents_.data(),
-          ws.adjoints_.data(), ws.adjoint_tangents_.data());
-  gather(d.plan_all.hess_offsets, ws.adjoint_tangents_.data(), hess);
+  auto& b = ws.plans_[2];
+  forward_tangents(d, d.plan_all, ws.partials_.data(), aligned(b.tangents));
+  gather(d.plan_all.jac_offsets, aligned(b.tangents), jac);
+  reverse(d, d.plan_all, w.data(), v, ws.partials_.data(), aligned(b.tangents), ws.adjoints_.data(),
+          aligned(b.adjoint_tangents));
+  gather(d.plan_all.hess_offsets, aligned(b.adjoint_tangents), hess);
 }
 
 }  // namespace awefarm::ad

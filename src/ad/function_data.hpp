@@ -9,13 +9,23 @@
 
 namespace awefarm::ad::detail {
 
+/// Directions [lo, hi) of a slot's row that can be non-zero (multiples of the vector width).
+struct DirRange {
+  std::uint16_t lo = 0;
+  std::uint16_t hi = 0;
+};
+
 /// One compressed sweep: seed directions and where to read each recovered entry.
+/// Rows are only ever written inside their ranges, so the entries outside stay zero (the
+/// Workspace buffers of a plan are zero-initialised and used by this plan only).
 struct SweepPlan {
   std::uint32_t directions = 0;  ///< number of seed directions (colours)
   std::uint32_t stride = 0;      ///< directions rounded up to the vector width
   std::vector<double> seeds;     ///< n_in x stride seed matrix (0/1)
   std::vector<std::uint32_t> jac_offsets;   ///< per Jacobian entry: slot * stride + direction
   std::vector<std::uint32_t> hess_offsets;  ///< per Hessian entry: slot * stride + direction
+  std::vector<DirRange> t_range;  ///< per slot: non-zero directions of its tangent
+  std::vector<DirRange> a_range;  ///< per slot: non-zero directions of its adjoint tangent
 };
 
 /// Bits of Op-level "first touch" flags of the reverse sweep: the operand's adjoint is
@@ -36,7 +46,6 @@ struct FunctionData {
   SweepPlan plan_jac;
   SweepPlan plan_hess;
   SweepPlan plan_all;
-  std::uint32_t max_stride = 0;
 };
 
 /// Simplifies the tape (dead code, common subexpressions), analyses sparsity and builds the

@@ -278,6 +278,68 @@ TEST(Function, EntryPointsAgree) {
   for (std::size_t e = 0; e < ha.size(); ++e) EXPECT_NEAR(ha[e], hb[e], 1e-12 * (1 + std::fabs(ha[e])));
 }
 
+TEST(Function, ReusedWorkspaceEqualsFreshWorkspace) {
+  const RandomProgram prog(31, 16, 300, 11);
+  std::vector<double> xa(16), xb(16), w(11);
+  for (std::size_t i = 0; i < 16; ++i) {
+    xa[i] = std::sin(1.0 + static_cast<double>(i));
+    xb[i] = std::cos(2.0 * static_cast<double>(i));
+  }
+  for (std::size_t i = 0; i < 11; ++i) w[i] = 0.3 * static_cast<double>(i) - 1.0;
+  Function f;
+  {
+    Recorder rec;
+    f = rec.finish(prog.run(rec.independent(xa)));
+  }
+  const std::size_t nj = f.jacobian_pattern().nnz(), nh = f.hessian_pattern().nnz();
+  std::vector<double> fv(11), j1(nj), j2(nj), h1(nh), h2(nh), j3(nj), h3(nh);
+  Workspace used = f.make_workspace();
+  f.eval_all(xa, w, fv, j1, h1, used);
+  f.eval_hessian(xa, w, h1, used);
+  f.eval_jacobian(xa, fv, j1, used);
+  // now at xb on the used workspace, against fresh workspaces
+  f.eval_jacobian(xb, fv, j1, used);
+  f.eval_hessian(xb, w, h1, used);
+  f.eval_all(xb, w, fv, j3, h3, used);
+  Workspace fresh1 = f.make_workspace(), fresh2 = f.make_workspace();
+  f.eval_jacobian(xb, fv, j2, fresh1);
+  f.eval_hessian(xb, w, h2, fresh2);
+  EXPECT_EQ(j1, j2);
+  EXPECT_EQ(h1, h2);
+  Workspace fresh3 = f.make_workspace();
+  f.eval_all(xb, w, fv, j2, h2, fresh3);
+  EXPECT_EQ(j3, j2);
+  EXPECT_EQ(h3, h2);
+}
+
+TEST(Function, DenseHessianWithManyColours) {
+  // (sum_i c_i x_i)^2 + sum_i sin(x_i): a dense Hessian needs one colour per input (> 64)
+  const std::size_t n = 70;
+  std::vector<double> x0(n), w{0.5, 2.0};
+  for (std::size_t i = 0; i < n; ++i) x0[i] = 0.01 * static_cast<double>(i);
+  Function f;
+  {
+    Recorder rec;
+    auto x = rec.independent(x0);
+    Var s = 0.0, t = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      s += (1.0 + 0.1 * static_cast<double>(i)) * x[i];
+      t += sin(x[i]);
+    }
+    f = rec.finish({s * s, t});
+  }
+  EXPECT_EQ(f.hessian_pattern().nnz(), n * (n + 1) / 2);
+  EXPECT_EQ(f.hessian_colours(), n);
+  auto d = test::dense_eval(f, x0, w);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      const double ci = 1.0 + 0.1 * static_cast<double>(i), cj = 1.0 + 0.1 * static_cast<double>(j);
+      const double h = w[0] * 2.0 * ci * cj + (i == j ? -w[1] * std::sin(x0[i]) : 0.0);
+      EXPECT_NEAR(d.hess[i * n + j], h, 1e-12 * (1 + std::fabs(h))) << i << "," << j;
+    }
+  }
+}
+
 TEST(Function, SharedAcrossThreadsGivesSerialResults) {
   const RandomProgram prog(5, 20, 400, 15);
   std::vector<double> x0(20);

@@ -36,15 +36,22 @@ struct SparsityPattern {
 class Workspace {
  public:
   Workspace() = default;
+  Workspace(Workspace&&) noexcept = default;
+  Workspace& operator=(Workspace&&) noexcept = default;
+  Workspace(const Workspace&) = delete;  // buffers are aligned in place: make a new one instead
+  Workspace& operator=(const Workspace&) = delete;
 
  private:
   friend class Function;
   const detail::FunctionData* owner_ = nullptr;
   std::vector<double> values_;    // one per slot
   std::vector<double> partials_;  // two per operation: d result / d a, d result / d b
-  std::vector<double> tangents_;  // slot-major, stride directions
   std::vector<double> adjoints_;  // one per slot
-  std::vector<double> adjoint_tangents_;  // slot-major, stride directions
+  struct PlanBuffers {
+    std::vector<double> tangents;          // slot-major, `stride` directions per slot
+    std::vector<double> adjoint_tangents;  // slot-major, `stride` directions per slot
+  };
+  PlanBuffers plans_[3];  // Jacobian, Hessian, combined sweep (each keeps its zeros)
 };
 
 /// A recorded function F: R^n_in -> R^n_out. Immutable; copies share the recording, and all
