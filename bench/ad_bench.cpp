@@ -35,10 +35,10 @@ void kite(const T* x, const Vec3<T>& node, const T& tension, double side, std::v
   using std::cos;
   using std::exp;
   using std::log;
-  using std::tanh;
   using std::pow;
   using std::sin;
   using std::sqrt;
+  using std::tanh;
   const Vec3<T> p(x[0], x[1], x[2]), v(x[3], x[4], x[5]);
   Mat3<T> R;
   for (int i = 0; i < 9; ++i) R(i % 3, i / 3) = x[6 + i];
@@ -66,7 +66,8 @@ void kite(const T* x, const Vec3<T>& node, const T& tension, double side, std::v
   // polynomial aero model (body axes), cubic in alpha, with beta, rates and surfaces
   const T a2 = alpha * alpha, a3 = a2 * alpha, b2 = beta * beta;
   const T cx = -0.04 + 0.35 * alpha + 4.2 * a2 - 6.1 * a3 - 0.2 * b2 + 0.1 * qh - 0.03 * de * de;
-  const T cy = -0.2 * beta + 0.05 * alpha * beta + 0.01 * ph + 0.12 * rh + 0.14 * dr - 0.02 * a2 * beta;
+  const T cy =
+      -0.2 * beta + 0.05 * alpha * beta + 0.01 * ph + 0.12 * rh + 0.14 * dr - 0.02 * a2 * beta;
   const T cz = -0.1 - 5.2 * alpha + 1.1 * a2 + 2.9 * a3 - 6.4 * qh - 0.5 * de + 0.3 * alpha * de;
   const T cl = -0.05 * beta - 0.5 * ph + 0.2 * rh - 0.1 * da + 0.04 * alpha * rh - 0.01 * a2 * beta;
   const T cm = 0.02 - 0.6 * alpha - 0.3 * a2 - 11.0 * qh - 1.5 * de + 0.4 * a3;
@@ -207,7 +208,8 @@ int main() {
 
   // correctness first: derivative check at the point
   auto rep = check_derivatives(
-      f, [](const double* x, double* y) {
+      f,
+      [](const double* x, double* y) {
         const auto r = dual_kite(std::vector<double>(x, x + 80));
         std::copy(r.begin(), r.end(), y);
       },

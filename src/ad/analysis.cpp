@@ -22,7 +22,8 @@ struct OpKey {
 struct OpKeyHash {
   std::size_t operator()(const OpKey& k) const {
     std::uint64_t h = static_cast<std::uint64_t>(k.code) * 0x9E3779B97F4A7C15ull;
-    h ^= (static_cast<std::uint64_t>(k.a) << 32 | k.b) + 0x7F4A7C159E3779B9ull + (h << 6) + (h >> 2);
+    h ^=
+        (static_cast<std::uint64_t>(k.a) << 32 | k.b) + 0x7F4A7C159E3779B9ull + (h << 6) + (h >> 2);
     h ^= k.c + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
     return static_cast<std::size_t>(h);
   }
@@ -56,9 +57,7 @@ class BitRows {
   const std::uint64_t* row(std::size_t r) const { return data_.data() + r * words_; }
   std::size_t words() const { return words_; }
   void set(std::size_t r, std::size_t bit) { row(r)[bit / 64] |= std::uint64_t{1} << (bit % 64); }
-  bool test(std::size_t r, std::size_t bit) const {
-    return (row(r)[bit / 64] >> (bit % 64)) & 1u;
-  }
+  bool test(std::size_t r, std::size_t bit) const { return (row(r)[bit / 64] >> (bit % 64)) & 1u; }
   void or_into(std::size_t dst, const std::uint64_t* src) {
     std::uint64_t* d = row(dst);
     for (std::size_t i = 0; i < words_; ++i) d[i] |= src[i];
@@ -93,8 +92,8 @@ bool has_dir(const std::vector<std::uint32_t>& dirs, std::uint32_t d) {
 
 /// Direction d of column `col` is recoverable in a row with columns `row_cols` if no other
 /// column of the row is seeded in d.
-bool unique_in_row(const Dirs& dirs, const std::vector<std::uint32_t>& row_cols,
-                   std::uint32_t col, std::uint32_t d) {
+bool unique_in_row(const Dirs& dirs, const std::vector<std::uint32_t>& row_cols, std::uint32_t col,
+                   std::uint32_t d) {
   for (std::uint32_t l : row_cols)
     if (l != col && has_dir(dirs[l], d)) return false;
   return true;
@@ -104,7 +103,8 @@ bool unique_in_row(const Dirs& dirs, const std::vector<std::uint32_t>& row_cols,
 /// cannot be recovered directly with these seeds.
 bool build_plan(const Dirs& dirs, std::uint32_t n_dirs, std::uint32_t n_in,
                 const std::vector<std::uint32_t>& out_slot, const SparsityPattern* jac,
-                const std::vector<std::vector<std::uint32_t>>& jac_rows, const SparsityPattern* hess,
+                const std::vector<std::vector<std::uint32_t>>& jac_rows,
+                const SparsityPattern* hess,
                 const std::vector<std::vector<std::uint32_t>>& hess_full_rows, SweepPlan& plan) {
   plan = SweepPlan{};
   plan.directions = n_dirs;
@@ -379,8 +379,8 @@ FunctionData build_function(const Tape& tape, const std::vector<std::uint32_t>& 
     for (const auto& order : candidate_orders(g, kRandomOrders)) {
       for (int kind = 0; kind < 2; ++kind) {
         std::uint32_t nd = 0;
-        Dirs dirs = single_dirs(kind == 0 ? star_colouring(g, order)
-                                          : distance2_colouring(g, order), nd);
+        Dirs dirs =
+            single_dirs(kind == 0 ? star_colouring(g, order) : distance2_colouring(g, order), nd);
         if (nd >= best_n) continue;
         SweepPlan probe;
         if (build_plan(dirs, nd, n_in, d.out_slot, need_jac ? &d.jac : nullptr, jac_rows, &d.hess,
@@ -408,8 +408,8 @@ FunctionData build_function(const Tape& tape, const std::vector<std::uint32_t>& 
   } else {
     Dirs cat(n_in);
     for (std::uint32_t j = 0; j < n_in; ++j) cat[j] = {best_h[j][0], best_h_n + best_j[j][0]};
-    AWEFARM_DEMAND(build_plan(cat, best_h_n + best_j_n, n_in, d.out_slot, &d.jac, jac_rows,
-                              &d.hess, hess_rows, d.plan_all));
+    AWEFARM_DEMAND(build_plan(cat, best_h_n + best_j_n, n_in, d.out_slot, &d.jac, jac_rows, &d.hess,
+                              hess_rows, d.plan_all));
   }
   AWEFARM_DEMAND(d.plan_all.stride <= 65532);
   compute_ranges(d, d.plan_jac);

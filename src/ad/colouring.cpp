@@ -73,8 +73,7 @@ std::vector<std::uint32_t> greedy_colouring(const Graph& g,
   return colour;
 }
 
-std::vector<std::uint32_t> star_colouring(const Graph& g,
-                                          const std::vector<std::uint32_t>& order) {
+std::vector<std::uint32_t> star_colouring(const Graph& g, const std::vector<std::uint32_t>& order) {
   std::vector<std::uint32_t> colour(g.size(), kNone);
   std::vector<std::uint32_t> mark;
   std::uint32_t stamp = 0;

@@ -14,7 +14,8 @@ using Graph = std::vector<std::vector<std::uint32_t>>;
 std::vector<std::vector<std::uint32_t>> candidate_orders(const Graph& g, int n_random);
 
 /// Greedy distance-1 colouring in the given order; colours are 0..k-1.
-std::vector<std::uint32_t> greedy_colouring(const Graph& g, const std::vector<std::uint32_t>& order);
+std::vector<std::uint32_t> greedy_colouring(const Graph& g,
+                                            const std::vector<std::uint32_t>& order);
 
 /// Greedy star colouring (Gebremedhin, Manne, Pothen 2005, Alg. 4.1): a distance-1 colouring in
 /// which every path on four vertices uses at least three colours.

@@ -26,7 +26,8 @@ void compare(DerivativeComparison& c, std::size_t row, std::size_t col, double a
   if (!(ratio <= 1.0)) ++c.n_failed;
   c.max_abs_error = std::max(c.max_abs_error, std::isnan(err) ? INFINITY : err);
   const double mag = std::max({std::fabs(ad), std::fabs(fd), scale});
-  if (mag > 0.0) c.max_rel_error = std::max(c.max_rel_error, std::isnan(err) ? INFINITY : err / mag);
+  if (mag > 0.0)
+    c.max_rel_error = std::max(c.max_rel_error, std::isnan(err) ? INFINITY : err / mag);
   if (ratio > c.worst_ratio || c.n_compared == 1) {
     c.worst_ratio = ratio;
     c.worst_row = row;
@@ -63,7 +64,8 @@ std::string DerivativeCheckReport::to_string() const {
     s += "  hessian   not checked\n";
   }
   if (!directional) {
-    s += fmt::format("  pattern   jacobian: {} significant entries missing", jacobian_pattern_missing);
+    s += fmt::format("  pattern   jacobian: {} significant entries missing",
+                     jacobian_pattern_missing);
     for (const auto& [r, c] : jacobian_missing_entries) s += fmt::format(" ({}, {})", r, c);
     s += fmt::format("; hessian: {} missing", hessian_pattern_missing);
     for (const auto& [r, c] : hessian_missing_entries) s += fmt::format(" ({}, {})", r, c);
@@ -122,15 +124,15 @@ DerivativeCheckReport check_derivatives(const Function& f, const ReferenceFuncti
   // --- values
   std::vector<double> f_ref(m), fp(m), fm(m);
   reference(x.data(), f_ref.data());
-  for (std::size_t i = 0; i < m; ++i)
-    compare(rep.values, i, 0, f_ad[i], f_ref[i], 1.0);
+  for (std::size_t i = 0; i < m; ++i) compare(rep.values, i, 0, f_ad[i], f_ref[i], 1.0);
   double lag0 = 0.0;
   for (std::size_t i = 0; i < m; ++i) lag0 += w[i] * f_ref[i];
 
   std::vector<double> xa(x.begin(), x.end()), xb(x.begin(), x.end());
   std::vector<double> tmp(n);
   // Point reached by step a along direction i (and then b along j when j < n_dir).
-  auto step_point = [&](std::size_t i, double a, std::size_t j, double b, std::vector<double>& out) {
+  auto step_point = [&](std::size_t i, double a, std::size_t j, double b,
+                        std::vector<double>& out) {
     if (!directional) {
       std::copy(x.begin(), x.end(), out.begin());
       out[i] += a;
@@ -215,8 +217,9 @@ DerivativeCheckReport check_derivatives(const Function& f, const ReferenceFuncti
           }
         }
         const double scale =
-            directional ? lscale
-                        : lscale / (std::max(1.0, std::fabs(x[i])) * std::max(1.0, std::fabs(x[j])));
+            directional
+                ? lscale
+                : lscale / (std::max(1.0, std::fabs(x[i])) * std::max(1.0, std::fabs(x[j])));
         const std::size_t before = rep.hessian.n_failed;
         compare(rep.hessian, i, j, ad, fd, scale);
         if (!directional && !in_hess[i * n + j] && rep.hessian.n_failed > before) {

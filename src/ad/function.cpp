@@ -29,8 +29,7 @@ typedef double V4 __attribute__((vector_size(32), may_alias));
 
 /// Values of all slots; with Partials, also d result/d a and d result/d b of every operation.
 template <bool Partials>
-void forward(const FunctionData& d, const double* x, double* __restrict v,
-             double* __restrict pd) {
+void forward(const FunctionData& d, const double* x, double* __restrict v, double* __restrict pd) {
   std::memcpy(v, x, sizeof(double) * d.n_in);
   const std::uint32_t n_in = d.n_in;
   const Op* ops = d.ops.data();
@@ -168,7 +167,8 @@ void forward(const FunctionData& d, const double* x, double* __restrict v,
 }
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define AWEFARM_AD_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#define AWEFARM_AD_CLONES \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define AWEFARM_AD_CLONES
 #endif

@@ -19,12 +19,12 @@ struct DirRange {
 /// Rows are only ever written inside their ranges, so the entries outside stay zero (the
 /// Workspace buffers of a plan are zero-initialised and used by this plan only).
 struct SweepPlan {
-  std::uint32_t directions = 0;  ///< number of seed directions (colours)
-  std::uint32_t stride = 0;      ///< directions rounded up to the vector width
-  std::vector<double> seeds;     ///< n_in x stride seed matrix (0/1)
+  std::uint32_t directions = 0;             ///< number of seed directions (colours)
+  std::uint32_t stride = 0;                 ///< directions rounded up to the vector width
+  std::vector<double> seeds;                ///< n_in x stride seed matrix (0/1)
   std::vector<std::uint32_t> jac_offsets;   ///< per Jacobian entry: slot * stride + direction
   std::vector<std::uint32_t> hess_offsets;  ///< per Hessian entry: slot * stride + direction
-  std::vector<DirRange> t_range;  ///< per slot: non-zero directions of its tangent
+  std::vector<DirRange> t_range;            ///< per slot: non-zero directions of its tangent
   std::vector<DirRange> a_range;  ///< per slot: non-zero directions of its adjoint tangent
 };
 
@@ -37,8 +37,8 @@ struct FunctionData {
   std::uint32_t n_in = 0;
   std::uint32_t n_out = 0;
   std::uint32_t n_slots = 0;
-  std::vector<Op> ops;                 // slot of ops[k] is n_in + k
-  std::vector<std::uint8_t> assign;    // per op: kAssignA | kAssignB
+  std::vector<Op> ops;               // slot of ops[k] is n_in + k
+  std::vector<std::uint8_t> assign;  // per op: kAssignA | kAssignB
   std::vector<std::uint32_t> out_slot;
   std::vector<std::uint8_t> out_first;  // 1 if out_slot[i] is a non-input slot seen first at i
   SparsityPattern jac;

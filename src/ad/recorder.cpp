@@ -55,8 +55,7 @@ std::vector<Var> Recorder::independent(std::span<const double> x0) {
         "awefarm::ad::Recorder::independent: declare all inputs before recording operations");
   std::vector<Var> vars;
   vars.reserve(x0.size());
-  for (double v : x0)
-    vars.push_back(detail::VarAccess::make(v, tape_->n_in++, tape_->tag));
+  for (double v : x0) vars.push_back(detail::VarAccess::make(v, tape_->n_in++, tape_->tag));
   return vars;
 }
 

@@ -33,7 +33,8 @@ const std::vector<double> kW{1.0, -0.7, 2.0};
 TEST(DerivativeCheck, PassesCorrectDerivatives) {
   Function f = record_model(kX);
   auto rep = check_derivatives(
-      f, [](const double* x, double* y) {
+      f,
+      [](const double* x, double* y) {
         auto r = model(std::vector<double>(x, x + 4));
         std::copy(r.begin(), r.end(), y);
       },
@@ -51,7 +52,8 @@ TEST(DerivativeCheck, FlagsAFunctionThatDiffersFromTheRecording) {
   Function f = record_model(kX);
   // the reference has 1.01 x0 x1 instead of x0 x1: wrong d/dx0, d/dx1 and d²/dx0dx1 of row 0
   auto rep = check_derivatives(
-      f, [](const double* x, double* y) {
+      f,
+      [](const double* x, double* y) {
         auto r = model(std::vector<double>(x, x + 4));
         std::copy(r.begin(), r.end(), y);
         y[0] += 0.01 * x[0] * x[1];
@@ -71,7 +73,8 @@ TEST(DerivativeCheck, FlagsAWrongSecondDerivativeOnly) {
   // the reference adds (x2 - 0.7)^3 to row 2: same value and gradient at x, other Hessian.
   Function f = record_model(kX);
   auto rep = check_derivatives(
-      f, [](const double* x, double* y) {
+      f,
+      [](const double* x, double* y) {
         auto r = model(std::vector<double>(x, x + 4));
         std::copy(r.begin(), r.end(), y);
         y[2] += 0.0 * x[2] + (x[2] - 0.7) * (x[2] - 0.7) * 0.5;
@@ -88,7 +91,8 @@ TEST(DerivativeCheck, FlagsIncompleteSparsityPattern) {
   Function f = record_model(kX);
   // the reference makes row 1 depend on x1 as well
   auto rep = check_derivatives(
-      f, [](const double* x, double* y) {
+      f,
+      [](const double* x, double* y) {
         auto r = model(std::vector<double>(x, x + 4));
         std::copy(r.begin(), r.end(), y);
         y[1] += 0.3 * (x[1] + 1.2);
@@ -104,7 +108,8 @@ TEST(DerivativeCheck, FlagsIncompleteSparsityPattern) {
 TEST(DerivativeCheck, FlagsWrongValues) {
   Function f = record_model(kX);
   auto rep = check_derivatives(
-      f, [](const double* x, double* y) {
+      f,
+      [](const double* x, double* y) {
         auto r = model(std::vector<double>(x, x + 4));
         std::copy(r.begin(), r.end(), y);
         y[2] += 1e-3;

@@ -1,4 +1,6 @@
 // Eigen 3-vector / 3x3 code on Var: cross, dot, norm, R v, transpose, mixed double matrices.
+#include "awefarm/ad/eigen.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -6,7 +8,6 @@
 
 #include "ad/ad_test_util.hpp"
 #include "awefarm/ad/derivative_check.hpp"
-#include "awefarm/ad/eigen.hpp"
 #include "awefarm/ad/function.hpp"
 
 namespace awefarm::ad {
@@ -30,7 +31,7 @@ std::vector<T> kite_like(const std::vector<T>& x) {
   const Vec v(x[3], x[4], x[5]);
   const Eigen::Vector3d wind(8.0, 0.5, 0.0);
   const Vec va = v - wind.cast<T>();
-  const Vec vb = R.transpose() * va;                // body-frame apparent wind
+  const Vec vb = R.transpose() * va;  // body-frame apparent wind
   const T speed = va.norm();
   const Vec e_lift = va.cross(R.col(1)).normalized();
   const T cl = 0.1 + 5.0 * x[6];
@@ -39,9 +40,9 @@ std::vector<T> kite_like(const std::vector<T>& x) {
   const Vec force = q * (cl * e_lift - cd * va / speed);
   const Eigen::Matrix3d inertia = Eigen::Vector3d(10.0, 20.0, 25.0).asDiagonal();
   const Vec omega_like = inertia * vb;  // double matrix times Var vector
-  const Mat rrt = R * R.transpose();  // identity up to rounding
-  return {force(0),    force(1),       force(2),       vb.dot(va), omega_like(2),
-          rrt(0, 0),   (R * v)(1),     speed,          R.determinant()};
+  const Mat rrt = R * R.transpose();    // identity up to rounding
+  return {force(0),  force(1),   force(2), vb.dot(va),     omega_like(2),
+          rrt(0, 0), (R * v)(1), speed,    R.determinant()};
 }
 
 TEST(Eigen, VarMatricesRecordAndDifferentiate) {
@@ -72,7 +73,8 @@ TEST(Eigen, VarMatricesRecordAndDifferentiate) {
   const std::vector<double> x1{0.15, -0.1, 0.25, 18.0, 2.0, -0.5, 0.1};
   const std::vector<double> w{1.0, -0.5, 0.25, 0.01, 0.02, 1.0, 0.3, -0.2, 0.7};
   auto report = check_derivatives(
-      f, [](const double* x, double* y) {
+      f,
+      [](const double* x, double* y) {
         const auto r = kite_like(std::vector<double>(x, x + 7));
         std::copy(r.begin(), r.end(), y);
       },

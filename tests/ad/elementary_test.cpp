@@ -99,10 +99,7 @@ INSTANTIATE_TEST_SUITE_P(
               [](double x) { return -2.0 * x / ((1.0 + x * x) * (1.0 + x * x)); }, 0.8},
         Unary{"tanh", [](const Var& x) { return tanh(x); }, [](double x) { return std::tanh(x); },
               [](double x) { return 1.0 / (std::cosh(x) * std::cosh(x)); },
-              [](double x) {
-                return -2.0 * std::tanh(x) / (std::cosh(x) * std::cosh(x));
-              },
-              0.8},
+              [](double x) { return -2.0 * std::tanh(x) / (std::cosh(x) * std::cosh(x)); }, 0.8},
         Unary{"abs_neg", [](const Var& x) { return abs(x); }, [](double x) { return std::fabs(x); },
               [](double x) { return x > 0 ? 1.0 : -1.0; }, [](double) { return 0.0; }, -0.8},
         Unary{"fabs_pos", [](const Var& x) { return fabs(x); },
@@ -112,9 +109,8 @@ INSTANTIATE_TEST_SUITE_P(
               [](double x) { return std::pow(x, 3.5); },
               [](double x) { return 3.5 * std::pow(x, 2.5); },
               [](double x) { return 3.5 * 2.5 * std::pow(x, 1.5); }, 0.8},
-        Unary{"pow_int", [](const Var& x) { return pow(x, 3); },
-              [](double x) { return x * x * x; }, [](double x) { return 3 * x * x; },
-              [](double x) { return 6 * x; }, -0.8},
+        Unary{"pow_int", [](const Var& x) { return pow(x, 3); }, [](double x) { return x * x * x; },
+              [](double x) { return 3 * x * x; }, [](double x) { return 6 * x; }, -0.8},
         Unary{"pow_2", [](const Var& x) { return pow(x, 2.0); }, [](double x) { return x * x; },
               [](double x) { return 2 * x; }, [](double) { return 2.0; }, -0.8},
         Unary{"c_pow", [](const Var& x) { return pow(kC, x); },
@@ -124,18 +120,15 @@ INSTANTIATE_TEST_SUITE_P(
         Unary{"atan2_yc", [](const Var& y) { return atan2(y, kC); },
               [](double y) { return std::atan2(y, kC); },
               [](double y) { return kC / (y * y + kC * kC); },
-              [](double y) {
-                return -2.0 * y * kC / ((y * y + kC * kC) * (y * y + kC * kC));
-              },
+              [](double y) { return -2.0 * y * kC / ((y * y + kC * kC) * (y * y + kC * kC)); },
               0.8},
         Unary{"atan2_cx", [](const Var& x) { return atan2(kC, x); },
               [](double x) { return std::atan2(kC, x); },
               [](double x) { return -kC / (x * x + kC * kC); },
-              [](double x) {
-                return 2.0 * x * kC / ((x * x + kC * kC) * (x * x + kC * kC));
-              },
+              [](double x) { return 2.0 * x * kC / ((x * x + kC * kC) * (x * x + kC * kC)); },
               -0.8},
-        Unary{"compound", [](const Var& x) {
+        Unary{"compound",
+              [](const Var& x) {
                 Var y = x;
                 y += 1.0;
                 y *= x;
@@ -185,59 +178,63 @@ TEST_P(BinaryTest, GradientAndHessian) {
 
 INSTANTIATE_TEST_SUITE_P(
     AllFunctions, BinaryTest,
-    ::testing::Values(
-        Binary{"add", [](const Var& a, const Var& b) { return a + b; },
-               [](double a, double b, double* r) {
-                 double v[6] = {a + b, 1, 1, 0, 0, 0};
-                 std::copy(v, v + 6, r);
-               },
-               0.7, -1.3},
-        Binary{"sub", [](const Var& a, const Var& b) { return a - b; },
-               [](double a, double b, double* r) {
-                 double v[6] = {a - b, 1, -1, 0, 0, 0};
-                 std::copy(v, v + 6, r);
-               },
-               0.7, -1.3},
-        Binary{"mul", [](const Var& a, const Var& b) { return a * b; },
-               [](double a, double b, double* r) {
-                 double v[6] = {a * b, b, a, 0, 1, 0};
-                 std::copy(v, v + 6, r);
-               },
-               0.7, -1.3},
-        Binary{"div", [](const Var& a, const Var& b) { return a / b; },
-               [](double a, double b, double* r) {
-                 double v[6] = {a / b, 1 / b, -a / (b * b), 0, -1 / (b * b), 2 * a / (b * b * b)};
-                 std::copy(v, v + 6, r);
-               },
-               0.7, -1.3},
-        Binary{"pow", [](const Var& a, const Var& b) { return pow(a, b); },
-               [](double a, double b, double* r) {
-                 const double p = std::pow(a, b), l = std::log(a);
-                 double v[6] = {p,
-                                b * std::pow(a, b - 1),
-                                p * l,
-                                b * (b - 1) * std::pow(a, b - 2),
-                                std::pow(a, b - 1) * (1 + b * l),
-                                p * l * l};
-                 std::copy(v, v + 6, r);
-               },
-               1.7, -1.3},
-        Binary{"atan2", [](const Var& y, const Var& x) { return atan2(y, x); },
-               [](double y, double x, double* r) {
-                 const double s = x * x + y * y;
-                 double v[6] = {std::atan2(y, x), x / s,          -y / s,
-                                -2 * x * y / (s * s), (y * y - x * x) / (s * s),
-                                2 * x * y / (s * s)};
-                 std::copy(v, v + 6, r);
-               },
-               0.7, -1.3},
-        Binary{"hypot_like", [](const Var& a, const Var& b) { return sqrt(a * a + b * b); },
-               [](double a, double b, double* r) {
-                 const double n = std::sqrt(a * a + b * b), n3 = n * n * n;
-                 double v[6] = {n, a / n, b / n, b * b / n3, -a * b / n3, a * a / n3};
-                 std::copy(v, v + 6, r);
-               },
-               0.7, -1.3}),
+    ::testing::Values(Binary{"add", [](const Var& a, const Var& b) { return a + b; },
+                             [](double a, double b, double* r) {
+                               double v[6] = {a + b, 1, 1, 0, 0, 0};
+                               std::copy(v, v + 6, r);
+                             },
+                             0.7, -1.3},
+                      Binary{"sub", [](const Var& a, const Var& b) { return a - b; },
+                             [](double a, double b, double* r) {
+                               double v[6] = {a - b, 1, -1, 0, 0, 0};
+                               std::copy(v, v + 6, r);
+                             },
+                             0.7, -1.3},
+                      Binary{"mul", [](const Var& a, const Var& b) { return a * b; },
+                             [](double a, double b, double* r) {
+                               double v[6] = {a * b, b, a, 0, 1, 0};
+                               std::copy(v, v + 6, r);
+                             },
+                             0.7, -1.3},
+                      Binary{"div", [](const Var& a, const Var& b) { return a / b; },
+                             [](double a, double b, double* r) {
+                               double v[6] = {a / b, 1 / b,        -a / (b * b),
+                                              0,     -1 / (b * b), 2 * a / (b * b * b)};
+                               std::copy(v, v + 6, r);
+                             },
+                             0.7, -1.3},
+                      Binary{"pow", [](const Var& a, const Var& b) { return pow(a, b); },
+                             [](double a, double b, double* r) {
+                               const double p = std::pow(a, b), l = std::log(a);
+                               double v[6] = {p,
+                                              b * std::pow(a, b - 1),
+                                              p * l,
+                                              b * (b - 1) * std::pow(a, b - 2),
+                                              std::pow(a, b - 1) * (1 + b * l),
+                                              p * l * l};
+                               std::copy(v, v + 6, r);
+                             },
+                             1.7, -1.3},
+                      Binary{"atan2", [](const Var& y, const Var& x) { return atan2(y, x); },
+                             [](double y, double x, double* r) {
+                               const double s = x * x + y * y;
+                               double v[6] = {std::atan2(y, x),
+                                              x / s,
+                                              -y / s,
+                                              -2 * x * y / (s * s),
+                                              (y * y - x * x) / (s * s),
+                                              2 * x * y / (s * s)};
+                               std::copy(v, v + 6, r);
+                             },
+                             0.7, -1.3},
+                      Binary{"hypot_like",
+                             [](const Var& a, const Var& b) { return sqrt(a * a + b * b); },
+                             [](double a, double b, double* r) {
+                               const double n = std::sqrt(a * a + b * b), n3 = n * n * n;
+                               double v[6] = {n, a / n, b / n, b * b / n3, -a * b / n3, a * a / n3};
+                               std::copy(v, v + 6, r);
+                             },
+                             0.7, -1.3}),
     [](const ::testing::TestParamInfo<Binary>& info) { return std::string(info.param.name); });
 
 TEST(Var, ConstantsFoldWithoutTape) {

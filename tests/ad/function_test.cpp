@@ -1,5 +1,7 @@
 // Whole functions: Rosenbrock, known sparsity, random compositions against finite differences,
 // simplifications, consistency of the entry points, concurrent evaluation.
+#include "awefarm/ad/function.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include <utility>
 
 #include "ad/ad_test_util.hpp"
-#include "awefarm/ad/function.hpp"
 
 namespace awefarm::ad {
 namespace {
@@ -70,8 +71,8 @@ TEST(Function, KnownSparsityPatterns) {
   {
     Recorder rec;
     auto x = rec.inputs(5);
-    f = rec.finish({x[0] * x[1], sin(x[2]) + 3.0 * x[4], x[3] / x[0], exp(x[1]) * x[1], Var(2.0),
-                    x[4]});
+    f = rec.finish(
+        {x[0] * x[1], sin(x[2]) + 3.0 * x[4], x[3] / x[0], exp(x[1]) * x[1], Var(2.0), x[4]});
   }
   using P = std::pair<std::uint32_t, std::uint32_t>;
   auto pairs = [](const SparsityPattern& p) {
@@ -157,14 +158,14 @@ struct RandomProgram {
   template <class T>
   std::vector<T> run(const std::vector<T>& x) const {
     using std::atan;
+    using std::atan2;
     using std::cos;
     using std::exp;
     using std::log;
+    using std::pow;
     using std::sin;
     using std::sqrt;
     using std::tanh;
-    using std::pow;
-    using std::atan2;
     std::vector<T> v(x);
     // bounded building blocks keep values in a moderate range
     for (const Node& n : nodes) {
@@ -172,22 +173,54 @@ struct RandomProgram {
       const T& b = v[n.b];
       T r;
       switch (n.kind) {
-        case 0: r = a + b; break;
-        case 1: r = a - n.c * b; break;
-        case 2: r = a * b; break;
-        case 3: r = a / (1.5 + b * b); break;
-        case 4: r = sin(a) * n.c; break;
-        case 5: r = cos(a + b); break;
-        case 6: r = sqrt(1.0 + a * a); break;
-        case 7: r = exp(-a * a * n.c); break;
-        case 8: r = log(1.0 + b * b) - a; break;
-        case 9: r = tanh(a * b); break;
-        case 10: r = atan(a) + 0.5 * b; break;
-        case 11: r = atan2(a, 2.0 + b * b); break;
-        case 12: r = pow(1.0 + a * a, 0.75); break;
-        case 13: r = pow(1.2 + sin(a), 0.5 + 0.1 * cos(b)); break;
-        case 14: r = n.c / (2.0 + a * a) + b; break;
-        default: r = 0.5 * a * a - b; break;
+        case 0:
+          r = a + b;
+          break;
+        case 1:
+          r = a - n.c * b;
+          break;
+        case 2:
+          r = a * b;
+          break;
+        case 3:
+          r = a / (1.5 + b * b);
+          break;
+        case 4:
+          r = sin(a) * n.c;
+          break;
+        case 5:
+          r = cos(a + b);
+          break;
+        case 6:
+          r = sqrt(1.0 + a * a);
+          break;
+        case 7:
+          r = exp(-a * a * n.c);
+          break;
+        case 8:
+          r = log(1.0 + b * b) - a;
+          break;
+        case 9:
+          r = tanh(a * b);
+          break;
+        case 10:
+          r = atan(a) + 0.5 * b;
+          break;
+        case 11:
+          r = atan2(a, 2.0 + b * b);
+          break;
+        case 12:
+          r = pow(1.0 + a * a, 0.75);
+          break;
+        case 13:
+          r = pow(1.2 + sin(a), 0.5 + 0.1 * cos(b));
+          break;
+        case 14:
+          r = n.c / (2.0 + a * a) + b;
+          break;
+        default:
+          r = 0.5 * a * a - b;
+          break;
       }
       v.push_back(r);
     }
@@ -274,8 +307,10 @@ TEST(Function, EntryPointsAgree) {
     EXPECT_EQ(fa[i], fb[i]);
     EXPECT_EQ(fa[i], fc[i]);
   }
-  for (std::size_t e = 0; e < ja.size(); ++e) EXPECT_NEAR(ja[e], jb[e], 1e-13 * (1 + std::fabs(ja[e])));
-  for (std::size_t e = 0; e < ha.size(); ++e) EXPECT_NEAR(ha[e], hb[e], 1e-12 * (1 + std::fabs(ha[e])));
+  for (std::size_t e = 0; e < ja.size(); ++e)
+    EXPECT_NEAR(ja[e], jb[e], 1e-13 * (1 + std::fabs(ja[e])));
+  for (std::size_t e = 0; e < ha.size(); ++e)
+    EXPECT_NEAR(ha[e], hb[e], 1e-12 * (1 + std::fabs(ha[e])));
 }
 
 TEST(Function, ReusedWorkspaceEqualsFreshWorkspace) {

@@ -65,11 +65,11 @@ struct DerivativeComparison {
 
 /// Result of check_derivatives().
 struct DerivativeCheckReport {
-  bool directional = false;      ///< perturb mode: columns are directions
+  bool directional = false;  ///< perturb mode: columns are directions
   bool hessian_checked = false;
-  DerivativeComparison values;    ///< AD values F(x) against the reference
+  DerivativeComparison values;  ///< AD values F(x) against the reference
   DerivativeComparison jacobian;
-  DerivativeComparison hessian;   ///< lower triangle of the Lagrangian Hessian
+  DerivativeComparison hessian;  ///< lower triangle of the Lagrangian Hessian
   /// Entries outside the sparsity pattern whose finite difference is significantly non-zero.
   std::size_t jacobian_pattern_missing = 0;
   std::size_t hessian_pattern_missing = 0;

@@ -7,7 +7,8 @@
 ///
 /// Model code templated on the scalar type finds the functions by argument-dependent lookup:
 /// @code
-///   template <class T> T speed(const T& u, const T& v) { using std::sqrt; return sqrt(u*u + v*v); }
+///   template <class T> T speed(const T& u, const T& v) { using std::sqrt; return sqrt(u*u + v*v);
+///   }
 /// @endcode
 ///
 /// Comparisons (<, <=, >, >=, ==, !=) compare the current values and return bool, so a branch
@@ -217,16 +218,24 @@ inline Var unary(OpCode code, const Var& a, double result) {
 inline Var square(const Var& a) {
   return detail::unary(detail::OpCode::kSquare, a, a.value() * a.value());
 }
-inline Var sqrt(const Var& a) { return detail::unary(detail::OpCode::kSqrt, a, std::sqrt(a.value())); }
+inline Var sqrt(const Var& a) {
+  return detail::unary(detail::OpCode::kSqrt, a, std::sqrt(a.value()));
+}
 inline Var exp(const Var& a) { return detail::unary(detail::OpCode::kExp, a, std::exp(a.value())); }
 inline Var log(const Var& a) { return detail::unary(detail::OpCode::kLog, a, std::log(a.value())); }
 inline Var sin(const Var& a) { return detail::unary(detail::OpCode::kSin, a, std::sin(a.value())); }
 inline Var cos(const Var& a) { return detail::unary(detail::OpCode::kCos, a, std::cos(a.value())); }
 inline Var tan(const Var& a) { return detail::unary(detail::OpCode::kTan, a, std::tan(a.value())); }
-inline Var atan(const Var& a) { return detail::unary(detail::OpCode::kAtan, a, std::atan(a.value())); }
-inline Var tanh(const Var& a) { return detail::unary(detail::OpCode::kTanh, a, std::tanh(a.value())); }
+inline Var atan(const Var& a) {
+  return detail::unary(detail::OpCode::kAtan, a, std::atan(a.value()));
+}
+inline Var tanh(const Var& a) {
+  return detail::unary(detail::OpCode::kTanh, a, std::tanh(a.value()));
+}
 /// |x|; its derivative is sign(x) (0 at 0), its second derivative 0.
-inline Var abs(const Var& a) { return detail::unary(detail::OpCode::kAbs, a, std::fabs(a.value())); }
+inline Var abs(const Var& a) {
+  return detail::unary(detail::OpCode::kAbs, a, std::fabs(a.value()));
+}
 inline Var fabs(const Var& a) { return abs(a); }
 
 /// a^c for a constant exponent (c = 0, 1, 2 are simplified to 1, a, square(a)).
@@ -261,8 +270,10 @@ inline Var lift(double c, const Var& like) {
 inline Var atan2(const Var& y, const Var& x) {
   const double r = std::atan2(y.value(), x.value());
   if (y.is_constant() && x.is_constant()) return Var(r);
-  if (y.is_constant()) return detail::record_binary(detail::OpCode::kAtan2, detail::lift(y.value(), x), x, r);
-  if (x.is_constant()) return detail::record_binary(detail::OpCode::kAtan2, y, detail::lift(x.value(), y), r);
+  if (y.is_constant())
+    return detail::record_binary(detail::OpCode::kAtan2, detail::lift(y.value(), x), x, r);
+  if (x.is_constant())
+    return detail::record_binary(detail::OpCode::kAtan2, y, detail::lift(x.value(), y), r);
   return detail::record_binary(detail::OpCode::kAtan2, y, x, r);
 }
 inline Var atan2(const Var& y, double x) { return atan2(y, Var(x)); }
