@@ -1,0 +1,43 @@
+#pragma once
+/// @file architecture.hpp
+/// System architecture: a tree of nodes given by a parent map (model.md §1.1). Node 0 is the
+/// ground station; every node n ≥ 1 is the upper end of the straight tether segment
+/// (n, parent(n)); kites are the leaves. The main tether is the segment (1, 0); all other
+/// segments are secondary tethers with a common length l_s and diameter d_s.
+
+#include <string>
+#include <vector>
+
+namespace awefarm::model {
+
+class Architecture {
+ public:
+  /// @param parent parent[n] for n = 1..N−1 (parent[0] is ignored); must form a tree rooted at
+  ///        node 0 whose only child of the ground is node 1, with parent[n] < n.
+  /// @throws InputError for an invalid tree.
+  explicit Architecture(std::vector<int> parent);
+  /// S-AWES {1:0}.
+  static Architecture single();
+  /// M-AWES {1:0, 2:1, 3:1}.
+  static Architecture dual();
+
+  int num_nodes() const { return static_cast<int>(parent_.size()); }  ///< including the ground
+  int parent(int n) const { return parent_[n]; }
+  bool is_kite(int n) const { return is_kite_[n]; }
+  const std::vector<int>& kites() const { return kites_; }
+  const std::vector<int>& children(int n) const { return children_[n]; }
+  int num_kites() const { return static_cast<int>(kites_.size()); }
+  bool has_secondary_tethers() const { return num_nodes() > 2; }
+  /// awebox label "n p", e.g. "10", "21".
+  std::string label(int n) const { return std::to_string(n) + std::to_string(parent_[n]); }
+  /// "S-AWES" / "M-AWES" / "tree".
+  std::string name() const;
+
+ private:
+  std::vector<int> parent_;
+  std::vector<bool> is_kite_;
+  std::vector<int> kites_;
+  std::vector<std::vector<int>> children_;
+};
+
+}  // namespace awefarm::model

@@ -1,0 +1,103 @@
+#include "awefarm/model/options.hpp"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <utility>
+
+#include "awefarm/core/error.hpp"
+
+namespace awefarm::model {
+namespace {
+
+template <class E, std::size_t N>
+E from_names(const std::array<std::pair<E, std::string_view>, N>& names, std::string_view s,
+             std::string_view field) {
+  std::string all;
+  for (const auto& [e, n] : names) {
+    if (n == s) return e;
+    all += (all.empty() ? "\"" : ", \"") + std::string(n) + "\"";
+  }
+  throw InputError(std::string(field), "\"" + std::string(s) + "\"", "must be one of " + all);
+}
+template <class E, std::size_t N>
+std::string_view to_name(const std::array<std::pair<E, std::string_view>, N>& names, E e) {
+  for (const auto& [k, n] : names)
+    if (k == e) return n;
+  throw InternalError("enum value without a name");
+}
+
+constexpr std::array<std::pair<TetherEnergy, std::string_view>, 2> kTetherEnergy{
+    {{TetherEnergy::head, "head"}, {TetherEnergy::p22, "p22"}}};
+constexpr std::array<std::pair<EllipseMargin, std::string_view>, 2> kEllipseMargin{
+    {{EllipseMargin::paper, "paper"}, {EllipseMargin::awebox, "awebox"}}};
+constexpr std::array<std::pair<InductionForce, std::string_view>, 2> kInductionForce{
+    {{InductionForce::main_tether, "main_tether"}, {InductionForce::kite_tethers, "kite_tethers"}}};
+constexpr std::array<std::pair<NoOverlapReelIn, std::string_view>, 2> kNoOverlap{
+    {{NoOverlapReelIn::reversed, "reversed"}, {NoOverlapReelIn::dropped, "dropped"}}};
+
+}  // namespace
+
+std::string_view to_string(TetherEnergy e) { return to_name(kTetherEnergy, e); }
+TetherEnergy tether_energy_from_string(std::string_view s, std::string_view f) {
+  return from_names(kTetherEnergy, s, f);
+}
+std::string_view to_string(EllipseMargin m) { return to_name(kEllipseMargin, m); }
+EllipseMargin ellipse_margin_from_string(std::string_view s, std::string_view f) {
+  return from_names(kEllipseMargin, s, f);
+}
+std::string_view to_string(InductionForce x) { return to_name(kInductionForce, x); }
+InductionForce induction_force_from_string(std::string_view s, std::string_view f) {
+  return from_names(kInductionForce, s, f);
+}
+std::string_view to_string(NoOverlapReelIn n) { return to_name(kNoOverlap, n); }
+NoOverlapReelIn no_overlap_reel_in_from_string(std::string_view s, std::string_view f) {
+  return from_names(kNoOverlap, s, f);
+}
+
+void EnvelopeBounds::validate() const {
+  auto finite = [](double v) { return std::isfinite(v); };
+  require(finite(z_min), "bounds.z_min", z_min, "must be finite [m]");
+  require(l_t_min > 0, "bounds.l_t_min", l_t_min, "must be > 0 [m]");
+  require(l_t_max > l_t_min, "bounds.l_t_max", l_t_max,
+          fmt::format("must be > bounds.l_t_min ({:g} m)", l_t_min));
+  require(dl_t_max > dl_t_min, "bounds.dl_t_max", dl_t_max,
+          fmt::format("must be > bounds.dl_t_min ({:g} m/s)", dl_t_min));
+  require(ddl_t_max > 0, "bounds.ddl_t_max", ddl_t_max, "must be > 0 [m/s^2]");
+  require(omega_max > 0, "bounds.omega_max", omega_max, "must be > 0 [rad/s]");
+  require(rotation_max_angle > 0 && rotation_max_angle <= std::numbers::pi,
+          "bounds.rotation_max_angle", rotation_max_angle, "must be in (0, pi] [rad]");
+  require(l_s_min > 0 && l_s_max > l_s_min, "bounds.l_s_max", l_s_max, "must be > bounds.l_s_min > 0");
+  require(a_min >= 0 && a_max > a_min && a_max < 1, "bounds.a_max", a_max,
+          "must satisfy 0 <= a_min < a_max < 1");
+  require(radius_min > 0, "bounds.radius_min", radius_min, "must be > 0 [m]");
+  require(elevation_min > 0 && elevation_max < std::numbers::pi / 2 && elevation_max > elevation_min,
+          "bounds.elevation_max", elevation_max, "must satisfy 0 < elevation_min < elevation_max < pi/2");
+}
+
+void ModelOptions::validate() const {
+  require(winch_mass >= 0, "model.winch_mass", winch_mass, "must be >= 0 [kg]");
+  require(kappa > 0, "model.kappa", kappa, "must be > 0 [1/s]");
+  require(kappa_r >= 0, "model.kappa_r", kappa_r, "must be >= 0 [1/s]");
+  bounds.validate();
+}
+
+ModelOptions ModelOptions::from_profile(std::string_view name, std::string_view field) {
+  ModelOptions o;
+  if (name == "paper") return o;
+  if (name == "awebox2022") {
+    o.profile = "awebox2022";
+    o.induction_force = InductionForce::kite_tethers;
+    o.ellipse_margin = EllipseMargin::awebox;
+    o.no_overlap_reel_in = NoOverlapReelIn::dropped;
+    o.bounds.omega_max = 50 * std::numbers::pi / 180;  // awebox ±50°/s
+    o.bounds.ddl_t_max = 15.0;                         // awebox 2022 ddl_t_max
+    return o;
+  }
+  throw InputError(std::string(field), "\"" + std::string(name) + "\"",
+                   "must be one of \"paper\", \"awebox2022\"");
+}
+
+}  // namespace awefarm::model

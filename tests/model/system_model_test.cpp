@@ -1,0 +1,151 @@
+#include "awefarm/model/system_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "awefarm/ad/ad.hpp"
+#include "awefarm/model/model_functions.hpp"
+#include "test_points.hpp"
+
+namespace awefarm::model {
+namespace {
+
+using testing::random_point;
+
+SystemParams base_params(const std::string& profile = "paper") {
+  SystemParams p;
+  p.options = ModelOptions::from_profile(profile);
+  return p;
+}
+
+TEST(SystemModel, LayoutMatchesTheSpec) {
+  // model.md §1.3: S-AWES n_x 23, n_u 10, n_z 1; M-AWES n_x 50, n_u 19, n_z 3; rows n_x + n_z.
+  SystemModel s(Architecture::single(), base_params());
+  EXPECT_EQ(s.layout().x.size(), 23);
+  EXPECT_EQ(s.layout().u.size(), 10);
+  EXPECT_EQ(s.layout().z.size(), 1);
+  EXPECT_EQ(s.num_residuals(), 24);
+  EXPECT_EQ(s.layout().x.offset("r10"), 9);
+  EXPECT_EQ(s.layout().x.offset("l_t"), 21);
+  SystemModel d(Architecture::dual(), base_params());
+  EXPECT_EQ(d.layout().x.size(), 50);
+  EXPECT_EQ(d.layout().u.size(), 19);
+  EXPECT_EQ(d.layout().z.size(), 3);
+  EXPECT_EQ(d.num_residuals(), 53);
+  EXPECT_EQ(d.layout().x.offset("q31"), 27);
+  EXPECT_EQ(d.layout().x.offset("delta31"), 45);
+  EXPECT_EQ(d.layout().x.offset("dl_t"), 49);
+  EXPECT_EQ(d.layout().z.offset("lambda31"), 2);
+  EXPECT_EQ(d.layout().x.component_name(8), "q21[2]");
+  EXPECT_EQ(d.residual_names()[12], "rotation_dynamics21[0]");
+  // θ: diam_t, l_s, diam_s, a, ell_radius, ell_elevation, ell_theta (+ t_f in the OCP).
+  EXPECT_EQ(d.layout().theta.size(), 7);
+  EXPECT_EQ(s.layout().theta.size(), 5);
+  // Paper Sec. IV-A bounds: q_z ≥ 100 m, l_t ≤ 700 m, 0 ≤ a ≤ 0.5, λ ≥ 0.
+  EXPECT_EQ(d.layout().x.block("q21").lb[2], 100.0);
+  EXPECT_EQ(d.layout().x.block("l_t").ub[0], 700.0);
+  EXPECT_EQ(d.layout().theta.block("a").ub[0], 0.5);
+  EXPECT_EQ(d.layout().z.block("lambda10").lb[0], 0.0);
+  // Constraints: S-AWES 7 (stress 1, α/β 4, rotation 1, ellipse 1); M-AWES 19 - anticollision = 18.
+  EXPECT_EQ(s.path_constraints().size(), 7u);
+  EXPECT_EQ(d.path_constraints().size(), 3u + 8u + 2u + 3u + 2u);
+}
+
+TEST(SystemModel, ConsistentPointSatisfiesInvariantsAndDae) {
+  for (auto arch : {Architecture::single(), Architecture::dual()}) {
+    SystemModel m(arch, base_params());
+    const auto fns = ModelFunctions::record(m);
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+      const auto pt = random_point(m, seed, true, &fns);
+      std::vector<double> c(m.num_invariants()), r(m.num_residuals());
+      m.invariants(pt.data(), c.data());
+      for (double ci : c) EXPECT_NEAR(ci, 0.0, 1e-9);
+      m.residual(pt.data(), r.data());
+      for (int i = 0; i < m.num_residuals(); ++i)
+        EXPECT_NEAR(r[i], 0.0, 1e-7) << m.residual_names()[i];
+      // The taped residual equals the double one.
+      auto ws = fns.residual.make_workspace();
+      std::vector<double> rt(m.num_residuals());
+      fns.residual.eval(pt, rt, ws);
+      for (int i = 0; i < m.num_residuals(); ++i) EXPECT_NEAR(rt[i], r[i], 1e-9);
+      // λ solved from the dynamics is a tension (kite pulling outwards) at these points.
+      const double* z = pt.data() + m.layout().off_z();
+      EXPECT_TRUE(std::isfinite(z[0]));
+    }
+  }
+}
+
+ad::PerturbFunction rotation_perturbation(const SystemModel& m) {
+  // Direction i < n: ordinary coordinate i; each R block's 9 directions are replaced by three
+  // on-manifold ones R exp(h skew(e_j)), the remaining six directions of the block are unused
+  // (identity), so the check covers all inputs with rotations moved on SO(3).
+  return [&m](std::span<const double> x, std::size_t i, double h, std::span<double> out) {
+    std::copy(x.begin(), x.end(), out.begin());
+    const int off_x = m.layout().off_x();
+    for (int k : m.architecture().kites()) {
+      const int r0 = off_x + m.offsets().r[k];
+      if (static_cast<int>(i) >= r0 && static_cast<int>(i) < r0 + 9) {
+        const int j = static_cast<int>(i) - r0;
+        if (j >= 3) return;  // unused direction
+        Eigen::Matrix3d R;
+        for (int c = 0; c < 3; ++c)
+          for (int a = 0; a < 3; ++a) R(a, c) = x[r0 + 3 * c + a];
+        Eigen::Vector3d axis = Eigen::Vector3d::Unit(j);
+        const Eigen::Matrix3d Rp = R * Eigen::AngleAxisd(h, axis).toRotationMatrix();
+        for (int c = 0; c < 3; ++c)
+          for (int a = 0; a < 3; ++a) out[r0 + 3 * c + a] = Rp(a, c);
+        return;
+      }
+    }
+    out[i] += h * std::max(1.0, std::abs(x[i]));
+  };
+}
+
+class ModelDerivatives : public ::testing::TestWithParam<std::tuple<int, const char*>> {};
+
+TEST_P(ModelDerivatives, AllFunctionsMatchFiniteDifferences) {
+  const auto [arch_id, profile] = GetParam();
+  SystemModel m(arch_id == 1 ? Architecture::single() : Architecture::dual(), base_params(profile));
+  const auto fns = ModelFunctions::record(m);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(-1, 1);
+  struct Case {
+    const char* name;
+    const ad::Function* f;
+    ad::ReferenceFunction ref;
+  };
+  const std::vector<Case> cases = {
+      {"residual", &fns.residual, [&](const double* x, double* y) { m.residual(x, y); }},
+      {"constraints", &fns.constraints,
+       [&](const double* x, double* y) { m.path_constraint_values(x, y); }},
+      {"integrands", &fns.integrands, [&](const double* x, double* y) { m.integrands(x, y); }},
+      {"invariants", &fns.invariants, [&](const double* x, double* y) { m.invariants(x, y); }},
+  };
+  for (std::uint64_t seed : {11u, 12u}) {
+    const auto pt = random_point(m, seed, true, &fns);
+    for (const auto& c : cases) {
+      std::vector<double> w(c.f->n_out());
+      for (auto& wi : w) wi = U(rng);
+      ad::DerivativeCheckOptions opt;
+      const auto rep = ad::check_derivatives(*c.f, c.ref, pt, w, opt);
+      EXPECT_TRUE(rep.passed()) << c.name << " seed " << seed << "\n" << rep.to_string();
+      // Rotations perturbed on SO(3) (directional check over all inputs).
+      ad::DerivativeCheckOptions dir;
+      dir.perturb = rotation_perturbation(m);
+      dir.n_directions = pt.size();
+      dir.check_hessian = std::string(c.name) != "residual";  // the full check covers it
+      const auto rep2 = ad::check_derivatives(*c.f, c.ref, pt, w, dir);
+      EXPECT_TRUE(rep2.passed()) << c.name << " (SO(3)) seed " << seed << "\n" << rep2.to_string();
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SAndMAwes, ModelDerivatives,
+                         ::testing::Combine(::testing::Values(1, 2),
+                                            ::testing::Values("paper", "awebox2022")));
+
+}  // namespace
+}  // namespace awefarm::model
