@@ -2,3 +2,8 @@
 add_executable(ad_bench ad_bench.cpp)
 target_link_libraries(ad_bench PRIVATE awefarm_ad)
 target_compile_options(ad_bench PRIVATE -Wall -Wextra -Wpedantic)
+
+find_package(OpenMP REQUIRED)
+add_executable(model_bench model_bench.cpp)
+target_link_libraries(model_bench PRIVATE awefarm_model OpenMP::OpenMP_CXX)
+target_compile_options(model_bench PRIVATE -Wall -Wextra -Wpedantic)
