@@ -23,6 +23,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
+find_package(OpenMP REQUIRED)
 pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
@@ -37,11 +38,17 @@ awefarm_add_layer(physics DEPS ad PRIVATE_LIBS PkgConfig::TOMLPLUSPLUS)
 include(EmbedData)
 awefarm_embed_text(awefarm_physics ${AWEFARM_DATA_DIR}/aircraft/ap2.toml awefarm/physics/embedded_ap2_toml.hpp ap2_toml)
 awefarm_add_layer(model DEPS physics)
-awefarm_add_layer(ocp DEPS model)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS idas sunlinsoldense sunmatrixdense nvecserial)
+awefarm_add_layer(sim DEPS model PRIVATE_LIBS SUNDIALS::idas SUNDIALS::sunlinsoldense
+                  SUNDIALS::sunmatrixdense SUNDIALS::nvecserial)
+awefarm_add_layer(ocp DEPS sim)
 awefarm_add_layer(solver DEPS ocp PRIVATE_LIBS PkgConfig::IPOPT)
 awefarm_add_layer(study DEPS solver)
 awefarm_add_layer(io DEPS study PUBLIC_LIBS nlohmann_json::nlohmann_json
                   PRIVATE_LIBS PkgConfig::TOMLPLUSPLUS PkgConfig::PLPLOT)
+
+# Point evaluations of the transcription run in parallel (OpenMP, part of GCC).
+target_link_libraries(awefarm_ocp PUBLIC OpenMP::OpenMP_CXX)
 
 add_library(awefarm INTERFACE)
 target_link_libraries(awefarm INTERFACE awefarm_io)

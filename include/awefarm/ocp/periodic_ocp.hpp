@@ -1,0 +1,165 @@
+#pragma once
+/// @file periodic_ocp.hpp
+/// The periodic two-phase lift-mode OCP of paper Sec. IV-C (spec ocp.md §1–§2), transcribed by
+/// Radau collocation into a sparse NLP (ocp::Nlp).
+///
+/// Decision variables (scaled, v_SI = s ⊙ w):
+///   globals: model θ, the phase durations T_ro and T_ri, and the three integrals I_E (energy),
+///            I_F (reel-out tension integral), I_A (reel-out swept-area integral);
+///   per interval k = 0..N−1: controls u_k (zero-order hold) and, at the collocation points
+///            j = 1..d, states X_kj and algebraic variables Z_kj.
+/// Radau's last point is the interval end, so the node state x_{k+1} is X_{k,d} itself and the
+/// periodicity x(0) = x(T) is built in by x_0 ≡ X_{N−1,d} (no continuity or periodicity rows;
+/// the Baumgarte-stabilised invariants then vanish on the periodic orbit, model.md §5.6).
+/// Constraints: the DAE at every collocation point with ẋ = (1/h_k) Σ_r C_rj X_kr; the model's
+/// path constraints at every collocation point (the no-overlap rows with the phase rule of paper
+/// eq. (14)); the integral definitions I = Σ_k h_k Σ_j b_j f_kj; the averaged induction equality
+/// I_F/T − 4a(1 − a) I_A = 0 (paper Sec. III-B). Phase fixing: l̇_t ≥ 0 on reel-out, ≤ 0 on
+/// reel-in, = 0 at the switch and at the cycle start (spec ocp.md §1.7), at all collocation
+/// points. Objective: −ρ_circle P̄/(π R²) (paper eq. (15)) or −P̄, plus regularisation and,
+/// during the homotopy, tracking of a reference and fictitious inputs.
+///
+/// Every block of rows is one taped function evaluated at its points; the input of a tape is a
+/// fixed sparse linear map of w (plus offsets), so Jacobian and Hessian follow exactly by the
+/// chain rule with constant coefficients, assembled through precomputed index maps.
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "awefarm/model/model_functions.hpp"
+#include "awefarm/model/system_model.hpp"
+#include "awefarm/ocp/collocation.hpp"
+#include "awefarm/ocp/nlp.hpp"
+
+namespace awefarm::ocp {
+
+enum class ObjectiveKind { power_density, average_power };
+std::string to_string(ObjectiveKind k);
+ObjectiveKind objective_kind_from_string(const std::string& s, const std::string& field);
+
+struct OcpOptions {
+  int n_intervals = 40;              ///< N (paper: 40 M-AWES, 100 S-AWES)
+  int degree = 4;                    ///< Radau degree d (paper: 4)
+  double reel_out_fraction = 0.5;    ///< n_ro = round(N f): "half a loop" (paper Sec. IV-B)
+  ObjectiveKind objective = ObjectiveKind::power_density;
+  double packing_density = 0.7;      ///< ρ_circle (paper eq. (1), (15))
+  double phase_time_min = 0.05;      ///< lower bound of T_ro and T_ri [s]
+  double phase_time_max = 200.0;     ///< upper bound of T_ro and T_ri [s]
+  int threads = 0;                   ///< OpenMP threads for point evaluations (0: default)
+  void validate() const;
+};
+
+/// What a homotopy stage changes without rebuilding the NLP.
+struct StageSettings {
+  double gamma = 0.0;             ///< fictitious-input factor γ (model p)
+  double power_weight = 1.0;      ///< weight of the power (density) term
+  double tracking_weight = 0.0;   ///< weight of Σ (w − w_ref)² over states and algebraics
+  double fictitious_weight = 1.0; ///< weight of Σ b_j f_fict², m_fict² (scaled)
+  double control_weight = 1e-2;   ///< weight of Σ deflection-rate² and reel-acceleration² (scaled)
+  double beta_weight = 1.0;       ///< weight of the side-slip integral Σ b_j β²
+  bool phase_fix = true;          ///< enforce the sign of l̇_t per phase
+  bool induction = true;          ///< impose the averaged induction equality (else a is fixed)
+};
+
+class PeriodicOcp final : public Nlp {
+ public:
+  PeriodicOcp(const model::SystemModel& model, const model::ModelFunctions& functions,
+              OcpOptions options);
+  ~PeriodicOcp() override;
+
+  const model::SystemModel& model() const { return model_; }
+  const OcpOptions& options() const { return opt_; }
+  const Collocation& collocation() const { return coll_; }
+  int n_reel_out() const { return n_ro_; }
+
+  // ---- variable indices (into w) ----
+  int idx_x(int k, int j, int i) const;  ///< X_kj, j = 1..d
+  int idx_node_x(int k, int i) const;    ///< node state x_k = X_{k−1,d} (x_0 = X_{N−1,d})
+  int idx_z(int k, int j, int i) const;
+  int idx_u(int k, int i) const;
+  int idx_theta(int i) const;
+  int idx_theta(const std::string& name) const;
+  int idx_t_phase(int phase) const;      ///< 0: T_ro, 1: T_ri
+  int idx_integral(int q) const;         ///< 0: I_E [J], 1: I_F [N s], 2: I_A [N m]
+  const std::vector<double>& scales() const { return scale_; }
+
+  /// Time of collocation point (k, j) (j = 0: interval start) for phase durations (SI).
+  double time(int k, int j, double t_ro, double t_ri) const;
+
+  // ---- stage control (no rebuild) ----
+  void set_stage(const StageSettings& s);
+  const StageSettings& stage() const { return stage_; }
+  /// Reference for the tracking term (scaled w).
+  void set_reference(std::vector<double> w_ref);
+  /// Fixes θ `name` at `value` (SI) through its bounds, or releases it to the model bounds.
+  void fix_theta(const std::string& name, double value);
+  void release_theta(const std::string& name);
+  /// Initial point (scaled w).
+  void set_initial_point(std::vector<double> w0);
+  const std::vector<double>& initial_point_ref() const { return w0_; }
+
+  // ---- Nlp ----
+  int num_variables() const override { return n_w_; }
+  int num_constraints() const override { return n_g_; }
+  void bounds(std::span<double> w_lb, std::span<double> w_ub, std::span<double> g_lb,
+              std::span<double> g_ub) const override;
+  void initial_point(std::span<double> w) const override;
+  double objective(std::span<const double> w, bool new_w) override;
+  void gradient(std::span<const double> w, bool new_w, std::span<double> grad) override;
+  void constraints(std::span<const double> w, bool new_w, std::span<double> g) override;
+  const TripletPattern& jacobian_pattern() const override { return jac_pattern_; }
+  void jacobian(std::span<const double> w, bool new_w, std::span<double> values) override;
+  const TripletPattern& hessian_pattern() const override { return hess_pattern_; }
+  void hessian(std::span<const double> w, bool new_w, double sigma, std::span<const double> lambda,
+               bool new_lambda, std::span<double> values) override;
+  std::string variable_name(int i) const override;
+  std::string constraint_name(int i) const override;
+
+  /// The point vector [ẋ, x, u, z, θ, p] (SI) of collocation point (k, j ≥ 1) at w.
+  std::vector<double> point(std::span<const double> w, int k, int j) const;
+  /// Power term parts at w: average power [W], period [s], PD [W/m²].
+  struct Summary {
+    double average_power = 0, period = 0, t_ro = 0, t_ri = 0, power_density = 0;
+    double induction_force = 0, swept_area = 0;  ///< I_F/T [N], I_A [N m]
+  };
+  Summary summary(std::span<const double> w) const;
+
+  struct Block;  // implementation detail (public for the .cpp's helpers)
+
+ private:
+  void build_variables();
+  void build_blocks();
+  void build_patterns();
+  void evaluate_first_order(std::span<const double> w);
+  double objective_weight(int group) const;
+  ad::Workspace& workspace(int tape);
+
+  const model::SystemModel& model_;
+  const model::ModelFunctions& fn_;
+  OcpOptions opt_;
+  Collocation coll_;
+  int n_ro_ = 0;
+  int nx_, nu_, nz_, nth_, np_;
+  int n_w_ = 0, n_g_ = 0;
+  int off_glob_ = 0, off_int_ = 0;
+  std::vector<double> scale_, w_lb_, w_ub_, g_lb_, g_ub_, w0_, w_ref_, track_w_;
+  std::vector<std::string> g_names_;
+  std::vector<int> no_overlap_rows_, no_overlap_reel_in_;
+  std::vector<int> dl_t_vars_;  ///< (variable, phase code) pairs flattened: phase code in dl_t_code_
+  std::vector<int> dl_t_code_;  ///< 0 reel-out ≥ 0, 1 reel-in ≤ 0, 2 = 0
+  std::vector<int> diag_fict_, diag_ctrl_;  ///< variable indices of regularised controls
+  StageSettings stage_;
+  std::vector<std::unique_ptr<Block>> blocks_;
+  std::vector<ad::Function> tapes_;  ///< owned derived tapes (collocation, quadrature, global)
+  std::vector<std::vector<ad::Workspace>> workspaces_;  ///< [thread][tape]
+  TripletPattern jac_pattern_, hess_pattern_;
+  // caches
+  std::vector<double> w_cache_, g_cache_, jac_cache_, grad_cache_;
+  double f_cache_ = 0;
+  bool cache_valid_ = false;
+  std::vector<int> grad_diag_;  ///< Hessian indices of the diagonal (for quadratic terms)
+};
+
+}  // namespace awefarm::ocp
