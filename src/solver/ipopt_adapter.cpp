@@ -1,0 +1,446 @@
+// The only file of awefarm that includes IPOPT headers (CONTRIBUTING.md "Layers"): a TNLP
+// adapter around ocp::Nlp, option handling and result extraction. Contract: docs/solver.md.
+
+#include <dlfcn.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpSolveStatistics.hpp>
+#include <coin/IpTNLP.hpp>
+#include <exception>
+#include <mutex>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "awefarm/core/error.hpp"
+#include "awefarm/solver/ipopt_solver.hpp"
+
+// --- MUMPS serialisation -----------------------------------------------------------------
+// Debian's sequential MUMPS 5.5 keeps Fortran module state (e.g. DMUMPS_LOAD's load_flops) in
+// globals, so two concurrent dmumps_c calls crash ("Attempt to DEALLOCATE unallocated
+// 'load_flops'", measured with two threads; docs/solver.md). IPOPT calls MUMPS only through the
+// C entry point dmumps_c, which this definition interposes: the executable exports it because
+// libipopt.so references it, so libipopt binds to it, and it forwards to the real one (the next
+// definition, in libdmumps_seq) under a process-wide mutex. Only the linear-algebra calls are
+// serialised; NLP callbacks of concurrent solves still run in parallel. If the interposition is
+// not in effect (e.g. a build that binds dmumps_c otherwise), solve() serialises whole IPOPT
+// runs instead.
+
+namespace {
+std::mutex& mumps_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::mutex& fallback_solve_mutex() {
+  static std::mutex m;
+  return m;
+}
+}  // namespace
+
+extern "C" void dmumps_c(void* id) {
+  using DmumpsC = void (*)(void*);
+  static const DmumpsC real = reinterpret_cast<DmumpsC>(dlsym(RTLD_NEXT, "dmumps_c"));
+  AWEFARM_DEMAND(real != nullptr);
+  std::lock_guard<std::mutex> lock(mumps_mutex());
+  real(id);
+}
+
+namespace awefarm::solver {
+
+bool mumps_calls_serialised() {
+  static const bool interposed =
+      dlsym(RTLD_DEFAULT, "dmumps_c") == reinterpret_cast<void*>(&::dmumps_c);
+  return interposed;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+SolveStatus map_status(Ipopt::ApplicationReturnStatus s) {
+  using A = Ipopt::ApplicationReturnStatus;
+  switch (s) {
+    case A::Solve_Succeeded:
+      return SolveStatus::kSolveSucceeded;
+    case A::Solved_To_Acceptable_Level:
+      return SolveStatus::kSolvedToAcceptableLevel;
+    case A::Infeasible_Problem_Detected:
+      return SolveStatus::kInfeasibleProblemDetected;
+    case A::Search_Direction_Becomes_Too_Small:
+      return SolveStatus::kSearchDirectionBecomesTooSmall;
+    case A::Diverging_Iterates:
+      return SolveStatus::kDivergingIterates;
+    case A::User_Requested_Stop:
+      return SolveStatus::kUserRequestedStop;
+    case A::Feasible_Point_Found:
+      return SolveStatus::kFeasiblePointFound;
+    case A::Maximum_Iterations_Exceeded:
+      return SolveStatus::kMaximumIterationsExceeded;
+    case A::Restoration_Failed:
+      return SolveStatus::kRestorationFailed;
+    case A::Error_In_Step_Computation:
+      return SolveStatus::kErrorInStepComputation;
+    case A::Maximum_CpuTime_Exceeded:
+      return SolveStatus::kMaximumCpuTimeExceeded;
+    case A::Not_Enough_Degrees_Of_Freedom:
+      return SolveStatus::kNotEnoughDegreesOfFreedom;
+    case A::Invalid_Problem_Definition:
+      return SolveStatus::kInvalidProblemDefinition;
+    case A::Invalid_Option:
+      return SolveStatus::kInvalidOption;
+    case A::Invalid_Number_Detected:
+      return SolveStatus::kInvalidNumberDetected;
+    case A::Unrecoverable_Exception:
+      return SolveStatus::kUnrecoverableException;
+    case A::NonIpopt_Exception_Thrown:
+      return SolveStatus::kNonIpoptExceptionThrown;
+    case A::Insufficient_Memory:
+      return SolveStatus::kInsufficientMemory;
+    case A::Internal_Error:
+      return SolveStatus::kInternalError;
+  }
+  return SolveStatus::kInternalError;
+}
+
+/// Accumulates the wall time of one callback into `slot` (no allocation).
+class ScopedTimer {
+ public:
+  ScopedTimer(double& slot, int& count) : slot_(slot), start_(Clock::now()) { ++count; }
+  ~ScopedTimer() { slot_ += std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+ private:
+  double& slot_;
+  Clock::time_point start_;
+};
+
+/// TNLP around an ocp::Nlp. Patterns are copied once; values are written straight into IPOPT's
+/// arrays through spans, so the evaluation callbacks do not allocate.
+class NlpTnlp : public Ipopt::TNLP {
+ public:
+  NlpTnlp(ocp::Nlp& nlp, const WarmStart* warm, bool use_duals, ProgressCallback progress,
+          SolveResult& result)
+      : nlp_(nlp),
+        warm_(warm),
+        use_duals_(use_duals),
+        progress_(std::move(progress)),
+        result_(result),
+        n_(nlp.num_variables()),
+        m_(nlp.num_constraints()),
+        jac_(nlp.jacobian_pattern()),
+        hess_(nlp.hessian_pattern()) {
+    AWEFARM_DEMAND(jac_.rows.size() == jac_.cols.size());
+    AWEFARM_DEMAND(hess_.rows.size() == hess_.cols.size());
+    w_lb_.resize(n_);
+    w_ub_.resize(n_);
+    g_lb_.resize(m_);
+    g_ub_.resize(m_);
+    nlp_.bounds(w_lb_, w_ub_, g_lb_, g_ub_);
+  }
+
+  std::exception_ptr error() const { return error_; }
+  const std::vector<double>& g_lb() const { return g_lb_; }
+  const std::vector<double>& g_ub() const { return g_ub_; }
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
+                    Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override {
+    n = n_;
+    m = m_;
+    nnz_jac_g = static_cast<Ipopt::Index>(jac_.nnz());
+    nnz_h_lag = static_cast<Ipopt::Index>(hess_.nnz());
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m,
+                       Ipopt::Number* g_l, Ipopt::Number* g_u) override {
+    std::copy_n(w_lb_.data(), n, x_l);
+    std::copy_n(w_ub_.data(), n, x_u);
+    std::copy_n(g_lb_.data(), m, g_l);
+    std::copy_n(g_ub_.data(), m, g_u);
+    return true;
+  }
+
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
+                          Ipopt::Number* z_L, Ipopt::Number* z_U, Ipopt::Index m, bool init_lambda,
+                          Ipopt::Number* lambda) override {
+    return guarded([&] {
+      if (init_x) {
+        if (warm_ != nullptr)
+          std::copy_n(warm_->w.data(), n, x);
+        else
+          nlp_.initial_point(std::span<double>(x, n));
+      }
+      if (init_z) {
+        AWEFARM_DEMAND(use_duals_);
+        std::copy_n(warm_->z_l.data(), n, z_L);
+        std::copy_n(warm_->z_u.data(), n, z_U);
+      }
+      if (init_lambda) {
+        AWEFARM_DEMAND(use_duals_);
+        std::copy_n(warm_->lambda.data(), m, lambda);
+      }
+    });
+  }
+
+  bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x,
+              Ipopt::Number& obj_value) override {
+    ScopedTimer t(result_.callback_times.objective, result_.callback_times.n_objective);
+    return guarded([&] { obj_value = nlp_.objective(std::span<const double>(x, n), new_x); });
+  }
+
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x,
+                   Ipopt::Number* grad_f) override {
+    ScopedTimer t(result_.callback_times.gradient, result_.callback_times.n_gradient);
+    return guarded(
+        [&] { nlp_.gradient(std::span<const double>(x, n), new_x, std::span<double>(grad_f, n)); });
+  }
+
+  bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m,
+              Ipopt::Number* g) override {
+    ScopedTimer t(result_.callback_times.constraints, result_.callback_times.n_constraints);
+    return guarded(
+        [&] { nlp_.constraints(std::span<const double>(x, n), new_x, std::span<double>(g, m)); });
+  }
+
+  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index /*m*/,
+                  Ipopt::Index nele_jac, Ipopt::Index* iRow, Ipopt::Index* jCol,
+                  Ipopt::Number* values) override {
+    if (values == nullptr) {  // structure, once
+      std::copy(jac_.rows.begin(), jac_.rows.end(), iRow);
+      std::copy(jac_.cols.begin(), jac_.cols.end(), jCol);
+      return true;
+    }
+    ScopedTimer t(result_.callback_times.jacobian, result_.callback_times.n_jacobian);
+    return guarded([&] {
+      nlp_.jacobian(std::span<const double>(x, n), new_x, std::span<double>(values, nele_jac));
+    });
+  }
+
+  bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor,
+              Ipopt::Index m, const Ipopt::Number* lambda, bool new_lambda, Ipopt::Index nele_hess,
+              Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override {
+    if (values == nullptr) {  // structure, once: lower triangle (row ≥ col)
+      std::copy(hess_.rows.begin(), hess_.rows.end(), iRow);
+      std::copy(hess_.cols.begin(), hess_.cols.end(), jCol);
+      return true;
+    }
+    ScopedTimer t(result_.callback_times.hessian, result_.callback_times.n_hessian);
+    return guarded([&] {
+      nlp_.hessian(std::span<const double>(x, n), new_x, obj_factor,
+                   std::span<const double>(lambda, lambda == nullptr ? 0 : m), new_lambda,
+                   std::span<double>(values, nele_hess));
+    });
+  }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj_value,
+                             Ipopt::Number inf_pr, Ipopt::Number inf_du, Ipopt::Number mu,
+                             Ipopt::Number d_norm, Ipopt::Number regularization_size,
+                             Ipopt::Number alpha_du, Ipopt::Number alpha_pr, Ipopt::Index ls_trials,
+                             const Ipopt::IpoptData* /*ip_data*/,
+                             Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
+    if (error_) return false;  // a callback threw: stop now, solve() rethrows
+    IterationInfo info;
+    info.iter = iter;
+    info.objective = obj_value;
+    info.inf_pr = inf_pr;
+    info.inf_du = inf_du;
+    info.mu = mu;
+    info.d_norm = d_norm;
+    info.regularization = regularization_size;
+    info.alpha_pr = alpha_pr;
+    info.alpha_du = alpha_du;
+    info.ls_trials = ls_trials;
+    info.restoration = mode == Ipopt::RestorationPhaseMode;
+    result_.history.push_back(info);
+    if (!progress_) return true;
+    bool go_on = false;
+    const bool ok = guarded([&] { go_on = progress_(info); });
+    return ok && go_on;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn /*status*/, Ipopt::Index n, const Ipopt::Number* x,
+                         const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
+                         const Ipopt::Number* g, const Ipopt::Number* lambda,
+                         Ipopt::Number obj_value, const Ipopt::IpoptData* /*ip_data*/,
+                         Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
+    auto copy = [](const Ipopt::Number* p, Ipopt::Index k, std::vector<double>& out) {
+      if (p != nullptr) out.assign(p, p + k);
+    };
+    copy(x, n, result_.w);
+    copy(z_L, n, result_.z_l);
+    copy(z_U, n, result_.z_u);
+    copy(g, m, result_.g);
+    copy(lambda, m, result_.lambda);
+    result_.objective = obj_value;
+    finalized_ = true;
+  }
+
+  bool finalized() const { return finalized_; }
+
+ private:
+  /// Runs f; an exception is stored (the first one wins) and reported to IPOPT as a failed
+  /// evaluation, so that no exception crosses IPOPT's Fortran/C++ frames.
+  template <class F>
+  bool guarded(F&& f) {
+    if (error_) return false;
+    try {
+      f();
+      return true;
+    } catch (...) {
+      error_ = std::current_exception();
+      return false;
+    }
+  }
+
+  ocp::Nlp& nlp_;
+  const WarmStart* warm_;
+  bool use_duals_;
+  ProgressCallback progress_;
+  SolveResult& result_;
+  int n_, m_;
+  const ocp::TripletPattern& jac_;
+  const ocp::TripletPattern& hess_;
+  std::vector<double> w_lb_, w_ub_, g_lb_, g_ub_;
+  std::exception_ptr error_;
+  bool finalized_ = false;
+};
+
+void set_option(Ipopt::OptionsList& o, const std::string& name, const std::string& v) {
+  if (!o.SetStringValue(name, v))
+    throw InputError("ipopt." + name, v, "rejected by IPOPT (unknown option or invalid value)");
+}
+void set_option(Ipopt::OptionsList& o, const std::string& name, int v) {
+  if (!o.SetIntegerValue(name, v))
+    throw InputError("ipopt." + name, std::to_string(v),
+                     "rejected by IPOPT (unknown option or invalid value)");
+}
+void set_option(Ipopt::OptionsList& o, const std::string& name, double v) {
+  if (!o.SetNumericValue(name, v))
+    throw InputError("ipopt." + name, fmt::format("{:g}", v),
+                     "rejected by IPOPT (unknown option or invalid value)");
+}
+
+void apply_settings(Ipopt::OptionsList& o, const IpoptSettings& s, bool use_duals) {
+  set_option(o, "sb", std::string("yes"));  // no banner
+  set_option(o, "print_level", s.print_level);
+  set_option(o, "hessian_approximation", std::string("exact"));
+  set_option(o, "max_iter", s.max_iter);
+  set_option(o, "max_cpu_time", s.max_cpu_time);
+  set_option(o, "tol", s.tol);
+  set_option(o, "constr_viol_tol", s.constr_viol_tol);
+  set_option(o, "dual_inf_tol", s.dual_inf_tol);
+  set_option(o, "compl_inf_tol", s.compl_inf_tol);
+  set_option(o, "acceptable_tol", s.acceptable_tol);
+  set_option(o, "acceptable_iter", s.acceptable_iter);
+  set_option(o, "acceptable_constr_viol_tol", s.acceptable_constr_viol_tol);
+  set_option(o, "acceptable_dual_inf_tol", s.acceptable_dual_inf_tol);
+  set_option(o, "acceptable_compl_inf_tol", s.acceptable_compl_inf_tol);
+  set_option(o, "linear_solver", s.linear_solver);
+  set_option(o, "mu_strategy", s.mu_strategy);
+  set_option(o, "mu_init", s.mu_init);
+  set_option(o, "mu_target", s.mu_target);
+  set_option(o, "nlp_scaling_method", s.nlp_scaling_method);
+  set_option(o, "bound_relax_factor", s.bound_relax_factor);
+  set_option(o, "warm_start_init_point", std::string(use_duals ? "yes" : "no"));
+  set_option(o, "warm_start_bound_push", s.warm_start_bound_push);
+  set_option(o, "warm_start_bound_frac", s.warm_start_bound_frac);
+  set_option(o, "warm_start_slack_bound_push", s.warm_start_slack_bound_push);
+  set_option(o, "warm_start_slack_bound_frac", s.warm_start_slack_bound_frac);
+  set_option(o, "warm_start_mult_bound_push", s.warm_start_mult_bound_push);
+  for (const auto& [k, v] : s.string_options) set_option(o, k, v);
+  for (const auto& [k, v] : s.int_options) set_option(o, k, v);
+  for (const auto& [k, v] : s.double_options) set_option(o, k, v);
+}
+
+void check_warm_start(const WarmStart& warm, int n, int m, bool& has_duals) {
+  auto size_rule = [](std::size_t expected) { return "expected size " + std::to_string(expected); };
+  if (warm.w.size() != static_cast<std::size_t>(n))
+    throw InputError("warm_start.w", "size " + std::to_string(warm.w.size()), size_rule(n));
+  has_duals = !warm.lambda.empty() || !warm.z_l.empty() || !warm.z_u.empty();
+  if (!has_duals) return;
+  if (warm.lambda.size() != static_cast<std::size_t>(m))
+    throw InputError("warm_start.lambda", "size " + std::to_string(warm.lambda.size()),
+                     size_rule(m));
+  if (warm.z_l.size() != static_cast<std::size_t>(n))
+    throw InputError("warm_start.z_l", "size " + std::to_string(warm.z_l.size()), size_rule(n));
+  if (warm.z_u.size() != static_cast<std::size_t>(n))
+    throw InputError("warm_start.z_u", "size " + std::to_string(warm.z_u.size()), size_rule(n));
+}
+
+}  // namespace
+
+SolveResult solve(ocp::Nlp& nlp, const IpoptSettings& settings, const WarmStart* warm,
+                  ProgressCallback progress) {
+  settings.validate();
+  const int n = nlp.num_variables(), m = nlp.num_constraints();
+  bool has_duals = false;
+  if (warm != nullptr) check_warm_start(*warm, n, m, has_duals);
+  const bool use_duals = has_duals && settings.warm_start;
+
+  SolveResult result;
+  result.history.reserve(static_cast<std::size_t>(std::min(settings.max_iter, 10000)) + 1);
+
+  // Own application per call (thread-safety); no console journal unless output is wanted.
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
+      new Ipopt::IpoptApplication(/*create_console_out=*/settings.print_level > 0);
+  apply_settings(*app->Options(), settings, use_duals);
+  Ipopt::ApplicationReturnStatus status = app->Initialize("");  // "": no ipopt.opt file
+  auto* tnlp_raw = new NlpTnlp(nlp, warm, use_duals, std::move(progress), result);
+  Ipopt::SmartPtr<Ipopt::TNLP> tnlp = tnlp_raw;
+
+  const auto start = Clock::now();
+  if (status == Ipopt::Solve_Succeeded) {
+    std::unique_lock<std::mutex> whole_solve_lock(fallback_solve_mutex(), std::defer_lock);
+    if (!mumps_calls_serialised()) whole_solve_lock.lock();
+    status = app->OptimizeTNLP(tnlp);
+  }
+  result.wall_time = std::chrono::duration<double>(Clock::now() - start).count();
+  if (tnlp_raw->error()) std::rethrow_exception(tnlp_raw->error());
+
+  result.status = map_status(status);
+  result.status_name = to_string(result.status);
+  Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
+  if (Ipopt::IsValid(stats)) {
+    result.iterations = stats->IterationCount();
+    double kkt = 0.0;
+    stats->Infeasibilities(result.dual_infeasibility, result.primal_infeasibility,
+                           result.complementarity, kkt);
+  } else if (!result.history.empty()) {
+    result.iterations = result.history.back().iter;
+    result.primal_infeasibility = result.history.back().inf_pr;
+    result.dual_infeasibility = result.history.back().inf_du;
+  }
+  if (!tnlp_raw->finalized() && result.w.empty()) {
+    // IPOPT stopped before finalize_solution (invalid option or problem definition).
+    result.w.assign(n, 0.0);
+    if (warm != nullptr)
+      result.w = warm->w;
+    else
+      nlp.initial_point(result.w);
+  }
+  if (result.g.size() != static_cast<std::size_t>(m)) {
+    result.g.assign(m, 0.0);
+    if (m > 0) nlp.constraints(result.w, true, result.g);
+  }
+  // Worst violated constraint, for failure reports.
+  for (int i = 0; i < m; ++i) {
+    const double v =
+        std::max({tnlp_raw->g_lb()[i] - result.g[i], result.g[i] - tnlp_raw->g_ub()[i], 0.0});
+    if (v > result.worst_constraint_violation) {
+      result.worst_constraint_violation = v;
+      result.worst_constraint = i;
+    }
+  }
+  if (result.worst_constraint >= 0) {
+    result.worst_constraint_name = nlp.constraint_name(result.worst_constraint);
+    result.worst_constraint_value = result.g[result.worst_constraint];
+  }
+  return result;
+}
+
+}  // namespace awefarm::solver

@@ -1,0 +1,113 @@
+// IPOPT-independent parts of the solver API: settings validation, status names, reports.
+// (IPOPT itself is only touched in ipopt_adapter.cpp.)
+
+#include "awefarm/solver/ipopt_solver.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <string_view>
+
+#include "awefarm/core/error.hpp"
+
+namespace awefarm::solver {
+
+namespace {
+
+void require_in(const std::string& value, std::string_view field,
+                std::initializer_list<std::string_view> allowed) {
+  if (std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return;
+  std::string rule = "must be one of";
+  for (auto a : allowed) rule += fmt::format(" '{}'", a);
+  throw InputError(std::string(field), value, rule);
+}
+
+}  // namespace
+
+void IpoptSettings::validate() const {
+  require(max_iter >= 0, "ipopt.max_iter", max_iter, "must be >= 0");
+  require(max_cpu_time > 0, "ipopt.max_cpu_time", max_cpu_time, "must be > 0");
+  require(tol > 0, "ipopt.tol", tol, "must be > 0");
+  require(constr_viol_tol > 0, "ipopt.constr_viol_tol", constr_viol_tol, "must be > 0");
+  require(dual_inf_tol > 0, "ipopt.dual_inf_tol", dual_inf_tol, "must be > 0");
+  require(compl_inf_tol > 0, "ipopt.compl_inf_tol", compl_inf_tol, "must be > 0");
+  require(acceptable_tol > 0, "ipopt.acceptable_tol", acceptable_tol, "must be > 0");
+  require(acceptable_iter >= 0, "ipopt.acceptable_iter", acceptable_iter, "must be >= 0");
+  require(acceptable_constr_viol_tol > 0, "ipopt.acceptable_constr_viol_tol",
+          acceptable_constr_viol_tol, "must be > 0");
+  require(acceptable_dual_inf_tol > 0, "ipopt.acceptable_dual_inf_tol", acceptable_dual_inf_tol,
+          "must be > 0");
+  require(acceptable_compl_inf_tol > 0, "ipopt.acceptable_compl_inf_tol", acceptable_compl_inf_tol,
+          "must be > 0");
+  require_in(linear_solver, "ipopt.linear_solver",
+             {"mumps", "ma27", "ma57", "ma77", "ma86", "ma97", "pardiso", "wsmp"});
+  require_in(mu_strategy, "ipopt.mu_strategy", {"monotone", "adaptive"});
+  require(mu_init > 0, "ipopt.mu_init", mu_init, "must be > 0");
+  require(mu_target >= 0, "ipopt.mu_target", mu_target, "must be >= 0");
+  require(print_level >= 0 && print_level <= 12, "ipopt.print_level", print_level,
+          "must be in 0..12");
+  require(warm_start_bound_push > 0, "ipopt.warm_start_bound_push", warm_start_bound_push,
+          "must be > 0");
+  require(warm_start_bound_frac > 0 && warm_start_bound_frac <= 0.5, "ipopt.warm_start_bound_frac",
+          warm_start_bound_frac, "must be in (0, 0.5]");
+  require(warm_start_slack_bound_push > 0, "ipopt.warm_start_slack_bound_push",
+          warm_start_slack_bound_push, "must be > 0");
+  require(warm_start_slack_bound_frac > 0 && warm_start_slack_bound_frac <= 0.5,
+          "ipopt.warm_start_slack_bound_frac", warm_start_slack_bound_frac, "must be in (0, 0.5]");
+  require(warm_start_mult_bound_push > 0, "ipopt.warm_start_mult_bound_push",
+          warm_start_mult_bound_push, "must be > 0");
+  require_in(nlp_scaling_method, "ipopt.nlp_scaling_method",
+             {"none", "gradient-based", "equilibration-based", "user-scaling"});
+  require(bound_relax_factor >= 0, "ipopt.bound_relax_factor", bound_relax_factor, "must be >= 0");
+}
+
+std::string to_string(SolveStatus status) {
+  static constexpr std::array<std::string_view, 19> kNames = {
+      "Solve_Succeeded",
+      "Solved_To_Acceptable_Level",
+      "Infeasible_Problem_Detected",
+      "Search_Direction_Becomes_Too_Small",
+      "Diverging_Iterates",
+      "User_Requested_Stop",
+      "Feasible_Point_Found",
+      "Maximum_Iterations_Exceeded",
+      "Restoration_Failed",
+      "Error_In_Step_Computation",
+      "Maximum_CpuTime_Exceeded",
+      "Not_Enough_Degrees_Of_Freedom",
+      "Invalid_Problem_Definition",
+      "Invalid_Option",
+      "Invalid_Number_Detected",
+      "Unrecoverable_Exception",
+      "NonIpopt_Exception_Thrown",
+      "Insufficient_Memory",
+      "Internal_Error",
+  };
+  const auto i = static_cast<std::size_t>(status);
+  AWEFARM_DEMAND(i < kNames.size());
+  return std::string(kNames[i]);
+}
+
+bool SolveResult::succeeded(bool allow_acceptable) const {
+  return status == SolveStatus::kSolveSucceeded ||
+         (allow_acceptable && status == SolveStatus::kSolvedToAcceptableLevel);
+}
+
+std::string SolveResult::brief_report() const {
+  std::string s = fmt::format(
+      "IPOPT {}: {} iterations, objective {:.10g}, inf_pr {:.2e}, inf_du {:.2e}, compl {:.2e}, "
+      "time {:.3f} s ({:.3f} s in NLP callbacks, {:.3f} s in IPOPT)",
+      status_name, iterations, objective, primal_infeasibility, dual_infeasibility, complementarity,
+      wall_time, callback_times.total(), solver_time());
+  if (worst_constraint >= 0)
+    s += fmt::format("; worst constraint {} = {:.6g} (violation {:.2e})", worst_constraint_name,
+                     worst_constraint_value, worst_constraint_violation);
+  return s;
+}
+
+WarmStart warm_start_from(const SolveResult& result) {
+  return WarmStart{result.w, result.lambda, result.z_l, result.z_u};
+}
+
+}  // namespace awefarm::solver
