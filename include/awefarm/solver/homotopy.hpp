@@ -1,0 +1,55 @@
+#pragma once
+/// @file homotopy.hpp
+/// The solve schedule (spec ocp.md §5): tracking of the initial guess with fictitious inputs
+/// (γ = 1) → fictitious inputs driven out (γ = 0) → power objective with the tracking term
+/// faded out → final accurate solve. Every stage warm-starts from the previous primal-dual
+/// point; a stage that does not succeed stops the schedule and is reported as failed
+/// (Maximum_Iterations_Exceeded is a failure, unlike in awebox).
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "awefarm/ocp/periodic_ocp.hpp"
+#include "awefarm/solver/ipopt_solver.hpp"
+
+namespace awefarm::solver {
+
+struct HomotopyStage {
+  std::string name;
+  ocp::StageSettings settings;
+  IpoptSettings ipopt;
+  bool allow_acceptable = true;  ///< intermediate stages may end at the acceptable level
+};
+
+struct StageReport {
+  std::string name;
+  SolveStatus status = SolveStatus::kInternalError;
+  std::string status_name;
+  bool succeeded = false;
+  int iterations = 0;
+  double wall_time = 0, callback_time = 0;
+  double objective = 0, primal_infeasibility = 0, dual_infeasibility = 0;
+  std::string worst_constraint;  ///< where it failed (if it failed)
+  double worst_violation = 0;
+};
+
+struct HomotopyResult {
+  bool succeeded = false;          ///< every stage succeeded, the last one with Solve_Succeeded
+  std::vector<StageReport> stages;
+  SolveResult last;                ///< the last solve (failed or not)
+  int total_iterations() const;
+  double total_time() const;
+};
+
+/// Default schedule for the paper problem: 4 stages (tracking, fictitious out, power, final).
+std::vector<HomotopyStage> default_schedule(int max_iter = 1000);
+
+/// Called for every IPOPT iteration with the stage name; return false to stop.
+using StageProgress = std::function<bool(const std::string& stage, const IterationInfo&)>;
+
+/// Runs the schedule on `ocp` from its initial point (the tracking reference is that point).
+HomotopyResult solve_homotopy(ocp::PeriodicOcp& ocp, const std::vector<HomotopyStage>& schedule,
+                              StageProgress progress = {});
+
+}  // namespace awefarm::solver
