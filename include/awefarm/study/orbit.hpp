@@ -1,0 +1,75 @@
+#pragma once
+/// @file orbit.hpp
+/// One periodic-orbit optimisation end to end: system parameters → model → Radau transcription
+/// → circular-orbit guess → homotopy → solution sampled on the collocation grid with every
+/// variable, output and the solver's statistics. The unit `awefarm solve` and the paper's
+/// table are built from.
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "awefarm/model/system_model.hpp"
+#include "awefarm/ocp/periodic_ocp.hpp"
+#include "awefarm/solver/homotopy.hpp"
+#include "awefarm/solver/initial_guess.hpp"
+
+namespace awefarm::study {
+
+/// Everything that defines one orbit problem.
+struct OrbitProblem {
+  std::string name = "orbit";
+  std::string architecture = "single";   ///< "single" (S-AWES) or "dual" (M-AWES)
+  double span = 5.5;                     ///< wing span b [m]; mass/inertia upscaled (paper eq. (6))
+  double upscaling_exponent = 2.4;       ///< κ
+  std::optional<double> reference_mass;  ///< m_ref [kg]; default the aircraft file's (36.5)
+  model::SystemParams system;            ///< aircraft (reference), tether, atmosphere, wind, options
+  model::ScalingHints hints;
+  ocp::OcpOptions ocp;
+  solver::CircularOrbitParams guess;
+  std::optional<double> fixed_radius;     ///< fixes R (case E, Pareto sweeps) [m]
+  std::optional<double> fixed_elevation;  ///< fixes θe [rad]
+  bool fixed_tether_diameter = false;     ///< keep diam_t at guess.diam_t
+  int max_iter = 1000;                    ///< per homotopy stage
+  /// @throws InputError naming the field.
+  void validate() const;
+};
+
+/// The solution on the collocation grid (SI units), plus summary and solver report.
+struct OrbitSolution {
+  std::string name;
+  bool succeeded = false;
+  solver::HomotopyResult homotopy;
+  double build_time = 0;   ///< model + tape recording + transcription [s]
+  double solve_time = 0;   ///< all homotopy stages [s]
+  // Summary.
+  double average_power = 0, period = 0, t_ro = 0, t_ri = 0, power_density = 0;
+  double radius = 0, elevation = 0, phi0 = 0, induction = 0, l_s = 0, diam_t = 0, diam_s = 0;
+  double power_per_wing_area = 0;  ///< P̄/(|K| S) [W/m²] (paper Sec. V-B)
+  double l_t_min = 0, l_t_max = 0, max_tension = 0, max_airspeed = 0;
+  double wing_area = 0, kite_mass = 0;
+  // Grid: one entry per collocation point in time order (k, j = 1..d), plus the start node.
+  std::vector<double> time;
+  std::vector<std::string> x_names, z_names, u_names, theta_names, output_names;
+  std::vector<std::string> x_units, z_units, u_units, theta_units;
+  std::vector<std::vector<double>> x, z, u, outputs;  ///< [point][component]
+  std::vector<double> theta;
+  std::vector<int> phase;  ///< 0 reel-out, 1 reel-in
+  /// Max violation of the model constraints at the grid points (re-evaluated from the
+  /// solution, not taken from the solver): DAE residual, path constraints, bounds.
+  double max_dae_residual = 0, max_path_violation = 0, max_bound_violation = 0;
+  std::string worst_path_constraint;
+};
+
+using OrbitProgress = std::function<void(const std::string& stage, const solver::IterationInfo&)>;
+
+/// Builds and solves the problem. A failed homotopy stage gives succeeded = false with the
+/// failing stage's report in `homotopy`; it never throws for a solver failure.
+/// @throws InputError for an invalid problem.
+OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress = {});
+
+/// The aircraft of the problem (reference data upscaled to `span`).
+physics::AircraftParams problem_aircraft(const OrbitProblem& problem);
+
+}  // namespace awefarm::study

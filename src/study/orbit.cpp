@@ -1,0 +1,177 @@
+#include "awefarm/study/orbit.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "awefarm/core/error.hpp"
+#include "awefarm/model/model_functions.hpp"
+
+namespace awefarm::study {
+
+void OrbitProblem::validate() const {
+  if (architecture != "single" && architecture != "dual")
+    throw InputError("system.architecture", "\"" + architecture + "\"",
+                     "must be \"single\" (S-AWES) or \"dual\" (M-AWES)");
+  require(span > 0, "aircraft.span", span, "must be > 0 [m]");
+  require(upscaling_exponent > 0 && upscaling_exponent < 10, "aircraft.upscaling_exponent",
+          upscaling_exponent, "must be in (0, 10)");
+  if (reference_mass) require(*reference_mass > 0, "aircraft.reference_mass", *reference_mass, "must be > 0 [kg]");
+  system.validate();
+  ocp.validate();
+  guess.validate();
+  if (fixed_radius) require(*fixed_radius > 0, "ocp.fixed_radius", *fixed_radius, "must be > 0 [m]");
+  if (fixed_elevation)
+    require(*fixed_elevation > 0 && *fixed_elevation < std::numbers::pi / 2, "ocp.fixed_elevation_deg",
+            *fixed_elevation * 180 / std::numbers::pi, "must be in (0, 90)");
+  require(max_iter >= 1, "solver.max_iter", max_iter, "must be >= 1");
+}
+
+physics::AircraftParams problem_aircraft(const OrbitProblem& p) {
+  return physics::upscale(p.system.aircraft, p.span, p.upscaling_exponent, p.reference_mass);
+}
+
+OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
+  using Clock = std::chrono::steady_clock;
+  problem.validate();
+  const auto t0 = Clock::now();
+  model::SystemParams params = problem.system;
+  params.aircraft = problem_aircraft(problem);
+  const auto arch =
+      problem.architecture == "dual" ? model::Architecture::dual() : model::Architecture::single();
+  model::ScalingHints hints = problem.hints;
+  const auto geo = solver::orbit_geometry(arch, problem.guess);
+  hints.l_t = problem.guess.l_t;
+  hints.l_s = problem.guess.l_s;
+  hints.loop_period = geo.period;
+  hints.airspeed = std::hypot(problem.guess.groundspeed, params.wind.u_ref);
+  const model::SystemModel model(arch, params, hints);
+  const auto fns = model::ModelFunctions::record(model);
+  ocp::PeriodicOcp nlp(model, fns, problem.ocp);
+  auto guess = problem.guess;
+  if (!params.options.averaged_induction) guess.induction = 0.0;
+  if (problem.fixed_radius) guess.radius = *problem.fixed_radius;
+  if (problem.fixed_elevation) guess.elevation = *problem.fixed_elevation;
+  nlp.set_initial_point(solver::circular_orbit_guess(nlp, guess));
+  if (problem.fixed_radius) nlp.fix_theta("ell_radius", *problem.fixed_radius);
+  if (problem.fixed_elevation) nlp.fix_theta("ell_elevation", *problem.fixed_elevation);
+  if (problem.fixed_tether_diameter) nlp.fix_theta("diam_t", guess.diam_t);
+  if (!params.options.averaged_induction) nlp.fix_theta("a", 0.0);
+  if (!params.options.flight_cylinder) {
+    // Without the cylinder R and θe do not enter; keep them at their guess values.
+    nlp.fix_theta("ell_radius", nlp.initial_point_ref()[nlp.idx_theta("ell_radius")] *
+                                    nlp.scales()[nlp.idx_theta("ell_radius")]);
+    nlp.fix_theta("ell_elevation", guess.elevation);
+  }
+  if (!(params.options.no_overlap && arch.num_kites() == 2))
+    nlp.fix_theta("ell_theta", nlp.initial_point_ref()[nlp.idx_theta("ell_theta")]);
+  const double build = std::chrono::duration<double>(Clock::now() - t0).count();
+
+  auto schedule = solver::default_schedule(problem.max_iter);
+  for (auto& s : schedule) s.settings.induction = params.options.averaged_induction;
+  OrbitSolution sol;
+  sol.name = problem.name;
+  sol.build_time = build;
+  sol.homotopy = solver::solve_homotopy(nlp, schedule, [&](const std::string& st,
+                                                           const solver::IterationInfo& it) {
+    if (progress) progress(st, it);
+    return true;
+  });
+  sol.solve_time = sol.homotopy.total_time();
+  sol.succeeded = sol.homotopy.succeeded;
+  const auto& w = sol.homotopy.last.w;
+  if (w.empty()) return sol;
+
+  // ---- summary ----
+  const auto sm = nlp.summary(w);
+  const auto& L = model.layout();
+  const auto& o = model.offsets();
+  auto theta_si = [&](const std::string& n) {
+    if (!L.theta.contains(n)) return 0.0;
+    return w[nlp.idx_theta(n)] * nlp.scales()[nlp.idx_theta(n)];
+  };
+  sol.average_power = sm.average_power;
+  sol.period = sm.period;
+  sol.t_ro = sm.t_ro;
+  sol.t_ri = sm.t_ri;
+  sol.power_density = sm.power_density;
+  sol.radius = theta_si("ell_radius");
+  sol.elevation = theta_si("ell_elevation");
+  sol.phi0 = theta_si("ell_theta");
+  sol.induction = theta_si("a");
+  sol.l_s = theta_si("l_s");
+  sol.diam_t = theta_si("diam_t");
+  sol.diam_s = theta_si("diam_s");
+  sol.wing_area = params.aircraft.s_ref;
+  sol.kite_mass = params.aircraft.m_k;
+  sol.power_per_wing_area = sm.average_power / (arch.num_kites() * params.aircraft.s_ref);
+  if (!params.options.flight_cylinder) sol.power_density = 0.0;  // R is not a design variable
+
+  // ---- grid ----
+  for (const auto& b : L.x.blocks()) (void)b;
+  for (int i = 0; i < L.x.size(); ++i) sol.x_names.push_back(L.x.component_name(i));
+  for (int i = 0; i < L.z.size(); ++i) sol.z_names.push_back(L.z.component_name(i));
+  for (int i = 0; i < L.u.size(); ++i) sol.u_names.push_back(L.u.component_name(i));
+  for (int i = 0; i < L.theta.size(); ++i) sol.theta_names.push_back(L.theta.component_name(i));
+  auto units = [](const model::VariableSet& s) {
+    std::vector<std::string> u;
+    for (const auto& b : s.blocks()) u.insert(u.end(), b.size, b.unit);
+    return u;
+  };
+  sol.x_units = units(L.x);
+  sol.z_units = units(L.z);
+  sol.u_units = units(L.u);
+  sol.theta_units = units(L.theta);
+  sol.output_names = model.output_names();
+  for (int i = 0; i < L.theta.size(); ++i)
+    sol.theta.push_back(w[nlp.idx_theta(i)] * nlp.scales()[nlp.idx_theta(i)]);
+  const int N = problem.ocp.n_intervals, d = problem.ocp.degree;
+  const auto& cons = model.path_constraints();
+  std::vector<double> r(model.num_residuals()), g(cons.size()), out(model.output_names().size());
+  const auto xl = L.x.lower(), xu = L.x.upper(), zl = L.z.lower();
+  sol.l_t_min = std::numeric_limits<double>::infinity();
+  sol.l_t_max = -sol.l_t_min;
+  const bool reversed = params.options.no_overlap_reel_in == model::NoOverlapReelIn::reversed;
+  for (int k = 0; k < N; ++k)
+    for (int j = 1; j <= d; ++j) {
+      const auto pt = nlp.point(w, k, j);
+      sol.time.push_back(nlp.time(k, j, sm.t_ro, sm.t_ri));
+      sol.phase.push_back(k < nlp.n_reel_out() ? 0 : 1);
+      sol.x.emplace_back(pt.begin() + L.off_x(), pt.begin() + L.off_x() + L.x.size());
+      sol.z.emplace_back(pt.begin() + L.off_z(), pt.begin() + L.off_z() + L.z.size());
+      sol.u.emplace_back(pt.begin() + L.off_u(), pt.begin() + L.off_u() + L.u.size());
+      model.outputs(pt.data(), out.data());
+      sol.outputs.push_back(out);
+      // Independent re-evaluation of the model constraints at this point.
+      model.residual(pt.data(), r.data());
+      for (double v : r) sol.max_dae_residual = std::max(sol.max_dae_residual, std::abs(v));
+      model.path_constraint_values(pt.data(), g.data());
+      for (std::size_t c = 0; c < cons.size(); ++c) {
+        double lb = cons[c].lb, ub = cons[c].ub;
+        if (cons[c].phase == model::ConstraintPhase::no_overlap && k >= nlp.n_reel_out()) {
+          lb = -std::numeric_limits<double>::infinity();
+          ub = reversed ? 0.0 : std::numeric_limits<double>::infinity();
+        }
+        const double viol = std::max({0.0, lb - g[c], g[c] - ub});
+        if (viol > sol.max_path_violation) {
+          sol.max_path_violation = viol;
+          sol.worst_path_constraint = cons[c].name;
+        }
+      }
+      const double* x = pt.data() + L.off_x();
+      for (int i = 0; i < L.x.size(); ++i)
+        sol.max_bound_violation = std::max({sol.max_bound_violation, xl[i] - x[i], x[i] - xu[i]});
+      const double* z = pt.data() + L.off_z();
+      for (int i = 0; i < L.z.size(); ++i)
+        sol.max_bound_violation = std::max(sol.max_bound_violation, zl[i] - z[i]);
+      sol.l_t_min = std::min(sol.l_t_min, x[o.l_t]);
+      sol.l_t_max = std::max(sol.l_t_max, x[o.l_t]);
+      for (int n = 1; n < arch.num_nodes(); ++n) sol.max_tension = std::max(sol.max_tension, out[n - 1]);
+      for (std::size_t kk = 0; kk < arch.kites().size(); ++kk)
+        sol.max_airspeed = std::max(sol.max_airspeed, out[arch.num_nodes() - 1 + 6 * kk]);
+    }
+  return sol;
+}
+
+}  // namespace awefarm::study
