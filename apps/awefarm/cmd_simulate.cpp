@@ -28,8 +28,8 @@ int run_simulate(const SimulateOptions& o, const GlobalOptions& g) {
   if (!g.quiet)
     fmt::print(stderr, "[simulate] integrating {:g} .. {:g} s with IDAS (rtol {:g})\n",
                scenario.options.t_start, scenario.options.t_end, scenario.options.rtol);
-  const auto traj = sim::simulate(setup.model, setup.fns, setup.initial_point, setup.controls,
-                                  scenario.options);
+  const auto traj =
+      sim::simulate(setup.model, setup.fns, setup.initial_point, setup.controls, scenario.options);
   io::OutputDir out(o.out);
   io::write_text(out.stage("trajectory.csv"), io::trajectory_csv(setup.model, traj));
   io::write_text(out.stage("trajectory.json"),

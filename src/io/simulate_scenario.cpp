@@ -40,14 +40,14 @@ void SimulateScenario::validate() const {
   require(span <= 100, "system.span", span, "must be <= 100 [m]");
   require(std::isfinite(u_ref) && u_ref >= 0, "wind.u_ref", u_ref, "must be >= 0 [m/s]");
   const auto& i = initial;
-  require(std::abs(i.elevation) < std::numbers::pi / 2, "initial.elevation_deg",
-          i.elevation / kDeg, "must be in (-90, 90)");
+  require(std::abs(i.elevation) < std::numbers::pi / 2, "initial.elevation_deg", i.elevation / kDeg,
+          "must be in (-90, 90)");
   require(std::abs(i.angle_of_attack) < std::numbers::pi / 4, "initial.angle_of_attack_deg",
           i.angle_of_attack / kDeg, "must be in (-45, 45)");
   require(i.cone_angle > 0 && i.cone_angle <= std::numbers::pi / 2, "initial.cone_angle_deg",
           i.cone_angle / kDeg, "must be in (0, 90]");
-  require(std::isfinite(i.secondary_length) && i.secondary_length > 0,
-          "tether.secondary_length", i.secondary_length, "must be > 0 [m]");
+  require(std::isfinite(i.secondary_length) && i.secondary_length > 0, "tether.secondary_length",
+          i.secondary_length, "must be > 0 [m]");
   i.validate();
   options.validate();
   const auto& c = controls;
@@ -60,9 +60,10 @@ void SimulateScenario::validate() const {
       require(c.times[k] > c.times[k - 1], fmt::format("controls.times[{}]", k), c.times[k],
               "must be > the previous time (strictly increasing) [s]");
   }
-  const std::pair<const char*, const std::vector<double>*> rows[] = {
-      {"ddl_t", &c.ddl_t}, {"ddelta_a", &c.ddelta_a}, {"ddelta_e", &c.ddelta_e},
-      {"ddelta_r", &c.ddelta_r}};
+  const std::pair<const char*, const std::vector<double>*> rows[] = {{"ddl_t", &c.ddl_t},
+                                                                     {"ddelta_a", &c.ddelta_a},
+                                                                     {"ddelta_e", &c.ddelta_e},
+                                                                     {"ddelta_r", &c.ddelta_r}};
   for (const auto& [name, v] : rows) {
     const std::size_t want = c.tabulated ? c.times.size() : 1;
     if (!v->empty() && v->size() != want)
@@ -176,9 +177,9 @@ SimulationSetup build_simulation(const SimulateScenario& s) {
   model::ScalingHints hints;
   hints.l_t = s.initial.tether_length;
   hints.l_s = s.initial.secondary_length;
-  model::SystemModel m(s.architecture == "dual" ? model::Architecture::dual()
-                                                : model::Architecture::single(),
-                       p, hints);
+  model::SystemModel m(
+      s.architecture == "dual" ? model::Architecture::dual() : model::Architecture::single(), p,
+      hints);
   auto fns = model::ModelFunctions::record(m);
   const auto& L = m.layout();
   const auto& off = m.offsets();
@@ -281,7 +282,9 @@ nlohmann::json trajectory_json(const SimulateScenario& s, const model::SystemMod
   for (std::size_t k = 0; k < m.output_names().size(); ++k) {
     const auto e = extremes(t.outputs, static_cast<int>(k), t.times);
     outputs[m.output_names()[k]] = {{"unit", output_unit(m.output_names()[k])},
-                                    {"min", e.min}, {"max", e.max}, {"mean", e.mean}};
+                                    {"min", e.min},
+                                    {"max", e.max},
+                                    {"mean", e.mean}};
   }
   // Worst invariants over the run (model.md §5.6).
   double c_max = 0, dc_max = 0, r_max = 0;
@@ -301,22 +304,35 @@ nlohmann::json trajectory_json(const SimulateScenario& s, const model::SystemMod
   for (int i = 0; i < t.size(); ++i) rows.push_back(csv_row(t, i));
   return json{
       {"schema", "awefarm.simulate/1"},
-      {"source", "IDAS (SUNDIALS) BDF integration of the model DAE (model.md §5.7); "
-                 "docs/simulation.md"},
+      {"source",
+       "IDAS (SUNDIALS) BDF integration of the model DAE (model.md §5.7); "
+       "docs/simulation.md"},
       {"system",
-       {{"architecture", m.architecture().name()}, {"profile", s.profile},
-        {"span_m", ac.b_ref}, {"kite_mass_kg", ac.m_k}, {"wind_u_ref_m_per_s", s.u_ref},
-        {"aerodynamics", s.aerodynamics}, {"tether_drag", s.tether_drag}, {"gravity", s.gravity},
+       {{"architecture", m.architecture().name()},
+        {"profile", s.profile},
+        {"span_m", ac.b_ref},
+        {"kite_mass_kg", ac.m_k},
+        {"wind_u_ref_m_per_s", s.u_ref},
+        {"aerodynamics", s.aerodynamics},
+        {"tether_drag", s.tether_drag},
+        {"gravity", s.gravity},
         {"tether_diameter_m", s.initial.diam_t}}},
       {"simulation",
-       {{"t_start_s", s.options.t_start}, {"t_end_s", s.options.t_end},
-        {"output_step_s", s.options.output_step}, {"rtol", s.options.rtol},
-        {"atol", s.options.atol}, {"max_steps", s.options.max_steps}}},
+       {{"t_start_s", s.options.t_start},
+        {"t_end_s", s.options.t_end},
+        {"output_step_s", s.options.output_step},
+        {"rtol", s.options.rtol},
+        {"atol", s.options.atol},
+        {"max_steps", s.options.max_steps}}},
       {"stats",
-       {{"steps", st.steps}, {"residual_evals", st.residual_evals},
-        {"jacobian_evals", st.jacobian_evals}, {"nonlinear_iters", st.nonlinear_iters},
-        {"nonlinear_fails", st.nonlinear_fails}, {"error_test_fails", st.error_test_fails},
-        {"restarts", st.restarts}, {"wall_time_s", st.wall_time}}},
+       {{"steps", st.steps},
+        {"residual_evals", st.residual_evals},
+        {"jacobian_evals", st.jacobian_evals},
+        {"nonlinear_iters", st.nonlinear_iters},
+        {"nonlinear_fails", st.nonlinear_fails},
+        {"error_test_fails", st.error_test_fails},
+        {"restarts", st.restarts},
+        {"wall_time_s", st.wall_time}}},
       {"summary",
        {{"outputs", outputs},
         {"energy_J", {{"start", t.energy.front()}, {"end", t.energy.back()}}},

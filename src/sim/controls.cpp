@@ -51,7 +51,8 @@ void Controls::eval(double t, double seg_begin, double seg_end, std::span<double
     case Kind::table: {
       // Row of the segment: the last i with times[i] ≤ seg_begin.
       const auto it = std::upper_bound(times_.begin(), times_.end(), seg_begin);
-      const std::size_t i = it == times_.begin() ? 0 : static_cast<std::size_t>(it - times_.begin()) - 1;
+      const std::size_t i =
+          it == times_.begin() ? 0 : static_cast<std::size_t>(it - times_.begin()) - 1;
       std::copy(values_[i].begin(), values_[i].end(), u.begin());
       return;
     }
@@ -79,9 +80,9 @@ void Controls::validate(int n_u, double t0) const {
   if (values_.empty()) throw InputError("controls.values", "0 rows", "must have at least one row");
   if (kind_ == Kind::table) {
     if (times_.size() != values_.size())
-      throw InputError("controls.times", fmt::format("{} entries", times_.size()),
-                       fmt::format("must have one entry per row of values ({} rows)",
-                                   values_.size()));
+      throw InputError(
+          "controls.times", fmt::format("{} entries", times_.size()),
+          fmt::format("must have one entry per row of values ({} rows)", values_.size()));
     if (times_[0] > t0)
       throw InputError("controls.times[0]", fmt::format("{:g}", times_[0]),
                        fmt::format("must be <= the start time {:g} [s]", t0));

@@ -1,8 +1,8 @@
 #include "awefarm/sim/initial_state.hpp"
 
-#include <Eigen/Geometry>
 #include <fmt/format.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 
@@ -14,10 +14,10 @@ namespace awefarm::sim {
 
 void InitialState::validate() const {
   constexpr double kPi = std::numbers::pi;
-  require(std::isfinite(tether_length) && tether_length > 0, "initial.tether_length",
-          tether_length, "must be > 0 [m]");
-  require(std::isfinite(elevation) && std::abs(elevation) < kPi / 2, "initial.elevation",
-          elevation, "must be in (-90, 90) deg");
+  require(std::isfinite(tether_length) && tether_length > 0, "initial.tether_length", tether_length,
+          "must be > 0 [m]");
+  require(std::isfinite(elevation) && std::abs(elevation) < kPi / 2, "initial.elevation", elevation,
+          "must be in (-90, 90) deg");
   require(std::isfinite(azimuth), "initial.azimuth", azimuth, "must be finite");
   require(std::isfinite(ground_speed) && ground_speed >= 0, "initial.ground_speed", ground_speed,
           "must be >= 0 [m/s]");
@@ -86,9 +86,9 @@ std::vector<double> initial_point(const model::SystemModel& m, const model::Mode
       // about e_r with the loop rate keeps ‖Δ‖ = l_s, so Δ·Δ̇ = 0 (ċ_j = 0, model.md §5.2).
       const double phi = s.phase + 2 * std::numbers::pi * kite_index / nk;
       const double psi = s.cone_angle;
-      const Vector3d d = s.secondary_length *
-                         (std::cos(psi) * e_r +
-                          std::sin(psi) * (std::cos(phi) * e_az + std::sin(phi) * e_el));
+      const Vector3d d =
+          s.secondary_length *
+          (std::cos(psi) * e_r + std::sin(psi) * (std::cos(phi) * e_az + std::sin(phi) * e_el));
       omega_E = s.loop_rate * e_r;
       qk = q1 + d;
       vk = v1 + omega_E.cross(d);
@@ -99,8 +99,7 @@ std::vector<double> initial_point(const model::SystemModel& m, const model::Mode
     set3(x, o.dq[k], vk);
     // Attitude (model.md §3.1: e1 aft, e2 right wing, e3 up): e1 along the apparent wind
     // (§3.2), e3 towards `dir` orthogonal to e1, then rotated by α about e2 (§3.3).
-    const Vector3d u_air = physics::apparent_velocity<double>(m.params().wind, qk, vk,
-                                                              s.induction);
+    const Vector3d u_air = physics::apparent_velocity<double>(m.params().wind, qk, vk, s.induction);
     Vector3d e1 = u_air.norm() > 1e-6 ? u_air.normalized() : -e_az;
     Vector3d e3 = dir - dir.dot(e1) * e1;
     if (e3.norm() < 1e-6)

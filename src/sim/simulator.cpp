@@ -33,19 +33,20 @@ void SimulationOptions::validate() const {
           "must be >= 0 [s] (0: no limit)");
   require(std::isfinite(invariant_tol) && invariant_tol > 0, "simulation.invariant_tol",
           invariant_tol, "must be > 0");
-  require(std::isfinite(residual_tol) && residual_tol > 0, "simulation.residual_tol",
-          residual_tol, "must be > 0");
+  require(std::isfinite(residual_tol) && residual_tol > 0, "simulation.residual_tol", residual_tol,
+          "must be > 0");
   const double n_samples = (t_end - t_start) / output_step;
   require(n_samples <= 1e7, "simulation.output_step", output_step,
           fmt::format("gives {:.3g} samples; at most 1e7 are stored", n_samples));
 }
 
 std::string SimulationStats::brief_report() const {
-  return fmt::format("IDAS: {} steps, {} residual and {} Jacobian evaluations, {} Newton "
-                     "iterations ({} failures), {} error-test failures, {} restarts, last step "
-                     "{:.3g} s (order {}), {:.3f} s wall time",
-                     steps, residual_evals, jacobian_evals, nonlinear_iters, nonlinear_fails,
-                     error_test_fails, restarts, last_step, last_order, wall_time);
+  return fmt::format(
+      "IDAS: {} steps, {} residual and {} Jacobian evaluations, {} Newton "
+      "iterations ({} failures), {} error-test failures, {} restarts, last step "
+      "{:.3g} s (order {}), {:.3f} s wall time",
+      steps, residual_evals, jacobian_evals, nonlinear_iters, nonlinear_fails, error_test_fails,
+      restarts, last_step, last_order, wall_time);
 }
 
 std::vector<double> Trajectory::point(const model::SystemModel& model, int i) const {
@@ -83,7 +84,8 @@ void check_point(const model::SystemModel& model, std::span<const double> pt) {
   if (static_cast<int>(pt.size()) != L.point_size())
     throw InputError("initial_point", fmt::format("{} entries", pt.size()),
                      fmt::format("expected layout().point_size() = {} entries ([xdot, x, u, z, "
-                                 "theta, p] of {})", L.point_size(), model.architecture().name()));
+                                 "theta, p] of {})",
+                                 L.point_size(), model.architecture().name()));
   for (int i = 0; i < L.point_size(); ++i)
     if (!std::isfinite(pt[i]))
       throw InputError("initial_point." + point_entry_name(L, i), fmt::format("{}", pt[i]),
@@ -123,13 +125,15 @@ void check_invariants(const model::SystemModel& model, std::span<const double> p
       throw InputError(
           "initial_state.c" + lbl, fmt::format("{:.3g}", c[row]),
           fmt::format("tether constraint c = ½(‖q_n − q_p‖² − ℓ²) [m²] must be ≈ 0: |c|/ℓ² = "
-                      "{:.3g} > {:.3g} (ℓ = {:g} m; model.md §5.6)", std::abs(c_rel), tol, len));
+                      "{:.3g} > {:.3g} (ℓ = {:g} m; model.md §5.6)",
+                      std::abs(c_rel), tol, len));
     if (!(std::abs(dc_rel) <= tol))
       throw InputError(
           "initial_state.dc" + lbl, fmt::format("{:.3g}", c[row + 1]),
           fmt::format("tether constraint rate ċ [m²/s] must be ≈ 0 (relative velocity along the "
                       "tether): |ċ|/(ℓ v_ref) = {:.3g} > {:.3g} (ℓ = {:g} m, v_ref = {:g} m/s; "
-                      "model.md §5.6)", std::abs(dc_rel), tol, len, v_ref));
+                      "model.md §5.6)",
+                      std::abs(dc_rel), tol, len, v_ref));
     row += 2;
   }
   for (int k : arch.kites()) {
@@ -145,7 +149,8 @@ void check_invariants(const model::SystemModel& model, std::span<const double> p
           fmt::format("initial_state.RtR_minus_I{}[{},{}]", arch.label(k), wi % 3, wi / 3),
           fmt::format("{:.3g}", c[row + wi]),
           fmt::format("rotation matrix r{} must be orthonormal: max |RᵀR − I| = {:.3g} > {:.3g} "
-                      "(model.md §5.6)", arch.label(k), worst, tol));
+                      "(model.md §5.6)",
+                      arch.label(k), worst, tol));
     row += 9;
   }
 }
@@ -197,7 +202,10 @@ struct Problem {
 
   Problem(const model::SystemModel& m, const model::ModelFunctions& fn, const Controls& c,
           std::span<const double> pt)
-      : model(m), fns(fn), controls(c), point(pt.begin(), pt.end()),
+      : model(m),
+        fns(fn),
+        controls(c),
+        point(pt.begin(), pt.end()),
         ws(fn.residual.make_workspace()) {
     const auto& L = m.layout();
     nx = L.x.size();
@@ -224,7 +232,10 @@ struct Problem {
     jac.resize(pat.nnz());
   }
 
-  std::span<double> u() { return {point.data() + model.layout().off_u(), static_cast<std::size_t>(model.layout().u.size())}; }
+  std::span<double> u() {
+    return {point.data() + model.layout().off_u(),
+            static_cast<std::size_t>(model.layout().u.size())};
+  }
 
   /// Writes y, y' and u(t) into the point.
   void load(double t, const double* y, const double* yp) {
@@ -275,8 +286,7 @@ struct Problem {
     }
   }
 
-  static void error_handler(int, const char* module, const char* function, char* msg,
-                            void* data) {
+  static void error_handler(int, const char* module, const char* function, char* msg, void* data) {
     static_cast<Problem*>(data)->last_message =
         fmt::format("{}/{}: {}", module ? module : "", function ? function : "", msg ? msg : "");
   }
@@ -366,11 +376,13 @@ Trajectory simulate(const model::SystemModel& model, const model::ModelFunctions
   traj.p = Eigen::Map<const Eigen::VectorXd>(P.point.data() + L.off_p(), L.p.size());
   // Output grid t_start + k·Δt, and t_end.
   std::vector<double> t_out;
-  const auto n_steps = static_cast<long>(std::floor((options.t_end - options.t_start) /
-                                                    options.output_step * (1 + 1e-12)));
+  const auto n_steps = static_cast<long>(
+      std::floor((options.t_end - options.t_start) / options.output_step * (1 + 1e-12)));
   for (long k = 0; k <= n_steps; ++k) t_out.push_back(options.t_start + k * options.output_step);
-  if (options.t_end - t_out.back() > 1e-9 * options.output_step) t_out.push_back(options.t_end);
-  else t_out.back() = options.t_end;
+  if (options.t_end - t_out.back() > 1e-9 * options.output_step)
+    t_out.push_back(options.t_end);
+  else
+    t_out.back() = options.t_end;
   const int ns = static_cast<int>(t_out.size());
   const int n_out = static_cast<int>(model.output_names().size());
   traj.times.reserve(ns);
@@ -401,9 +413,8 @@ Trajectory simulate(const model::SystemModel& model, const model::ModelFunctions
   };
   auto fail = [&](const char* call, int flag, double t) -> SolverError {
     if (P.error) std::rethrow_exception(P.error);
-    return SolverError(flag_name(flag),
-                       fmt::format("{} failed at t = {:.6g} s with {}: {}", call, t,
-                                   flag_name(flag), P.last_message));
+    return SolverError(flag_name(flag), fmt::format("{} failed at t = {:.6g} s with {}: {}", call,
+                                                    t, flag_name(flag), P.last_message));
   };
 
   std::vector<double> sample_out(n_out), sample_inv(model.num_invariants());
@@ -462,8 +473,8 @@ Trajectory simulate(const model::SystemModel& model, const model::ModelFunctions
       if (left <= 0)
         throw SolverError("IDA_TOO_MUCH_WORK",
                           fmt::format("IDASolve stopped at t = {:.6g} s: simulation.max_steps = "
-                                      "{} steps taken before t_end = {:g} s", t,
-                                      options.max_steps, options.t_end));
+                                      "{} steps taken before t_end = {:g} s",
+                                      t, options.max_steps, options.t_end));
       check(IDASetMaxNumSteps(ida.mem, left), "IDASetMaxNumSteps");
       double t_ret = t;
       const int flag = IDASolve(ida.mem, target, &t_ret, ida.y, ida.yp, IDA_NORMAL);
@@ -473,7 +484,8 @@ Trajectory simulate(const model::SystemModel& model, const model::ModelFunctions
           throw SolverError("IDA_TOO_MUCH_WORK",
                             fmt::format("IDASolve failed at t = {:.6g} s with IDA_TOO_MUCH_WORK: "
                                         "simulation.max_steps = {} steps taken before t_end = "
-                                        "{:g} s", t_ret, options.max_steps, options.t_end));
+                                        "{:g} s",
+                                        t_ret, options.max_steps, options.t_end));
         throw fail("IDASolve", flag, t_ret);
       }
       t = t_ret;

@@ -90,7 +90,10 @@ TEST_F(CliSimulate, ExampleScenariosWriteCsvAndJson) {
     // Invariants stay small over the run (model.md §5.6).
     EXPECT_LT(j["summary"]["invariants_max"]["RtR_minus_I"].get<double>(), 1e-4);
     int n = 0;
-    for (const auto& e : fs::directory_iterator(out)) { (void)e; ++n; }
+    for (const auto& e : fs::directory_iterator(out)) {
+      (void)e;
+      ++n;
+    }
     EXPECT_EQ(n, 2) << "only the two result files, no staging folder";
   }
 }
@@ -149,7 +152,8 @@ TEST_F(CliSimulate, MalformedScenariosFailWithExitTwoAndWriteNothing) {
        "initial.elevation_deg = 95: must be in (-90, 90)"},
       {"t_end", "[simulation]\nt_end = -1\n", "simulation.t_end = -1: must be >"},
       {"rtol", "[simulation]\nrtol = 0\n", "simulation.rtol = 0: must be in (0, 1)"},
-      {"controls_kind", "[controls]\nkind = \"ramp\"\n", "controls.kind = \"ramp\": must be one of"},
+      {"controls_kind", "[controls]\nkind = \"ramp\"\n",
+       "controls.kind = \"ramp\": must be one of"},
       {"controls_length", "[controls]\nkind = \"table\"\ntimes = [0, 1]\nddl_t = [0]\n",
        "controls.ddl_t = 1 entries: must have 2 entries"},
       {"controls_order", "[controls]\nkind = \"table\"\ntimes = [0, 2, 1]\n",

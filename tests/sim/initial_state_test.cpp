@@ -1,9 +1,9 @@
 // The compact initial state → a consistent DAE point (model.md §5.6) with the requested geometry.
+#include "awefarm/sim/initial_state.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "awefarm/sim/initial_state.hpp"
 
 namespace awefarm::sim {
 namespace {

@@ -32,10 +32,10 @@ std::string message_of(Fn fn) {
   return "no exception";
 }
 
-#define EXPECT_MESSAGE(E, stmt, text)                                        \
-  do {                                                                       \
-    const std::string msg_ = message_of<E>([&] { stmt; });                   \
-    EXPECT_NE(msg_.find(text), std::string::npos) << "message: " << msg_;    \
+#define EXPECT_MESSAGE(E, stmt, text)                                     \
+  do {                                                                    \
+    const std::string msg_ = message_of<E>([&] { stmt; });                \
+    EXPECT_NE(msg_.find(text), std::string::npos) << "message: " << msg_; \
   } while (0)
 
 class SimulatorErrors : public ::testing::Test {
@@ -78,7 +78,8 @@ TEST_F(SimulatorErrors, InconsistentInitialStateNamesTheInvariantAndItsSize) {
   pt_ = p;
   for (int i = 3; i < 6; ++i) x(o.r[3], i) *= 1.01;  // column e2 of R31 1 % too long
   EXPECT_MESSAGE(InputError, simulate(m_, f_, pt_, {}, opt_), "initial_state.RtR_minus_I31[1,1]");
-  EXPECT_MESSAGE(InputError, simulate(m_, f_, pt_, {}, opt_), "must be orthonormal: max |RᵀR − I| = 0.0201");
+  EXPECT_MESSAGE(InputError, simulate(m_, f_, pt_, {}, opt_),
+                 "must be orthonormal: max |RᵀR − I| = 0.0201");
   // A looser tolerance accepts the same state.
   opt_.invariant_tol = 0.05;
   EXPECT_NO_THROW(simulate(m_, f_, pt_, {}, opt_));
@@ -134,14 +135,13 @@ TEST_F(SimulatorErrors, BadOptionsAndControls) {
   EXPECT_MESSAGE(InputError,
                  simulate(m_, f_, pt_, Controls::piecewise_constant({0.0, 0.0}, {u, u}), opt_),
                  "controls.times[1] = 0: must be > controls.times[0]");
-  EXPECT_MESSAGE(InputError,
-                 simulate(m_, f_, pt_, Controls::piecewise_constant({0.1}, {u}), opt_),
+  EXPECT_MESSAGE(InputError, simulate(m_, f_, pt_, Controls::piecewise_constant({0.1}, {u}), opt_),
                  "controls.times[0] = 0.1: must be <= the start time 0");
-  EXPECT_MESSAGE(InputError, simulate(m_, f_, pt_, Controls::piecewise_constant({0.0}, {u, u}), opt_),
+  EXPECT_MESSAGE(InputError,
+                 simulate(m_, f_, pt_, Controls::piecewise_constant({0.0}, {u, u}), opt_),
                  "controls.times = 1 entries");
   EXPECT_MESSAGE(InputError,
-                 simulate(m_, f_, pt_,
-                          Controls::function([](double t, std::span<double> v) {
+                 simulate(m_, f_, pt_, Controls::function([](double t, std::span<double> v) {
                             std::fill(v.begin(), v.end(), t > 0.05 ? NAN : 0.0);
                           }),
                           opt_),

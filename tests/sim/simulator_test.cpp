@@ -2,6 +2,8 @@
 // period, energy and invariant conservation of a force-free M-AWES, the RK4 reference of
 // tests/model/dynamics_test.cpp on full model points, and exact reel-out kinematics under
 // piecewise-constant controls.
+#include "awefarm/sim/simulator.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 
 #include "awefarm/model/model_functions.hpp"
 #include "awefarm/sim/initial_state.hpp"
-#include "awefarm/sim/simulator.hpp"
 #include "model/test_points.hpp"
 
 namespace awefarm::sim {
@@ -81,7 +82,8 @@ TEST_P(IdasPendulum, SmallAnglePeriodMatchesTheCompoundPendulum) {
   std::vector<double> crossings;
   for (int i = 1; i < tr.size(); ++i) {
     const double a = tr.x(i - 1, o.q[1]), c = tr.x(i, o.q[1]);
-    if ((a > 0) != (c > 0)) crossings.push_back(tr.times[i] - (tr.times[i] - tr.times[i - 1]) * c / (c - a));
+    if ((a > 0) != (c > 0))
+      crossings.push_back(tr.times[i] - (tr.times[i] - tr.times[i - 1]) * c / (c - a));
   }
   ASSERT_GE(crossings.size(), 5u);
   const double measured = crossings[4] - crossings[0];  // two full periods
@@ -90,8 +92,8 @@ TEST_P(IdasPendulum, SmallAnglePeriodMatchesTheCompoundPendulum) {
   std::printf("[measured] %s: period %.6f s, formula %.6f s, ratio - 1 = %.3g; %s\n",
               std::string(to_string(energy)).c_str(), measured / 2, period,
               measured / (2 * period) - 1, tr.stats.brief_report().c_str());
-  EXPECT_NEAR(measured / (2 * period * (1 + th0 * th0 / 16)), 1.0, 1e-5) << "measured " << measured / 2 << " s, formula "
-                                                  << period << " s";
+  EXPECT_NEAR(measured / (2 * period * (1 + th0 * th0 / 16)), 1.0, 1e-5)
+      << "measured " << measured / 2 << " s, formula " << period << " s";
   // The tether mass matters: the bare point-mass period is further away than the tolerance.
   EXPECT_GT(std::abs(2 * std::numbers::pi * std::sqrt(L / g) / period - 1), 5e-3);
   // The tether stays taut (λ > 0) and its length is kept.
@@ -146,9 +148,11 @@ TEST(IdasDualKite, ConservesEnergyAndConstraintsOver20Seconds) {
         for (int k = 6; k < m.num_invariants(); ++k)
           d.r = std::max(d.r, std::abs(tr.invariants(i, k)));
       }
-      std::printf("[measured] %s rtol %g: dE/E %.3g, |c|/l^2 %.3g, |dc|/l %.3g m/s, |RtR-I| %.3g; "
-                  "%s\n", std::string(to_string(energy)).c_str(), opt.rtol, d.de, d.c, d.dc, d.r,
-                  tr.stats.brief_report().c_str());
+      std::printf(
+          "[measured] %s rtol %g: dE/E %.3g, |c|/l^2 %.3g, |dc|/l %.3g m/s, |RtR-I| %.3g; "
+          "%s\n",
+          std::string(to_string(energy)).c_str(), opt.rtol, d.de, d.c, d.dc, d.r,
+          tr.stats.brief_report().c_str());
     }
     // Measured at rtol = atol = 1e-11 (docs/simulation.md): ΔE/E ≈ 4e-9, |c|/ℓ² ≈ 4e-10,
     // |ċ|/ℓ ≈ 2e-8 m/s, |RᵀR − I| ≈ 1e-9; the bounds leave a factor of ~10.
@@ -179,8 +183,8 @@ struct Rk4Case {
 TEST(IdasVersusRk4, FullModelAgreesOverAShortHorizon) {
   // Aerodynamics, tether drag, gravity, fictitious forces (γ random) and reeling all on: IDAS at
   // tight tolerances and RK4 at dt = 1 ms (error ~1e-10 relative) solve the same ODE.
-  for (const auto& c : {Rk4Case{"S-AWES", Architecture::single(), 3},
-                        Rk4Case{"M-AWES", Architecture::dual(), 7}}) {
+  for (const auto& c :
+       {Rk4Case{"S-AWES", Architecture::single(), 3}, Rk4Case{"M-AWES", Architecture::dual(), 7}}) {
     SystemModel m(c.arch, SystemParams{});
     const auto f = ModelFunctions::record(m);
     auto pt = model::testing::random_point(m, c.seed, true, &f);
@@ -192,7 +196,8 @@ TEST(IdasVersusRk4, FullModelAgreesOverAShortHorizon) {
     opt.atol = 1e-10;
     const auto tr = simulate(m, f, pt, {}, opt);
     auto ws = f.residual.make_workspace();
-    for (int s = 0; s < static_cast<int>(std::lround(horizon / dt)); ++s) rk4_step(m, f, pt, dt, ws);
+    for (int s = 0; s < static_cast<int>(std::lround(horizon / dt)); ++s)
+      rk4_step(m, f, pt, dt, ws);
     const auto& L = m.layout();
     const auto scales = L.x.scales();
     double worst = 0;

@@ -5,10 +5,9 @@
 /// a consistent initial point and a control history; a trajectory → trajectory.csv / .json.
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "awefarm/model/model_functions.hpp"
 #include "awefarm/model/system_model.hpp"
@@ -21,8 +20,8 @@ namespace awefarm::io {
 /// on `times` (one entry per time in every non-empty vector).
 struct ScenarioControls {
   bool tabulated = false;
-  std::vector<double> times;  ///< switching times [s] (tabulated only)
-  std::vector<double> ddl_t;  ///< reel acceleration [m/s²]
+  std::vector<double> times;                         ///< switching times [s] (tabulated only)
+  std::vector<double> ddl_t;                         ///< reel acceleration [m/s²]
   std::vector<double> ddelta_a, ddelta_e, ddelta_r;  ///< deflection rates [rad/s]
 };
 

@@ -36,9 +36,9 @@ struct InitialState {
   double loop_rate = 1.0;  ///< angular rate of the kites about node 1, about +q1 [rad/s]
   double phase = 0.0;      ///< angle of the first kite on its circle [rad] (others evenly spaced)
   // ---- parameters θ ----
-  double diam_t = 0.004;  ///< main-tether diameter [m]
-  double diam_s = 0.002;  ///< secondary-tether diameter [m]
-  double induction = 0.0; ///< average induction factor a [-] (paper Sec. III-B)
+  double diam_t = 0.004;   ///< main-tether diameter [m]
+  double diam_s = 0.002;   ///< secondary-tether diameter [m]
+  double induction = 0.0;  ///< average induction factor a [-] (paper Sec. III-B)
 
   /// @throws InputError ("initial.<field>") for non-physical values.
   void validate() const;
@@ -49,8 +49,7 @@ struct InitialState {
 /// fictitious forces), and (ẋ, z) solved with model::solve_derivatives.
 /// @throws InputError for invalid `s` or a u0 of the wrong size;
 /// @throws SolverError if the DAE cannot be solved for (ẋ, z) at this point.
-std::vector<double> initial_point(const model::SystemModel& model,
-                                  const model::ModelFunctions& fns, const InitialState& s,
-                                  std::span<const double> u0 = {});
+std::vector<double> initial_point(const model::SystemModel& model, const model::ModelFunctions& fns,
+                                  const InitialState& s, std::span<const double> u0 = {});
 
 }  // namespace awefarm::sim

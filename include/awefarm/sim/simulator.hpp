@@ -10,12 +10,11 @@
 /// recorded residual's exact sparse Jacobian (ModelFunctions::residual), never from finite
 /// differences.
 
+#include <Eigen/Core>
 #include <functional>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "awefarm/model/model_functions.hpp"
 #include "awefarm/model/system_model.hpp"
@@ -73,8 +72,8 @@ struct SimulationOptions {
   /// IDAS absolute tolerance, per component atol · s_i with s_i the variable's default scale
   /// (VarBlock::scale, e.g. 400 m for positions at l_t ≈ 400 m) [-].
   double atol = 1e-6;
-  long max_steps = 200000;   ///< total IDAS steps over the whole horizon
-  double max_step = 0.0;     ///< largest step [s] (0: no limit)
+  long max_steps = 200000;  ///< total IDAS steps over the whole horizon
+  double max_step = 0.0;    ///< largest step [s] (0: no limit)
   InitialConditions initial_conditions = InitialConditions::correct;
   /// Admissible invariants of the initial state (model.md §5.6): per segment
   /// |c_j|/ℓ_j² ≤ tol and |ċ_j|/(ℓ_j v_ref) ≤ tol (v_ref = ScalingHints::airspeed), per kite
@@ -87,18 +86,18 @@ struct SimulationOptions {
 
 /// Counters of one simulation (IDAS statistics summed over all restarts) and its wall time.
 struct SimulationStats {
-  long steps = 0, residual_evals = 0, jacobian_evals = 0, nonlinear_iters = 0,
-       nonlinear_fails = 0, error_test_fails = 0;
-  int restarts = 0;            ///< re-initialisations at control switches
-  double wall_time = 0;        ///< [s]
-  double last_step = 0;        ///< last step size [s]
-  int last_order = 0;          ///< last BDF order
+  long steps = 0, residual_evals = 0, jacobian_evals = 0, nonlinear_iters = 0, nonlinear_fails = 0,
+       error_test_fails = 0;
+  int restarts = 0;      ///< re-initialisations at control switches
+  double wall_time = 0;  ///< [s]
+  double last_step = 0;  ///< last step size [s]
+  int last_order = 0;    ///< last BDF order
   std::string brief_report() const;
 };
 
 /// Samples of a simulation: row i of every matrix belongs to times[i].
 struct Trajectory {
-  std::vector<double> times;  ///< [s]
+  std::vector<double> times;      ///< [s]
   Eigen::MatrixXd x, xdot, u, z;  ///< states, their derivatives, controls, algebraic variables
   Eigen::MatrixXd outputs;        ///< SystemModel::outputs() (tensions, airspeeds, ..., power)
   Eigen::MatrixXd invariants;     ///< SystemModel::invariants() (c_j, ċ_j, RᵀR − I)
