@@ -104,7 +104,8 @@ TEST_P(IdasPendulum, SmallAnglePeriodMatchesTheCompoundPendulum) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Profiles, IdasPendulum,
-                         ::testing::Values(TetherEnergy::head, TetherEnergy::p22));
+                         ::testing::Values(TetherEnergy::head, TetherEnergy::p22),
+                         [](const auto& info) { return std::string(to_string(info.param)); });
 
 TEST(IdasDualKite, ConservesEnergyAndConstraintsOver20Seconds) {
   // M-AWES with aerodynamics, drag and gravity off and a fixed tether length is conservative
