@@ -20,6 +20,7 @@ struct Command {
 Command* add_run_command(CLI::App& app, const GlobalOptions& global);
 Command* add_farm_command(CLI::App& app, const GlobalOptions& global);
 Command* add_simulate_command(CLI::App& app, const GlobalOptions& global);
+Command* add_solve_command(CLI::App& app, const GlobalOptions& global);
 
 /// Runs the parsed sub-command; returns the exit code.
 int dispatch(CLI::App& app, const GlobalOptions& global);

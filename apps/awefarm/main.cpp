@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   auto run = awefarm::cli::add_run_command(app, global);
   auto farm = awefarm::cli::add_farm_command(app, global);
   awefarm::cli::add_simulate_command(app, global);
+  awefarm::cli::add_solve_command(app, global);
   (void)run;
   (void)farm;
   try {

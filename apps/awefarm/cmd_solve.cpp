@@ -1,0 +1,134 @@
+// `awefarm solve scenario.toml --out DIR`: one power-optimal periodic orbit (Radau collocation +
+// IPOPT through the homotopy of docs/solver.md); writes solution.json, trajectory.csv and the
+// figures orbit.* and timeseries.* (docs/solve.md).
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <memory>
+#include <optional>
+
+#include "awefarm/io/orbit_io.hpp"
+#include "awefarm/io/orbit_scenario.hpp"
+#include "awefarm/io/output_dir.hpp"
+#include "awefarm/study/orbit.hpp"
+#include "commands.hpp"
+
+namespace awefarm::cli {
+namespace {
+
+struct SolveOptions {
+  std::string scenario;
+  std::string out = "awefarm-out/solve";
+  std::optional<int> max_iter, intervals;
+};
+
+/// Progress on stderr: the first and every 10th IPOPT iteration of each stage, and the last
+/// one seen when the stage changes.
+class ProgressPrinter {
+ public:
+  void operator()(const std::string& stage, const solver::IterationInfo& it) {
+    if (stage != stage_) {
+      flush();
+      stage_ = stage;
+      fmt::print(stderr, "[solve] stage '{}'\n", stage);
+    }
+    last_ = it;
+    printed_ = false;
+    if (it.iter % 10 == 0) print();
+  }
+  void flush() {
+    if (!stage_.empty() && !printed_) print();
+  }
+
+ private:
+  void print() {
+    fmt::print(stderr, "[solve]   {:<11} iter {:>5}  objective {:>13.6e}  inf_pr {:>9.2e}  inf_du {:>9.2e}{}\n",
+               stage_, last_.iter, last_.objective, last_.inf_pr, last_.inf_du,
+               last_.restoration ? "  (restoration)" : "");
+    printed_ = true;
+  }
+  std::string stage_;
+  solver::IterationInfo last_;
+  bool printed_ = true;
+};
+
+int run_solve(const SolveOptions& o, const GlobalOptions& g) {
+  // Everything is checked before the solve starts: the scenario, the overrides, --out.
+  auto problem = io::load_orbit_scenario(o.scenario);
+  if (o.max_iter) problem.max_iter = *o.max_iter;
+  if (o.intervals) problem.ocp.n_intervals = *o.intervals;
+  if (o.max_iter) require(*o.max_iter >= 1, "--max-iter", *o.max_iter, "must be >= 1");
+  if (o.intervals)
+    require(*o.intervals >= 4 && *o.intervals <= 2000, "--intervals", *o.intervals,
+            "must be in [4, 2000]");
+  io::validate_orbit_problem(problem);
+  io::OutputDir out(o.out);
+
+  if (!g.quiet)
+    fmt::print(stderr,
+               "[solve] '{}': {} with {} intervals (Radau degree {}), objective {}; building the "
+               "model and the transcription\n",
+               problem.name, problem.architecture == "dual" ? "M-AWES" : "S-AWES",
+               problem.ocp.n_intervals, problem.ocp.degree, ocp::to_string(problem.ocp.objective));
+  ProgressPrinter printer;
+  study::OrbitProgress progress;
+  if (!g.quiet) progress = [&printer](const std::string& st, const solver::IterationInfo& it) { printer(st, it); };
+  const auto sol = study::solve_orbit(problem, progress);
+  if (!g.quiet) {
+    printer.flush();
+    for (const auto& st : sol.homotopy.stages)
+      fmt::print(stderr, "[solve] stage '{}': {} after {} iterations, {:.2f} s{}\n", st.name,
+                 st.status_name, st.iterations, st.wall_time,
+                 st.succeeded ? "" : fmt::format(" (worst constraint {}, violation {:.3g})",
+                                                 st.worst_constraint, st.worst_violation));
+  }
+
+  io::write_text(out.stage("solution.json"), io::to_json(sol, problem).dump(1) + "\n");
+  if (sol.succeeded) {
+    io::write_text(out.stage("trajectory.csv"), io::trajectory_csv(sol));
+    if (!g.quiet) fmt::print(stderr, "[solve] drawing the figures\n");
+    for (const auto& f : io::orbit_figure(sol, problem).save(out.staging() / "orbit")) out.add(f);
+    for (const auto& f : io::timeseries_figure(sol).save(out.staging() / "timeseries")) out.add(f);
+  }
+  const auto files = out.commit();
+  fmt::print("awefarm solve\n{}", io::orbit_summary(sol, problem));
+  fmt::print("  files                   ");
+  for (const auto& f : files) fmt::print(" {}", f.string());
+  fmt::print("\n");
+  if (sol.succeeded) return 0;
+
+  const solver::StageReport* failed = nullptr;
+  for (const auto& st : sol.homotopy.stages)
+    if (!st.succeeded) {
+      failed = &st;
+      break;
+    }
+  if (failed)
+    fmt::print(stderr,
+               "awefarm: solve failed in stage '{}': IPOPT status {}; worst constraint {} "
+               "(violation {:.3g}); solution.json is a failure report (\"succeeded\": false)\n",
+               failed->name, failed->status_name,
+               failed->worst_constraint.empty() ? "(none)" : failed->worst_constraint,
+               failed->worst_violation);
+  else
+    fmt::print(stderr, "awefarm: solve failed (no stage report)\n");
+  return 3;
+}
+
+}  // namespace
+
+Command* add_solve_command(CLI::App& app, const GlobalOptions& global) {
+  auto* sub = app.add_subcommand(
+      "solve", "power-optimal periodic orbit of one system (Radau collocation + IPOPT)");
+  auto opts = std::make_shared<SolveOptions>();
+  sub->add_option("scenario", opts->scenario, "orbit scenario (TOML, docs/solve.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("-o,--out", opts->out,
+                  "output folder (solution.json, trajectory.csv, orbit.*, timeseries.*)");
+  sub->add_option("--max-iter", opts->max_iter, "IPOPT iterations per homotopy stage");
+  sub->add_option("--intervals", opts->intervals, "collocation intervals N");
+  return register_command(sub, [opts, &global] { return run_solve(*opts, global); });
+}
+
+}  // namespace awefarm::cli

@@ -1,0 +1,38 @@
+#pragma once
+/// @file orbit_io.hpp
+/// Results of `awefarm solve`: solution.json (schema "awefarm.solution/1"), trajectory.csv,
+/// the console summary and the figures orbit.* and timeseries.* (docs/solve.md).
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "awefarm/io/figure.hpp"
+#include "awefarm/study/orbit.hpp"
+
+namespace awefarm::io {
+
+/// The solution document: problem inputs (scenario key layout), summary with units, one report
+/// per homotopy stage, build/solve times, the independent constraint checks and the full grid
+/// (time, phase, every x/z/u component and output by name with its unit, θ by name). For a
+/// failed solve `succeeded` is false and `note` says that the values are the last iterate of
+/// the failed stage, not an optimum.
+nlohmann::json to_json(const study::OrbitSolution& solution, const study::OrbitProblem& problem);
+
+/// One row per grid point; header "name [unit]": time, phase, x, z, u, outputs.
+std::string trajectory_csv(const study::OrbitSolution& solution);
+
+/// Console summary: status, average power, period, tether-length range, max tether force,
+/// iterations and wall time per stage, build time.
+std::string orbit_summary(const study::OrbitSolution& solution, const study::OrbitProblem& problem);
+
+/// Side view x–z and front view y–z of every node's path (reel-out and reel-in in different
+/// colours) with the tether at t = 0; with the flight cylinder, also the ellipse-frame view ŷ–ẑ
+/// with the ellipse boundary of paper eqs. (8)–(12) (solution's R and θe, margin option).
+/// The solution must have a grid (AWEFARM_DEMAND).
+Figure orbit_figure(const study::OrbitSolution& solution, const study::OrbitProblem& problem);
+
+/// Power, tether force(s), l_t and l̇_t over one period, the reel-out phase shaded.
+/// The solution must have a grid (AWEFARM_DEMAND).
+Figure timeseries_figure(const study::OrbitSolution& solution);
+
+}  // namespace awefarm::io

@@ -1,0 +1,39 @@
+#pragma once
+/// @file orbit_scenario.hpp
+/// Scenario files of `awefarm solve`: a TOML description of one periodic-orbit optimisation,
+/// read into a study::OrbitProblem. Every key is optional (library defaults); unknown keys,
+/// wrong types and invalid values throw InputError "field = value: rule" before anything is
+/// solved. Keys, units and defaults: docs/solve.md.
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "awefarm/study/orbit.hpp"
+
+namespace awefarm::io {
+
+/// Parses scenario text into a validated problem.
+/// @param toml_text scenario contents
+/// @param source    name used in messages (file name)
+/// @param base_dir  folder against which a relative `aircraft.data` path is resolved
+/// @throws InputError for syntax errors, unknown keys, wrong types or invalid values.
+study::OrbitProblem parse_orbit_scenario(const std::string& toml_text,
+                                         const std::string& source = "scenario",
+                                         const std::filesystem::path& base_dir = {});
+
+/// Reads and parses a scenario file (relative data paths resolve against its folder).
+/// @throws InputError if it cannot be read or is invalid.
+study::OrbitProblem load_orbit_scenario(const std::filesystem::path& path);
+
+/// Cross-field checks of a problem beyond OrbitProblem::validate() (the guess inside the
+/// bounds, fixed values inside their bounds). Called by parse_orbit_scenario; call it again
+/// after changing the problem (e.g. CLI overrides).
+/// @throws InputError naming the scenario key.
+void validate_orbit_problem(const study::OrbitProblem& problem);
+
+/// The problem in the scenario's own key layout (angles in degrees, as in the file), for
+/// echoing it in solution.json.
+nlohmann::json problem_to_json(const study::OrbitProblem& problem);
+
+}  // namespace awefarm::io

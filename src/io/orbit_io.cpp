@@ -1,0 +1,435 @@
+#include "awefarm/io/orbit_io.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+
+#include "awefarm/core/error.hpp"
+#include "awefarm/io/orbit_scenario.hpp"
+#include "awefarm/io/simulate_scenario.hpp"  // output_unit
+
+namespace awefarm::io {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+using nlohmann::json;
+
+/// A finite number, or null (JSON has no inf/nan).
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+bool starts_with(const std::string& s, const std::string& p) { return s.rfind(p, 0) == 0; }
+
+int find_index(const std::vector<std::string>& names, const std::string& n) {
+  const auto it = std::find(names.begin(), names.end(), n);
+  return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+}
+
+/// Node labels ("10", "21", "31") in the order of the position blocks q<label> of x.
+std::vector<std::string> node_labels(const study::OrbitSolution& s) {
+  std::vector<std::string> out;
+  for (const auto& n : s.x_names)
+    if (n.size() > 4 && n[0] == 'q' && n.substr(n.size() - 3) == "[0]")
+      out.push_back(n.substr(1, n.size() - 4));
+  return out;
+}
+
+/// Column of x component `name` over the grid.
+std::vector<double> x_column(const study::OrbitSolution& s, const std::string& name) {
+  const int i = find_index(s.x_names, name);
+  AWEFARM_DEMAND(i >= 0);
+  std::vector<double> v;
+  for (const auto& row : s.x) v.push_back(row[i]);
+  return v;
+}
+std::vector<double> output_column(const study::OrbitSolution& s, const std::string& name) {
+  const int i = find_index(s.output_names, name);
+  AWEFARM_DEMAND(i >= 0);
+  std::vector<double> v;
+  for (const auto& row : s.outputs) v.push_back(row[i]);
+  return v;
+}
+
+json named_columns(const std::vector<std::string>& names, const std::vector<std::string>& units,
+                   const std::vector<std::vector<double>>& rows) {
+  json out = json::object();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    json values = json::array();
+    for (const auto& r : rows) values.push_back(num(r[i]));
+    out[names[i]] = {{"unit", units[i]}, {"values", values}};
+  }
+  return out;
+}
+
+const solver::StageReport* failed_stage(const study::OrbitSolution& s) {
+  for (const auto& st : s.homotopy.stages)
+    if (!st.succeeded) return &st;
+  return nullptr;
+}
+
+double range_pad(double lo, double hi, double frac) {
+  const double d = hi - lo;
+  return d > 0 ? frac * d : std::max(1.0, std::abs(hi) * frac);
+}
+
+/// Min and max of several series.
+std::pair<double, double> extent(std::initializer_list<const std::vector<double>*> series) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto* s : series)
+    for (double v : *s) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  return {lo, hi};
+}
+
+/// The path of one node as phase-coloured polylines, closed over the period: the last grid
+/// point is the periodic node x_N = x_0, so the path starts there.
+void phase_paths(Panel& p, const study::OrbitSolution& s, const std::vector<double>& a,
+                 const std::vector<double>& b, bool legend) {
+  const std::size_t n = a.size();
+  std::vector<double> xa{a[n - 1]}, xb{b[n - 1]};
+  int phase = s.phase[0];
+  bool first_ro = true, first_ri = true;
+  auto flush = [&] {
+    const bool ro = phase == 0;
+    std::string lg;
+    if (legend && ro && first_ro) lg = "reel-out", first_ro = false;
+    if (legend && !ro && first_ri) lg = "reel-in", first_ri = false;
+    p.line(xa, xb, ro ? colors::kBlue : colors::kOrange, 1.6, LineStyle::kSolid, lg);
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (s.phase[i] != phase) {
+      flush();
+      xa = {xa.back()};
+      xb = {xb.back()};
+      phase = s.phase[i];
+    }
+    xa.push_back(a[i]);
+    xb.push_back(b[i]);
+  }
+  flush();
+}
+
+}  // namespace
+
+json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem) {
+  const bool cylinder = problem.system.options.flight_cylinder;
+  const bool dual = problem.architecture == "dual";
+  json doc{{"schema", "awefarm.solution/1"},
+           {"source", "awefarm solve: power-optimal periodic orbit (paper Sec. III-IV)"},
+           {"name", s.name},
+           {"succeeded", s.succeeded}};
+  const bool has_grid = !s.time.empty();
+  if (!s.succeeded) {
+    const auto* f = failed_stage(s);
+    doc["note"] = fmt::format(
+        "The solve FAILED{}. This file is a failure report: the summary and the grid below are the "
+        "last iterate of the failed stage{}, not an optimal orbit; no figures were written.",
+        f ? fmt::format(" in homotopy stage '{}' with IPOPT status {}", f->name, f->status_name)
+          : "",
+        has_grid ? "" : " (none was available)");
+    if (f)
+      doc["failure"] = {{"stage", f->name},
+                        {"ipopt_status", f->status_name},
+                        {"worst_constraint", f->worst_constraint},
+                        {"worst_violation", num(f->worst_violation)}};
+  }
+  doc["problem"] = problem_to_json(problem);
+
+  if (has_grid) {
+    json sum{{"average_power_W", num(s.average_power)},
+             {"period_s", num(s.period)},
+             {"t_ro_s", num(s.t_ro)},
+             {"t_ri_s", num(s.t_ri)},
+             {"induction_factor", num(s.induction)},
+             {"diam_t_m", num(s.diam_t)},
+             {"power_per_wing_area_W_per_m2", num(s.power_per_wing_area)},
+             {"l_t_min_m", num(s.l_t_min)},
+             {"l_t_max_m", num(s.l_t_max)},
+             {"max_tension_N", num(s.max_tension)},
+             {"max_airspeed_m_per_s", num(s.max_airspeed)},
+             {"wing_area_m2", num(s.wing_area)},
+             {"kite_mass_kg", num(s.kite_mass)}};
+    // Without the flight cylinder R and θe are not design variables (held at their guesses):
+    // reported as null, and so is the power density πR² refers to.
+    sum["power_density_W_per_m2"] = cylinder ? num(s.power_density) : json(nullptr);
+    sum["radius_m"] = cylinder ? num(s.radius) : json(nullptr);
+    sum["elevation_deg"] = cylinder ? num(s.elevation / kDeg) : json(nullptr);
+    sum["phi0_deg"] = dual && problem.system.options.no_overlap ? num(s.phi0 / kDeg) : json(nullptr);
+    sum["l_s_m"] = dual ? num(s.l_s) : json(nullptr);
+    sum["diam_s_m"] = dual ? num(s.diam_s) : json(nullptr);
+    doc["summary"] = sum;
+  } else {
+    doc["summary"] = nullptr;
+  }
+
+  json stages = json::array();
+  for (const auto& st : s.homotopy.stages)
+    stages.push_back({{"name", st.name},
+                      {"succeeded", st.succeeded},
+                      {"ipopt_status", st.status_name},
+                      {"iterations", st.iterations},
+                      {"wall_time_s", st.wall_time},
+                      {"callback_time_s", st.callback_time},
+                      {"objective", num(st.objective)},
+                      {"primal_infeasibility", num(st.primal_infeasibility)},
+                      {"dual_infeasibility", num(st.dual_infeasibility)},
+                      {"worst_constraint", st.worst_constraint},
+                      {"worst_violation", num(st.worst_violation)}});
+  doc["stages"] = stages;
+  doc["total_iterations"] = s.homotopy.total_iterations();
+  doc["build_time_s"] = s.build_time;
+  doc["solve_time_s"] = s.solve_time;
+  if (has_grid) {
+    doc["checks"] = {{"max_dae_residual", num(s.max_dae_residual)},
+                     {"max_path_violation", num(s.max_path_violation)},
+                     {"worst_path_constraint", s.worst_path_constraint},
+                     {"max_bound_violation", num(s.max_bound_violation)},
+                     {"evaluated_at", "every collocation point, from the solution (not the solver)"}};
+    std::vector<std::string> out_units;
+    for (const auto& n : s.output_names) out_units.push_back(output_unit(n));
+    json theta = json::object();
+    for (std::size_t i = 0; i < s.theta_names.size(); ++i)
+      theta[s.theta_names[i]] = {{"unit", s.theta_units[i]}, {"value", num(s.theta[i])}};
+    doc["grid"] = {
+        {"points", s.time.size()},
+        {"description", "collocation points (k, j = 1..d) in time order; the last one is the "
+                        "periodic node x(T) = x(0)"},
+        {"time", {{"unit", "s"}, {"values", s.time}}},
+        {"phase", {{"unit", "0 reel-out, 1 reel-in"}, {"values", s.phase}}},
+        {"x", named_columns(s.x_names, s.x_units, s.x)},
+        {"z", named_columns(s.z_names, s.z_units, s.z)},
+        {"u", named_columns(s.u_names, s.u_units, s.u)},
+        {"outputs", named_columns(s.output_names, out_units, s.outputs)},
+        {"theta", theta}};
+  } else {
+    doc["checks"] = nullptr;
+    doc["grid"] = nullptr;
+  }
+  return doc;
+}
+
+std::string trajectory_csv(const study::OrbitSolution& s) {
+  std::string out = "time [s],phase [-]";
+  auto header = [&](const std::vector<std::string>& names, const std::vector<std::string>& units) {
+    for (std::size_t i = 0; i < names.size(); ++i) out += fmt::format(",{} [{}]", names[i], units[i]);
+  };
+  header(s.x_names, s.x_units);
+  header(s.z_names, s.z_units);
+  header(s.u_names, s.u_units);
+  std::vector<std::string> ou;
+  for (const auto& n : s.output_names) ou.push_back(output_unit(n));
+  header(s.output_names, ou);
+  out += "\n";
+  for (std::size_t k = 0; k < s.time.size(); ++k) {
+    out += fmt::format("{:.10g},{}", s.time[k], s.phase[k]);
+    for (const auto* rows : {&s.x, &s.z, &s.u, &s.outputs})
+      for (double v : (*rows)[k]) out += fmt::format(",{:.10g}", v);
+    out += "\n";
+  }
+  return out;
+}
+
+std::string orbit_summary(const study::OrbitSolution& s, const study::OrbitProblem& p) {
+  std::string o;
+  const auto* f = failed_stage(s);
+  o += fmt::format("Periodic orbit '{}' ({}, {} intervals, Radau degree {}, objective {})\n", s.name,
+                   p.architecture == "dual" ? "M-AWES" : "S-AWES", p.ocp.n_intervals,
+                   p.ocp.degree, ocp::to_string(p.ocp.objective));
+  if (s.succeeded)
+    o += "  status                   converged (every homotopy stage succeeded)\n";
+  else
+    o += fmt::format("  status                   FAILED{}\n",
+                     f ? fmt::format(" in stage '{}': {} (worst constraint {}, violation {:.3g})",
+                                     f->name, f->status_name, f->worst_constraint,
+                                     f->worst_violation)
+                       : "");
+  if (!s.time.empty()) {
+    const char* tag = s.succeeded ? "" : "  [last iterate]";
+    o += fmt::format("  average power            {:.3f} kW{}\n", s.average_power / 1e3, tag);
+    o += fmt::format("  period                   {:.2f} s (reel-out {:.2f} s, reel-in {:.2f} s)\n",
+                     s.period, s.t_ro, s.t_ri);
+    o += fmt::format("  tether length            {:.1f} .. {:.1f} m\n", s.l_t_min, s.l_t_max);
+    o += fmt::format("  max tether force         {:.2f} kN\n", s.max_tension / 1e3);
+    o += fmt::format("  max airspeed             {:.1f} m/s\n", s.max_airspeed);
+    if (p.system.options.flight_cylinder)
+      o += fmt::format("  flight cylinder          R = {:.1f} m, theta_e = {:.1f} deg, PD = {:.3f} "
+                       "W/m^2, a = {:.3f}\n",
+                       s.radius, s.elevation / kDeg, s.power_density, s.induction);
+    o += fmt::format("  checks                   max DAE residual {:.2e}, max path violation {:.2e}"
+                     "{}, max bound violation {:.2e}\n",
+                     s.max_dae_residual, s.max_path_violation,
+                     s.worst_path_constraint.empty() ? "" : " (" + s.worst_path_constraint + ")",
+                     s.max_bound_violation);
+  }
+  for (const auto& st : s.homotopy.stages)
+    o += fmt::format("  stage {:<18} {:<30} {:>5} iterations {:>8.2f} s\n", st.name,
+                     st.status_name, st.iterations, st.wall_time);
+  o += fmt::format("  build time               {:.2f} s; solve time {:.2f} s\n", s.build_time,
+                   s.solve_time);
+  return o;
+}
+
+Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p) {
+  AWEFARM_DEMAND(!s.time.empty());
+  const bool cylinder = p.system.options.flight_cylinder;
+  const auto labels = node_labels(s);
+  AWEFARM_DEMAND(!labels.empty());
+  std::map<std::string, std::array<std::vector<double>, 3>> q;
+  for (const auto& l : labels)
+    for (int i = 0; i < 3; ++i) q[l][i] = x_column(s, fmt::format("q{}[{}]", l, i));
+  const std::size_t last = s.time.size() - 1;  // x(T) = x(0)
+  const double zmin = p.system.options.bounds.z_min;
+
+  Figure fig(cylinder ? 1650 : 1150, 560, 1, cylinder ? 3 : 2);
+  // Extents over every node and the ground station.
+  std::vector<double> ax{0}, ay{0}, az{0};
+  for (const auto& [l, c] : q) {
+    ax.insert(ax.end(), c[0].begin(), c[0].end());
+    ay.insert(ay.end(), c[1].begin(), c[1].end());
+    az.insert(az.end(), c[2].begin(), c[2].end());
+  }
+  const auto [x0, x1] = extent({&ax});
+  const auto [y0, y1] = extent({&ay});
+  const auto [z0, z1] = extent({&az});
+
+  auto tether = [&](Panel& pan, int a, int b, bool legend) {
+    bool first = legend;
+    for (const auto& l : labels) {
+      const std::string parent = l.substr(1);
+      const double pa = parent == "0" ? 0.0 : q[parent + "0"][a][last];
+      const double pb = parent == "0" ? 0.0 : q[parent + "0"][b][last];
+      // For M-AWES the parent of kites 2 and 3 is node 1 (label "10").
+      pan.line({pa, q[l][a][last]}, {pb, q[l][b][last]}, colors::kBlack, 1.2, LineStyle::kSolid,
+               first ? "tether at t = 0" : "");
+      first = false;
+    }
+    std::vector<double> ma, mb;
+    for (const auto& l : labels) {
+      ma.push_back(q[l][a][last]);
+      mb.push_back(q[l][b][last]);
+    }
+    pan.markers(ma, mb, colors::kBlack);
+  };
+
+  // Side view x–z.
+  {
+    auto& side = fig.panel(0, 0);
+    // Room above the orbit for the legend (drawn top right).
+    const double pad = range_pad(x0, x1, 0.08), top = 1.75 * z1;
+    side.set_limits(std::min(0.0, x0) - pad, x1 + pad, 0, top, true);
+    side.set_labels("x (downwind) [m]", "z (altitude) [m]", "side view");
+    side.line({std::min(0.0, x0) - pad, x1 + pad}, {zmin, zmin}, colors::kGrey, 1.0,
+              LineStyle::kDashed, fmt::format("z_min = {:g} m", zmin));
+    bool legend = true;
+    for (const auto& l : labels) {
+      phase_paths(side, s, q[l][0], q[l][2], legend);
+      legend = false;
+    }
+    tether(side, 0, 2, true);
+  }
+  // Front view y–z (seen from downwind, looking upwind).
+  {
+    auto& front = fig.panel(0, 1);
+    const double half = std::max(std::abs(y0), std::abs(y1)) + range_pad(y0, y1, 0.15);
+    const double top = z1 + range_pad(z0, z1, 0.15);
+    front.set_limits(-half, half, 0, top, true);
+    front.set_labels("y [m]", "z (altitude) [m]", "front view");
+    front.line({-half, half}, {zmin, zmin}, colors::kGrey, 1.0, LineStyle::kDashed);
+    for (const auto& l : labels) phase_paths(front, s, q[l][1], q[l][2], false);
+    tether(front, 1, 2, false);
+  }
+  // Ellipse frame ŷ = q_y, ẑ = q_z cos θe − q_x sin θe (paper eqs. (8)–(12)).
+  if (cylinder) {
+    auto& ell = fig.panel(0, 2);
+    const double te = s.elevation, R = s.radius, b = study::problem_aircraft(p).b_ref;
+    double ry, rz;
+    if (p.system.options.ellipse_margin == model::EllipseMargin::paper) {
+      ry = R - 0.5 * b;
+      rz = R * std::sin(te) - 0.5 * b;
+    } else {
+      ry = R - b;
+      rz = (R - b) * std::sin(te);
+    }
+    const double lim = 1.25 * std::max({R, std::abs(ry), std::abs(rz)});
+    ell.set_limits(-lim, lim, -lim, 1.35 * lim, true);
+    ell.set_labels("y^ [m]", "z^ [m]",
+                   fmt::format("ellipse frame (R = {:.1f} m, theta_e = {:.1f} deg)", R, te / kDeg));
+    ell.ellipse(0, 0, R, R * std::sin(te), 0, colors::kGrey, false, 1.0);
+    ell.line({0, 0}, {0, 0}, colors::kGrey, 1.0, LineStyle::kSolid, "R, R sin(theta_e)");
+    if (ry > 0 && rz > 0) {
+      ell.ellipse(0, 0, ry, rz, 0, colors::kRed, false, 1.8);
+      ell.line({0, 0}, {0, 0}, colors::kRed, 1.8, LineStyle::kSolid,
+               fmt::format("boundary ({} margin)", to_string(p.system.options.ellipse_margin)));
+    }
+    bool legend = false;
+    for (const auto& l : labels) {
+      std::vector<double> yh = q[l][1], zh(s.time.size());
+      for (std::size_t k = 0; k < zh.size(); ++k)
+        zh[k] = q[l][2][k] * std::cos(te) - q[l][0][k] * std::sin(te);
+      phase_paths(ell, s, yh, zh, legend);
+    }
+  }
+  return fig;
+}
+
+Figure timeseries_figure(const study::OrbitSolution& s) {
+  AWEFARM_DEMAND(!s.time.empty());
+  Figure fig(1100, 900, 4, 1);
+  // The grid starts at the first collocation point: prepend t = 0 from the periodic node.
+  std::vector<double> t{0.0};
+  t.insert(t.end(), s.time.begin(), s.time.end());
+  auto periodic = [](std::vector<double> v) {
+    v.insert(v.begin(), v.back());
+    return v;
+  };
+  const double T = s.period > 0 ? s.period : s.time.back();
+  const double t_ro = s.t_ro;
+
+  auto panel = [&](int row, const std::vector<std::vector<double>>& ys,
+                   const std::vector<std::string>& names, const std::string& ylabel,
+                   const std::string& title) {
+    auto& p = fig.panel(row, 0);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const auto& y : ys)
+      for (double v : y) {
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+    const double pad = range_pad(lo, hi, 0.1);
+    lo -= pad;
+    hi += 3 * pad;  // room for the legend
+    p.set_limits(0, T, lo, hi);
+    p.set_labels(row == 3 ? "time [s]" : "", ylabel, title);
+    p.polygon({0, t_ro, t_ro, 0}, {lo, lo, hi, hi}, Color{160, 200, 235, 0.35});
+    const Color palette[] = {colors::kBlue, colors::kOrange, colors::kGreen, colors::kPurple};
+    for (std::size_t i = 0; i < ys.size(); ++i)
+      p.line(t, ys[i], palette[i % 4], 1.6, LineStyle::kSolid, names[i]);
+    if (lo < 0 && hi > 0) p.line({0, T}, {0, 0}, colors::kGrey, 0.8, LineStyle::kDotted);
+    p.text(0.5 * t_ro, hi - 0.6 * pad, "reel-out", colors::kGrey, 0.5);
+  };
+
+  std::vector<double> power;
+  for (double v : output_column(s, "power")) power.push_back(v / 1e3);
+  panel(0, {periodic(power)}, {"P = lambda10 l_t dl_t/dt"}, "power [kW]",
+        fmt::format("mechanical power (average {:.2f} kW), reel-out shaded", s.average_power / 1e3));
+  std::vector<std::vector<double>> tensions;
+  std::vector<std::string> tnames;
+  for (const auto& n : s.output_names)
+    if (starts_with(n, "tension")) {
+      std::vector<double> v;
+      for (double x : output_column(s, n)) v.push_back(x / 1e3);
+      tensions.push_back(periodic(v));
+      tnames.push_back("segment " + n.substr(7));
+    }
+  panel(1, tensions, tnames, "tether force [kN]", "tether forces");
+  panel(2, {periodic(x_column(s, "l_t"))}, {"l_t"}, "l_t [m]", "main-tether length");
+  panel(3, {periodic(x_column(s, "dl_t"))}, {"dl_t/dt"}, "dl_t/dt [m/s]", "reel speed");
+  return fig;
+}
+
+}  // namespace awefarm::io

@@ -1,0 +1,380 @@
+#include "awefarm/io/orbit_scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "awefarm/core/error.hpp"
+#include "awefarm/physics/params.hpp"
+#include "toml_reader.hpp"
+
+namespace awefarm::io {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+
+/// Reads an angle given in degrees under `key` (value kept in radians); checks (lo, hi) in deg.
+double get_deg(detail::TomlReader& t, const std::string& key, double fallback_rad, double lo,
+               double hi, bool closed_hi = false) {
+  const double deg = t.get_double(key, fallback_rad / kDeg);
+  const bool ok = deg > lo && (closed_hi ? deg <= hi : deg < hi);
+  require(ok, t.path_of(key), deg,
+          fmt::format("must be in ({:g}, {:g}{} [deg]", lo, hi, closed_hi ? "]" : ")"));
+  return deg * kDeg;
+}
+
+void positive(detail::TomlReader& t, const std::string& key, double v, const char* unit) {
+  require(std::isfinite(v) && v > 0, t.path_of(key), v, fmt::format("must be > 0 [{}]", unit));
+}
+
+}  // namespace
+
+study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std::string& source,
+                                         const std::filesystem::path& base_dir) {
+  const auto doc = detail::parse_toml(toml_text, source);
+  detail::TomlReader root(doc, "");
+  study::OrbitProblem p;
+
+  // ---- [system] ----
+  auto sys = root.table("system");
+  p.name = sys.get_string("name", p.name);
+  if (p.name.empty()) throw InputError(sys.path_of("name"), "\"\"", "must not be empty");
+  p.architecture = sys.get_string("architecture", p.architecture);
+  if (p.architecture != "single" && p.architecture != "dual")
+    throw InputError(sys.path_of("architecture"), "\"" + p.architecture + "\"",
+                     "must be one of \"single\" (S-AWES), \"dual\" (M-AWES)");
+  const std::string profile = sys.get_string("profile", "paper");
+  p.system.options = model::ModelOptions::from_profile(profile, sys.path_of("profile"));
+  sys.finish();
+
+  // ---- [aircraft] ----
+  auto ac = root.table("aircraft");
+  const std::string data = ac.get_string("data", "");
+  if (!data.empty()) {
+    std::filesystem::path path(data);
+    if (path.is_relative() && !base_dir.empty()) path = base_dir / path;
+    try {
+      p.system.aircraft = physics::load_aircraft_toml(path.string());
+    } catch (const InputError& e) {
+      throw InputError(ac.path_of("data"), "\"" + data + "\"",
+                       std::string("is not a valid aircraft file: ") + e.what());
+    }
+    p.span = p.system.aircraft.b_ref;  // default span: the file's own
+  }
+  p.span = ac.get_double("span", p.span);
+  positive(ac, "span", p.span, "m");
+  require(p.span <= 200, ac.path_of("span"), p.span, "must be <= 200 [m]");
+  p.upscaling_exponent = ac.get_double("upscaling_exponent", p.upscaling_exponent);
+  require(p.upscaling_exponent > 0 && p.upscaling_exponent < 10, ac.path_of("upscaling_exponent"),
+          p.upscaling_exponent, "must be in (0, 10)");
+  if (auto m = ac.get_double("reference_mass")) {
+    positive(ac, "reference_mass", *m, "kg");
+    p.reference_mass = *m;
+  }
+  p.system.aircraft.delta_limits = physics::deflection_limit_set_from_string(
+      ac.get_string("delta_limits", std::string(to_string(p.system.aircraft.delta_limits))),
+      ac.path_of("delta_limits"));
+  ac.finish();
+
+  // ---- [wind] ----
+  auto wind = root.table("wind");
+  auto& W = p.system.wind;
+  W.model = physics::wind_model_from_string(
+      wind.get_string("model", std::string(to_string(W.model))), wind.path_of("model"));
+  W.u_ref = wind.get_double("u_ref", W.u_ref);
+  require(W.u_ref > 0, wind.path_of("u_ref"), W.u_ref, "must be > 0 [m/s]");
+  W.z_ref = wind.get_double("z_ref", W.z_ref);
+  positive(wind, "z_ref", W.z_ref, "m");
+  W.exp_ref = wind.get_double("exponent", W.exp_ref);
+  require(W.exp_ref >= 0 && W.exp_ref < 1, wind.path_of("exponent"), W.exp_ref,
+          "must be in [0, 1)");
+  W.z0 = wind.get_double("z0", W.z0);
+  positive(wind, "z0", W.z0, "m");
+  wind.finish();
+
+  // ---- [tether] ----
+  auto teth = root.table("tether");
+  auto& T = p.system.tether;
+  T.rho = teth.get_double("density", T.rho);
+  positive(teth, "density", T.rho, "kg/m^3");
+  T.cd = teth.get_double("cd", T.cd);
+  require(T.cd >= 0, teth.path_of("cd"), T.cd, "must be >= 0");
+  T.stress_safety_factor = teth.get_double("safety_factor", T.stress_safety_factor);
+  require(T.stress_safety_factor >= 1, teth.path_of("safety_factor"), T.stress_safety_factor,
+          "must be >= 1");
+  T.max_stress = teth.get_double("max_stress", T.max_stress);
+  positive(teth, "max_stress", T.max_stress, "Pa");
+  T.n_elements = teth.get_int("n_elements", T.n_elements);
+  require(T.n_elements >= 1 && T.n_elements <= 100, teth.path_of("n_elements"), T.n_elements,
+          "must be in [1, 100]");
+  T.diameter_min = teth.get_double("diameter_min", T.diameter_min);
+  positive(teth, "diameter_min", T.diameter_min, "m");
+  T.diameter_max = teth.get_double("diameter_max", T.diameter_max);
+  require(T.diameter_max > T.diameter_min, teth.path_of("diameter_max"), T.diameter_max,
+          fmt::format("must be > tether.diameter_min ({:g} m)", T.diameter_min));
+  const auto diameter = teth.get_double("diameter");
+  if (diameter) {
+    positive(teth, "diameter", *diameter, "m");
+    T.diameter = *diameter;
+  }
+  teth.finish();
+
+  // ---- [model] ----
+  auto mod = root.table("model");
+  auto& O = p.system.options;
+  O.averaged_induction = mod.get_bool("averaged_induction", O.averaged_induction);
+  O.flight_cylinder = mod.get_bool("flight_cylinder", O.flight_cylinder);
+  O.no_overlap = mod.get_bool("no_overlap", O.no_overlap);
+  O.ellipse_margin = model::ellipse_margin_from_string(
+      mod.get_string("ellipse_margin", std::string(to_string(O.ellipse_margin))),
+      mod.path_of("ellipse_margin"));
+  O.induction_force = model::induction_force_from_string(
+      mod.get_string("induction_force", std::string(to_string(O.induction_force))),
+      mod.path_of("induction_force"));
+  O.no_overlap_reel_in = model::no_overlap_reel_in_from_string(
+      mod.get_string("no_overlap_reel_in", std::string(to_string(O.no_overlap_reel_in))),
+      mod.path_of("no_overlap_reel_in"));
+  O.tether_energy = model::tether_energy_from_string(
+      mod.get_string("tether_energy", std::string(to_string(O.tether_energy))),
+      mod.path_of("tether_energy"));
+  O.kappa = mod.get_double("kappa", O.kappa);
+  positive(mod, "kappa", O.kappa, "1/s");
+  O.kappa_r = mod.get_double("kappa_r", O.kappa_r);
+  require(O.kappa_r >= 0, mod.path_of("kappa_r"), O.kappa_r, "must be >= 0 [1/s]");
+  O.winch_mass = mod.get_double("winch_mass", O.winch_mass);
+  require(O.winch_mass >= 0, mod.path_of("winch_mass"), O.winch_mass, "must be >= 0 [kg]");
+  O.beta_sign = physics::side_slip_sign_from_string(
+      mod.get_string("beta_sign", std::string(to_string(O.beta_sign))), mod.path_of("beta_sign"));
+  mod.finish();
+
+  // ---- [bounds] ----
+  auto bnd = root.table("bounds");
+  auto& B = O.bounds;
+  B.z_min = bnd.get_double("z_min", B.z_min);
+  B.l_t_min = bnd.get_double("l_t_min", B.l_t_min);
+  B.l_t_max = bnd.get_double("l_t_max", B.l_t_max);
+  B.dl_t_min = bnd.get_double("dl_t_min", B.dl_t_min);
+  B.dl_t_max = bnd.get_double("dl_t_max", B.dl_t_max);
+  B.ddl_t_max = bnd.get_double("ddl_t_max", B.ddl_t_max);
+  B.omega_max = get_deg(bnd, "omega_max_deg", B.omega_max, 0, 36000);  // [deg/s]
+  B.rotation_max_angle = get_deg(bnd, "rotation_max_angle_deg", B.rotation_max_angle, 0, 180, true);
+  B.l_s_min = bnd.get_double("l_s_min", B.l_s_min);
+  B.l_s_max = bnd.get_double("l_s_max", B.l_s_max);
+  B.a_min = bnd.get_double("a_min", B.a_min);
+  B.a_max = bnd.get_double("a_max", B.a_max);
+  B.radius_min = bnd.get_double("radius_min", B.radius_min);
+  B.elevation_min = get_deg(bnd, "elevation_min_deg", B.elevation_min, 0, 90);
+  B.elevation_max = get_deg(bnd, "elevation_max_deg", B.elevation_max, 0, 90);
+  require(B.elevation_max > B.elevation_min, bnd.path_of("elevation_max_deg"),
+          B.elevation_max / kDeg,
+          fmt::format("must be > bounds.elevation_min_deg ({:g})", B.elevation_min / kDeg));
+  require(B.dl_t_min <= 0, bnd.path_of("dl_t_min"), B.dl_t_min,
+          "must be <= 0 [m/s] (the reel-in phase needs dl_t <= 0)");
+  require(B.dl_t_max >= 0, bnd.path_of("dl_t_max"), B.dl_t_max,
+          "must be >= 0 [m/s] (the reel-out phase needs dl_t >= 0)");
+  bnd.finish();
+
+  // ---- [ocp] ----
+  auto oc = root.table("ocp");
+  auto& C = p.ocp;
+  C.n_intervals = oc.get_int("n_intervals", C.n_intervals);
+  C.degree = oc.get_int("degree", C.degree);
+  C.reel_out_fraction = oc.get_double("reel_out_fraction", C.reel_out_fraction);
+  C.objective = ocp::objective_kind_from_string(
+      oc.get_string("objective", ocp::to_string(C.objective)), oc.path_of("objective"));
+  C.packing_density = oc.get_double("packing_density", C.packing_density);
+  C.phase_time_min = oc.get_double("phase_time_min", C.phase_time_min);
+  C.phase_time_max = oc.get_double("phase_time_max", C.phase_time_max);
+  C.threads = oc.get_int("threads", C.threads);
+  if (auto r = oc.get_double("fixed_radius")) {
+    positive(oc, "fixed_radius", *r, "m");
+    p.fixed_radius = *r;
+  }
+  if (oc.has("fixed_elevation_deg"))
+    p.fixed_elevation = get_deg(oc, "fixed_elevation_deg", 0, 0, 90);
+  p.fixed_tether_diameter = oc.get_bool("fixed_tether_diameter", p.fixed_tether_diameter);
+  oc.finish();
+
+  // ---- [guess] ----
+  auto gs = root.table("guess");
+  auto& G = p.guess;
+  if (diameter) G.diam_t = *diameter;  // tether.diameter is also the diam_t guess by default
+  G.l_t = gs.get_double("l_t", G.l_t);
+  positive(gs, "l_t", G.l_t, "m");
+  G.elevation = get_deg(gs, "elevation_deg", G.elevation, 0, 90);
+  G.cone = get_deg(gs, "cone_deg", G.cone, 0, 90);
+  G.l_s = gs.get_double("l_s", G.l_s);
+  positive(gs, "l_s", G.l_s, "m");
+  G.groundspeed = gs.get_double("groundspeed", G.groundspeed);
+  positive(gs, "groundspeed", G.groundspeed, "m/s");
+  G.clockwise = gs.get_bool("clockwise", G.clockwise);
+  G.radius = gs.get_double("radius", G.radius);
+  require(G.radius >= 0, gs.path_of("radius"), G.radius, "must be >= 0 [m] (0: automatic)");
+  G.induction = gs.get_double("induction", G.induction);
+  G.diam_t = gs.get_double("diam_t", G.diam_t);
+  positive(gs, "diam_t", G.diam_t, "m");
+  G.diam_s = gs.get_double("diam_s", G.diam_s);
+  positive(gs, "diam_s", G.diam_s, "m");
+  gs.finish();
+
+  // ---- [solver] ----
+  auto sv = root.table("solver");
+  p.max_iter = sv.get_int("max_iter", p.max_iter);
+  sv.finish();
+  root.finish();
+
+  validate_orbit_problem(p);
+  return p;
+}
+
+void validate_orbit_problem(const study::OrbitProblem& p) {
+  p.validate();
+  const auto& B = p.system.options.bounds;
+  const auto& G = p.guess;
+  const auto& T = p.system.tether;
+  const auto& O = p.system.options;
+  const bool dual = p.architecture == "dual";
+  require(G.l_t >= B.l_t_min && G.l_t <= B.l_t_max, "guess.l_t", G.l_t,
+          fmt::format("must be in [bounds.l_t_min, bounds.l_t_max] = [{:g}, {:g}] [m]", B.l_t_min,
+                      B.l_t_max));
+  if (dual)
+    require(G.l_s >= B.l_s_min && G.l_s <= B.l_s_max, "guess.l_s", G.l_s,
+            fmt::format("must be in [bounds.l_s_min, bounds.l_s_max] = [{:g}, {:g}] [m]",
+                        B.l_s_min, B.l_s_max));
+  if (O.flight_cylinder && !p.fixed_elevation)
+    require(G.elevation >= B.elevation_min && G.elevation <= B.elevation_max,
+            "guess.elevation_deg", G.elevation / kDeg,
+            fmt::format("must be in [bounds.elevation_min_deg, bounds.elevation_max_deg] = "
+                        "[{:g}, {:g}]",
+                        B.elevation_min / kDeg, B.elevation_max / kDeg));
+  if (O.averaged_induction)
+    require(G.induction >= B.a_min && G.induction <= B.a_max, "guess.induction", G.induction,
+            fmt::format("must be in [bounds.a_min, bounds.a_max] = [{:g}, {:g}]", B.a_min, B.a_max));
+  const auto in_diam = [&](double d, const char* key) {
+    require(d >= T.diameter_min && d <= T.diameter_max, key, d,
+            fmt::format("must be in [tether.diameter_min, tether.diameter_max] = [{:g}, {:g}] [m]",
+                        T.diameter_min, T.diameter_max));
+  };
+  in_diam(T.diameter, "tether.diameter");
+  in_diam(G.diam_t, "guess.diam_t");
+  if (dual) in_diam(G.diam_s, "guess.diam_s");
+  if (G.radius > 0)
+    require(G.radius >= B.radius_min, "guess.radius", G.radius,
+            fmt::format("must be 0 (automatic) or >= bounds.radius_min ({:g} m)", B.radius_min));
+  if (p.fixed_radius)
+    require(*p.fixed_radius >= B.radius_min, "ocp.fixed_radius", *p.fixed_radius,
+            fmt::format("must be >= bounds.radius_min ({:g} m)", B.radius_min));
+  if (p.fixed_elevation)
+    require(*p.fixed_elevation >= B.elevation_min && *p.fixed_elevation <= B.elevation_max,
+            "ocp.fixed_elevation_deg", *p.fixed_elevation / kDeg,
+            fmt::format("must be in [bounds.elevation_min_deg, bounds.elevation_max_deg] = "
+                        "[{:g}, {:g}]",
+                        B.elevation_min / kDeg, B.elevation_max / kDeg));
+  const int n_ro = static_cast<int>(std::lround(p.ocp.n_intervals * p.ocp.reel_out_fraction));
+  require(n_ro >= 1 && n_ro <= p.ocp.n_intervals - 1, "ocp.reel_out_fraction",
+          p.ocp.reel_out_fraction,
+          fmt::format("must leave at least one interval to each phase (round({} * f) = {})",
+                      p.ocp.n_intervals, n_ro));
+  require(p.ocp.threads <= 256, "ocp.threads", p.ocp.threads, "must be <= 256 (0: default)");
+  require(p.max_iter <= 100000, "solver.max_iter", p.max_iter, "must be <= 100000");
+}
+
+study::OrbitProblem load_orbit_scenario(const std::filesystem::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError("scenario", path.string(), "cannot be read (no such file?)");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parse_orbit_scenario(ss.str(), path.string(), path.parent_path());
+}
+
+nlohmann::json problem_to_json(const study::OrbitProblem& p) {
+  using nlohmann::json;
+  const auto& O = p.system.options;
+  const auto& B = O.bounds;
+  const auto& W = p.system.wind;
+  const auto& T = p.system.tether;
+  const auto& C = p.ocp;
+  const auto& G = p.guess;
+  json aircraft{{"name", p.system.aircraft.name},
+                {"reference_span_m", p.system.aircraft.b_ref},
+                {"span", p.span},
+                {"upscaling_exponent", p.upscaling_exponent},
+                {"delta_limits", std::string(to_string(p.system.aircraft.delta_limits))}};
+  aircraft["reference_mass"] =
+      p.reference_mass ? json(*p.reference_mass) : json(p.system.aircraft.m_ref_upscaling);
+  json ocp{{"n_intervals", C.n_intervals},
+           {"degree", C.degree},
+           {"reel_out_fraction", C.reel_out_fraction},
+           {"objective", ocp::to_string(C.objective)},
+           {"packing_density", C.packing_density},
+           {"phase_time_min", C.phase_time_min},
+           {"phase_time_max", C.phase_time_max},
+           {"fixed_tether_diameter", p.fixed_tether_diameter},
+           {"threads", C.threads}};
+  ocp["fixed_radius"] = p.fixed_radius ? json(*p.fixed_radius) : json(nullptr);
+  ocp["fixed_elevation_deg"] = p.fixed_elevation ? json(*p.fixed_elevation / kDeg) : json(nullptr);
+  return json{
+      {"system", {{"name", p.name}, {"architecture", p.architecture}, {"profile", O.profile}}},
+      {"aircraft", aircraft},
+      {"wind",
+       {{"model", std::string(to_string(W.model))},
+        {"u_ref", W.u_ref},
+        {"z_ref", W.z_ref},
+        {"exponent", W.exp_ref},
+        {"z0", W.z0}}},
+      {"tether",
+       {{"density", T.rho},
+        {"cd", T.cd},
+        {"safety_factor", T.stress_safety_factor},
+        {"max_stress", T.max_stress},
+        {"n_elements", T.n_elements},
+        {"diameter", T.diameter},
+        {"diameter_min", T.diameter_min},
+        {"diameter_max", T.diameter_max}}},
+      {"model",
+       {{"averaged_induction", O.averaged_induction},
+        {"flight_cylinder", O.flight_cylinder},
+        {"no_overlap", O.no_overlap},
+        {"ellipse_margin", std::string(to_string(O.ellipse_margin))},
+        {"induction_force", std::string(to_string(O.induction_force))},
+        {"no_overlap_reel_in", std::string(to_string(O.no_overlap_reel_in))},
+        {"tether_energy", std::string(to_string(O.tether_energy))},
+        {"kappa", O.kappa},
+        {"kappa_r", O.kappa_r},
+        {"winch_mass", O.winch_mass},
+        {"beta_sign", std::string(to_string(O.beta_sign))}}},
+      {"bounds",
+       {{"z_min", B.z_min},
+        {"l_t_min", B.l_t_min},
+        {"l_t_max", B.l_t_max},
+        {"dl_t_min", B.dl_t_min},
+        {"dl_t_max", B.dl_t_max},
+        {"ddl_t_max", B.ddl_t_max},
+        {"omega_max_deg", B.omega_max / kDeg},
+        {"rotation_max_angle_deg", B.rotation_max_angle / kDeg},
+        {"l_s_min", B.l_s_min},
+        {"l_s_max", B.l_s_max},
+        {"a_min", B.a_min},
+        {"a_max", B.a_max},
+        {"radius_min", B.radius_min},
+        {"elevation_min_deg", B.elevation_min / kDeg},
+        {"elevation_max_deg", B.elevation_max / kDeg}}},
+      {"ocp", ocp},
+      {"guess",
+       {{"l_t", G.l_t},
+        {"elevation_deg", G.elevation / kDeg},
+        {"cone_deg", G.cone / kDeg},
+        {"l_s", G.l_s},
+        {"groundspeed", G.groundspeed},
+        {"clockwise", G.clockwise},
+        {"radius", G.radius},
+        {"induction", G.induction},
+        {"diam_t", G.diam_t},
+        {"diam_s", G.diam_s}}},
+      {"solver", {{"max_iter", p.max_iter}}}};
+}
+
+}  // namespace awefarm::io
