@@ -286,15 +286,13 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
   const double zmin = p.system.options.bounds.z_min;
 
   Figure fig(cylinder ? 1650 : 1150, 560, 1, cylinder ? 3 : 2);
-  // Extents over every node and the ground station.
-  std::vector<double> ax{0}, ay{0}, az{0};
+  // Side-view extents over every node and the ground station.
+  std::vector<double> ax{0}, az{0};
   for (const auto& [l, c] : q) {
     ax.insert(ax.end(), c[0].begin(), c[0].end());
-    ay.insert(ay.end(), c[1].begin(), c[1].end());
     az.insert(az.end(), c[2].begin(), c[2].end());
   }
   const auto [x0, x1] = extent({&ax});
-  const auto [y0, y1] = extent({&ay});
   const auto [z0, z1] = extent({&az});
 
   auto tether = [&](Panel& pan, int a, int b, bool legend) {
@@ -316,32 +314,41 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
     pan.markers(ma, mb, colors::kBlack);
   };
 
-  // Side view x–z.
+  // Side view x–z: ground station, tether and orbit (no legend: the front view has it).
   {
     auto& side = fig.panel(0, 0);
-    // Room above the orbit for the legend (drawn top right).
-    const double pad = range_pad(x0, x1, 0.08), top = 1.75 * z1;
-    side.set_limits(std::min(0.0, x0) - pad, x1 + pad, 0, top, true);
+    const double pad = range_pad(x0, x1, 0.08), top = z1 + range_pad(0, z1, 0.12);
+    const double left = std::min(0.0, x0) - pad;
+    side.set_limits(left, x1 + pad, 0, top, true);
     side.set_labels("x (downwind) [m]", "z (altitude) [m]", "side view");
-    side.line({std::min(0.0, x0) - pad, x1 + pad}, {zmin, zmin}, colors::kGrey, 1.0,
-              LineStyle::kDashed, fmt::format("z_min = {:g} m", zmin));
-    bool legend = true;
-    for (const auto& l : labels) {
-      phase_paths(side, s, q[l][0], q[l][2], legend);
-      legend = false;
-    }
-    tether(side, 0, 2, true);
+    side.line({left, x1 + pad}, {zmin, zmin}, colors::kGrey, 1.0, LineStyle::kDashed);
+    side.text(left + 0.03 * (x1 + pad - left), zmin + 0.08 * top, "z_min", colors::kGrey, 0.0);
+    for (const auto& l : labels) phase_paths(side, s, q[l][0], q[l][2], false);
+    tether(side, 0, 2, false);
   }
-  // Front view y–z (seen from downwind, looking upwind).
+  // Front view y–z (looking upwind), zoomed to the orbit, room above it for the legend.
   {
     auto& front = fig.panel(0, 1);
-    const double half = std::max(std::abs(y0), std::abs(y1)) + range_pad(y0, y1, 0.15);
-    const double top = z1 + range_pad(z0, z1, 0.15);
-    front.set_limits(-half, half, 0, top, true);
-    front.set_labels("y [m]", "z (altitude) [m]", "front view");
-    front.line({-half, half}, {zmin, zmin}, colors::kGrey, 1.0, LineStyle::kDashed);
-    for (const auto& l : labels) phase_paths(front, s, q[l][1], q[l][2], false);
-    tether(front, 1, 2, false);
+    std::vector<double> ny, nz;  // the flying nodes only (not the ground station)
+    for (const auto& [l, c] : q) {
+      ny.insert(ny.end(), c[1].begin(), c[1].end());
+      nz.insert(nz.end(), c[2].begin(), c[2].end());
+    }
+    const auto [fy0, fy1] = extent({&ny});
+    const auto [fz0, fz1] = extent({&nz});
+    const double span = std::max(fy1 - fy0, fz1 - fz0), pad = 0.08 * span + 1.0;
+    const double y0 = fy0, y1 = fy1, z0 = fz0, z1 = fz1;
+    front.set_limits(y0 - pad, y1 + pad, z0 - pad, z1 + pad + 0.9 * span, true);
+    front.set_labels("y [m]", "z (altitude) [m]", "front view (orbit)");
+    if (zmin > z0 - pad)
+      front.line({y0 - pad, y1 + pad}, {zmin, zmin}, colors::kGrey, 1.0, LineStyle::kDashed,
+                 fmt::format("z_min = {:g} m", zmin));
+    bool legend = true;
+    for (const auto& l : labels) {
+      phase_paths(front, s, q[l][1], q[l][2], legend);
+      legend = false;
+    }
+    tether(front, 1, 2, true);
   }
   // Ellipse frame ŷ = q_y, ẑ = q_z cos θe − q_x sin θe (paper eqs. (8)–(12)).
   if (cylinder) {

@@ -1,0 +1,182 @@
+// End-to-end tests of `awefarm solve`: exit codes, messages, files written, one real solve.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int exit_code;
+  std::string out;  // stdout + stderr
+};
+
+RunResult run_cli(const std::string& args) {
+  // One OpenBLAS thread: the solve must not fight other processes for the cores.
+  const std::string cmd = "OPENBLAS_NUM_THREADS=1 " + std::string(AWEFARM_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (auto n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  const int status = pclose(p);
+  return {WEXITSTATUS(status), out};
+}
+
+class CliSolve : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("awefarm_cli_solve_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write(const std::string& name, const std::string& text) {
+    const auto p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  fs::path dir_;
+};
+
+// A small S-AWES power-optimal orbit (no induction, cylinder or no-overlap) that converges
+// through the whole homotopy in a few seconds.
+constexpr const char* kSmall = R"(
+[system]
+name = "small"
+[model]
+averaged_induction = false
+flight_cylinder = false
+no_overlap = false
+[bounds]
+ddl_t_max = 2.4
+dl_t_min = -15
+dl_t_max = 20
+[tether]
+diameter = 0.002
+[ocp]
+n_intervals = 10
+degree = 3
+objective = "average_power"
+phase_time_min = 5
+phase_time_max = 50
+fixed_tether_diameter = true
+[guess]
+l_t = 200
+elevation_deg = 45
+cone_deg = 15
+groundspeed = 15
+)";
+
+TEST_F(CliSolve, SmallRealSolveWritesEverything) {
+  const auto s = write("small.toml", kSmall);
+  const auto out = dir_ / "out";
+  const auto r = run_cli("solve " + s.string() + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("[solve] stage 'tracking'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("converged"), std::string::npos) << r.out;
+  for (const char* f : {"solution.json", "trajectory.csv", "orbit.svg", "orbit.png", "orbit.pdf",
+                        "timeseries.svg", "timeseries.png", "timeseries.pdf"})
+    EXPECT_GT(fs::file_size(out / f), 100u) << f;
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(out)) { (void)e; ++n; }
+  EXPECT_EQ(n, 8);  // nothing else (no staging folder left)
+
+  std::ifstream in(out / "solution.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["schema"], "awefarm.solution/1");
+  EXPECT_TRUE(j["succeeded"].get<bool>());
+  EXPECT_EQ(j["problem"]["ocp"]["n_intervals"].get<int>(), 10);
+  EXPECT_NEAR(j["problem"]["guess"]["elevation_deg"].get<double>(), 45, 1e-9);
+  const auto& sum = j["summary"];
+  EXPECT_GT(sum["average_power_W"].get<double>(), 0);
+  EXPECT_GT(sum["period_s"].get<double>(), 10);
+  EXPECT_NEAR(sum["diam_t_m"].get<double>(), 0.002, 1e-12);  // fixed
+  EXPECT_TRUE(sum["radius_m"].is_null());                      // no cylinder: not a result
+  EXPECT_GE(j["stages"].size(), 4u);
+  for (const auto& st : j["stages"]) {
+    EXPECT_TRUE(st["succeeded"].get<bool>()) << st.dump();
+    EXPECT_GT(st["iterations"].get<int>(), 0) << st.dump();
+  }
+  EXPECT_EQ(j["stages"].back()["ipopt_status"], "Solve_Succeeded");
+  EXPECT_LT(j["checks"]["max_path_violation"].get<double>(), 1e-4);
+  const auto& g = j["grid"];
+  const std::size_t pts = 10 * 3;
+  EXPECT_EQ(g["time"]["values"].size(), pts);
+  EXPECT_EQ(g["x"]["q10[2]"]["unit"], "m");
+  EXPECT_EQ(g["x"]["q10[2]"]["values"].size(), pts);
+  EXPECT_EQ(g["z"]["lambda10"]["unit"], "N/m");
+  EXPECT_EQ(g["u"]["ddl_t"]["values"].size(), pts);
+  EXPECT_EQ(g["outputs"]["tension10"]["unit"], "N");
+  EXPECT_NEAR(g["theta"]["diam_t"]["value"].get<double>(), 0.002, 1e-12);
+
+  std::ifstream csv(out / "trajectory.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("time [s],phase [-],q10[0] [m]", 0), 0u) << header;
+  EXPECT_NE(header.find("tension10 [N]"), std::string::npos);
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, static_cast<int>(pts));
+}
+
+TEST_F(CliSolve, QuietAndOverridesFromTheCommandLine) {
+  const auto s = write("small.toml", kSmall);
+  const auto out = dir_ / "out";
+  // --max-iter 3 cannot finish the tracking stage: exit 3, a failure report, no figures.
+  const auto r = run_cli("solve " + s.string() + " --quiet --max-iter 3 --intervals 8 --out " +
+                         out.string());
+  ASSERT_EQ(r.exit_code, 3) << r.out;
+  EXPECT_EQ(r.out.find("[solve]"), std::string::npos) << r.out;  // no progress lines
+  EXPECT_NE(r.out.find("solve failed in stage 'tracking'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Maximum_Iterations_Exceeded"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(out / "solution.json"));
+  EXPECT_FALSE(fs::exists(out / "orbit.svg"));
+  EXPECT_FALSE(fs::exists(out / "timeseries.svg"));
+  EXPECT_FALSE(fs::exists(out / "trajectory.csv"));
+  std::ifstream in(out / "solution.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_FALSE(j["succeeded"].get<bool>());
+  EXPECT_NE(j["note"].get<std::string>().find("FAILED"), std::string::npos);
+  EXPECT_EQ(j["failure"]["stage"], "tracking");
+  EXPECT_EQ(j["failure"]["ipopt_status"], "Maximum_Iterations_Exceeded");
+  EXPECT_EQ(j["problem"]["ocp"]["n_intervals"].get<int>(), 8);
+  EXPECT_EQ(j["problem"]["solver"]["max_iter"].get<int>(), 3);
+  EXPECT_EQ(j["stages"].size(), 1u);
+}
+
+struct BadCase {
+  const char* name;
+  const char* toml;
+  const char* args;
+  const char* message;
+};
+
+TEST_F(CliSolve, BadInputExitsTwoAndWritesNothing) {
+  const BadCase cases[] = {
+      {"unknown_key", "[ocp]\nn_interval = 40\n", "", "ocp.n_interval = 40: unknown key"},
+      {"bad_type", "[guess]\nl_t = \"long\"\n", "", "guess.l_t = \"long\": must be a number"},
+      {"bad_value", "[wind]\nu_ref = -3\n", "", "wind.u_ref = -3: must be > 0 [m/s]"},
+      {"cross_field", "[guess]\nl_t = 5\n", "", "guess.l_t = 5: must be in [bounds.l_t_min"},
+      {"bad_override", "", "--intervals 2", "--intervals = 2: must be in [4, 2000]"},
+      {"bad_max_iter", "", "--max-iter 0", "--max-iter = 0: must be >= 1"},
+  };
+  for (const auto& c : cases) {
+    const auto s = write(std::string(c.name) + ".toml", c.toml);
+    const auto out = dir_ / (std::string("out_") + c.name);
+    const auto r = run_cli("solve " + s.string() + " " + c.args + " --out " + out.string());
+    EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.out;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << c.name << ": " << r.out;
+    EXPECT_FALSE(fs::exists(out)) << c.name;
+  }
+  const auto r = run_cli("solve " + (dir_ / "missing.toml").string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+}
+
+}  // namespace

@@ -1,0 +1,280 @@
+// Scenario files of `awefarm solve`: parsing, defaults, overrides and bad input.
+#include "awefarm/io/orbit_scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string>
+
+#include "awefarm/core/error.hpp"
+
+namespace {
+
+using awefarm::InputError;
+using awefarm::io::parse_orbit_scenario;
+constexpr double kDeg = std::numbers::pi / 180;
+
+std::string error_of(const std::string& toml) {
+  try {
+    (void)parse_orbit_scenario(toml, "test.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(OrbitScenario, EmptyFileGivesTheLibraryDefaults) {
+  const auto p = parse_orbit_scenario("", "empty.toml");
+  const awefarm::study::OrbitProblem d;
+  EXPECT_EQ(p.name, d.name);
+  EXPECT_EQ(p.architecture, "single");
+  EXPECT_EQ(p.system.options.profile, "paper");
+  EXPECT_DOUBLE_EQ(p.span, d.span);
+  EXPECT_DOUBLE_EQ(p.upscaling_exponent, d.upscaling_exponent);
+  EXPECT_FALSE(p.reference_mass.has_value());
+  EXPECT_EQ(p.system.wind, d.system.wind);
+  EXPECT_EQ(p.system.tether, d.system.tether);
+  EXPECT_EQ(p.system.aircraft, d.system.aircraft);
+  EXPECT_EQ(p.system.options.flight_cylinder, d.system.options.flight_cylinder);
+  EXPECT_EQ(p.system.options.averaged_induction, d.system.options.averaged_induction);
+  EXPECT_DOUBLE_EQ(p.system.options.bounds.omega_max, d.system.options.bounds.omega_max);
+  EXPECT_DOUBLE_EQ(p.system.options.bounds.elevation_min, d.system.options.bounds.elevation_min);
+  EXPECT_EQ(p.ocp.n_intervals, d.ocp.n_intervals);
+  EXPECT_EQ(p.ocp.degree, d.ocp.degree);
+  EXPECT_EQ(p.ocp.objective, d.ocp.objective);
+  EXPECT_DOUBLE_EQ(p.guess.l_t, d.guess.l_t);
+  EXPECT_DOUBLE_EQ(p.guess.elevation, d.guess.elevation);
+  EXPECT_DOUBLE_EQ(p.guess.diam_t, d.guess.diam_t);
+  EXPECT_FALSE(p.fixed_radius.has_value());
+  EXPECT_FALSE(p.fixed_elevation.has_value());
+  EXPECT_EQ(p.max_iter, d.max_iter);
+}
+
+TEST(OrbitScenario, EveryTableIsRead) {
+  const auto p = parse_orbit_scenario(R"(
+[system]
+name = "case_b"
+architecture = "dual"
+profile = "awebox2022"
+[aircraft]
+span = 26.0
+upscaling_exponent = 2.2
+reference_mass = 36.8
+delta_limits = "data"
+[wind]
+model = "log"
+u_ref = 7
+z_ref = 10.0
+exponent = 0.1
+z0 = 0.2
+[tether]
+density = 970.0
+cd = 1.0
+safety_factor = 1.5
+diameter = 0.006
+[model]
+averaged_induction = true
+flight_cylinder = true
+no_overlap = true
+ellipse_margin = "paper"
+induction_force = "main_tether"
+no_overlap_reel_in = "reversed"
+tether_energy = "head"
+kappa = 10.0
+beta_sign = "head"
+[bounds]
+z_min = 50
+l_t_min = 20
+l_t_max = 800
+dl_t_min = -10
+dl_t_max = 12
+ddl_t_max = 20
+omega_max_deg = 360
+rotation_max_angle_deg = 90
+l_s_min = 1
+l_s_max = 200
+a_min = 0.0
+a_max = 0.4
+radius_min = 10
+elevation_min_deg = 10
+elevation_max_deg = 70
+[ocp]
+n_intervals = 30
+degree = 3
+reel_out_fraction = 0.6
+objective = "power_density"
+packing_density = 0.8
+phase_time_min = 0.5
+phase_time_max = 50
+fixed_radius = 30.4
+fixed_elevation_deg = 40
+fixed_tether_diameter = true
+threads = 2
+[guess]
+l_t = 500
+elevation_deg = 40
+cone_deg = 20
+l_s = 50
+groundspeed = 40
+clockwise = false
+radius = 80
+induction = 0.2
+diam_t = 0.007
+diam_s = 0.004
+[solver]
+max_iter = 77
+)");
+  EXPECT_EQ(p.name, "case_b");
+  EXPECT_EQ(p.architecture, "dual");
+  EXPECT_EQ(p.system.options.profile, "awebox2022");
+  EXPECT_DOUBLE_EQ(p.span, 26.0);
+  EXPECT_DOUBLE_EQ(p.upscaling_exponent, 2.2);
+  EXPECT_DOUBLE_EQ(*p.reference_mass, 36.8);
+  EXPECT_EQ(p.system.aircraft.delta_limits, awefarm::physics::DeflectionLimitSet::data);
+  EXPECT_EQ(p.system.wind.model, awefarm::physics::WindModel::log);
+  EXPECT_DOUBLE_EQ(p.system.wind.u_ref, 7);
+  EXPECT_DOUBLE_EQ(p.system.wind.z_ref, 10);
+  EXPECT_DOUBLE_EQ(p.system.wind.exp_ref, 0.1);
+  EXPECT_DOUBLE_EQ(p.system.wind.z0, 0.2);
+  EXPECT_DOUBLE_EQ(p.system.tether.rho, 970);
+  EXPECT_DOUBLE_EQ(p.system.tether.cd, 1.0);
+  EXPECT_DOUBLE_EQ(p.system.tether.stress_safety_factor, 1.5);
+  EXPECT_DOUBLE_EQ(p.system.tether.diameter, 0.006);
+  const auto& o = p.system.options;
+  // Explicit keys override the profile's choices.
+  EXPECT_EQ(o.ellipse_margin, awefarm::model::EllipseMargin::paper);
+  EXPECT_EQ(o.induction_force, awefarm::model::InductionForce::main_tether);
+  EXPECT_EQ(o.no_overlap_reel_in, awefarm::model::NoOverlapReelIn::reversed);
+  EXPECT_EQ(o.tether_energy, awefarm::model::TetherEnergy::head);
+  EXPECT_EQ(o.beta_sign, awefarm::physics::SideSlipSign::head);
+  EXPECT_DOUBLE_EQ(o.kappa, 10);
+  const auto& b = o.bounds;
+  EXPECT_DOUBLE_EQ(b.z_min, 50);
+  EXPECT_DOUBLE_EQ(b.l_t_min, 20);
+  EXPECT_DOUBLE_EQ(b.l_t_max, 800);
+  EXPECT_DOUBLE_EQ(b.dl_t_min, -10);
+  EXPECT_DOUBLE_EQ(b.dl_t_max, 12);
+  EXPECT_DOUBLE_EQ(b.ddl_t_max, 20);
+  EXPECT_NEAR(b.omega_max, 2 * std::numbers::pi, 1e-12);
+  EXPECT_NEAR(b.rotation_max_angle, std::numbers::pi / 2, 1e-12);
+  EXPECT_DOUBLE_EQ(b.l_s_min, 1);
+  EXPECT_DOUBLE_EQ(b.l_s_max, 200);
+  EXPECT_DOUBLE_EQ(b.a_max, 0.4);
+  EXPECT_DOUBLE_EQ(b.radius_min, 10);
+  EXPECT_NEAR(b.elevation_min, 10 * kDeg, 1e-12);
+  EXPECT_NEAR(b.elevation_max, 70 * kDeg, 1e-12);
+  EXPECT_EQ(p.ocp.n_intervals, 30);
+  EXPECT_EQ(p.ocp.degree, 3);
+  EXPECT_DOUBLE_EQ(p.ocp.reel_out_fraction, 0.6);
+  EXPECT_EQ(p.ocp.objective, awefarm::ocp::ObjectiveKind::power_density);
+  EXPECT_DOUBLE_EQ(p.ocp.packing_density, 0.8);
+  EXPECT_DOUBLE_EQ(p.ocp.phase_time_min, 0.5);
+  EXPECT_DOUBLE_EQ(p.ocp.phase_time_max, 50);
+  EXPECT_EQ(p.ocp.threads, 2);
+  EXPECT_DOUBLE_EQ(*p.fixed_radius, 30.4);
+  EXPECT_NEAR(*p.fixed_elevation, 40 * kDeg, 1e-12);
+  EXPECT_TRUE(p.fixed_tether_diameter);
+  EXPECT_DOUBLE_EQ(p.guess.l_t, 500);
+  EXPECT_NEAR(p.guess.elevation, 40 * kDeg, 1e-12);
+  EXPECT_NEAR(p.guess.cone, 20 * kDeg, 1e-12);
+  EXPECT_DOUBLE_EQ(p.guess.l_s, 50);
+  EXPECT_DOUBLE_EQ(p.guess.groundspeed, 40);
+  EXPECT_FALSE(p.guess.clockwise);
+  EXPECT_DOUBLE_EQ(p.guess.radius, 80);
+  EXPECT_DOUBLE_EQ(p.guess.induction, 0.2);
+  EXPECT_DOUBLE_EQ(p.guess.diam_t, 0.007);
+  EXPECT_DOUBLE_EQ(p.guess.diam_s, 0.004);
+  EXPECT_EQ(p.max_iter, 77);
+}
+
+TEST(OrbitScenario, ProfileDefaultsApplyWithoutOverrides) {
+  const auto p = parse_orbit_scenario("[system]\nprofile = \"awebox2022\"\n");
+  const auto ref = awefarm::model::ModelOptions::from_profile("awebox2022");
+  EXPECT_EQ(p.system.options.ellipse_margin, ref.ellipse_margin);
+  EXPECT_EQ(p.system.options.induction_force, ref.induction_force);
+  EXPECT_DOUBLE_EQ(p.system.options.bounds.omega_max, ref.bounds.omega_max);
+  EXPECT_DOUBLE_EQ(p.system.options.bounds.ddl_t_max, ref.bounds.ddl_t_max);
+}
+
+TEST(OrbitScenario, TetherDiameterIsAlsoTheDiameterGuess) {
+  auto p = parse_orbit_scenario("[tether]\ndiameter = 0.002\n[ocp]\nfixed_tether_diameter = true\n");
+  EXPECT_DOUBLE_EQ(p.guess.diam_t, 0.002);
+  p = parse_orbit_scenario("[tether]\ndiameter = 0.002\n[guess]\ndiam_t = 0.003\n");
+  EXPECT_DOUBLE_EQ(p.guess.diam_t, 0.003);
+}
+
+TEST(OrbitScenario, AircraftDataFileResolvesAgainstTheScenarioFolder) {
+  namespace fs = std::filesystem;
+  const auto dir = fs::temp_directory_path() / "awefarm_orbit_scenario_test";
+  fs::create_directories(dir / "sub");
+  std::ofstream(dir / "sub" / "kite.toml") << awefarm::physics::embedded_ap2_toml();
+  std::ofstream(dir / "s.toml") << "[aircraft]\ndata = \"sub/kite.toml\"\n";
+  const auto p = awefarm::io::load_orbit_scenario(dir / "s.toml");
+  EXPECT_EQ(p.system.aircraft, awefarm::physics::ap2());
+  EXPECT_DOUBLE_EQ(p.span, awefarm::physics::ap2().b_ref);  // the file's span by default
+  std::ofstream(dir / "bad.toml") << "[aircraft]\ndata = \"missing.toml\"\n";
+  try {
+    (void)awefarm::io::load_orbit_scenario(dir / "bad.toml");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("aircraft.data = \"missing.toml\""), std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+TEST(OrbitScenario, EchoUsesTheScenarioKeys) {
+  const auto p = parse_orbit_scenario("[guess]\nelevation_deg = 35\n[bounds]\nomega_max_deg = 50\n");
+  const auto j = awefarm::io::problem_to_json(p);
+  EXPECT_NEAR(j["guess"]["elevation_deg"].get<double>(), 35, 1e-12);
+  EXPECT_NEAR(j["bounds"]["omega_max_deg"].get<double>(), 50, 1e-12);
+  EXPECT_TRUE(j["ocp"]["fixed_radius"].is_null());
+  // Re-reading the echo of a table gives the same values (the keys are the scenario's).
+  EXPECT_EQ(j["wind"]["exponent"].get<double>(), p.system.wind.exp_ref);
+}
+
+struct BadCase {
+  const char* toml;
+  const char* message;  // expected part of the error message
+};
+
+TEST(OrbitScenario, BadInputNamesFieldValueAndRule) {
+  const BadCase cases[] = {
+      {"[ocp]\nn_interval = 40\n", "ocp.n_interval = 40: unknown key"},
+      {"[solverr]\nmax_iter = 3\n", "solverr = "},
+      {"[ocp]\nn_intervals = \"forty\"\n", "ocp.n_intervals = \"forty\": must be an integer (got a string)"},
+      {"[ocp]\nn_intervals = 40.5\n", "ocp.n_intervals = 40.5: must be an integer"},
+      {"[ocp]\nn_intervals = 2\n", "ocp.n_intervals = 2: must be in [4, 2000]"},
+      {"[ocp]\nobjective = \"energy\"\n", "ocp.objective = \"energy\": must be"},
+      {"[system]\narchitecture = \"triple\"\n", "system.architecture = \"triple\": must be one of"},
+      {"[system]\nprofile = \"mine\"\n", "system.profile = \"mine\": must be one of"},
+      {"[aircraft]\nspan = -1\n", "aircraft.span = -1: must be > 0 [m]"},
+      {"[aircraft]\ndelta_limits = \"wide\"\n", "aircraft.delta_limits = \"wide\": must be one of"},
+      {"[wind]\nexponent = 1.5\n", "wind.exponent = 1.5: must be in [0, 1)"},
+      {"[wind]\nmodel = \"gauss\"\n", "wind.model = \"gauss\": must be one of"},
+      {"[tether]\nsafety_factor = 0.5\n", "tether.safety_factor = 0.5: must be >= 1"},
+      {"[model]\nflight_cylinder = 1\n", "model.flight_cylinder = 1: must be true or false"},
+      {"[model]\nellipse_margin = \"none\"\n", "model.ellipse_margin = \"none\": must be one of"},
+      {"[bounds]\nl_t_max = 5\n", "bounds.l_t_max = 5: must be > bounds.l_t_min"},
+      {"[bounds]\ndl_t_min = 3\n", "bounds.dl_t_min = 3: must be <= 0"},
+      {"[bounds]\nelevation_max_deg = 95\n", "bounds.elevation_max_deg = 95: must be in (0, 90)"},
+      {"[bounds]\nrotation_max_angle_deg = 0\n", "bounds.rotation_max_angle_deg = 0: must be in (0, 180]"},
+      {"[guess]\nelevation_deg = 90\n", "guess.elevation_deg = 90: must be in (0, 90)"},
+      {"[guess]\nl_t = 900\n", "guess.l_t = 900: must be in [bounds.l_t_min, bounds.l_t_max]"},
+      {"[guess]\ngroundspeed = 0\n", "guess.groundspeed = 0: must be > 0 [m/s]"},
+      {"[ocp]\nfixed_radius = 2\n", "ocp.fixed_radius = 2: must be >= bounds.radius_min"},
+      {"[ocp]\nreel_out_fraction = 0.01\n", "ocp.reel_out_fraction = 0.01: must leave at least one"},
+      {"[solver]\nmax_iter = 0\n", "solver.max_iter = 0: must be >= 1"},
+      {"[ocp\nn_intervals = 4\n", "TOML syntax error"},
+      {"ocp = 3\n", "ocp = 3: must be a table"},
+  };
+  for (const auto& c : cases) {
+    const auto msg = error_of(c.toml);
+    EXPECT_NE(msg.find(c.message), std::string::npos)
+        << "input:\n" << c.toml << "message: " << msg << "\nexpected: " << c.message;
+  }
+}
+
+}  // namespace
