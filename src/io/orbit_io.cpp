@@ -285,7 +285,7 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
   const std::size_t last = s.time.size() - 1;  // x(T) = x(0)
   const double zmin = p.system.options.bounds.z_min;
 
-  Figure fig(cylinder ? 1650 : 1150, 560, 1, cylinder ? 3 : 2);
+  Figure fig(cylinder ? 1650 : 1150, 620, 1, cylinder ? 3 : 2);
   // Side-view extents over every node and the ground station.
   std::vector<double> ax{0}, az{0};
   for (const auto& [l, c] : q) {
@@ -338,7 +338,10 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
     const auto [fz0, fz1] = extent({&nz});
     const double span = std::max(fy1 - fy0, fz1 - fz0), pad = 0.08 * span + 1.0;
     const double y0 = fy0, y1 = fy1, z0 = fz0, z1 = fz1;
-    front.set_limits(y0 - pad, y1 + pad, z0 - pad, z1 + pad + 0.9 * span, true);
+    // Not narrower than 0.8 × its height (legible ticks).
+    const double zlo = z0 - pad, zhi = z1 + pad + 0.9 * span, yc = 0.5 * (y0 + y1);
+    const double yhalf = std::max(0.5 * (y1 - y0) + pad, 0.5 * (zhi - zlo));
+    front.set_limits(yc - yhalf, yc + yhalf, zlo, zhi, true);
     front.set_labels("y [m]", "z (altitude) [m]", "front view (orbit)");
     if (zmin > z0 - pad)
       front.line({y0 - pad, y1 + pad}, {zmin, zmin}, colors::kGrey, 1.0, LineStyle::kDashed,
@@ -363,15 +366,16 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
       rz = (R - b) * std::sin(te);
     }
     const double lim = 1.25 * std::max({R, std::abs(ry), std::abs(rz)});
-    ell.set_limits(-lim, lim, -lim, 1.35 * lim, true);
-    ell.set_labels("y^ [m]", "z^ [m]",
-                   fmt::format("ellipse frame (R = {:.1f} m, theta_e = {:.1f} deg)", R, te / kDeg));
+    ell.set_limits(-lim, lim, -lim, 1.8 * lim, true);  // room above for the legend
+    ell.set_labels("y^ [m]", "z^ [m]", "ellipse frame");
     ell.ellipse(0, 0, R, R * std::sin(te), 0, colors::kGrey, false, 1.0);
-    ell.line({0, 0}, {0, 0}, colors::kGrey, 1.0, LineStyle::kSolid, "R, R sin(theta_e)");
+    // Zero-length lines carry the legend entries of the two ellipses.
+    ell.line({0, 0}, {0, 0}, colors::kGrey, 1.0, LineStyle::kSolid,
+             fmt::format("R = {:.1f} m, theta_e = {:.1f} deg", R, te / kDeg));
     if (ry > 0 && rz > 0) {
       ell.ellipse(0, 0, ry, rz, 0, colors::kRed, false, 1.8);
       ell.line({0, 0}, {0, 0}, colors::kRed, 1.8, LineStyle::kSolid,
-               fmt::format("boundary ({} margin)", to_string(p.system.options.ellipse_margin)));
+               fmt::format("boundary, {} margin", to_string(p.system.options.ellipse_margin)));
     }
     bool legend = false;
     for (const auto& l : labels) {

@@ -3,12 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <string>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/io/orbit_io.hpp"
 
 namespace {
 
@@ -275,6 +278,127 @@ TEST(OrbitScenario, BadInputNamesFieldValueAndRule) {
     EXPECT_NE(msg.find(c.message), std::string::npos)
         << "input:\n" << c.toml << "message: " << msg << "\nexpected: " << c.message;
   }
+}
+
+
+// ---- results (orbit_io) on a synthetic solution: a circle at θe on a fixed tether ----
+
+awefarm::study::OrbitSolution synthetic_solution(bool succeeded) {
+  awefarm::study::OrbitSolution s;
+  s.name = "synthetic";
+  s.succeeded = succeeded;
+  s.period = 10;
+  s.t_ro = 5;
+  s.t_ri = 5;
+  s.average_power = 1234;
+  s.radius = 60;
+  s.elevation = 35 * kDeg;
+  s.l_t_min = s.l_t_max = 300;
+  s.max_tension = 5000;
+  s.x_names = {"q10[0]", "q10[1]", "q10[2]", "l_t", "dl_t"};
+  s.x_units = {"m", "m", "m", "m", "m/s"};
+  s.z_names = {"lambda10"};
+  s.z_units = {"N/m"};
+  s.u_names = {"ddl_t"};
+  s.u_units = {"m/s^2"};
+  s.theta_names = {"diam_t"};
+  s.theta_units = {"m"};
+  s.theta = {0.004};
+  s.output_names = {"tension10", "power"};
+  const int n = 20;
+  for (int k = 1; k <= n; ++k) {
+    const double t = s.period * k / n, psi = 2 * std::numbers::pi * k / n;
+    const double r = 40, l = 300, te = s.elevation;
+    // Circle of radius r about the axis (cos θe, 0, sin θe) at distance l.
+    const double ax = l * std::cos(te) - r * std::cos(psi) * std::sin(te);
+    const double az = l * std::sin(te) + r * std::cos(psi) * std::cos(te);
+    s.time.push_back(t);
+    s.phase.push_back(t <= s.t_ro ? 0 : 1);
+    s.x.push_back({ax, r * std::sin(psi), az, l, 0.0});
+    s.z.push_back({5000 / l});
+    s.u.push_back({0.0});
+    s.outputs.push_back({5000, 1234 * (1 + std::sin(psi))});
+  }
+  s.homotopy.stages.push_back({});
+  auto& st = s.homotopy.stages.back();
+  st.name = "tracking";
+  st.succeeded = succeeded;
+  st.status_name = succeeded ? "Solve_Succeeded" : "Maximum_Iterations_Exceeded";
+  st.iterations = 12;
+  st.worst_constraint = succeeded ? "" : "collocation[3,1].dynamics_constraint10";
+  st.worst_violation = succeeded ? 0 : 0.5;
+  return s;
+}
+
+TEST(OrbitIo, JsonHasSummaryStagesChecksAndGrid) {
+  const auto p = parse_orbit_scenario("");
+  const auto j = awefarm::io::to_json(synthetic_solution(true), p);
+  EXPECT_EQ(j["schema"], "awefarm.solution/1");
+  EXPECT_TRUE(j["succeeded"].get<bool>());
+  EXPECT_FALSE(j.contains("note"));
+  EXPECT_DOUBLE_EQ(j["summary"]["average_power_W"].get<double>(), 1234);
+  EXPECT_NEAR(j["summary"]["elevation_deg"].get<double>(), 35, 1e-12);
+  EXPECT_TRUE(j["summary"]["l_s_m"].is_null());  // S-AWES
+  EXPECT_EQ(j["stages"][0]["ipopt_status"], "Solve_Succeeded");
+  EXPECT_EQ(j["grid"]["x"]["q10[1]"]["values"].size(), 20u);
+  EXPECT_EQ(j["grid"]["outputs"]["power"]["unit"], "W");
+  EXPECT_EQ(j["grid"]["theta"]["diam_t"]["unit"], "m");
+  EXPECT_EQ(j["problem"]["system"]["architecture"], "single");
+  const auto csv = awefarm::io::trajectory_csv(synthetic_solution(true));
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "time [s],phase [-],q10[0] [m],q10[1] [m],q10[2] [m],l_t [m],dl_t [m/s],"
+            "lambda10 [N/m],ddl_t [m/s^2],tension10 [N],power [W]");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21);
+}
+
+TEST(OrbitIo, FailedSolveIsReportedAsSuch) {
+  const auto p = parse_orbit_scenario("");
+  const auto s = synthetic_solution(false);
+  const auto j = awefarm::io::to_json(s, p);
+  EXPECT_FALSE(j["succeeded"].get<bool>());
+  EXPECT_NE(j["note"].get<std::string>().find("not an optimal orbit"), std::string::npos);
+  EXPECT_EQ(j["failure"]["stage"], "tracking");
+  EXPECT_EQ(j["failure"]["worst_constraint"], "collocation[3,1].dynamics_constraint10");
+  const auto text = awefarm::io::orbit_summary(s, p);
+  EXPECT_NE(text.find("FAILED in stage 'tracking': Maximum_Iterations_Exceeded"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("[last iterate]"), std::string::npos) << text;
+}
+
+TEST(OrbitIo, FiguresShowPathsPhasesAndTheEllipseBoundary) {
+  auto p = parse_orbit_scenario("");  // flight cylinder on, paper margin
+  const auto s = synthetic_solution(true);
+  auto fig = awefarm::io::orbit_figure(s, p);
+  const double b = awefarm::study::problem_aircraft(p).b_ref;
+  bool boundary = false;
+  for (const auto& prim : fig.panel(0, 2).prims())
+    if (prim.kind == awefarm::io::Panel::Prim::kEllipse && std::abs(prim.a - (60 - b / 2)) < 1e-9) {
+      EXPECT_NEAR(prim.b, 60 * std::sin(35 * kDeg) - b / 2, 1e-9);
+      boundary = true;
+    }
+  EXPECT_TRUE(boundary);
+  // Reel-out and reel-in paths in the side view, in different colours.
+  int blue = 0, orange = 0;
+  for (const auto& prim : fig.panel(0, 0).prims()) {
+    if (prim.kind != awefarm::io::Panel::Prim::kLine) continue;
+    if (prim.color.b == awefarm::io::colors::kBlue.b && prim.color.r == awefarm::io::colors::kBlue.r) ++blue;
+    if (prim.color.r == awefarm::io::colors::kOrange.r && prim.color.g == awefarm::io::colors::kOrange.g) ++orange;
+  }
+  EXPECT_GE(blue, 1);
+  EXPECT_GE(orange, 1);
+  p.system.options.flight_cylinder = false;
+  EXPECT_EQ(awefarm::io::orbit_figure(s, p).width(), 1150);  // two panels only
+  auto ts = awefarm::io::timeseries_figure(s);
+  EXPECT_EQ(ts.panel(3, 0).xlabel_, "time [s]");
+  // Rendered by PLplot (the folder is cleared first, not last, so the images can be looked at).
+  namespace fs = std::filesystem;
+  const auto dir = fs::temp_directory_path() / "awefarm_orbit_io_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  p.system.options.flight_cylinder = true;
+  for (const auto& f : awefarm::io::orbit_figure(s, p).save(dir / "orbit")) EXPECT_GT(fs::file_size(f), 1000u);
+  for (const auto& f : ts.save(dir / "timeseries", {awefarm::io::ImageFormat::kPng}))
+    EXPECT_GT(fs::file_size(f), 1000u);
 }
 
 }  // namespace
