@@ -8,14 +8,5 @@ add_executable(model_bench model_bench.cpp)
 target_link_libraries(model_bench PRIVATE awefarm_model OpenMP::OpenMP_CXX)
 target_compile_options(model_bench PRIVATE -Wall -Wextra -Wpedantic)
 
-# Scratch driver for development runs of the homotopy (not a benchmark of record).
-if(EXISTS /tmp/drv.cpp)
-  add_executable(dev_driver /tmp/drv.cpp)
-  target_link_libraries(dev_driver PRIVATE awefarm_solver)
-endif()
-
-# IPOPT/MUMPS through the solver adapter on the test problems of tests/ocp (docs/solver.md).
-add_executable(solver_bench solver_bench.cpp)
-target_link_libraries(solver_bench PRIVATE awefarm_solver)
-target_include_directories(solver_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_compile_options(solver_bench PRIVATE -Wall -Wextra -Wpedantic)
+# Local development drivers (untracked, see .gitignore).
+include(${CMAKE_CURRENT_SOURCE_DIR}/dev.cmake OPTIONAL)

@@ -75,6 +75,10 @@ void EnvelopeBounds::validate() const {
   require(radius_min > 0, "bounds.radius_min", radius_min, "must be > 0 [m]");
   require(elevation_min > 0 && elevation_max < std::numbers::pi / 2 && elevation_max > elevation_min,
           "bounds.elevation_max", elevation_max, "must satisfy 0 < elevation_min < elevation_max < pi/2");
+  require(acceleration_max > 0, "bounds.acceleration_max", acceleration_max, "must be > 0 [m/s^2]");
+  require(airspeed_min >= 0 && airspeed_max > airspeed_min, "bounds.airspeed_max", airspeed_max,
+          "must be > bounds.airspeed_min >= 0 [m/s]");
+  require(anticollision_factor > 0, "bounds.anticollision_factor", anticollision_factor, "must be > 0");
 }
 
 void ModelOptions::validate() const {

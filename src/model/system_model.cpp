@@ -134,6 +134,18 @@ SystemModel::SystemModel(Architecture arch, SystemParams params, ScalingHints hi
   if (params_.options.no_overlap && arch_.num_kites() == 2)
     for (int k : arch_.kites())
       constraints_.push_back({"no_overlap" + arch_.label(k), 0.0, kInf, ConstraintPhase::no_overlap});
+  if (params_.options.acceleration_limit)
+    for (int n = 1; n < nn; ++n) constraints_.push_back({"acceleration" + arch_.label(n), -kInf, 0.0});
+  if (params_.options.airspeed_limits)
+    for (int k : arch_.kites()) {
+      constraints_.push_back({"airspeed_max" + arch_.label(k), -kInf, 0.0});
+      constraints_.push_back({"airspeed_min" + arch_.label(k), -kInf, 0.0});
+    }
+  if (params_.options.anticollision)
+    for (std::size_t a = 0; a < arch_.kites().size(); ++a)
+      for (std::size_t b = a + 1; b < arch_.kites().size(); ++b)
+        constraints_.push_back({"anticollision" + arch_.label(arch_.kites()[a]) +
+                                    arch_.label(arch_.kites()[b]), -kInf, 0.0});
 
   // ---- outputs ----
   for (int n = 1; n < nn; ++n) output_names_.push_back("tension" + arch_.label(n));

@@ -421,6 +421,33 @@ void SystemModel::path_constraint_values(const T* in, T* out) const {
       sign = -sign;
     }
   }
+  const auto& bd = opt.bounds;
+  if (opt.acceleration_limit) {  // ‖q̈‖²/a_max² − 1 ≤ 0 (model.md §10)
+    for (int n = 1; n < arch_.num_nodes(); ++n) {
+      const auto a = P.ddq(n);
+      out[row++] = dot(a, a) / (bd.acceleration_max * bd.acceleration_max) - 1.0;
+    }
+  }
+  if (opt.airspeed_limits) {  // (V − V_max)/V_ref ≤ 0, (V_min − V)/V_ref ≤ 0 (model.md §10)
+    using std::sqrt;
+    for (int k : arch_.kites()) {
+      const V3<T> u_air = physics::apparent_velocity(params_.wind, to_v3(P.q(k)), to_v3(P.dq(k)),
+                                                     P.induction());
+      const T v = sqrt(u_air.dot(u_air));
+      out[row++] = (v - bd.airspeed_max) / hints_.airspeed;
+      out[row++] = (bd.airspeed_min - v) / hints_.airspeed;
+    }
+  }
+  if (opt.anticollision) {  // 1 − ‖q_a − q_b‖²/(f b)² ≤ 0 (model.md §10)
+    const double dmin = bd.anticollision_factor * ac.b_ref;
+    const auto& ks = arch_.kites();
+    for (std::size_t a = 0; a < ks.size(); ++a)
+      for (std::size_t b = a + 1; b < ks.size(); ++b) {
+        const auto qa = P.q(ks[a]), qb = P.q(ks[b]);
+        const A3<T> d{qa[0] - qb[0], qa[1] - qb[1], qa[2] - qb[2]};
+        out[row++] = 1.0 - dot(d, d) / (dmin * dmin);
+      }
+  }
   AWEFARM_DEMAND(row == static_cast<int>(constraints_.size()));
 }
 

@@ -118,8 +118,9 @@ PeriodicOcp::PeriodicOcp(const model::SystemModel& model, const model::ModelFunc
   build_blocks();
   build_patterns();
   // One workspace per (thread, tape): evaluation is allocation-free and thread-safe.
-  const int threads = opt_.threads > 0 ? opt_.threads : omp_get_max_threads();
-  const ad::Function* tapes[4] = {&tapes_[0], &tapes_[1], &tapes_[2], &fn_.constraints};
+  threads_ = opt_.threads > 0 ? opt_.threads : omp_get_max_threads();
+  const int threads = threads_;
+  const ad::Function* tapes[4] = {&tapes_[0], &tapes_[1], &tapes_[2], &tapes_[3]};
   workspaces_.resize(threads);
   for (auto& per_thread : workspaces_)
     for (const auto* f : tapes) per_thread.push_back(f->make_workspace());
@@ -245,6 +246,25 @@ void PeriodicOcp::build_variables() {
 
 namespace {
 
+/// Tape of a point function with ẋ from the collocation polynomial: inputs
+/// [S (n_x), h, x, u, z, θ, p] → fn(S/h, x, u, z, θ, p).
+template <class Fn>
+ad::Function record_with_polynomial_xdot(const model::SystemModel& m, int n_out, Fn fn) {
+  const auto& L = m.layout();
+  const int nx = L.x.size();
+  const int n_in = nx + 1 + (L.point_size() - L.off_x());
+  std::vector<double> x0(n_in, 0.5);
+  x0[nx] = 0.3;  // h
+  ad::Recorder rec;
+  auto in = rec.independent(x0);
+  std::vector<ad::Var> pt(L.point_size());
+  for (int i = 0; i < nx; ++i) pt[L.off_xdot() + i] = in[i] / in[nx];  // ẋ = S/h
+  for (int i = L.off_x(); i < L.point_size(); ++i) pt[i] = in[nx + 1 + (i - L.off_x())];
+  std::vector<ad::Var> out(n_out);
+  fn(pt.data(), out.data());
+  return rec.finish(out);
+}
+
 /// Collocation residual tape: inputs [S (n_x), h, x, u, z, θ, p] → F(S/h, x, u, z, θ, p).
 ad::Function record_collocation(const model::SystemModel& m) {
   const auto& L = m.layout();
@@ -299,6 +319,9 @@ void PeriodicOcp::build_blocks() {
   tapes_.push_back(record_collocation(model_));  // 0
   tapes_.push_back(record_quadrature(model_));   // 1
   tapes_.push_back(record_global(opt_.packing_density));  // 2
+  tapes_.push_back(record_with_polynomial_xdot(
+      model_, static_cast<int>(model_.path_constraints().size()),
+      [&](const ad::Var* in, ad::Var* out) { model_.path_constraint_values(in, out); }));  // 3
   const auto& C = coll_.differentiation();
   const auto& bq = coll_.quadrature_weights();
   const auto& cons = model_.path_constraints();
@@ -323,6 +346,18 @@ void PeriodicOcp::build_blocks() {
     b.add_input({{idx_t_phase(ph), scale_[idx_t_phase(ph)] / n_ph}});
   };
 
+  // S = Σ_r C_rj X_kr (X_k0 = node state) and h: ẋ = S/h inside the tape.
+  auto add_xdot_inputs = [&](Block& b, int k, int j) {
+    for (int i = 0; i < nx_; ++i) {
+      std::vector<std::pair<int, double>> terms;
+      for (int r = 0; r <= d; ++r) {
+        const int w = r == 0 ? idx_node_x(k, i) : idx_x(k, r, i);
+        terms.emplace_back(w, C(r, j) * scale_[w]);
+      }
+      b.add_input_terms(terms);
+    }
+    h_input(b, k);
+  };
   for (int k = 0; k < N; ++k) {
     for (int j = 1; j <= d; ++j) {
       // (1) collocation residual
@@ -330,15 +365,7 @@ void PeriodicOcp::build_blocks() {
         auto b = std::make_unique<Block>();
         b->f = &tapes_[0];
         b->tape = 0;
-        for (int i = 0; i < nx_; ++i) {
-          std::vector<std::pair<int, double>> terms;
-          for (int r = 0; r <= d; ++r) {
-            const int w = r == 0 ? idx_node_x(k, i) : idx_x(k, r, i);
-            terms.emplace_back(w, C(r, j) * scale_[w]);
-          }
-          b->add_input_terms(terms);
-        }
-        h_input(*b, k);
+        add_xdot_inputs(*b, k, j);
         add_point_inputs(*b, k, j);
         for (int r = 0; r < model_.num_residuals(); ++r) {
           b->out_row.push_back(row);
@@ -351,12 +378,12 @@ void PeriodicOcp::build_blocks() {
         }
         blocks_.push_back(std::move(b));
       }
-      // (2) path constraints at the collocation point
+      // (2) path constraints at the collocation point (ẋ from the polynomial, as in (1))
       {
         auto b = std::make_unique<Block>();
-        b->f = &fn_.constraints;
+        b->f = &tapes_[3];
         b->tape = 3;
-        for (int i = 0; i < nx_; ++i) b->add_input({}, 0.0);  // ẋ unused
+        add_xdot_inputs(*b, k, j);
         add_point_inputs(*b, k, j);
         for (int c = 0; c < ng; ++c) {
           b->out_row.push_back(row);
@@ -558,9 +585,13 @@ void PeriodicOcp::set_initial_point(std::vector<double> w0) {
 double PeriodicOcp::objective_weight(int group) const {
   switch (group) {
     case kGroupPowerDensity:
-      return opt_.objective == ObjectiveKind::power_density ? stage_.power_weight : 0.0;
+      return opt_.objective == ObjectiveKind::power_density && !stage_.power_instead_of_density
+                 ? stage_.power_weight
+                 : 0.0;
     case kGroupPower:
-      return opt_.objective == ObjectiveKind::average_power ? stage_.power_weight : 0.0;
+      return opt_.objective == ObjectiveKind::average_power || stage_.power_instead_of_density
+                 ? stage_.power_weight
+                 : 0.0;
     case kGroupBeta: return stage_.beta_weight;
     default: return 0.0;
   }
@@ -592,6 +623,10 @@ void PeriodicOcp::bounds(std::span<double> w_lb, std::span<double> w_ub, std::sp
     g_lb[r] = -kInf;
     g_ub[r] = reversed ? 0.0 : kInf;
   }
+  if (stage_.freeze_cylinder) {
+    for (int r : {idx_theta(model_.offsets().radius), idx_theta(model_.offsets().elevation)})
+      w_lb[r] = w_ub[r] = w0_[r];
+  }
   if (!stage_.induction) {
     const int a = idx_theta(model_.offsets().a);
     w_lb[a] = w_ub[a] = w0_[a];
@@ -608,8 +643,8 @@ void PeriodicOcp::evaluate_first_order(std::span<const double> w) {
   if (cache_valid_ && std::equal(w.begin(), w.end(), w_cache_.begin())) return;
   w_cache_.assign(w.begin(), w.end());
   const int nb = static_cast<int>(blocks_.size());
-  const int threads = opt_.threads > 0 ? opt_.threads : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic, 8) num_threads(threads)
+  const int threads = threads_;
+#pragma omp parallel for schedule(dynamic, 8) num_threads(threads) if (threads > 1)
   for (int bi = 0; bi < nb; ++bi) {
     Block& b = *blocks_[bi];
     b.gather(w);
@@ -664,8 +699,8 @@ void PeriodicOcp::jacobian(std::span<const double> w, bool, std::span<double> va
 void PeriodicOcp::hessian(std::span<const double> w, bool, double sigma,
                           std::span<const double> lambda, bool, std::span<double> values) {
   const int nb = static_cast<int>(blocks_.size());
-  const int threads = opt_.threads > 0 ? opt_.threads : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic, 8) num_threads(threads)
+  const int threads = threads_;
+#pragma omp parallel for schedule(dynamic, 8) num_threads(threads) if (threads > 1)
   for (int bi = 0; bi < nb; ++bi) {
     Block& b = *blocks_[bi];
     bool any = false;

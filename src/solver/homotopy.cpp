@@ -32,6 +32,7 @@ std::vector<HomotopyStage> default_schedule(int max_iter) {
   track.settings.tracking_weight = 1.0;
   track.settings.fictitious_weight = 1e-2;
   track.settings.phase_fix = false;
+  track.settings.freeze_cylinder = true;
   s.push_back(track);
   // 2. Fictitious inputs removed: the true model (γ = 0), still tracking.
   HomotopyStage fict = track;
@@ -40,17 +41,24 @@ std::vector<HomotopyStage> default_schedule(int max_iter) {
   fict.ipopt.warm_start = true;
   fict.ipopt.mu_init = 1e-2;
   s.push_back(fict);
-  // 3. Power objective, tracking faded out, phase fixing on.
+  // 3. Power objective (average power at the current R), tracking faded out, phase fixing on.
   HomotopyStage power = fict;
   power.name = "power";
   power.settings.power_weight = 1.0;
   power.settings.tracking_weight = 1e-3;
   power.settings.phase_fix = true;
+  power.settings.power_instead_of_density = true;
   s.push_back(power);
-  // 4. Final: pure objective (plus small regularisation), full accuracy.
-  HomotopyStage fin = power;
+  // 4. The problem's objective (power density with R free, or average power).
+  HomotopyStage dens = power;
+  dens.name = "objective";
+  dens.settings.tracking_weight = 0.0;
+  dens.settings.power_instead_of_density = false;
+  dens.settings.freeze_cylinder = false;
+  s.push_back(dens);
+  // 5. Final: same problem, full accuracy.
+  HomotopyStage fin = dens;
   fin.name = "final";
-  fin.settings.tracking_weight = 0.0;
   fin.ipopt.tol = 1e-8;
   fin.ipopt.mu_init = 1e-4;
   fin.allow_acceptable = false;

@@ -11,6 +11,7 @@
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
 #include <exception>
+#include <cstdlib>
 #include <mutex>
 #include <span>
 #include <string>
@@ -51,6 +52,22 @@ extern "C" void dmumps_c(void* id) {
 }
 
 namespace awefarm::solver {
+
+namespace {
+// MUMPS runs on OpenBLAS (Debian's libblas.so.3 alternative). Its own threads slow the small
+// dense kernels of these KKT systems down and fight the model evaluations for the cores
+// (measured in docs/solver.md), so BLAS is set to one thread unless the user chose otherwise
+// with OPENBLAS_NUM_THREADS. Looked up at run time: no link dependency on OpenBLAS itself.
+void single_threaded_blas() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (std::getenv("OPENBLAS_NUM_THREADS") != nullptr) return;
+    using SetThreads = void (*)(int);
+    if (auto f = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+      f(1);
+  });
+}
+}  // namespace
 
 bool mumps_calls_serialised() {
   static const bool interposed =
@@ -377,6 +394,7 @@ void check_warm_start(const WarmStart& warm, int n, int m, bool& has_duals) {
 SolveResult solve(ocp::Nlp& nlp, const IpoptSettings& settings, const WarmStart* warm,
                   ProgressCallback progress) {
   settings.validate();
+  single_threaded_blas();
   const int n = nlp.num_variables(), m = nlp.num_constraints();
   bool has_duals = false;
   if (warm != nullptr) check_warm_start(*warm, n, m, has_duals);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <numbers>
 
@@ -69,7 +70,20 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
   const double build = std::chrono::duration<double>(Clock::now() - t0).count();
 
   auto schedule = solver::default_schedule(problem.max_iter);
-  for (auto& s : schedule) s.settings.induction = params.options.averaged_induction;
+  for (auto& s : schedule) {
+    s.settings.induction = params.options.averaged_induction;
+    for (const auto& [k, v] : problem.ipopt_options) {
+      char* end = nullptr;
+      const long iv = std::strtol(v.c_str(), &end, 10);
+      if (end && *end == '\0' && !v.empty()) {
+        s.ipopt.int_options[k] = static_cast<int>(iv);
+        continue;
+      }
+      const double dv = std::strtod(v.c_str(), &end);
+      if (end && *end == '\0' && !v.empty()) s.ipopt.double_options[k] = dv;
+      else s.ipopt.string_options[k] = v;
+    }
+  }
   OrbitSolution sol;
   sol.name = problem.name;
   sol.build_time = build;

@@ -21,6 +21,17 @@ SystemParams base_params(const std::string& profile = "paper") {
   return p;
 }
 
+/// The awebox profile with every optional envelope row on (derivative tests cover them too).
+SystemParams all_rows(const std::string& profile) {
+  SystemParams p = base_params(profile);
+  if (profile == "awebox2022") {
+    p.options.acceleration_limit = true;
+    p.options.airspeed_limits = true;
+    p.options.anticollision = true;
+  }
+  return p;
+}
+
 TEST(SystemModel, LayoutMatchesTheSpec) {
   // model.md §1.3: S-AWES n_x 23, n_u 10, n_z 1; M-AWES n_x 50, n_u 19, n_z 3; rows n_x + n_z.
   SystemModel s(Architecture::single(), base_params());
@@ -108,7 +119,9 @@ class ModelDerivatives : public ::testing::TestWithParam<std::tuple<int, const c
 
 TEST_P(ModelDerivatives, AllFunctionsMatchFiniteDifferences) {
   const auto [arch_id, profile] = GetParam();
-  SystemModel m(arch_id == 1 ? Architecture::single() : Architecture::dual(), base_params(profile));
+  SystemModel m(arch_id == 1 ? Architecture::single() : Architecture::dual(), all_rows(profile));
+  if (std::string(profile) == "awebox2022")
+    EXPECT_GT(m.path_constraints().size(), base_params().options.no_overlap ? 7u : 0u);
   const auto fns = ModelFunctions::record(m);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> U(-1, 1);

@@ -58,6 +58,9 @@ struct EnvelopeBounds {
   double radius_min = 5.0;                  ///< ground-circle radius R [m]
   double elevation_min = 0.08726646259971647;  ///< θe [rad] (5°)
   double elevation_max = 1.4835298641951802;   ///< θe [rad] (85°)
+  double acceleration_max = 12 * 9.81;         ///< node acceleration limit [m/s²] (awebox 12 g)
+  double airspeed_min = 10.0, airspeed_max = 32.0;  ///< airspeed limits [m/s] (AP2 settings)
+  double anticollision_factor = 5.0;           ///< min. kite distance / b_ref [-] (awebox)
   void validate() const;
 };
 
@@ -74,6 +77,10 @@ struct ModelOptions {
   EllipseMargin ellipse_margin = EllipseMargin::paper;
   bool no_overlap = true;           ///< half-plane rows (M-AWES only)
   NoOverlapReelIn no_overlap_reel_in = NoOverlapReelIn::reversed;
+  /// Optional envelope rows of awebox that the paper does not list (model.md §10, §12.13).
+  bool acceleration_limit = false;  ///< ‖q̈_i‖ ≤ acceleration_max on every node
+  bool airspeed_limits = false;     ///< airspeed_min ≤ V_k ≤ airspeed_max
+  bool anticollision = false;       ///< ‖q_a − q_b‖ ≥ anticollision_factor b_ref for kite pairs
   EnvelopeBounds bounds;
 
   /// The named profiles: "paper" (default) and "awebox2022".

@@ -47,7 +47,10 @@ struct OcpOptions {
   double packing_density = 0.7;      ///< ρ_circle (paper eq. (1), (15))
   double phase_time_min = 0.05;      ///< lower bound of T_ro and T_ri [s]
   double phase_time_max = 200.0;     ///< upper bound of T_ro and T_ri [s]
-  int threads = 0;                   ///< OpenMP threads for point evaluations (0: default)
+  /// OpenMP threads for the point evaluations (0: all cores). Default 1: the evaluations take
+  /// ~5 % of a solve, and idle OpenMP workers spin against MUMPS; parallel solves (table cases,
+  /// sweep points) use the cores better.
+  int threads = 1;
   void validate() const;
 };
 
@@ -61,6 +64,12 @@ struct StageSettings {
   double beta_weight = 1.0;       ///< weight of the side-slip integral Σ b_j β²
   bool phase_fix = true;          ///< enforce the sign of l̇_t per phase
   bool induction = true;          ///< impose the averaged induction equality (else a is fixed)
+  /// Average power instead of the problem's power density for this stage: with P̄ < 0 early in
+  /// the homotopy, −ρP̄/(πR²) would reward R → ∞.
+  bool power_instead_of_density = false;
+  /// Hold the cylinder R and θe at their current values: before the power-density stage nothing
+  /// prices R, and the interior-point barrier of the ellipse rows alone would push R → ∞.
+  bool freeze_cylinder = false;
 };
 
 class PeriodicOcp final : public Nlp {
@@ -154,6 +163,7 @@ class PeriodicOcp final : public Nlp {
   std::vector<std::unique_ptr<Block>> blocks_;
   std::vector<ad::Function> tapes_;  ///< owned derived tapes (collocation, quadrature, global)
   std::vector<std::vector<ad::Workspace>> workspaces_;  ///< [thread][tape]
+  int threads_ = 1;
   TripletPattern jac_pattern_, hess_pattern_;
   // caches
   std::vector<double> w_cache_, g_cache_, jac_cache_, grad_cache_;

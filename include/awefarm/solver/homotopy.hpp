@@ -42,7 +42,8 @@ struct HomotopyResult {
   double total_time() const;
 };
 
-/// Default schedule for the paper problem: 4 stages (tracking, fictitious out, power, final).
+/// Default schedule: tracking, fictitious inputs out, average power at fixed R, the problem's
+/// objective, final accurate solve.
 std::vector<HomotopyStage> default_schedule(int max_iter = 1000);
 
 /// Called for every IPOPT iteration with the stage name; return false to stop.

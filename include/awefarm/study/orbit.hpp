@@ -6,6 +6,7 @@
 /// table are built from.
 
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,6 +33,8 @@ struct OrbitProblem {
   std::optional<double> fixed_elevation;  ///< fixes θe [rad]
   bool fixed_tether_diameter = false;     ///< keep diam_t at guess.diam_t
   int max_iter = 1000;                    ///< per homotopy stage
+  /// Extra IPOPT options for every stage (integers, numbers or strings by their text).
+  std::map<std::string, std::string> ipopt_options;
   /// @throws InputError naming the field.
   void validate() const;
 };
