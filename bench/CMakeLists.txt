@@ -8,5 +8,11 @@ add_executable(model_bench model_bench.cpp)
 target_link_libraries(model_bench PRIVATE awefarm_model OpenMP::OpenMP_CXX)
 target_compile_options(model_bench PRIVATE -Wall -Wextra -Wpedantic)
 
+# IPOPT/MUMPS through the solver adapter on the test problems of tests/ocp (docs/solver.md).
+add_executable(solver_bench solver_bench.cpp)
+target_link_libraries(solver_bench PRIVATE awefarm_solver)
+target_include_directories(solver_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(solver_bench PRIVATE -Wall -Wextra -Wpedantic)
+
 # Local development drivers (untracked, see .gitignore).
 include(${CMAKE_CURRENT_SOURCE_DIR}/dev.cmake OPTIONAL)
