@@ -528,6 +528,7 @@ void PeriodicOcp::build_patterns() {
   grad_diag_.assign(n_w_, -1);
   for (int i = off_glob_; i < n_w_; ++i) grad_diag_[i] = hess_index(i, i);
   g_cache_.assign(n_g_, 0.0);
+  row_scale_.assign(n_g_, 1.0);
   jac_cache_.assign(jac_pattern_.nnz(), 0.0);
   grad_cache_.assign(n_w_, 0.0);
 }
@@ -577,6 +578,20 @@ void PeriodicOcp::release_theta(const std::string& name) {
   w_ub_[i] = b.ub[0] / scale_[i];
 }
 
+void PeriodicOcp::equilibrate_rows(std::span<const double> w) {
+  std::fill(row_scale_.begin(), row_scale_.end(), 1.0);
+  cache_valid_ = false;
+  evaluate_first_order(w);
+  std::vector<double> mx(n_g_, 0.0);
+  for (std::size_t e = 0; e < jac_cache_.size(); ++e) {
+    const int r = jac_pattern_.rows[e];
+    mx[r] = std::max(mx[r], std::abs(jac_cache_[e]));
+  }
+  for (int r = 0; r < n_g_; ++r)
+    row_scale_[r] = mx[r] > 0 ? 1.0 / std::clamp(mx[r], 1e-6, 1e6) : 1.0;
+  cache_valid_ = false;
+}
+
 void PeriodicOcp::set_initial_point(std::vector<double> w0) {
   AWEFARM_DEMAND(static_cast<int>(w0.size()) == n_w_);
   w0_ = std::move(w0);
@@ -604,8 +619,10 @@ void PeriodicOcp::bounds(std::span<double> w_lb, std::span<double> w_ub, std::sp
                          std::span<double> g_ub) const {
   std::copy(w_lb_.begin(), w_lb_.end(), w_lb.begin());
   std::copy(w_ub_.begin(), w_ub_.end(), w_ub.begin());
-  std::copy(g_lb_.begin(), g_lb_.end(), g_lb.begin());
-  std::copy(g_ub_.begin(), g_ub_.end(), g_ub.begin());
+  for (int r = 0; r < n_g_; ++r) {  // row scales are positive: bounds scale with them
+    g_lb[r] = g_lb_[r] * row_scale_[r];
+    g_ub[r] = g_ub_[r] * row_scale_[r];
+  }
   if (stage_.phase_fix) {
     for (std::size_t e = 0; e < dl_t_vars_.size(); ++e) {
       const int i = dl_t_vars_[e];
@@ -669,6 +686,8 @@ void PeriodicOcp::evaluate_first_order(std::span<const double> w) {
       grad_cache_[b.gt_dst[e]] += objective_weight(b.out_group[o]) * b.gt_c[e] * b.jac[b.gt_src[e]];
     }
   }
+  for (int r = 0; r < n_g_; ++r) g_cache_[r] *= row_scale_[r];
+  for (std::size_t e = 0; e < jac_cache_.size(); ++e) jac_cache_[e] *= row_scale_[jac_pattern_.rows[e]];
   for (int i = off_glob_; i < n_w_; ++i) {
     if (track_w_[i] == 0.0) continue;
     const double dv = w[i] - w_ref_[i];
@@ -706,7 +725,7 @@ void PeriodicOcp::hessian(std::span<const double> w, bool, double sigma,
     bool any = false;
     for (std::size_t o = 0; o < b.out_row.size(); ++o) {
       const int r = b.out_row[o];
-      b.wts[o] = r >= 0 ? lambda[r] * b.out_c[o]
+      b.wts[o] = r >= 0 ? lambda[r] * row_scale_[r] * b.out_c[o]
                         : r == kObjectiveRow ? sigma * objective_weight(b.out_group[o]) * b.out_c[o]
                                              : 0.0;
       any = any || b.wts[o] != 0.0;

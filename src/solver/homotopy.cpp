@@ -67,9 +67,10 @@ std::vector<HomotopyStage> default_schedule(int max_iter) {
 }
 
 HomotopyResult solve_homotopy(ocp::PeriodicOcp& ocp, const std::vector<HomotopyStage>& schedule,
-                              StageProgress progress) {
+                              StageProgress progress, bool equilibrate) {
   HomotopyResult out;
   ocp.set_reference(ocp.initial_point_ref());
+  if (equilibrate) ocp.equilibrate_rows(ocp.initial_point_ref());
   WarmStart warm;
   bool have_warm = false;
   for (const auto& st : schedule) {

@@ -76,7 +76,8 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
       char* end = nullptr;
       const long iv = std::strtol(v.c_str(), &end, 10);
       if (end && *end == '\0' && !v.empty()) {
-        s.ipopt.int_options[k] = static_cast<int>(iv);
+        if (k == "print_level") s.ipopt.print_level = static_cast<int>(iv);  // opens IPOPT's console
+        else s.ipopt.int_options[k] = static_cast<int>(iv);
         continue;
       }
       const double dv = std::strtod(v.c_str(), &end);

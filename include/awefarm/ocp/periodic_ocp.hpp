@@ -107,6 +107,11 @@ class PeriodicOcp final : public Nlp {
   void release_theta(const std::string& name);
   /// Initial point (scaled w).
   void set_initial_point(std::vector<double> w0);
+  /// Row equilibration: every constraint row is divided by the largest |∂g/∂w| of that row at
+  /// `w` (clamped to [1e-6, 1e6]), so that all rows are O(1) for IPOPT. Call once before the
+  /// first solve (changing it later would invalidate warm-start multipliers).
+  void equilibrate_rows(std::span<const double> w);
+  const std::vector<double>& row_scales() const { return row_scale_; }
   const std::vector<double>& initial_point_ref() const { return w0_; }
 
   // ---- Nlp ----
@@ -155,6 +160,7 @@ class PeriodicOcp final : public Nlp {
   int off_glob_ = 0, off_int_ = 0;
   std::vector<double> scale_, w_lb_, w_ub_, g_lb_, g_ub_, w0_, w_ref_, track_w_;
   std::vector<std::string> g_names_;
+  std::vector<double> row_scale_;  ///< multiplies every constraint row
   std::vector<int> no_overlap_rows_, no_overlap_reel_in_;
   std::vector<int> dl_t_vars_;  ///< (variable, phase code) pairs flattened: phase code in dl_t_code_
   std::vector<int> dl_t_code_;  ///< 0 reel-out ≥ 0, 1 reel-in ≤ 0, 2 = 0

@@ -49,8 +49,11 @@ std::vector<HomotopyStage> default_schedule(int max_iter = 1000);
 /// Called for every IPOPT iteration with the stage name; return false to stop.
 using StageProgress = std::function<bool(const std::string& stage, const IterationInfo&)>;
 
-/// Runs the schedule on `ocp` from its initial point (the tracking reference is that point).
+/// Runs the schedule on `ocp` from its initial point (the tracking reference is that point);
+/// `equilibrate` scales the constraint rows at that point first (PeriodicOcp::equilibrate_rows;
+/// off by default: on case B it stalled the tracking stage at max_iter, IPOPT's own
+/// gradient-based scaling works better here).
 HomotopyResult solve_homotopy(ocp::PeriodicOcp& ocp, const std::vector<HomotopyStage>& schedule,
-                              StageProgress progress = {});
+                              StageProgress progress = {}, bool equilibrate = false);
 
 }  // namespace awefarm::solver

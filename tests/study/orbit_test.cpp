@@ -1,0 +1,133 @@
+// Issue 4: a power-optimal 6-DOF AP2 S-AWES orbit from a cold start (reduced grid for CI; the
+// full 40-interval case runs in bench/orbit_bench), checked independently: stage statuses,
+// invariants of the periodic start state, bounds and path constraints re-evaluated from the
+// solution, re-integration of one interval with the IDAS simulator, and a regression value.
+#include "awefarm/study/orbit.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "awefarm/model/model_functions.hpp"
+#include "awefarm/sim/simulator.hpp"
+
+namespace awefarm::study {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+
+/// scenarios/ap2_single_power.toml on a reduced grid (20 intervals).
+OrbitProblem ap2_single(int intervals) {
+  OrbitProblem p;
+  p.name = "ap2_single_power_reduced";
+  p.architecture = "single";
+  p.system.aircraft.delta_limits = physics::DeflectionLimitSet::ap2_settings;
+  p.system.wind.u_ref = 10;
+  p.system.tether.diameter = 0.002;
+  auto& o = p.system.options;
+  o.averaged_induction = false;
+  o.flight_cylinder = false;
+  o.no_overlap = false;
+  o.beta_sign = physics::SideSlipSign::head;
+  o.tether_energy = model::TetherEnergy::head;
+  o.bounds.dl_t_min = -15;
+  o.bounds.dl_t_max = 20;
+  o.bounds.ddl_t_max = 2.4;
+  o.bounds.omega_max = 50 * kDeg;
+  o.bounds.rotation_max_angle = 40 * kDeg;
+  p.ocp.n_intervals = intervals;
+  p.ocp.objective = ocp::ObjectiveKind::average_power;
+  p.ocp.phase_time_min = 5;
+  p.ocp.phase_time_max = 50;
+  p.fixed_tether_diameter = true;
+  p.guess.l_t = 200;
+  p.guess.elevation = 45 * kDeg;
+  p.guess.cone = 15 * kDeg;
+  p.guess.groundspeed = 15;
+  p.guess.diam_t = 0.002;
+  return p;
+}
+
+TEST(Orbit, Ap2SinglePowerOptimalConvergesAndPassesIndependentChecks) {
+  const auto problem = ap2_single(20);
+  const auto sol = solve_orbit(problem);
+  ASSERT_TRUE(sol.succeeded) << sol.homotopy.stages.back().name << ": "
+                             << sol.homotopy.stages.back().status_name;
+  EXPECT_EQ(sol.homotopy.stages.back().status_name, "Solve_Succeeded");
+  for (const auto& s : sol.homotopy.stages) EXPECT_TRUE(s.succeeded) << s.name;
+  // Bounds and path constraints re-evaluated from the solution.
+  EXPECT_LT(sol.max_bound_violation, 1e-6);
+  EXPECT_LT(sol.max_path_violation, 1e-6) << sol.worst_path_constraint;
+  EXPECT_LT(sol.max_dae_residual, 1e-3);  // [N] and [m²/s²] rows, forces ~1e3 N
+  EXPECT_GE(sol.l_t_min, 10 - 1e-6);
+  EXPECT_LE(sol.l_t_max, 700 + 1e-6);
+
+  // Rebuild the model the solution belongs to (same physics) for independent evaluations.
+  auto params = problem.system;
+  params.aircraft = problem_aircraft(problem);
+  const model::SystemModel m(model::Architecture::single(), params);
+  const auto fns = model::ModelFunctions::record(m);
+  const auto& L = m.layout();
+  const int d = problem.ocp.degree;
+  auto point_at = [&](int i) {  // grid point i as a consistent model point
+    std::vector<double> pt(L.point_size(), 0.0);
+    std::copy(sol.x[i].begin(), sol.x[i].end(), pt.begin() + L.off_x());
+    std::copy(sol.theta.begin(), sol.theta.end(), pt.begin() + L.off_theta());
+    return pt;
+  };
+  // Periodic start state x(0) = x(T) (the last grid point): invariants vanish (model.md §5.6).
+  {
+    auto pt = point_at(static_cast<int>(sol.x.size()) - 1);
+    std::vector<double> c(m.num_invariants());
+    m.invariants(pt.data(), c.data());
+    // c/ℓ², ċ/(ℓ v) and RᵀR − I: zero up to the discretisation (Baumgarte-stabilised invariants
+    // of a collocation solution).
+    const double l = sol.x.back()[m.offsets().l_t], v = 30.0;
+    EXPECT_LT(std::abs(c[0]) / (l * l), 1e-5);
+    EXPECT_LT(std::abs(c[1]) / (l * v), 1e-4);
+    for (std::size_t i = 2; i < c.size(); ++i) EXPECT_LT(std::abs(c[i]), 1e-4);
+  }
+  // Re-integrate interval 1 with IDAS from its start node x_1 (= grid point d − 1) with the
+  // interval's control and compare with the collocation end state (grid point 2d − 1).
+  {
+    auto pt = point_at(d - 1);
+    std::copy(sol.u[d].begin(), sol.u[d].end(), pt.begin() + L.off_u());
+    model::solve_derivatives(m, fns.residual, pt);
+    sim::SimulationOptions so;
+    so.t_end = sol.time[2 * d - 1] - sol.time[d - 1];
+    so.output_step = so.t_end;
+    so.rtol = 1e-10;
+    so.atol = 1e-10;
+    so.invariant_tol = 1e-4;  // the collocation orbit satisfies c, ċ = 0 to discretisation accuracy
+    const auto traj = sim::simulate(m, fns, pt, {}, so);
+    const auto& xe = sol.x[2 * d - 1];
+    const auto& sc = L.x.scales();
+    double worst = 0;
+    int wi = 0;
+    for (int i = 0; i < L.x.size(); ++i) {
+      const double e = std::abs(traj.x(traj.x.rows() - 1, i) - xe[i]) / sc[i];
+      if (e > worst) { worst = e; wi = i; }
+    }
+    double worst_q = 0;
+    for (int i = 0; i < 6; ++i)  // q10, dq10
+      worst_q = std::max(worst_q, std::abs(traj.x(traj.x.rows() - 1, i) - xe[i]) / sc[i]);
+    EXPECT_LT(worst_q, 1e-3) << "position/velocity mismatch over one interval";
+    // Radau-4 on 1.5 s intervals does not resolve the AP2's fast rotational modes (L-stable
+    // damping): ω differs by ~1 %, positions and speeds by far less. A wrong control, time step or
+    // residual would show as O(1) differences.
+    EXPECT_LT(worst, 2e-2) << "collocation vs IDAS over one interval (scaled max error) at "
+                           << L.x.component_name(wi) << ": IDAS " << traj.x(traj.x.rows() - 1, wi)
+                           << " collocation " << xe[wi] << " start " << sol.x[d - 1][wi];
+  }
+  // Regression (this commit's value, 20 intervals): see the closing note of issue 4.
+  std::printf("AP2 S-AWES reduced: P = %.2f W, T = %.3f s, iterations %d, time %.1f s\n",
+              sol.average_power, sol.period, sol.homotopy.total_iterations(), sol.solve_time);
+  // Regression values measured at commit time (20 intervals, d = 4): P̄ = 8296 W, T = 25.08 s;
+  // tolerance 2 % (IPOPT/MUMPS round-off and iteration paths on other machines).
+  EXPECT_NEAR(sol.average_power, 8296.0, 0.02 * 8296.0);
+  EXPECT_NEAR(sol.period, 25.08, 0.02 * 25.08);
+}
+
+}  // namespace
+}  // namespace awefarm::study
