@@ -14,5 +14,11 @@ target_link_libraries(solver_bench PRIVATE awefarm_solver)
 target_include_directories(solver_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(solver_bench PRIVATE -Wall -Wextra -Wpedantic)
 
+# Cold solves of scenario files (issue 4 benchmark).
+add_executable(orbit_bench orbit_bench.cpp)
+target_link_libraries(orbit_bench PRIVATE awefarm::awefarm)
+target_compile_definitions(orbit_bench PRIVATE AWEFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(orbit_bench PRIVATE -Wall -Wextra -Wpedantic)
+
 # Local development drivers (untracked, see .gitignore).
 include(${CMAKE_CURRENT_SOURCE_DIR}/dev.cmake OPTIONAL)
