@@ -62,7 +62,14 @@ int run_solve(const SolveOptions& o, const GlobalOptions& g) {
     require(*o.intervals >= 4 && *o.intervals <= 2000, "--intervals", *o.intervals,
             "must be in [4, 2000]");
   io::validate_orbit_problem(problem);
-  io::OutputDir out(o.out);
+  return solve_and_write(problem, o.out, g, "awefarm solve");
+}
+
+}  // namespace
+
+int solve_and_write(const study::OrbitProblem& problem, const std::string& out_dir,
+                    const GlobalOptions& g, const std::string& title) {
+  io::OutputDir out(out_dir);
 
   if (!g.quiet)
     fmt::print(stderr,
@@ -91,7 +98,7 @@ int run_solve(const SolveOptions& o, const GlobalOptions& g) {
     for (const auto& f : io::timeseries_figure(sol).save(out.staging() / "timeseries")) out.add(f);
   }
   const auto files = out.commit();
-  fmt::print("awefarm solve\n{}", io::orbit_summary(sol, problem));
+  fmt::print("{}\n{}", title, io::orbit_summary(sol, problem));
   fmt::print("  files                   ");
   for (const auto& f : files) fmt::print(" {}", f.string());
   fmt::print("\n");
@@ -115,7 +122,6 @@ int run_solve(const SolveOptions& o, const GlobalOptions& g) {
   return 3;
 }
 
-}  // namespace
 
 Command* add_solve_command(CLI::App& app, const GlobalOptions& global) {
   auto* sub = app.add_subcommand(

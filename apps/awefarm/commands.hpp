@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+
+#include "awefarm/study/orbit.hpp"
 #include <string>
 
 namespace awefarm::cli {
@@ -21,6 +23,14 @@ Command* add_run_command(CLI::App& app, const GlobalOptions& global);
 Command* add_farm_command(CLI::App& app, const GlobalOptions& global);
 Command* add_simulate_command(CLI::App& app, const GlobalOptions& global);
 Command* add_solve_command(CLI::App& app, const GlobalOptions& global);
+
+/// Solves `problem` with progress on stderr (unless quiet), writes solution.json (always),
+/// trajectory.csv and figures (on success) to `out_dir`, prints the summary; returns 0 on
+/// success and 3 on a solver failure (cmd_solve.cpp).
+int solve_and_write(const study::OrbitProblem& problem, const std::string& out_dir,
+                    const GlobalOptions& g, const std::string& title);
+Command* add_case_command(CLI::App& app, const GlobalOptions& global);
+Command* add_table_command(CLI::App& app, const GlobalOptions& global);
 
 /// Runs the parsed sub-command; returns the exit code.
 int dispatch(CLI::App& app, const GlobalOptions& global);

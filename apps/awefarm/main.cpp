@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   auto farm = awefarm::cli::add_farm_command(app, global);
   awefarm::cli::add_simulate_command(app, global);
   awefarm::cli::add_solve_command(app, global);
+  awefarm::cli::add_case_command(app, global);
+  awefarm::cli::add_table_command(app, global);
   (void)run;
   (void)farm;
   try {

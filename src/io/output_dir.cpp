@@ -49,6 +49,7 @@ std::vector<fs::path> OutputDir::commit() {
     const auto from = staging_ / n, to = dir_ / n;
     if (!fs::exists(from)) throw InternalError("staged file " + from.string() + " missing");
     fs::create_directories(to.parent_path());
+    if (fs::is_directory(from) && fs::exists(to)) fs::remove_all(to);  // replace an older result
     fs::rename(from, to);  // same file system: atomic per file
     out.push_back(to);
   }

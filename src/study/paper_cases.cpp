@@ -1,0 +1,64 @@
+#include "awefarm/study/paper_cases.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "awefarm/core/error.hpp"
+
+namespace awefarm::study {
+
+const std::vector<PaperRow>& paper_table() {
+  // Paper Table I ("PD-optimal (A-D) and practically recommended (E) solution parameters and
+  // outputs"), De Schutter, Harzer, Diehl, Sec. V-A; values as printed.
+  static const std::vector<PaperRow> rows = {
+      {'A', "S-AWES", 5.5, 0.01, 46.5, 0.2, 2.0},
+      {'B', "M-AWES", 5.5, 0.21, 18.4, 7.3, 11.0},
+      {'C', "S-AWES", 26.0, 0.05, 116.8, 1.7, 107.0},
+      {'D', "M-AWES", 26.0, 0.09, 96.0, 8.4, 347.6},
+      {'E', "M-AWES", 5.5, 0.13, 30.4, 5.9, 24.5},
+  };
+  return rows;
+}
+
+const PaperRow& paper_row(char label) {
+  for (const auto& r : paper_table())
+    if (r.label == label) return r;
+  throw InputError("case", std::string(1, label), "must be one of A, B, C, D, E (paper Table I)");
+}
+
+OrbitProblem paper_case(char label, int intervals) {
+  return paper_case(label, PaperSettings{}, intervals);
+}
+
+OrbitProblem paper_case(char label, const PaperSettings& st, int intervals) {
+  constexpr double kDeg = std::numbers::pi / 180;
+  const PaperRow& row = paper_row(label);
+  const bool dual = std::string(row.system) == "M-AWES";
+  const double scale = row.span / 5.5;  // geometric scale of the guess for the upscaled aircraft
+  OrbitProblem p;
+  p.name = std::string("case_") + label;
+  p.architecture = dual ? "dual" : "single";
+  p.span = row.span;  // mass and inertia upscaled with κ = 2.4 (paper eq. (6))
+  p.system.wind.u_ref = st.u_ref;
+  auto& o = p.system.options;  // "paper" profile defaults: docs/model.md
+  o.acceleration_limit = st.acceleration_limit;
+  p.ocp.n_intervals = intervals > 0 ? intervals : (dual ? 40 : 100);  // paper Sec. IV-C
+  p.ocp.degree = 4;
+  p.ocp.objective = ocp::ObjectiveKind::power_density;
+  p.guess.elevation = 40 * kDeg;  // paper: θe* ≈ 40°
+  if (dual) {
+    p.guess.l_t = 400;
+    p.guess.l_s = 20 * scale;
+    p.guess.cone = 25 * kDeg;
+    p.guess.groundspeed = 30 * std::sqrt(scale);
+  } else {
+    p.guess.l_t = 400;
+    // Loop radius proportional to the span (turning radius ∝ b): r0 = 4.5 b.
+    p.guess.cone = std::asin(4.5 * row.span / p.guess.l_t);
+    p.guess.groundspeed = 30 * std::sqrt(scale);
+  }
+  if (label == 'E') p.fixed_radius = row.radius;  // the recommended point at fixed R = 30.4 m
+  return p;
+}
+
+}  // namespace awefarm::study
