@@ -70,9 +70,9 @@ study::OrbitProblem make_case(char label, const CaseSettings& s) {
 }
 
 char parse_label(const std::string& s, const std::string& field) {
-  if (s.size() != 1) throw InputError(field, s, "must be one of A, B, C, D, E");
-  (void)study::paper_row(s[0]);  // throws for an unknown label
-  return s[0];
+  for (const auto& r : study::paper_table())
+    if (s.size() == 1 && r.label == s[0]) return s[0];
+  throw InputError(field, s, "must be one of A, B, C, D, E (paper Table I)");
 }
 
 struct CaseOptions {
