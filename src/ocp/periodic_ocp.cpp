@@ -72,13 +72,7 @@ struct PeriodicOcp::Block {
   std::vector<double> x_in, f_out, jac, hes, wts;
 
   void add_input(std::initializer_list<std::pair<int, double>> terms, double off = 0.0) {
-    if (in_begin.empty()) in_begin.push_back(0);
-    for (const auto& [w, c] : terms) {
-      term_w.push_back(w);
-      term_c.push_back(c);
-    }
-    in_begin.push_back(static_cast<int>(term_w.size()));
-    offset.push_back(off);
+    add_input_terms(std::vector<std::pair<int, double>>(terms), off);
   }
   void add_input_terms(const std::vector<std::pair<int, double>>& terms, double off = 0.0) {
     if (in_begin.empty()) in_begin.push_back(0);

@@ -1,6 +1,8 @@
 // End-to-end tests of `awefarm farm` / `awefarm run`: exit codes, messages, files written.
 #include <gtest/gtest.h>
 
+#include "cli_test_util.hpp"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -11,20 +13,7 @@
 namespace {
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code;
-  std::string out;  // stdout + stderr
-};
-
-RunResult run_cli(const std::string& args) {
-  const std::string cmd = std::string(AWEFARM_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (auto n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), out};
-}
+using awefarm::testing::run_cli;
 
 class CliFarm : public ::testing::Test {
  protected:

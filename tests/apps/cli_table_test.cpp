@@ -1,6 +1,8 @@
 // `awefarm case` / `awefarm table`: bad input is rejected before anything runs or is written.
 #include <gtest/gtest.h>
 
+#include "cli_test_util.hpp"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -9,15 +11,7 @@
 namespace {
 namespace fs = std::filesystem;
 
-std::pair<int, std::string> run_cli(const std::string& args) {
-  const std::string cmd = std::string(AWEFARM_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (auto n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), out};
-}
+using awefarm::testing::run_cli;
 
 TEST(CliTable, BadInputExitsTwoAndWritesNothing) {
   const auto dir = fs::temp_directory_path() / "awefarm_cli_table_test";
@@ -34,7 +28,9 @@ TEST(CliTable, BadInputExitsTwoAndWritesNothing) {
   };
   for (const auto& c : cases) {
     const auto out = dir / "out";
-    const auto [rc, text] = run_cli(c.args + " --out " + out.string());
+    const auto r = run_cli(c.args + " --out " + out.string());
+    const int rc = r.exit_code;
+    const std::string& text = r.out;
     EXPECT_EQ(rc, 2) << c.args << ": " << text;
     EXPECT_NE(text.find(c.message), std::string::npos) << c.args << ": " << text;
     EXPECT_FALSE(fs::exists(out)) << c.args;
