@@ -162,3 +162,37 @@ INSTANTIATE_TEST_SUITE_P(SAndMAwes, ModelDerivatives,
 
 }  // namespace
 }  // namespace awefarm::model
+
+namespace awefarm::model {
+namespace {
+
+TEST(InductionModel, ZeroInductionEqualsNoInductionModel) {
+  // Issue 5 sanity check: with a = 0 the averaged induction model is the model without
+  // induction (u_a = (1 − a) u∞ e_x − q̇, paper eq. (7)), at two points, S- and M-AWES.
+  for (auto arch : {Architecture::single(), Architecture::dual()}) {
+    SystemParams with, without;
+    without.options.averaged_induction = false;
+    SystemModel mw(arch, with), mo(arch, without);
+    for (std::uint64_t seed : {21u, 22u}) {
+      auto pt = testing::random_point(mw, seed, false);
+      pt[mw.layout().off_theta() + mw.offsets().a] = 0.0;
+      std::vector<double> rw(mw.num_residuals()), ro(mo.num_residuals());
+      mw.residual(pt.data(), rw.data());
+      mo.residual(pt.data(), ro.data());
+      for (std::size_t i = 0; i < rw.size(); ++i) EXPECT_DOUBLE_EQ(rw[i], ro[i]);
+      double iw[kNumIntegrands], io[kNumIntegrands];
+      mw.integrands(pt.data(), iw);
+      mo.integrands(pt.data(), io);
+      EXPECT_DOUBLE_EQ(iw[kPower], io[kPower]);
+      // And a ≠ 0 changes the aerodynamics (the test can fail).
+      pt[mw.layout().off_theta() + mw.offsets().a] = 0.2;
+      mw.residual(pt.data(), rw.data());
+      double diff = 0;
+      for (std::size_t i = 0; i < rw.size(); ++i) diff = std::max(diff, std::abs(rw[i] - ro[i]));
+      EXPECT_GT(diff, 1.0);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace awefarm::model

@@ -1,0 +1,56 @@
+// Issue 5: case B (M-AWES, b = 5.5 m) of the paper's Table I on a coarse grid (10 intervals
+// instead of 40, for CI time) converges and its numbers stay where they were measured; the
+// distance to the published values is printed. The full grid runs with `awefarm table`.
+#include "awefarm/study/paper_cases.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+namespace awefarm::study {
+namespace {
+
+TEST(PaperCases, TableValuesAndIdentity) {
+  // PD = ρ_circle P̄/(π R²) holds for the published rows to their printed precision.
+  for (const auto& r : paper_table()) {
+    const double pd = 0.7 * r.power_kw * 1e3 / (std::numbers::pi * r.radius * r.radius);
+    EXPECT_NEAR(pd, r.power_density, 0.06 + 0.01 * r.power_density) << r.label;
+  }
+  EXPECT_THROW(paper_row('F'), InputError);
+  EXPECT_EQ(paper_case('E').fixed_radius.value_or(0), 30.4);
+  EXPECT_EQ(paper_case('B').ocp.n_intervals, 40);
+  EXPECT_EQ(paper_case('A').ocp.n_intervals, 100);
+  EXPECT_EQ(paper_case('D').span, 26.0);
+}
+
+TEST(PaperCases, CaseBCoarseConvergesToItsRegressionValues) {
+  const auto sol = solve_orbit(paper_case('B', 10));
+  ASSERT_TRUE(sol.succeeded) << sol.homotopy.stages.back().name << ": "
+                             << sol.homotopy.stages.back().status_name;
+  const auto& p = paper_row('B');
+  std::printf("case B (10 intervals): PD %.2f MW/km2 (paper %.1f, %+.0f %%), P %.2f kW (paper %.1f, "
+              "%+.0f %%), R %.1f m (paper %.1f, %+.0f %%), a %.3f (paper %.2f), theta_e %.1f deg; "
+              "%d iterations, %.0f s\n",
+              sol.power_density, p.power_density, 100 * (sol.power_density / p.power_density - 1),
+              sol.average_power / 1e3, p.power_kw, 100 * (sol.average_power / 1e3 / p.power_kw - 1),
+              sol.radius, p.radius, 100 * (sol.radius / p.radius - 1), sol.induction, p.induction,
+              sol.elevation * 180 / std::numbers::pi, sol.homotopy.total_iterations(),
+              sol.solve_time);
+  // Independent checks on the solution (re-evaluated, not from the solver).
+  EXPECT_LT(sol.max_path_violation, 1e-6) << sol.worst_path_constraint;
+  EXPECT_LT(sol.max_bound_violation, 1e-6);
+  EXPECT_NEAR(sol.power_density, 0.7 * sol.average_power / (std::numbers::pi * sol.radius * sol.radius),
+              1e-9 * sol.power_density);
+  // Regression values measured at commit time (tolerances: local-optimum paths on other
+  // machines): PD 8.07 MW/km², P̄ 13.38 kW, R 19.2 m, a 0.017, θe 53.2°.
+  EXPECT_NEAR(sol.power_density, 8.07, 0.05 * 8.07);
+  EXPECT_NEAR(sol.average_power / 1e3, 13.38, 0.05 * 13.38);
+  EXPECT_NEAR(sol.radius, 19.2, 0.03 * 19.2);
+  EXPECT_NEAR(sol.induction, 0.017, 0.005);
+  EXPECT_NEAR(sol.elevation * 180 / std::numbers::pi, 53.2, 2.0);
+}
+
+}  // namespace
+}  // namespace awefarm::study
