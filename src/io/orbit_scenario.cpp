@@ -128,6 +128,9 @@ study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std
   O.averaged_induction = mod.get_bool("averaged_induction", O.averaged_induction);
   O.flight_cylinder = mod.get_bool("flight_cylinder", O.flight_cylinder);
   O.no_overlap = mod.get_bool("no_overlap", O.no_overlap);
+  O.acceleration_limit = mod.get_bool("acceleration_limit", O.acceleration_limit);
+  O.airspeed_limits = mod.get_bool("airspeed_limits", O.airspeed_limits);
+  O.anticollision = mod.get_bool("anticollision", O.anticollision);
   O.ellipse_margin = model::ellipse_margin_from_string(
       mod.get_string("ellipse_margin", std::string(to_string(O.ellipse_margin))),
       mod.path_of("ellipse_margin"));
@@ -166,6 +169,10 @@ study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std
   B.a_min = bnd.get_double("a_min", B.a_min);
   B.a_max = bnd.get_double("a_max", B.a_max);
   B.radius_min = bnd.get_double("radius_min", B.radius_min);
+  B.acceleration_max = bnd.get_double("acceleration_max", B.acceleration_max);
+  B.airspeed_min = bnd.get_double("airspeed_min", B.airspeed_min);
+  B.airspeed_max = bnd.get_double("airspeed_max", B.airspeed_max);
+  B.anticollision_factor = bnd.get_double("anticollision_factor", B.anticollision_factor);
   B.elevation_min = get_deg(bnd, "elevation_min_deg", B.elevation_min, 0, 90);
   B.elevation_max = get_deg(bnd, "elevation_max_deg", B.elevation_max, 0, 90);
   require(B.elevation_max > B.elevation_min, bnd.path_of("elevation_max_deg"),
@@ -338,6 +345,9 @@ nlohmann::json problem_to_json(const study::OrbitProblem& p) {
        {{"averaged_induction", O.averaged_induction},
         {"flight_cylinder", O.flight_cylinder},
         {"no_overlap", O.no_overlap},
+        {"acceleration_limit", O.acceleration_limit},
+        {"airspeed_limits", O.airspeed_limits},
+        {"anticollision", O.anticollision},
         {"ellipse_margin", std::string(to_string(O.ellipse_margin))},
         {"induction_force", std::string(to_string(O.induction_force))},
         {"no_overlap_reel_in", std::string(to_string(O.no_overlap_reel_in))},
@@ -361,7 +371,11 @@ nlohmann::json problem_to_json(const study::OrbitProblem& p) {
         {"a_max", B.a_max},
         {"radius_min", B.radius_min},
         {"elevation_min_deg", B.elevation_min / kDeg},
-        {"elevation_max_deg", B.elevation_max / kDeg}}},
+        {"elevation_max_deg", B.elevation_max / kDeg},
+        {"acceleration_max", B.acceleration_max},
+        {"airspeed_min", B.airspeed_min},
+        {"airspeed_max", B.airspeed_max},
+        {"anticollision_factor", B.anticollision_factor}}},
       {"ocp", ocp},
       {"guess",
        {{"l_t", G.l_t},

@@ -25,6 +25,9 @@ std::vector<HomotopyStage> default_schedule(int max_iter) {
   loose.warm_start = false;
   loose.acceptable_iter = 5;
   loose.mu_strategy = "adaptive";
+  // MUMPS ordering AMD: case B on 10 intervals solved in 38 s against 87 s with MUMPS's automatic
+  // choice (same iterates, ~2x less time per factorisation; docs/solver.md).
+  loose.int_options["mumps_pivot_order"] = 0;
   // 1. Tracking of the initial guess; fictitious inputs carry what the guess lacks (γ = 1).
   HomotopyStage track{"tracking", {}, loose};
   track.settings.gamma = 1.0;
