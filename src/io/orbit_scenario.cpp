@@ -131,6 +131,8 @@ study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std
   O.acceleration_limit = mod.get_bool("acceleration_limit", O.acceleration_limit);
   O.airspeed_limits = mod.get_bool("airspeed_limits", O.airspeed_limits);
   O.anticollision = mod.get_bool("anticollision", O.anticollision);
+  O.tether_stress = mod.get_bool("tether_stress", O.tether_stress);
+  O.tether_force_limits = mod.get_bool("tether_force_limits", O.tether_force_limits);
   O.ellipse_margin = model::ellipse_margin_from_string(
       mod.get_string("ellipse_margin", std::string(to_string(O.ellipse_margin))),
       mod.path_of("ellipse_margin"));
@@ -173,6 +175,8 @@ study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std
   B.airspeed_min = bnd.get_double("airspeed_min", B.airspeed_min);
   B.airspeed_max = bnd.get_double("airspeed_max", B.airspeed_max);
   B.anticollision_factor = bnd.get_double("anticollision_factor", B.anticollision_factor);
+  B.tether_force_min = bnd.get_double("tether_force_min", B.tether_force_min);
+  B.tether_force_max = bnd.get_double("tether_force_max", B.tether_force_max);
   B.elevation_min = get_deg(bnd, "elevation_min_deg", B.elevation_min, 0, 90);
   B.elevation_max = get_deg(bnd, "elevation_max_deg", B.elevation_max, 0, 90);
   require(B.elevation_max > B.elevation_min, bnd.path_of("elevation_max_deg"),
@@ -348,6 +352,8 @@ nlohmann::json problem_to_json(const study::OrbitProblem& p) {
         {"acceleration_limit", O.acceleration_limit},
         {"airspeed_limits", O.airspeed_limits},
         {"anticollision", O.anticollision},
+        {"tether_stress", O.tether_stress},
+        {"tether_force_limits", O.tether_force_limits},
         {"ellipse_margin", std::string(to_string(O.ellipse_margin))},
         {"induction_force", std::string(to_string(O.induction_force))},
         {"no_overlap_reel_in", std::string(to_string(O.no_overlap_reel_in))},
@@ -375,7 +381,9 @@ nlohmann::json problem_to_json(const study::OrbitProblem& p) {
         {"acceleration_max", B.acceleration_max},
         {"airspeed_min", B.airspeed_min},
         {"airspeed_max", B.airspeed_max},
-        {"anticollision_factor", B.anticollision_factor}}},
+        {"anticollision_factor", B.anticollision_factor},
+        {"tether_force_min", B.tether_force_min},
+        {"tether_force_max", B.tether_force_max}}},
       {"ocp", ocp},
       {"guess",
        {{"l_t", G.l_t},

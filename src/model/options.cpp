@@ -79,6 +79,8 @@ void EnvelopeBounds::validate() const {
   require(airspeed_min >= 0 && airspeed_max > airspeed_min, "bounds.airspeed_max", airspeed_max,
           "must be > bounds.airspeed_min >= 0 [m/s]");
   require(anticollision_factor > 0, "bounds.anticollision_factor", anticollision_factor, "must be > 0");
+  require(tether_force_min >= 0 && tether_force_max > tether_force_min, "bounds.tether_force_max",
+          tether_force_max, "must be > bounds.tether_force_min >= 0 [N]");
 }
 
 void ModelOptions::validate() const {

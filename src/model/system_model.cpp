@@ -124,7 +124,8 @@ SystemModel::SystemModel(Architecture arch, SystemParams params, ScalingHints hi
   AWEFARM_DEMAND(static_cast<int>(rn.size()) == num_residuals());
 
   // ---- path constraints (paper Sec. IV-A/B, model.md §9–10), all g ≤ 0 unless stated ----
-  for (int n = 1; n < nn; ++n) constraints_.push_back({"stress" + arch_.label(n), -kInf, 0.0});
+  if (params_.options.tether_stress)
+    for (int n = 1; n < nn; ++n) constraints_.push_back({"stress" + arch_.label(n), -kInf, 0.0});
   for (int k : arch_.kites()) {
     for (const char* s : {"alpha_max", "alpha_min", "beta_max", "beta_min", "rotation"})
       constraints_.push_back({s + arch_.label(k), -kInf, 0.0});
@@ -134,6 +135,11 @@ SystemModel::SystemModel(Architecture arch, SystemParams params, ScalingHints hi
   if (params_.options.no_overlap && arch_.num_kites() == 2)
     for (int k : arch_.kites())
       constraints_.push_back({"no_overlap" + arch_.label(k), 0.0, kInf, ConstraintPhase::no_overlap});
+  if (params_.options.tether_force_limits)
+    for (int k : arch_.kites()) {
+      constraints_.push_back({"tether_force_max" + arch_.label(k), -kInf, 0.0});
+      constraints_.push_back({"tether_force_min" + arch_.label(k), -kInf, 0.0});
+    }
   if (params_.options.acceleration_limit)
     for (int n = 1; n < nn; ++n) constraints_.push_back({"acceleration" + arch_.label(n), -kInf, 0.0});
   if (params_.options.airspeed_limits)

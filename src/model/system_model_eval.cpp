@@ -369,10 +369,12 @@ void SystemModel::path_constraint_values(const T* in, T* out) const {
   const auto& ac = params_.aircraft;
   int row = 0;
   // Tether stress with safety factor, every segment (paper Sec. IV-A, §4.4).
-  for (int n = 1; n < arch_.num_nodes(); ++n) {
-    const T tension = P.z[off_.lambda[n]] * P.seg_len(n);
-    out[row++] = physics::tether_stress_constraint(params_.tether, tension, P.diam(n), tension_scale_);
-  }
+  if (opt.tether_stress)
+    for (int n = 1; n < arch_.num_nodes(); ++n) {
+      const T tension = P.z[off_.lambda[n]] * P.seg_len(n);
+      out[row++] =
+          physics::tether_stress_constraint(params_.tether, tension, P.diam(n), tension_scale_);
+    }
   for (int k : arch_.kites()) {
     // Aerodynamic validity: α and β bounds (§3.7).
     const V3<T> u_air = physics::apparent_velocity(params_.wind, to_v3(P.q(k)), to_v3(P.dq(k)),
@@ -422,6 +424,13 @@ void SystemModel::path_constraint_values(const T* in, T* out) const {
     }
   }
   const auto& bd = opt.bounds;
+  if (opt.tether_force_limits) {  // F_min ≤ T_k ≤ F_max on kite segments (model.md §4.4)
+    for (int k : arch_.kites()) {
+      const T tension = P.z[off_.lambda[k]] * P.seg_len(k);
+      out[row++] = (tension - bd.tether_force_max) / bd.tether_force_max;
+      out[row++] = (bd.tether_force_min - tension) / bd.tether_force_max;
+    }
+  }
   if (opt.acceleration_limit) {  // ‖q̈‖²/a_max² − 1 ≤ 0 (model.md §10)
     for (int n = 1; n < arch_.num_nodes(); ++n) {
       const auto a = P.ddq(n);

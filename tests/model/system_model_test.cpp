@@ -28,6 +28,7 @@ SystemParams all_rows(const std::string& profile) {
     p.options.acceleration_limit = true;
     p.options.airspeed_limits = true;
     p.options.anticollision = true;
+    p.options.tether_force_limits = true;
   }
   return p;
 }

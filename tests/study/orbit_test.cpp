@@ -129,5 +129,28 @@ TEST(Orbit, Ap2SinglePowerOptimalConvergesAndPassesIndependentChecks) {
   EXPECT_NEAR(sol.period, 25.08, 0.02 * 25.08);
 }
 
+TEST(Orbit, Ap2SingleMatchesAweboxExampleWithinItsTolerance) {
+  // awebox's examples/ampyx_ap2_trajectory.py with its AP2 settings (airspeed limits [10, 32] m/s,
+  // tether-force limits [50, 1800] N, stress row off, 40 intervals): its regression test accepts
+  // 4.4 kW and 39.6 s (Licitra et al. 2019) within 20 % relative error (spec ocp.md §8 item 2).
+  auto problem = ap2_single(40);
+  auto& o = problem.system.options;
+  o.airspeed_limits = true;
+  o.bounds.airspeed_min = 10;
+  o.bounds.airspeed_max = 32;
+  o.tether_stress = false;
+  o.tether_force_limits = true;
+  o.bounds.tether_force_min = 50;
+  o.bounds.tether_force_max = 1800;
+  const auto sol = solve_orbit(problem);
+  ASSERT_TRUE(sol.succeeded);
+  std::printf("AP2 S-AWES (awebox example settings): P = %.3f kW (awebox 4.4), T = %.2f s (39.6)\n",
+              sol.average_power / 1e3, sol.period);
+  EXPECT_NEAR(sol.average_power / 1e3, 4.4, 0.2 * 4.4);
+  EXPECT_NEAR(sol.period, 39.6, 0.2 * 39.6);
+  EXPECT_LE(sol.max_tension, 1800 * (1 + 1e-6));
+  EXPECT_LE(sol.max_airspeed, 32 * (1 + 1e-6));
+}
+
 }  // namespace
 }  // namespace awefarm::study

@@ -61,6 +61,7 @@ struct EnvelopeBounds {
   double acceleration_max = 12 * 9.81;         ///< node acceleration limit [m/s²] (awebox 12 g)
   double airspeed_min = 10.0, airspeed_max = 32.0;  ///< airspeed limits [m/s] (AP2 settings)
   double anticollision_factor = 5.0;           ///< min. kite distance / b_ref [-] (awebox)
+  double tether_force_min = 50.0, tether_force_max = 1800.0;  ///< kite-segment tension [N] (AP2 settings)
   void validate() const;
 };
 
@@ -81,6 +82,8 @@ struct ModelOptions {
   bool acceleration_limit = false;  ///< ‖q̈_i‖ ≤ acceleration_max on every node
   bool airspeed_limits = false;     ///< airspeed_min ≤ V_k ≤ airspeed_max
   bool anticollision = false;       ///< ‖q_a − q_b‖ ≥ anticollision_factor b_ref for kite pairs
+  bool tether_stress = true;        ///< stress ≤ σ_max/SF on every segment (paper Sec. IV-A)
+  bool tether_force_limits = false; ///< F_min ≤ T ≤ F_max on the segments ending at a kite
   EnvelopeBounds bounds;
 
   /// The named profiles: "paper" (default) and "awebox2022".
