@@ -261,19 +261,8 @@ ad::Function record_with_polynomial_xdot(const model::SystemModel& m, int n_out,
 
 /// Collocation residual tape: inputs [S (n_x), h, x, u, z, θ, p] → F(S/h, x, u, z, θ, p).
 ad::Function record_collocation(const model::SystemModel& m) {
-  const auto& L = m.layout();
-  const int nx = L.x.size();
-  const int n_in = nx + 1 + (L.point_size() - L.off_x());
-  std::vector<double> x0(n_in, 0.5);
-  x0[nx] = 0.3;  // h
-  ad::Recorder rec;
-  auto in = rec.independent(x0);
-  std::vector<ad::Var> pt(L.point_size());
-  for (int i = 0; i < nx; ++i) pt[L.off_xdot() + i] = in[i] / in[nx];  // ẋ = S/h
-  for (int i = L.off_x(); i < L.point_size(); ++i) pt[i] = in[nx + 1 + (i - L.off_x())];
-  std::vector<ad::Var> out(m.num_residuals());
-  m.residual(pt.data(), out.data());
-  return rec.finish(out);
+  return record_with_polynomial_xdot(
+      m, m.num_residuals(), [&](const ad::Var* in, ad::Var* out) { m.residual(in, out); });
 }
 
 /// Quadrature tape: inputs [h, x, u, z, θ, p] → h · integrands.

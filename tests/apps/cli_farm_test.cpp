@@ -15,22 +15,7 @@ namespace fs = std::filesystem;
 
 using awefarm::testing::run_cli;
 
-class CliFarm : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("awefarm_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path write(const std::string& name, const std::string& text) {
-    const auto p = dir_ / name;
-    std::ofstream(p) << text;
-    return p;
-  }
-  fs::path dir_;
-};
+class CliFarm : public awefarm::testing::TempDirTest {};
 
 TEST_F(CliFarm, DefaultRunWritesJsonAndFigures) {
   const auto out = dir_ / "out";

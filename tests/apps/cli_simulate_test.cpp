@@ -16,23 +16,7 @@ namespace fs = std::filesystem;
 
 using awefarm::testing::run_cli;
 
-class CliSimulate : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("awefarm_cli_sim_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path write(const std::string& name, const std::string& text) {
-    const auto p = dir_ / name;
-    std::ofstream(p) << text;
-    return p;
-  }
-  fs::path dir_;
-};
+class CliSimulate : public awefarm::testing::TempDirTest {};
 
 std::vector<std::string> csv_header(const fs::path& p, int* rows) {
   std::ifstream in(p);

@@ -1,7 +1,11 @@
 #pragma once
 // Shared helpers of the CLI end-to-end tests: run the awefarm binary, capture its output.
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <sys/wait.h>
@@ -24,5 +28,25 @@ inline RunResult run_cli(const std::string& args) {
   const int status = pclose(p);
   return {WEXITSTATUS(status), out};
 }
+
+/// A fixture with a fresh temporary folder per test (named after the test) and a helper that
+/// writes scenario files into it.
+class TempDirTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("awefarm_" + std::string(::testing::UnitTest::GetInstance()->current_test_suite()->name()) +
+            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path write(const std::string& name, const std::string& text) {
+    const auto p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  std::filesystem::path dir_;
+};
 
 }  // namespace awefarm::testing
