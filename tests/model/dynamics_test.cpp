@@ -29,14 +29,7 @@ void rk4_step(const SystemModel& m, const ModelFunctions& f, std::vector<double>
   solve_derivatives(m, f.residual, pt, ws, 1e-7);
 }
 
-SystemParams no_forces(TetherEnergy energy) {
-  SystemParams p;
-  p.aerodynamics = false;
-  p.tether_drag = false;
-  p.options.tether_energy = energy;
-  p.options.bounds.z_min = -1e4;
-  return p;
-}
+using testing::no_forces;
 
 class Pendulum : public ::testing::TestWithParam<TetherEnergy> {};
 

@@ -44,6 +44,17 @@ inline Eigen::Matrix3d attitude(const Eigen::Vector3d& vel, const Eigen::Vector3
   return R;
 }
 
+/// Gravity only (aerodynamics and tether drag off), any altitude allowed: for the pendulum and
+/// energy-conservation tests of the model and the simulator.
+inline SystemParams no_forces(TetherEnergy energy) {
+  SystemParams p;
+  p.aerodynamics = false;
+  p.tether_drag = false;
+  p.options.tether_energy = energy;
+  p.options.bounds.z_min = -1e4;
+  return p;
+}
+
 /// Random consistent point (seeded): circular-orbit-like positions and velocities.
 inline std::vector<double> random_point(const SystemModel& m, std::uint64_t seed,
                                         bool solve = true, const ModelFunctions* fns = nullptr) {

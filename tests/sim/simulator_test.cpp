@@ -23,14 +23,7 @@ using model::SystemModel;
 using model::SystemParams;
 using model::TetherEnergy;
 
-SystemParams no_forces(TetherEnergy energy) {
-  SystemParams p;
-  p.aerodynamics = false;
-  p.tether_drag = false;
-  p.options.tether_energy = energy;
-  p.options.bounds.z_min = -1e4;
-  return p;
-}
+using model::testing::no_forces;
 
 /// Classical RK4 with ẋ from the index-1 DAE at every stage (as in tests/model/dynamics_test).
 void rk4_step(const SystemModel& m, const ModelFunctions& f, std::vector<double>& pt, double dt,
