@@ -20,6 +20,8 @@ struct SolveOptions {
   std::string scenario;
   std::string out = "awefarm-out/solve";
   std::optional<int> max_iter, intervals;
+  std::optional<double> fixed_radius;
+  std::string start;
 };
 
 /// Progress on stderr: the first and every 10th IPOPT iteration of each stage, and the last
@@ -61,7 +63,13 @@ int run_solve(const SolveOptions& o, const GlobalOptions& g) {
   if (o.intervals)
     require(*o.intervals >= 4 && *o.intervals <= 2000, "--intervals", *o.intervals,
             "must be in [4, 2000]");
+  if (o.fixed_radius) {
+    require(problem.system.options.flight_cylinder, "--fixed-radius", *o.fixed_radius,
+            "needs the flight cylinder (model.flight_cylinder = true in the scenario)");
+    problem.fixed_radius = *o.fixed_radius;
+  }
   io::validate_orbit_problem(problem);
+  if (!o.start.empty()) problem.start = io::load_nlp_point(o.start);
   return solve_and_write(problem, o.out, g, "awefarm solve");
 }
 
@@ -93,6 +101,7 @@ int solve_and_write(const study::OrbitProblem& problem, const std::string& out_d
   io::write_text(out.stage("solution.json"), io::to_json(sol, problem).dump(1) + "\n");
   if (sol.succeeded) {
     io::write_text(out.stage("trajectory.csv"), io::trajectory_csv(sol));
+    io::write_text(out.stage("nlp_point.json"), io::nlp_point_to_json(sol.final_point, problem).dump() + "\n");
     if (!g.quiet) fmt::print(stderr, "[solve] drawing the figures\n");
     for (const auto& f : io::orbit_figure(sol, problem).save(out.staging() / "orbit")) out.add(f);
     for (const auto& f : io::timeseries_figure(sol).save(out.staging() / "timeseries")) out.add(f);
@@ -134,6 +143,12 @@ Command* add_solve_command(CLI::App& app, const GlobalOptions& global) {
                   "output folder (solution.json, trajectory.csv, orbit.*, timeseries.*)");
   sub->add_option("--max-iter", opts->max_iter, "IPOPT iterations per homotopy stage");
   sub->add_option("--intervals", opts->intervals, "collocation intervals N");
+  sub->add_option("--fixed-radius", opts->fixed_radius,
+                  "fix the flight-cylinder radius R [m] (overrides ocp.fixed_radius)");
+  sub->add_option("--start", opts->start,
+                  "start from a previous solution's nlp_point.json (same structure) instead of "
+                  "the circular guess; runs only the objective and final stages")
+      ->check(CLI::ExistingFile);
   return register_command(sub, [opts, &global] { return run_solve(*opts, global); });
 }
 

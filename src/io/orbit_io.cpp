@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <fstream>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -441,6 +442,44 @@ Figure timeseries_figure(const study::OrbitSolution& s) {
   panel(2, {periodic(x_column(s, "l_t"))}, {"l_t"}, "l_t [m]", "main-tether length");
   panel(3, {periodic(x_column(s, "dl_t"))}, {"dl_t/dt"}, "dl_t/dt [m/s]", "reel speed");
   return fig;
+}
+
+json nlp_point_to_json(const study::NlpPoint& p, const study::OrbitProblem& problem) {
+  return json{{"schema", "awefarm.nlp_point/1"},
+              {"name", problem.name},
+              {"architecture", problem.architecture},
+              {"n_intervals", problem.ocp.n_intervals},
+              {"degree", problem.ocp.degree},
+              {"w_si", p.w_si},
+              {"scales", p.scales},
+              {"lambda", p.lambda},
+              {"z_l", p.z_l},
+              {"z_u", p.z_u}};
+}
+
+study::NlpPoint load_nlp_point(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("start", path.string(), "cannot be read (no such file?)");
+  const json doc = json::parse(in, nullptr, false);
+  if (!doc.is_object() || doc.value("schema", "") != "awefarm.nlp_point/1")
+    throw InputError("start", path.string(),
+                     "must be an nlp_point.json written by awefarm (schema awefarm.nlp_point/1)");
+  study::NlpPoint p;
+  try {
+    p.w_si = doc.at("w_si").get<std::vector<double>>();
+    p.scales = doc.at("scales").get<std::vector<double>>();
+    p.lambda = doc.at("lambda").get<std::vector<double>>();
+    p.z_l = doc.at("z_l").get<std::vector<double>>();
+    p.z_u = doc.at("z_u").get<std::vector<double>>();
+  } catch (const json::exception& e) {
+    throw InputError("start", path.string(), std::string("has a missing or malformed vector: ") + e.what());
+  }
+  if (p.w_si.empty() || p.scales.size() != p.w_si.size() || p.z_l.size() != p.w_si.size() ||
+      p.z_u.size() != p.w_si.size())
+    throw InputError("start", path.string(), "must have w_si, scales, z_l and z_u of one size > 0");
+  for (double v : p.scales)
+    if (!(v > 0) || !std::isfinite(v)) throw InputError("start", path.string(), "has a scale that is not > 0");
+  return p;
 }
 
 }  // namespace awefarm::io

@@ -234,6 +234,7 @@ study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std
   // ---- [solver] ----
   auto sv = root.table("solver");
   p.max_iter = sv.get_int("max_iter", p.max_iter);
+  p.coarse_intervals = sv.get_int("coarse_intervals", p.coarse_intervals);
   sv.finish();
   root.finish();
 
@@ -396,7 +397,7 @@ nlohmann::json problem_to_json(const study::OrbitProblem& p) {
         {"induction", G.induction},
         {"diam_t", G.diam_t},
         {"diam_s", G.diam_s}}},
-      {"solver", {{"max_iter", p.max_iter}}}};
+      {"solver", {{"max_iter", p.max_iter}, {"coarse_intervals", p.coarse_intervals}}}};
 }
 
 }  // namespace awefarm::io

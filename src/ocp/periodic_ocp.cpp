@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <stdexcept>
 #include <cmath>
 #include <numbers>
 #include <unordered_map>
@@ -154,6 +155,58 @@ double PeriodicOcp::time(int k, int j, double t_ro, double t_ri) const {
   const double h_ro = t_ro / n_ro_, h_ri = t_ri / (N - n_ro_);
   const double start = k < n_ro_ ? k * h_ro : t_ro + (k - n_ro_) * h_ri;
   return start + coll_.nodes()(j) * (k < n_ro_ ? h_ro : h_ri);
+}
+
+namespace {
+/// Lagrange basis value ℓ_r(t) on the nodes `nodes` (any count ≥ 1).
+double lagrange(const std::vector<double>& nodes, int r, double t) {
+  double v = 1.0;
+  for (std::size_t m = 0; m < nodes.size(); ++m)
+    if (static_cast<int>(m) != r) v *= (t - nodes[m]) / (nodes[r] - nodes[m]);
+  return v;
+}
+}  // namespace
+
+std::vector<double> PeriodicOcp::resample_from(const PeriodicOcp& from,
+                                               std::span<const double> w_from) const {
+  if (from.nx_ != nx_ || from.nz_ != nz_ || from.nu_ != nu_ || from.nth_ != nth_ ||
+      from.off_glob_ != off_glob_ || static_cast<int>(w_from.size()) != from.n_w_)
+    throw std::invalid_argument("PeriodicOcp::resample_from: the two transcriptions have different models");
+  std::vector<double> w(n_w_, 0.0);
+  const auto si = [&](int i) { return w_from[i] * from.scale_[i]; };
+  for (int i = 0; i < off_glob_; ++i) w[i] = si(i) / scale_[i];  // θ, phase times, integrals
+  const int N = opt_.n_intervals, Nf = from.opt_.n_intervals, d = opt_.degree, df = from.opt_.degree;
+  std::vector<double> nodes_x(df + 1), nodes_z(df);
+  for (int r = 0; r <= df; ++r) nodes_x[r] = from.coll_.nodes()(r);
+  for (int r = 1; r <= df; ++r) nodes_z[r - 1] = from.coll_.nodes()(r);
+  // Phase-normalised time s ∈ [0, 1] of this grid's (k, τ) → source interval and local time.
+  const auto locate = [&](int k, double tau) {
+    const bool ro = k < n_ro_;
+    const int n = ro ? n_ro_ : N - n_ro_, nf = ro ? from.n_ro_ : Nf - from.n_ro_;
+    const double s = ((ro ? k : k - n_ro_) + tau) / n;
+    const double pos = s * nf;
+    // Intervals are (k, k + 1] in the source (Radau points lie in (0, 1]).
+    const int kl = std::clamp(static_cast<int>(std::ceil(pos - 1e-9)) - 1, 0, nf - 1);
+    return std::pair{(ro ? 0 : from.n_ro_) + kl, pos - kl};
+  };
+  for (int k = 0; k < N; ++k) {
+    const int kc = locate(k, 0.5).first;
+    for (int i = 0; i < nu_; ++i) w[idx_u(k, i)] = si(from.idx_u(kc, i)) / scale_[idx_u(k, i)];
+    for (int j = 1; j <= d; ++j) {
+      const auto [kf, t] = locate(k, coll_.nodes()(j));
+      for (int i = 0; i < nx_; ++i) {
+        double v = lagrange(nodes_x, 0, t) * si(from.idx_node_x(kf, i));
+        for (int r = 1; r <= df; ++r) v += lagrange(nodes_x, r, t) * si(from.idx_x(kf, r, i));
+        w[idx_x(k, j, i)] = v / scale_[idx_x(k, j, i)];
+      }
+      for (int i = 0; i < nz_; ++i) {
+        double v = 0;
+        for (int r = 1; r <= df; ++r) v += lagrange(nodes_z, r - 1, t) * si(from.idx_z(kf, r, i));
+        w[idx_z(k, j, i)] = v / scale_[idx_z(k, j, i)];
+      }
+    }
+  }
+  return w;
 }
 
 void PeriodicOcp::build_variables() {

@@ -70,12 +70,16 @@ std::vector<HomotopyStage> default_schedule(int max_iter) {
 }
 
 HomotopyResult solve_homotopy(ocp::PeriodicOcp& ocp, const std::vector<HomotopyStage>& schedule,
-                              StageProgress progress, bool equilibrate) {
+                              StageProgress progress, bool equilibrate, const WarmStart* start) {
   HomotopyResult out;
   ocp.set_reference(ocp.initial_point_ref());
   if (equilibrate) ocp.equilibrate_rows(ocp.initial_point_ref());
   WarmStart warm;
   bool have_warm = false;
+  if (start) {
+    warm = *start;
+    have_warm = true;
+  }
   for (const auto& st : schedule) {
     ocp.set_stage(st.settings);
     ProgressCallback cb;

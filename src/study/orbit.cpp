@@ -4,7 +4,10 @@
 #include <chrono>
 #include <cstdlib>
 #include <cmath>
+#include <memory>
 #include <numbers>
+
+#include <fmt/format.h>
 
 #include "awefarm/core/error.hpp"
 #include "awefarm/model/model_functions.hpp"
@@ -27,6 +30,8 @@ void OrbitProblem::validate() const {
     require(*fixed_elevation > 0 && *fixed_elevation < std::numbers::pi / 2, "ocp.fixed_elevation_deg",
             *fixed_elevation * 180 / std::numbers::pi, "must be in (0, 90)");
   require(max_iter >= 1, "solver.max_iter", max_iter, "must be >= 1");
+  require(coarse_intervals == 0 || (coarse_intervals >= 4 && coarse_intervals <= 2000),
+          "solver.coarse_intervals", coarse_intervals, "must be 0 (off) or in [4, 2000]");
 }
 
 physics::AircraftParams problem_aircraft(const OrbitProblem& p) {
@@ -54,19 +59,46 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
   if (!params.options.averaged_induction) guess.induction = 0.0;
   if (problem.fixed_radius) guess.radius = *problem.fixed_radius;
   if (problem.fixed_elevation) guess.elevation = *problem.fixed_elevation;
-  nlp.set_initial_point(solver::circular_orbit_guess(nlp, guess));
-  if (problem.fixed_radius) nlp.fix_theta("ell_radius", *problem.fixed_radius);
-  if (problem.fixed_elevation) nlp.fix_theta("ell_elevation", *problem.fixed_elevation);
-  if (problem.fixed_tether_diameter) nlp.fix_theta("diam_t", guess.diam_t);
-  if (!params.options.averaged_induction) nlp.fix_theta("a", 0.0);
-  if (!params.options.flight_cylinder) {
-    // Without the cylinder R and θe do not enter; keep them at their guess values.
-    nlp.fix_theta("ell_radius", nlp.initial_point_ref()[nlp.idx_theta("ell_radius")] *
-                                    nlp.scales()[nlp.idx_theta("ell_radius")]);
-    nlp.fix_theta("ell_elevation", guess.elevation);
+  // Initial point and fixed θ of one transcription.
+  const auto prepare = [&](ocp::PeriodicOcp& o, std::vector<double> w0) {
+    o.set_initial_point(std::move(w0));
+    if (problem.fixed_radius) o.fix_theta("ell_radius", *problem.fixed_radius);
+    if (problem.fixed_elevation) o.fix_theta("ell_elevation", *problem.fixed_elevation);
+    if (problem.fixed_tether_diameter) o.fix_theta("diam_t", guess.diam_t);
+    if (!params.options.averaged_induction) o.fix_theta("a", 0.0);
+    if (!params.options.flight_cylinder) {
+      // Without the cylinder R and θe do not enter; keep them at their guess values.
+      o.fix_theta("ell_radius", o.initial_point_ref()[o.idx_theta("ell_radius")] *
+                                    o.scales()[o.idx_theta("ell_radius")]);
+      o.fix_theta("ell_elevation", guess.elevation);
+    }
+    if (!(params.options.no_overlap && arch.num_kites() == 2))
+      o.fix_theta("ell_theta", o.initial_point_ref()[o.idx_theta("ell_theta")]);
+  };
+  const int coarse_n = problem.coarse_intervals;
+  const bool continuation = !problem.start && coarse_n > 0 && coarse_n < problem.ocp.n_intervals;
+  std::unique_ptr<ocp::PeriodicOcp> coarse;
+  if (problem.start) {
+    // A previous solution of the same structure (Pareto sweeps): its SI values in this
+    // problem's scales; the fixings then move R/θe to this problem's values.
+    const auto& st = *problem.start;
+    const auto& sc = nlp.scales();
+    if (static_cast<int>(st.w_si.size()) != nlp.num_variables() || st.scales.size() != sc.size())
+      throw InputError("start", fmt::format("{} variables", st.w_si.size()),
+                       fmt::format("must match this problem's {} NLP variables (same architecture, "
+                                   "intervals, degree and options)",
+                                   nlp.num_variables()));
+    std::vector<double> w0(sc.size());
+    for (std::size_t i = 0; i < sc.size(); ++i) w0[i] = st.w_si[i] / sc[i];
+    prepare(nlp, std::move(w0));
+  } else if (continuation) {
+    auto copt = problem.ocp;
+    copt.n_intervals = coarse_n;
+    coarse = std::make_unique<ocp::PeriodicOcp>(model, fns, copt);
+    prepare(*coarse, solver::circular_orbit_guess(*coarse, guess));
+  } else {
+    prepare(nlp, solver::circular_orbit_guess(nlp, guess));
   }
-  if (!(params.options.no_overlap && arch.num_kites() == 2))
-    nlp.fix_theta("ell_theta", nlp.initial_point_ref()[nlp.idx_theta("ell_theta")]);
   const double build = std::chrono::duration<double>(Clock::now() - t0).count();
 
   auto schedule = solver::default_schedule(problem.max_iter);
@@ -85,26 +117,81 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
       else s.ipopt.string_options[k] = v;
     }
   }
+  // From a solution: only the problem's objective and the final solve.
+  auto final_stages = schedule;
+  std::erase_if(final_stages, [](const solver::HomotopyStage& s) {
+    return s.name != "objective" && s.name != "final";
+  });
   OrbitSolution sol;
   sol.name = problem.name;
   sol.build_time = build;
-  sol.homotopy = solver::solve_homotopy(nlp, schedule, [&](const std::string& st,
-                                                           const solver::IterationInfo& it) {
+  const auto report = [&](const std::string& st, const solver::IterationInfo& it) {
     if (progress) progress(st, it);
     return true;
-  });
+  };
+  if (continuation) {
+    // Mesh continuation: the whole homotopy on the coarse grid, then the fine grid from the
+    // resampled coarse optimum (primal warm start) with the objective and final stages only.
+    for (auto& s : schedule) s.name = fmt::format("coarse {}", s.name);
+    auto coarse_result = solver::solve_homotopy(*coarse, schedule, report);
+    sol.homotopy = coarse_result;
+    if (coarse_result.succeeded) {
+      const auto t1 = Clock::now();
+      prepare(nlp, nlp.resample_from(*coarse, coarse_result.last.w));
+      sol.build_time += std::chrono::duration<double>(Clock::now() - t1).count();
+      solver::WarmStart warm;
+      warm.w = nlp.initial_point_ref();
+      final_stages.front().ipopt.mu_init = 1e-2;
+      auto fine = solver::solve_homotopy(nlp, final_stages, report, false, &warm);
+      sol.homotopy.stages.insert(sol.homotopy.stages.end(), fine.stages.begin(), fine.stages.end());
+      sol.homotopy.last = std::move(fine.last);
+      sol.homotopy.succeeded = fine.succeeded;
+    }
+  } else if (problem.start) {
+    // Warm-started with the point's multipliers when they belong to the same scaling
+    // (otherwise primal only).
+    const auto& st = *problem.start;
+    solver::WarmStart warm;
+    warm.w = nlp.initial_point_ref();
+    bool same_scales = st.lambda.size() == static_cast<std::size_t>(nlp.num_constraints());
+    for (std::size_t i = 0; same_scales && i < st.scales.size(); ++i)
+      same_scales = std::abs(st.scales[i] - nlp.scales()[i]) <= 1e-12 * std::abs(nlp.scales()[i]);
+    if (same_scales) {
+      warm.lambda = st.lambda;
+      warm.z_l = st.z_l;
+      warm.z_u = st.z_u;
+    }
+    final_stages.front().ipopt.mu_init = same_scales ? 1e-4 : 1e-2;
+    sol.homotopy = solver::solve_homotopy(nlp, final_stages, report, false, &warm);
+  } else {
+    sol.homotopy = solver::solve_homotopy(nlp, schedule, report);
+  }
+  // The transcription the last solve ran on (the coarse one if the coarse homotopy failed).
+  const ocp::PeriodicOcp& onlp =
+      continuation && sol.homotopy.last.w.size() != static_cast<std::size_t>(nlp.num_variables())
+          ? *coarse
+          : nlp;
   sol.solve_time = sol.homotopy.total_time();
   sol.succeeded = sol.homotopy.succeeded;
   const auto& w = sol.homotopy.last.w;
   if (w.empty()) return sol;
+  if (sol.succeeded) {
+    auto& fp = sol.final_point;
+    fp.scales = onlp.scales();
+    fp.w_si.resize(w.size());
+    for (std::size_t i = 0; i < w.size(); ++i) fp.w_si[i] = w[i] * fp.scales[i];
+    fp.lambda = sol.homotopy.last.lambda;
+    fp.z_l = sol.homotopy.last.z_l;
+    fp.z_u = sol.homotopy.last.z_u;
+  }
 
   // ---- summary ----
-  const auto sm = nlp.summary(w);
+  const auto sm = onlp.summary(w);
   const auto& L = model.layout();
   const auto& o = model.offsets();
   auto theta_si = [&](const std::string& n) {
     if (!L.theta.contains(n)) return 0.0;
-    return w[nlp.idx_theta(n)] * nlp.scales()[nlp.idx_theta(n)];
+    return w[onlp.idx_theta(n)] * onlp.scales()[onlp.idx_theta(n)];
   };
   sol.average_power = sm.average_power;
   sol.period = sm.period;
@@ -140,8 +227,8 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
   sol.theta_units = units(L.theta);
   sol.output_names = model.output_names();
   for (int i = 0; i < L.theta.size(); ++i)
-    sol.theta.push_back(w[nlp.idx_theta(i)] * nlp.scales()[nlp.idx_theta(i)]);
-  const int N = problem.ocp.n_intervals, d = problem.ocp.degree;
+    sol.theta.push_back(w[onlp.idx_theta(i)] * onlp.scales()[onlp.idx_theta(i)]);
+  const int N = onlp.options().n_intervals, d = onlp.options().degree;
   const auto& cons = model.path_constraints();
   std::vector<double> r(model.num_residuals()), g(cons.size()), out(model.output_names().size());
   const auto xl = L.x.lower(), xu = L.x.upper(), zl = L.z.lower();
@@ -150,9 +237,9 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
   const bool reversed = params.options.no_overlap_reel_in == model::NoOverlapReelIn::reversed;
   for (int k = 0; k < N; ++k)
     for (int j = 1; j <= d; ++j) {
-      const auto pt = nlp.point(w, k, j);
-      sol.time.push_back(nlp.time(k, j, sm.t_ro, sm.t_ri));
-      sol.phase.push_back(k < nlp.n_reel_out() ? 0 : 1);
+      const auto pt = onlp.point(w, k, j);
+      sol.time.push_back(onlp.time(k, j, sm.t_ro, sm.t_ri));
+      sol.phase.push_back(k < onlp.n_reel_out() ? 0 : 1);
       sol.x.emplace_back(pt.begin() + L.off_x(), pt.begin() + L.off_x() + L.x.size());
       sol.z.emplace_back(pt.begin() + L.off_z(), pt.begin() + L.off_z() + L.z.size());
       sol.u.emplace_back(pt.begin() + L.off_u(), pt.begin() + L.off_u() + L.u.size());
@@ -164,10 +251,12 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
       model.path_constraint_values(pt.data(), g.data());
       for (std::size_t c = 0; c < cons.size(); ++c) {
         double lb = cons[c].lb, ub = cons[c].ub;
-        if (cons[c].phase == model::ConstraintPhase::no_overlap && k >= nlp.n_reel_out()) {
+        if (cons[c].phase == model::ConstraintPhase::no_overlap && k >= onlp.n_reel_out()) {
           lb = -std::numeric_limits<double>::infinity();
           ub = reversed ? 0.0 : std::numeric_limits<double>::infinity();
         }
+        if (cons[c].name.starts_with("ellipse"))
+          sol.max_ellipse_ratio = std::max(sol.max_ellipse_ratio, g[c] + 1.0);
         const double viol = std::max({0.0, lb - g[c], g[c] - ub});
         if (viol > sol.max_path_violation) {
           sol.max_path_violation = viol;

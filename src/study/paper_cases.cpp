@@ -34,7 +34,6 @@ OrbitProblem paper_case(char label, const PaperSettings& st, int intervals) {
   constexpr double kDeg = std::numbers::pi / 180;
   const PaperRow& row = paper_row(label);
   const bool dual = std::string(row.system) == "M-AWES";
-  const double scale = row.span / 5.5;  // geometric scale of the guess for the upscaled aircraft
   OrbitProblem p;
   p.name = std::string("case_") + label;
   p.architecture = dual ? "dual" : "single";
@@ -42,20 +41,25 @@ OrbitProblem paper_case(char label, const PaperSettings& st, int intervals) {
   p.system.wind.u_ref = st.u_ref;
   auto& o = p.system.options;  // "paper" profile defaults: docs/model.md
   o.acceleration_limit = st.acceleration_limit;
+  o.no_overlap = dual;  // S-AWES: the no-overlap rows are omitted (paper Sec. IV-C)
   p.ocp.n_intervals = intervals > 0 ? intervals : (dual ? 40 : 100);  // paper Sec. IV-C
   p.ocp.degree = 4;
+  // Mesh continuation (docs/solver.md): the homotopy on a coarse grid, then the paper's grid
+  // from the resampled coarse optimum. Case B on 40 intervals: 67 s instead of 973 s, same
+  // optimum (docs/paper.md).
+  p.coarse_intervals = dual ? 10 : 20;
   p.ocp.objective = ocp::ObjectiveKind::power_density;
+  // Circular-orbit guesses (scenarios/paper_case_L.toml carry the same numbers): loop radius
+  // and speed grow with the span (turning radius ∝ b, speed ∝ √b).
+  const bool large = row.span > 10;
   p.guess.elevation = 40 * kDeg;  // paper: θe* ≈ 40°
+  p.guess.l_t = 400;
+  p.guess.groundspeed = large ? 65 : 30;
   if (dual) {
-    p.guess.l_t = 400;
-    p.guess.l_s = 20 * scale;
+    p.guess.l_s = large ? 95 : 20;
     p.guess.cone = 25 * kDeg;
-    p.guess.groundspeed = 30 * std::sqrt(scale);
   } else {
-    p.guess.l_t = 400;
-    // Loop radius proportional to the span (turning radius ∝ b): r0 = 4.5 b.
-    p.guess.cone = std::asin(4.5 * row.span / p.guess.l_t);
-    p.guess.groundspeed = 30 * std::sqrt(scale);
+    p.guess.cone = (large ? 17.0 : 3.5) * kDeg;  // loop radius ≈ 4.5 b at l_t = 400 m
   }
   if (label == 'E') p.fixed_radius = row.radius;  // the recommended point at fixed R = 30.4 m
   return p;

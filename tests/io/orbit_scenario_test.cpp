@@ -1,6 +1,7 @@
 // Scenario files of `awefarm solve`: parsing, defaults, overrides and bad input.
 #include "awefarm/io/orbit_scenario.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 
 #include "awefarm/core/error.hpp"
 #include "awefarm/io/orbit_io.hpp"
+#include "awefarm/study/paper_cases.hpp"
 
 namespace {
 
@@ -402,3 +404,18 @@ TEST(OrbitIo, FiguresShowPathsPhasesAndTheEllipseBoundary) {
 }
 
 }  // namespace
+
+// The shipped scenarios of the paper's cases describe exactly the problems of `awefarm case L`
+// (study::paper_case), key by key in the scenario layout.
+TEST(OrbitScenario, PaperCaseScenariosEqualThePaperCases) {
+  namespace fs = std::filesystem;
+  for (char label : {'A', 'B', 'C', 'D', 'E'}) {
+    const fs::path file =
+        fs::path(AWEFARM_SOURCE_DIR) / "scenarios" / fmt::format("paper_case_{}.toml", label);
+    const auto from_file = awefarm::io::load_orbit_scenario(file);
+    const auto from_code = awefarm::study::paper_case(label);
+    EXPECT_EQ(awefarm::io::problem_to_json(from_file).dump(1),
+              awefarm::io::problem_to_json(from_code).dump(1))
+        << "scenario " << file;
+  }
+}

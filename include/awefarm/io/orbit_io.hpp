@@ -3,6 +3,7 @@
 /// Results of `awefarm solve`: solution.json (schema "awefarm.solution/1"), trajectory.csv,
 /// the console summary and the figures orbit.* and timeseries.* (docs/solve.md).
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -17,6 +18,13 @@ namespace awefarm::io {
 /// failed solve `succeeded` is false and `note` says that the values are the last iterate of
 /// the failed stage, not an optimum.
 nlohmann::json to_json(const study::OrbitSolution& solution, const study::OrbitProblem& problem);
+
+/// The final NLP point of a solution (schema "awefarm.nlp_point/1"): variables in SI units, their
+/// scales and the multipliers, to start another solve from (`awefarm solve --start`, Pareto).
+nlohmann::json nlp_point_to_json(const study::NlpPoint& point, const study::OrbitProblem& problem);
+/// Reads a file written by nlp_point_to_json.
+/// @throws InputError ("start") for an unreadable file, another schema or inconsistent sizes.
+study::NlpPoint load_nlp_point(const std::filesystem::path& path);
 
 /// One row per grid point; header "name [unit]": time, phase, x, z, u, outputs.
 std::string trajectory_csv(const study::OrbitSolution& solution);

@@ -131,6 +131,15 @@ class PeriodicOcp final : public Nlp {
   std::string variable_name(int i) const override;
   std::string constraint_name(int i) const override;
 
+  /// A point of this transcription (scaled w) from a solution `w_from` of `from`, another grid
+  /// of the same model (mesh refinement): states from `from`'s collocation polynomials and
+  /// algebraics from the polynomial through its collocation points, both at the same
+  /// phase-normalised time; controls piecewise constant (the source interval containing the
+  /// target interval's midpoint); θ, phase durations and integrals copied. SI values are
+  /// carried across, so the two scalings may differ.
+  /// @throws std::invalid_argument if the models' variable sizes differ.
+  std::vector<double> resample_from(const PeriodicOcp& from, std::span<const double> w_from) const;
+
   /// The point vector [ẋ, x, u, z, θ, p] (SI) of collocation point (k, j ≥ 1) at w.
   std::vector<double> point(std::span<const double> w, int k, int j) const;
   /// Power term parts at w: average power [W], period [s], PD [W/m²].

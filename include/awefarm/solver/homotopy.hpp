@@ -53,7 +53,10 @@ using StageProgress = std::function<bool(const std::string& stage, const Iterati
 /// `equilibrate` scales the constraint rows at that point first (PeriodicOcp::equilibrate_rows;
 /// off by default: on case B it stalled the tracking stage at max_iter, IPOPT's own
 /// gradient-based scaling works better here).
+/// `start` (optional) warm-starts the first stage with its primal-dual point (the first stage
+/// must have ipopt.warm_start set for the multipliers to be used).
 HomotopyResult solve_homotopy(ocp::PeriodicOcp& ocp, const std::vector<HomotopyStage>& schedule,
-                              StageProgress progress = {}, bool equilibrate = false);
+                              StageProgress progress = {}, bool equilibrate = false,
+                              const WarmStart* start = nullptr);
 
 }  // namespace awefarm::solver

@@ -18,6 +18,16 @@
 
 namespace awefarm::study {
 
+/// A solved NLP point to start another solve from (Pareto sweeps, `awefarm solve --start`):
+/// the primal variables in SI units with the scales they were solved at, and the multipliers.
+/// Valid for a problem with the same architecture, grid and constraint set.
+struct NlpPoint {
+  std::vector<double> w_si;            ///< primal variables × their scales (SI units)
+  std::vector<double> scales;          ///< the variable scales of the solve that produced it
+  std::vector<double> lambda, z_l, z_u;  ///< IPOPT multipliers (used if the scales agree)
+  bool empty() const { return w_si.empty(); }
+};
+
 /// Everything that defines one orbit problem.
 struct OrbitProblem {
   std::string name = "orbit";
@@ -33,6 +43,14 @@ struct OrbitProblem {
   std::optional<double> fixed_elevation;  ///< fixes θe [rad]
   bool fixed_tether_diameter = false;     ///< keep diam_t at guess.diam_t
   int max_iter = 1000;                    ///< per homotopy stage
+  /// Mesh continuation: run the homotopy on this many intervals first, then resample its
+  /// optimum onto ocp.n_intervals and run only the objective and final stages there.
+  /// 0 (or ≥ n_intervals): off.
+  int coarse_intervals = 0;
+  /// Start from this point (a solution of the same problem structure, e.g. at another fixed R)
+  /// instead of the circular guess: only the homotopy's objective and final stages run, warm-
+  /// started with its multipliers. Fixed R/θe of this problem override the point's values.
+  std::optional<NlpPoint> start;
   /// Extra IPOPT options for every stage (integers, numbers or strings by their text).
   std::map<std::string, std::string> ipopt_options;
   /// @throws InputError naming the field.
@@ -63,6 +81,11 @@ struct OrbitSolution {
   /// solution, not taken from the solver): DAE residual, path constraints, bounds.
   double max_dae_residual = 0, max_path_violation = 0, max_bound_violation = 0;
   std::string worst_path_constraint;
+  /// Largest ellipse ratio ẑ²/R̂z² + ŷ²/R̂y² over every constrained node and grid point (paper
+  /// eq. (12)); < 1 means the flight cylinder is inactive. 0 without the cylinder.
+  double max_ellipse_ratio = 0;
+  /// The final NLP point (empty for a failed solve), to start other solves from.
+  NlpPoint final_point;
 };
 
 using OrbitProgress = std::function<void(const std::string& stage, const solver::IterationInfo&)>;
