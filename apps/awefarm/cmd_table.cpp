@@ -1,7 +1,6 @@
 // `awefarm case L` (one case of the paper's Table I) and `awefarm table` (all of them, in
 // parallel child processes, side by side with the published values).
 #include <fmt/format.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,8 +19,6 @@
 #include "awefarm/io/output_dir.hpp"
 #include "awefarm/study/paper_cases.hpp"
 #include "commands.hpp"
-
-extern char** environ;
 
 namespace awefarm::cli {
 namespace {
@@ -88,22 +85,6 @@ struct TableOptions {
   CaseSettings settings;
 };
 
-/// Runs `argv` with stdout and stderr into `log`; returns the pid.
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, args[0].c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
-  return pid;
-}
-
 double rel(double ours, double paper) { return paper != 0 ? (ours - paper) / paper : 0.0; }
 
 int run_table(const TableOptions& o, const GlobalOptions& g) {
@@ -124,7 +105,7 @@ int run_table(const TableOptions& o, const GlobalOptions& g) {
   require(o.jobs >= 0, "--jobs", o.jobs, "must be >= 0 (0: number of cores)");
   const int jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
   io::OutputDir out(o.out);
-  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  const std::string self = self_executable();
   const auto t0 = std::chrono::steady_clock::now();
   std::map<pid_t, char> running;
   std::map<char, int> exit_codes;
@@ -142,7 +123,7 @@ int run_table(const TableOptions& o, const GlobalOptions& g) {
                                        dir.string()};
       for (const auto& a : case_args(o.settings)) args.push_back(a);
       fs::create_directories(out.staging());
-      const pid_t pid = spawn(args, out.staging() / fmt::format("case_{}.log", l));
+      const pid_t pid = spawn_logged(args, out.staging() / fmt::format("case_{}.log", l));
       running[pid] = l;
       if (!g.quiet) fmt::print(stderr, "[table] case {} started ({:.0f} s)\n", l, elapsed());
     }

@@ -2,7 +2,11 @@
 // The CLI's commands: each registers its options and runs through dispatch().
 #include <CLI/CLI.hpp>
 
+#include <sys/types.h>
+
+#include <filesystem>
 #include <functional>
+#include <vector>
 
 #include "awefarm/study/orbit.hpp"
 #include <string>
@@ -31,6 +35,15 @@ int solve_and_write(const study::OrbitProblem& problem, const std::string& out_d
                     const GlobalOptions& g, const std::string& title);
 Command* add_case_command(CLI::App& app, const GlobalOptions& global);
 Command* add_table_command(CLI::App& app, const GlobalOptions& global);
+
+Command* add_pareto_command(CLI::App& app, const GlobalOptions& global);
+
+/// Runs `args` (args[0] the executable) with stdout and stderr into the file `log`; returns the
+/// pid (commands.cpp). Children share the caller's process group.
+pid_t spawn_logged(const std::vector<std::string>& args, const std::filesystem::path& log);
+/// This program's own executable (/proc/self/exe), to run sub-commands as child processes:
+/// MUMPS keeps process-global state, so parallel solves need separate processes.
+std::string self_executable();
 
 /// Runs the parsed sub-command; returns the exit code.
 int dispatch(CLI::App& app, const GlobalOptions& global);

@@ -190,6 +190,7 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem) 
                      {"max_path_violation", num(s.max_path_violation)},
                      {"worst_path_constraint", s.worst_path_constraint},
                      {"max_bound_violation", num(s.max_bound_violation)},
+                     {"max_ellipse_ratio", num(s.max_ellipse_ratio)},
                      {"evaluated_at", "every collocation point, from the solution (not the solver)"}};
     std::vector<std::string> out_units;
     for (const auto& n : s.output_names) out_units.push_back(output_unit(n));

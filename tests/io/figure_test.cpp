@@ -2,25 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include "png_size.hpp"
+
 #include <cstdint>
 #include <fstream>
 
 namespace awefarm::io {
 namespace {
 
-/// Width and height from a PNG's IHDR chunk (bytes 16..23, big endian).
-std::pair<std::uint32_t, std::uint32_t> png_size(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  unsigned char h[24];
-  in.read(reinterpret_cast<char*>(h), 24);
-  auto be = [&](int o) {
-    return (std::uint32_t(h[o]) << 24) | (std::uint32_t(h[o + 1]) << 16) |
-           (std::uint32_t(h[o + 2]) << 8) | std::uint32_t(h[o + 3]);
-  };
-  EXPECT_EQ(h[1], 'P');
-  EXPECT_EQ(h[2], 'N');
-  return {be(16), be(20)};
-}
+using awefarm::testing::png_size;
 
 TEST(Figure, WritesSvgPngPdfOfTheRequestedSize) {
   const auto dir = std::filesystem::temp_directory_path() / "awefarm_figure_test";
