@@ -77,16 +77,4 @@ Command* add_farm_command(CLI::App& app, const GlobalOptions& global) {
   return register_command(sub, [opts, &global] { return run_farm(*opts, global, "awefarm farm"); });
 }
 
-Command* add_run_command(CLI::App& app, const GlobalOptions& global) {
-  auto* sub = app.add_subcommand(
-      "run", "the main job with its embedded default scenario (now: the farm analysis of paper "
-             "Sec. II with the paper's numbers)");
-  auto opts = std::make_shared<FarmOptions>();
-  opts->out = "awefarm-out/run";
-  sub->add_option("-o,--out", opts->out, "output folder");
-  return register_command(sub, [opts, &global] {
-    return run_farm(*opts, global, "awefarm run: default scenario (paper Sec. II, Fig. 1)");
-  });
-}
-
 }  // namespace awefarm::cli

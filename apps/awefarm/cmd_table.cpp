@@ -187,6 +187,14 @@ int run_table(const TableOptions& o, const GlobalOptions& g) {
       table += fmt::format("{:<5}{:<8}{:>6.1f}  {:<10}{:>6.3f} ({:>4.2f}){:>8.1f} ({:>5.1f}){:>8.2f} ({:>4.1f}){:>9.2f} ({:>6.1f}){:>8.1f}{:>8.2f}\n",
                            l, pr.system, pr.span, status, a, pr.induction, R, pr.radius, pd,
                            pr.power_density, p, pr.power_kw, th, T);
+      const auto& ck = sol["checks"];
+      table += fmt::format(
+          "{:<21}vs paper: a {:+.0f} %, R {:+.0f} %, PD {:+.0f} %, P {:+.0f} %;  IPOPT {}, "
+          "max path violation {:.1e}, DAE residual {:.1e}, PD = rho P/(pi R^2) to {:.0e}\n",
+          "", 100 * rel(a, pr.induction), 100 * rel(R, pr.radius), 100 * rel(pd, pr.power_density),
+          100 * rel(p, pr.power_kw), sol["stages"].back().value("ipopt_status", "?"),
+          ck.value("max_path_violation", 0.0), ck.value("max_dae_residual", 0.0),
+          std::abs(pd_check - pd) / pd);
       csv += fmt::format("{},{},{},{},{:.4f},{},{:.3f},{},{:.4f},{},{:.4f},{},{:.2f},{:.4f},{},{:.2f},{:.3g}\n",
                          l, pr.system, pr.span, "converged", a, pr.induction, R, pr.radius, pd,
                          pr.power_density, p, pr.power_kw, th, T,
@@ -245,6 +253,20 @@ Command* add_table_command(CLI::App& app, const GlobalOptions& global) {
   auto* sub = app.add_subcommand("table", "the paper's Table I: cases A-E beside the published values");
   auto opts = std::make_shared<TableOptions>();
   sub->add_option("--cases", opts->cases, "comma-separated labels (default A,B,C,D,E)");
+  sub->add_option("-o,--out", opts->out, "output folder (table.json, table.csv, case_*/)");
+  sub->add_option("-j,--jobs", opts->jobs, "cases solved at once (default: number of cores)");
+  add_case_settings(sub, opts->settings);
+  return register_command(sub, [opts, &global] { return run_table(*opts, global); });
+}
+
+Command* add_run_command(CLI::App& app, const GlobalOptions& global) {
+  auto* sub = app.add_subcommand(
+      "run", "the main job: the paper's case B (PD-optimal M-AWES, b = 5.5 m) on the paper's grid, "
+             "beside the published values (same as `table --cases B`)");
+  auto opts = std::make_shared<TableOptions>();
+  opts->cases = "B";
+  opts->out = "awefarm-out/run";
+  sub->add_option("--cases", opts->cases, "comma-separated Table I labels (default B)");
   sub->add_option("-o,--out", opts->out, "output folder (table.json, table.csv, case_*/)");
   sub->add_option("-j,--jobs", opts->jobs, "cases solved at once (default: number of cores)");
   add_case_settings(sub, opts->settings);

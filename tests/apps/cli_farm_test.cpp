@@ -17,9 +17,9 @@ using awefarm::testing::run_cli;
 
 class CliFarm : public awefarm::testing::TempDirTest {};
 
-TEST_F(CliFarm, DefaultRunWritesJsonAndFigures) {
+TEST_F(CliFarm, DefaultScenarioWritesJsonAndFigures) {
   const auto out = dir_ / "out";
-  const auto r = run_cli("run --quiet --out " + out.string());
+  const auto r = run_cli("farm --quiet --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("eta_tot 20.7 %"), std::string::npos) << r.out;
   for (const char* f : {"farm.json", "farm.svg", "farm.png", "farm.pdf"})

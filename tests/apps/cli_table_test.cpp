@@ -6,6 +6,8 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace {
@@ -39,3 +41,26 @@ TEST(CliTable, BadInputExitsTwoAndWritesNothing) {
 }
 
 }  // namespace
+
+// The README's main job (`awefarm run` = case B beside the paper) end to end on a coarse grid:
+// the row is printed with the published values, table.json/csv and the case's files are written.
+TEST(CliTable, MainJobSolvesCaseBBesideThePaper) {
+  const auto out = fs::temp_directory_path() / "awefarm_cli_run_test";
+  fs::remove_all(out);
+  const auto r = run_cli("run --quiet --intervals 8 --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("converged"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("( 7.3)"), std::string::npos) << "paper PD beside ours: " << r.out;
+  EXPECT_NE(r.out.find("(  11.0)"), std::string::npos) << "paper P beside ours: " << r.out;
+  for (const char* f : {"table.json", "table.csv", "case_B/solution.json", "case_B/orbit.png",
+                        "case_B.log"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  std::ifstream in(out / "table.json");
+  const auto doc = nlohmann::json::parse(in);
+  const auto& row = doc["rows"][0];
+  EXPECT_EQ(row["case"], "B");
+  EXPECT_TRUE(row["succeeded"].get<bool>());
+  EXPECT_LT(row["ours"]["pd_identity_error"].get<double>(), 1e-9);
+  std::printf("%s", r.out.c_str());
+  fs::remove_all(out);
+}
