@@ -37,6 +37,7 @@ Command* add_case_command(CLI::App& app, const GlobalOptions& global);
 Command* add_table_command(CLI::App& app, const GlobalOptions& global);
 
 Command* add_pareto_command(CLI::App& app, const GlobalOptions& global);
+Command* add_report_command(CLI::App& app, const GlobalOptions& global);
 
 /// Runs `args` (args[0] the executable) with stdout and stderr into the file `log`; returns the
 /// pid (commands.cpp). Children share the caller's process group.

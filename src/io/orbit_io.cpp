@@ -12,12 +12,14 @@
 #include "awefarm/core/error.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
 #include "awefarm/io/simulate_scenario.hpp"  // output_unit
+#include "plot_util.hpp"
 
 namespace awefarm::io {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180;
 using nlohmann::json;
+using detail::phase_paths;
 
 /// A finite number, or null (JSON has no inf/nan).
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
@@ -85,34 +87,6 @@ std::pair<double, double> extent(std::initializer_list<const std::vector<double>
       hi = std::max(hi, v);
     }
   return {lo, hi};
-}
-
-/// The path of one node as phase-coloured polylines, closed over the period: the last grid
-/// point is the periodic node x_N = x_0, so the path starts there.
-void phase_paths(Panel& p, const study::OrbitSolution& s, const std::vector<double>& a,
-                 const std::vector<double>& b, bool legend) {
-  const std::size_t n = a.size();
-  std::vector<double> xa{a[n - 1]}, xb{b[n - 1]};
-  int phase = s.phase[0];
-  bool first_ro = true, first_ri = true;
-  auto flush = [&] {
-    const bool ro = phase == 0;
-    std::string lg;
-    if (legend && ro && first_ro) lg = "reel-out", first_ro = false;
-    if (legend && !ro && first_ri) lg = "reel-in", first_ri = false;
-    p.line(xa, xb, ro ? colors::kBlue : colors::kOrange, 1.6, LineStyle::kSolid, lg);
-  };
-  for (std::size_t i = 0; i < n; ++i) {
-    if (s.phase[i] != phase) {
-      flush();
-      xa = {xa.back()};
-      xb = {xb.back()};
-      phase = s.phase[i];
-    }
-    xa.push_back(a[i]);
-    xb.push_back(b[i]);
-  }
-  flush();
 }
 
 }  // namespace
@@ -325,7 +299,7 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
     side.set_labels("x (downwind) [m]", "z (altitude) [m]", "side view");
     side.line({left, x1 + pad}, {zmin, zmin}, colors::kGrey, 1.0, LineStyle::kDashed);
     side.text(left + 0.03 * (x1 + pad - left), zmin + 0.08 * top, "z_min", colors::kGrey, 0.0);
-    for (const auto& l : labels) phase_paths(side, s, q[l][0], q[l][2], false);
+    for (const auto& l : labels) phase_paths(side, s.phase, q[l][0], q[l][2], false);
     tether(side, 0, 2, false);
   }
   // Front view y–z (looking upwind), zoomed to the orbit, room above it for the legend.
@@ -350,7 +324,7 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
                  fmt::format("z_min = {:g} m", zmin));
     bool legend = true;
     for (const auto& l : labels) {
-      phase_paths(front, s, q[l][1], q[l][2], legend);
+      phase_paths(front, s.phase, q[l][1], q[l][2], legend);
       legend = false;
     }
     tether(front, 1, 2, true);
@@ -384,7 +358,7 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
       std::vector<double> yh = q[l][1], zh(s.time.size());
       for (std::size_t k = 0; k < zh.size(); ++k)
         zh[k] = q[l][2][k] * std::cos(te) - q[l][0][k] * std::sin(te);
-      phase_paths(ell, s, yh, zh, legend);
+      phase_paths(ell, s.phase, yh, zh, legend);
     }
   }
   return fig;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_test_util.hpp"
+#include "png_size.hpp"
 
 #include <array>
 #include <cstdio>
@@ -62,5 +63,28 @@ TEST(CliTable, MainJobSolvesCaseBBesideThePaper) {
   EXPECT_TRUE(row["succeeded"].get<bool>());
   EXPECT_LT(row["ours"]["pd_identity_error"].get<double>(), 1e-9);
   std::printf("%s", r.out.c_str());
+
+  // `awefarm report` on the finished table: Fig. 2 (case B alone: one panel), Fig. 1 with d = 2R.
+  const auto rep = run_cli("report --quiet " + out.string());
+  ASSERT_EQ(rep.exit_code, 0) << rep.out;
+  std::ifstream html(out / "report.html");
+  const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+  EXPECT_NE(page.find("<svg"), std::string::npos) << "figures are inlined";
+  EXPECT_NE(page.find("Table I"), std::string::npos);
+  EXPECT_NE(page.find("d = 2R"), std::string::npos);
+  EXPECT_EQ(awefarm::testing::png_size(out / "report_figures" / "fig2_trajectories_small.png"),
+            (std::pair<std::uint32_t, std::uint32_t>{520, 560}));
+  EXPECT_GT(fs::file_size(out / "report_figures" / "fig1_farm_computed_unit.svg"), 1000u);
   fs::remove_all(out);
+}
+
+TEST(CliTable, ReportNeedsResults) {
+  const auto dir = fs::temp_directory_path() / "awefarm_cli_report_empty";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto r = run_cli("report " + dir.string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("holds neither a table.json"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::is_empty(dir)) << "nothing written";
+  fs::remove_all(dir);
 }

@@ -1,0 +1,26 @@
+// `awefarm report DIR`: one HTML page (figures inlined) from a finished table and Pareto sweeps.
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "awefarm/io/report.hpp"
+#include "commands.hpp"
+
+namespace awefarm::cli {
+
+Command* add_report_command(CLI::App& app, const GlobalOptions& global) {
+  auto* sub = app.add_subcommand(
+      "report", "one HTML page from the results in DIR (table.json, pareto.json; paper Figs. 1-4)");
+  auto dir = std::make_shared<std::string>();
+  sub->add_option("dir", *dir, "folder with a finished table and/or Pareto sweeps")->required();
+  return register_command(sub, [dir, &global] {
+    if (!global.quiet) fmt::print(stderr, "[report] collecting results in {}\n", *dir);
+    const auto r = io::write_report(*dir);
+    fmt::print("awefarm report: {} table(s), {} case(s), {} sweep(s) -> {} ({} figure files in "
+               "report_figures/)\n",
+               r.tables, r.cases, r.sweeps, r.html.string(), r.figures.size());
+    return 0;
+  });
+}
+
+}  // namespace awefarm::cli
