@@ -190,11 +190,12 @@ int run_table(const TableOptions& o, const GlobalOptions& g) {
       const auto& ck = sol["checks"];
       table += fmt::format(
           "{:<21}vs paper: a {:+.0f} %, R {:+.0f} %, PD {:+.0f} %, P {:+.0f} %;  IPOPT {}, "
-          "max path violation {:.1e}, DAE residual {:.1e}, PD = rho P/(pi R^2) to {:.0e}\n",
+          "max path violation {:.1e}, DAE residual {:.1e}, PD = rho P/(pi R^2) to {:.0e}, "
+          "swept area overlapping {:.1f} %\n",
           "", 100 * rel(a, pr.induction), 100 * rel(R, pr.radius), 100 * rel(pd, pr.power_density),
           100 * rel(p, pr.power_kw), sol["stages"].back().value("ipopt_status", "?"),
           ck.value("max_path_violation", 0.0), ck.value("max_dae_residual", 0.0),
-          std::abs(pd_check - pd) / pd);
+          std::abs(pd_check - pd) / pd, 100 * ck.value("swept_area_overlap_fraction", 0.0));
       csv += fmt::format("{},{},{},{},{:.4f},{},{:.3f},{},{:.4f},{},{:.4f},{},{:.2f},{:.4f},{},{:.2f},{:.3g}\n",
                          l, pr.system, pr.span, "converged", a, pr.induction, R, pr.radius, pd,
                          pr.power_density, p, pr.power_kw, th, T,

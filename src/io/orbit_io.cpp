@@ -165,6 +165,8 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem) 
                      {"worst_path_constraint", s.worst_path_constraint},
                      {"max_bound_violation", num(s.max_bound_violation)},
                      {"max_ellipse_ratio", num(s.max_ellipse_ratio)},
+                     {"swept_area_m2", num(s.swept_area)},
+                     {"swept_area_overlap_fraction", num(s.swept_overlap_fraction)},
                      {"evaluated_at", "every collocation point, from the solution (not the solver)"}};
     std::vector<std::string> out_units;
     for (const auto& n : s.output_names) out_units.push_back(output_unit(n));
@@ -241,6 +243,10 @@ std::string orbit_summary(const study::OrbitSolution& s, const study::OrbitProbl
                      s.max_dae_residual, s.max_path_violation,
                      s.worst_path_constraint.empty() ? "" : " (" + s.worst_path_constraint + ")",
                      s.max_bound_violation);
+    if (p.system.options.averaged_induction)
+      o += fmt::format("  swept area (reel-out)    {:.0f} m^2, {:.1f} % of it swept twice (the "
+                       "induction model assumes 0)\n",
+                       s.swept_area, 100 * s.swept_overlap_fraction);
   }
   for (const auto& st : s.homotopy.stages)
     o += fmt::format("  stage {:<18} {:<30} {:>5} iterations {:>8.2f} s\n", st.name,

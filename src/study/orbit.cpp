@@ -11,6 +11,7 @@
 
 #include "awefarm/core/error.hpp"
 #include "awefarm/model/model_functions.hpp"
+#include "awefarm/study/swept_area.hpp"
 
 namespace awefarm::study {
 
@@ -275,6 +276,23 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
       for (std::size_t kk = 0; kk < arch.kites().size(); ++kk)
         sol.max_airspeed = std::max(sol.max_airspeed, out[arch.num_nodes() - 1 + 6 * kk]);
     }
+  // A-posteriori check of the induction model (paper Sec. III-B): the reel-out swept areas in
+  // the plane perpendicular to the wind do not overlap (between aircraft, or with themselves).
+  {
+    std::vector<std::vector<PlanePoint>> paths;
+    for (int kite : arch.kites()) {
+      std::vector<PlanePoint> p;
+      const auto add = [&](std::size_t i) {
+        p.push_back({sol.x[i][o.q[kite] + 1], sol.x[i][o.q[kite] + 2]});
+      };
+      add(sol.x.size() - 1);  // the periodic node x(T) = x(0) starts the reel-out phase
+      for (std::size_t i = 0; i < sol.x.size() && sol.phase[i] == 0; ++i) add(i);
+      paths.push_back(std::move(p));
+    }
+    const auto ov = swept_area_overlap(paths, params.aircraft.b_ref);
+    sol.swept_area = ov.swept_area;
+    sol.swept_overlap_fraction = ov.fraction();
+  }
   return sol;
 }
 

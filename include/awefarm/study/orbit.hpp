@@ -84,6 +84,10 @@ struct OrbitSolution {
   /// Largest ellipse ratio ẑ²/R̂z² + ŷ²/R̂y² over every constrained node and grid point (paper
   /// eq. (12)); < 1 means the flight cylinder is inactive. 0 without the cylinder.
   double max_ellipse_ratio = 0;
+  /// Reel-out swept area of all aircraft in the plane ⟂ wind [m²] and the fraction of it swept
+  /// twice (between aircraft or by one aircraft twice; study/swept_area.hpp). The averaged
+  /// induction model assumes 0 (paper Sec. III-B).
+  double swept_area = 0, swept_overlap_fraction = 0;
   /// The final NLP point (empty for a failed solve), to start other solves from.
   NlpPoint final_point;
 };

@@ -1,0 +1,65 @@
+#include "awefarm/study/swept_area.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace awefarm::study {
+
+SweptAreaOverlap swept_area_overlap(const std::vector<std::vector<PlanePoint>>& paths,
+                                    double span, int resolution) {
+  SweptAreaOverlap out;
+  if (!(span > 0) || resolution < 1) return out;
+  // Dense samples of every path (spacing ≤ span/10), so that "consecutive samples near a cell"
+  // means one pass.
+  std::vector<std::vector<PlanePoint>> dense(paths.size());
+  double lo_y = std::numeric_limits<double>::infinity(), hi_y = -lo_y, lo_z = lo_y, hi_z = -lo_y;
+  for (std::size_t k = 0; k < paths.size(); ++k) {
+    const auto& p = paths[k];
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (i > 0) {
+        const double dy = p[i][0] - p[i - 1][0], dz = p[i][1] - p[i - 1][1];
+        const int n = std::max(1, static_cast<int>(std::ceil(std::hypot(dy, dz) / (0.1 * span))));
+        for (int s = 1; s < n; ++s)
+          dense[k].push_back({p[i - 1][0] + dy * s / n, p[i - 1][1] + dz * s / n});
+      }
+      dense[k].push_back(p[i]);
+      lo_y = std::min(lo_y, p[i][0]);
+      hi_y = std::max(hi_y, p[i][0]);
+      lo_z = std::min(lo_z, p[i][1]);
+      hi_z = std::max(hi_z, p[i][1]);
+    }
+  }
+  if (!std::isfinite(lo_y)) return out;
+  const double h = span / resolution, r2 = 0.25 * span * span;
+  const int ny = static_cast<int>(std::ceil((hi_y - lo_y + span) / h)) + 1;
+  const int nz = static_cast<int>(std::ceil((hi_z - lo_z + span) / h)) + 1;
+  // Per path: the cells its samples touch, each with the sample indices (in order).
+  std::vector<std::vector<int>> passes(static_cast<std::size_t>(ny) * nz, std::vector<int>());
+  std::vector<int> covering(passes.size(), 0);
+  const int reach = static_cast<int>(std::ceil(0.5 * span / h));
+  for (const auto& path : dense) {
+    std::vector<int> last(passes.size(), -2), runs(passes.size(), 0);
+    for (int s = 0; s < static_cast<int>(path.size()); ++s) {
+      const int cy = static_cast<int>(std::floor((path[s][0] - lo_y + 0.5 * span) / h));
+      const int cz = static_cast<int>(std::floor((path[s][1] - lo_z + 0.5 * span) / h));
+      for (int iy = std::max(0, cy - reach); iy <= std::min(ny - 1, cy + reach); ++iy)
+        for (int iz = std::max(0, cz - reach); iz <= std::min(nz - 1, cz + reach); ++iz) {
+          const double y = lo_y - 0.5 * span + (iy + 0.5) * h, z = lo_z - 0.5 * span + (iz + 0.5) * h;
+          const double d2 = (y - path[s][0]) * (y - path[s][0]) + (z - path[s][1]) * (z - path[s][1]);
+          if (d2 > r2) continue;
+          const std::size_t c = static_cast<std::size_t>(iy) * nz + iz;
+          if (last[c] != s - 1) ++runs[c];  // a new pass over this cell
+          last[c] = s;
+        }
+    }
+    for (std::size_t c = 0; c < passes.size(); ++c) covering[c] += runs[c];
+  }
+  for (int c : covering) {
+    if (c >= 1) out.swept_area += h * h;
+    if (c >= 2) out.overlap_area += h * h;
+  }
+  return out;
+}
+
+}  // namespace awefarm::study
