@@ -179,10 +179,20 @@ int run_pareto(const ParetoOptions& o, const GlobalOptions& g) {
   const std::size_t resumed = done.size();
   if (!g.quiet && resumed > 0)
     fmt::print(stderr, "[pareto] {} of {} points found (resumed)\n", resumed, radii.size());
+  // Where the front ends: the smallest R with the cylinder inactive, or (the cylinder stays
+  // marginally active when a larger annulus lowers the induction) where P̄ grew by less than
+  // 0.5 % from the next smaller converged radius — beyond it R buys no more power.
   auto inactive_radius = [&] {
     double r_in = std::numeric_limits<double>::infinity();
-    for (const auto& [r, p] : done)
-      if (p.converged && p.cylinder_inactive()) r_in = std::min(r_in, r);
+    double prev_p = seed.average_power;
+    for (const auto& [r, p] : done) {
+      if (!p.converged) continue;
+      if (p.cylinder_inactive() || p.average_power < prev_p * 1.005) {
+        r_in = std::min(r_in, r);
+        break;
+      }
+      prev_p = p.average_power;
+    }
     return r_in;
   };
   std::map<pid_t, double> running;
@@ -262,7 +272,7 @@ int run_pareto(const ParetoOptions& o, const GlobalOptions& g) {
            {"name", problem.name},
            {"radii", o.radii},
            {"seed_radius_m", seed.radius},
-           {"cylinder_inactive_from_m", std::isfinite(r_in) ? json(r_in) : json(nullptr)},
+           {"front_ends_at_m", std::isfinite(r_in) ? json(r_in) : json(nullptr)},
            {"not_solved_beyond_inactive_m", skipped},
            {"power_gain", p_max / seed.average_power},
            {"power_density_loss", seed.power_density / pd_min},

@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 
 struct CaseSettings {
   std::optional<int> intervals, max_iter;
-  std::optional<double> u_ref;
+  std::optional<double> u_ref, omega_max_deg;
   bool no_acceleration_limit = false;
 };
 
@@ -35,6 +35,8 @@ void add_case_settings(CLI::App* sub, CaseSettings& s) {
   sub->add_option("--intervals", s.intervals, "collocation intervals (default: paper's 40 / 100)");
   sub->add_option("--max-iter", s.max_iter, "IPOPT iterations per homotopy stage");
   sub->add_option("--u-ref", s.u_ref, "reference wind speed at 100 m [m/s] (default 10)");
+  sub->add_option("--omega-max", s.omega_max_deg,
+                  "body angular-rate bound per axis [deg/s] (default 360; awebox's default 50)");
   sub->add_flag("--no-acceleration-limit", s.no_acceleration_limit,
                 "drop the 12 g node-acceleration limit (docs/paper.md)");
 }
@@ -44,6 +46,7 @@ std::vector<std::string> case_args(const CaseSettings& s) {
   if (s.intervals) a.insert(a.end(), {"--intervals", std::to_string(*s.intervals)});
   if (s.max_iter) a.insert(a.end(), {"--max-iter", std::to_string(*s.max_iter)});
   if (s.u_ref) a.insert(a.end(), {"--u-ref", fmt::format("{}", *s.u_ref)});
+  if (s.omega_max_deg) a.insert(a.end(), {"--omega-max", fmt::format("{}", *s.omega_max_deg)});
   if (s.no_acceleration_limit) a.push_back("--no-acceleration-limit");
   return a;
 }
@@ -55,6 +58,11 @@ study::OrbitProblem make_case(char label, const CaseSettings& s) {
     ps.u_ref = *s.u_ref;
   }
   ps.acceleration_limit = !s.no_acceleration_limit;
+  if (s.omega_max_deg) {
+    require(*s.omega_max_deg > 0 && *s.omega_max_deg <= 36000, "--omega-max", *s.omega_max_deg,
+            "must be in (0, 36000] [deg/s]");
+    ps.omega_max = *s.omega_max_deg * std::numbers::pi / 180;
+  }
   if (s.intervals)
     require(*s.intervals >= 4 && *s.intervals <= 2000, "--intervals", *s.intervals,
             "must be in [4, 2000]");
@@ -219,6 +227,7 @@ int run_table(const TableOptions& o, const GlobalOptions& g) {
                      {"source", "paper Table I (De Schutter, Harzer, Diehl, Sec. V-A) recomputed"},
                      {"settings", {{"u_ref_m_per_s", o.settings.u_ref.value_or(10.0)},
                                    {"acceleration_limit_12g", !o.settings.no_acceleration_limit},
+                                   {"omega_max_deg_per_s", o.settings.omega_max_deg.value_or(360.0)},
                                    {"intervals", o.settings.intervals ? nlohmann::json(*o.settings.intervals)
                                                                       : nlohmann::json("paper (40 / 100)")}}},
                      {"wall_time_s", elapsed()},

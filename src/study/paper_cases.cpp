@@ -41,6 +41,7 @@ OrbitProblem paper_case(char label, const PaperSettings& st, int intervals) {
   p.system.wind.u_ref = st.u_ref;
   auto& o = p.system.options;  // "paper" profile defaults: docs/model.md
   o.acceleration_limit = st.acceleration_limit;
+  if (st.omega_max) o.bounds.omega_max = *st.omega_max;
   o.no_overlap = dual;  // S-AWES: the no-overlap rows are omitted (paper Sec. IV-C)
   p.ocp.n_intervals = intervals > 0 ? intervals : (dual ? 40 : 100);  // paper Sec. IV-C
   p.ocp.degree = 4;
@@ -60,6 +61,22 @@ OrbitProblem paper_case(char label, const PaperSettings& st, int intervals) {
     p.guess.cone = 25 * kDeg;
   } else {
     p.guess.cone = (large ? 17.0 : 3.5) * kDeg;  // loop radius ≈ 4.5 b at l_t = 400 m
+  }
+  // The guess's loop rate v/r must respect the angular-rate bound (a guess that violates it
+  // fails the tracking stage): if it does not, widen the loop to r = v/(0.8 ω_max).
+  {
+    const double w = o.bounds.omega_max;
+    const double arm = dual ? p.guess.l_s : p.guess.l_t;
+    const double r = arm * std::sin(p.guess.cone);
+    if (p.guess.groundspeed > 0.8 * w * r) {
+      const double r_new = p.guess.groundspeed / (0.8 * w);
+      if (dual) {
+        p.guess.cone = 60 * kDeg;
+        p.guess.l_s = r_new / std::sin(p.guess.cone);
+      } else {
+        p.guess.cone = std::asin(std::min(0.9, r_new / p.guess.l_t));
+      }
+    }
   }
   if (label == 'E') p.fixed_radius = row.radius;  // the recommended point at fixed R = 30.4 m
   return p;

@@ -37,6 +37,9 @@ OrbitProblem paper_case(char label, int intervals = 0);
 struct PaperSettings {
   double u_ref = 10.0;              ///< reference wind speed at 100 m [m/s]
   bool acceleration_limit = true;   ///< 12 g on every node (awebox default of the paper era)
+  /// Body angular-rate bound per axis [rad/s]; default: the paper profile's ±360 °/s (awebox's
+  /// ±50 °/s cannot fly case B's R ≈ 18 m loops; docs/paper.md).
+  std::optional<double> omega_max;
 };
 OrbitProblem paper_case(char label, const PaperSettings& settings, int intervals = 0);
 
