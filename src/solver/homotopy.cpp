@@ -28,6 +28,11 @@ std::vector<HomotopyStage> default_schedule(int max_iter) {
   // MUMPS ordering AMD: case B on 10 intervals solved in 38 s against 87 s with MUMPS's automatic
   // choice (same iterates, ~2x less time per factorisation; docs/solver.md).
   loose.int_options["mumps_pivot_order"] = 0;
+  // MUMPS workspace: IPOPT's default mumps_mem_percent = 1000 makes MUMPS allocate (and the
+  // kernel zero) 10x its estimated workspace at every factorisation: a third of the CPU time was
+  // system time. 20 % headroom: case B on 10 intervals 41 s -> 19 s, the AP2 power orbit
+  // 20.6 s -> 12.4 s, same iterates (docs/solver.md). IPOPT enlarges it if MUMPS asks for more.
+  loose.int_options["mumps_mem_percent"] = 20;
   // 1. Tracking of the initial guess; fictitious inputs carry what the guess lacks (γ = 1).
   HomotopyStage track{"tracking", {}, loose};
   track.settings.gamma = 1.0;
