@@ -131,8 +131,22 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
     return true;
   };
   if (continuation) {
-    // Mesh continuation: the whole homotopy on the coarse grid, then the fine grid from the
-    // resampled coarse optimum (primal warm start) with the objective and final stages only.
+    // Mesh continuation: the whole homotopy on the coarse grid, then on the fine grid from the
+    // resampled coarse optimum (primal warm start): first the feasible fine-grid orbit nearest
+    // to it (tracking, the true model, phase fixing on, cylinder frozen), then the objective and
+    // final stages. Without the tracking stage the fine objective stage of case A (20 → 100
+    // intervals) wandered from the resampled point, which is infeasible by ~1 on the fine grid,
+    // to an orbit with P̄ ≈ 0.
+    auto fine_stages = final_stages;
+    for (const auto& s : schedule)
+      if (s.name == "fictitious") {
+        auto track = s;
+        track.name = "resampled";
+        track.settings.phase_fix = true;
+        track.ipopt.warm_start = true;
+        track.ipopt.mu_init = 1e-2;
+        fine_stages.insert(fine_stages.begin(), track);
+      }
     for (auto& s : schedule) s.name = fmt::format("coarse {}", s.name);
     auto coarse_result = solver::solve_homotopy(*coarse, schedule, report);
     sol.homotopy = coarse_result;
@@ -142,8 +156,7 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
       sol.build_time += std::chrono::duration<double>(Clock::now() - t1).count();
       solver::WarmStart warm;
       warm.w = nlp.initial_point_ref();
-      final_stages.front().ipopt.mu_init = 1e-2;
-      auto fine = solver::solve_homotopy(nlp, final_stages, report, false, &warm);
+      auto fine = solver::solve_homotopy(nlp, fine_stages, report, false, &warm);
       sol.homotopy.stages.insert(sol.homotopy.stages.end(), fine.stages.begin(), fine.stages.end());
       sol.homotopy.last = std::move(fine.last);
       sol.homotopy.succeeded = fine.succeeded;

@@ -54,11 +54,11 @@ TEST_F(CliSolve, SmallRealSolveWritesEverything) {
   EXPECT_NE(r.out.find("[solve] stage 'tracking'"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("converged"), std::string::npos) << r.out;
   for (const char* f : {"solution.json", "trajectory.csv", "orbit.svg", "orbit.png", "orbit.pdf",
-                        "timeseries.svg", "timeseries.png", "timeseries.pdf"})
+                        "timeseries.svg", "timeseries.png", "timeseries.pdf", "nlp_point.json"})
     EXPECT_GT(fs::file_size(out / f), 100u) << f;
   int n = 0;
   for (const auto& e : fs::directory_iterator(out)) { (void)e; ++n; }
-  EXPECT_EQ(n, 8);  // nothing else (no staging folder left)
+  EXPECT_EQ(n, 9);  // nothing else (no staging folder left)
 
   std::ifstream in(out / "solution.json");
   const auto j = nlohmann::json::parse(in);
@@ -96,6 +96,26 @@ TEST_F(CliSolve, SmallRealSolveWritesEverything) {
   int rows = 0;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, static_cast<int>(pts));
+
+  // --start from the saved NLP point: only the objective and final stages, the same optimum in
+  // a few iterations.
+  const auto again = dir_ / "again";
+  const auto w = run_cli("solve " + s.string() + " --quiet --start " + (out / "nlp_point.json").string() +
+                         " --out " + again.string());
+  ASSERT_EQ(w.exit_code, 0) << w.out;
+  std::ifstream in2(again / "solution.json");
+  const auto j2 = nlohmann::json::parse(in2);
+  ASSERT_EQ(j2["stages"].size(), 2u);
+  EXPECT_EQ(j2["stages"][0]["name"], "objective");
+  EXPECT_LE(j2["total_iterations"].get<int>(), 20);
+  EXPECT_NEAR(j2["summary"]["average_power_W"].get<double>(), sum["average_power_W"].get<double>(),
+              1e-4 * sum["average_power_W"].get<double>());
+  // A point of another grid is refused before anything is solved.
+  const auto bad = run_cli("solve " + s.string() + " --intervals 12 --start " +
+                           (out / "nlp_point.json").string() + " --out " + (dir_ / "bad").string());
+  EXPECT_EQ(bad.exit_code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("start ="), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(dir_ / "bad" / "solution.json"));
 }
 
 TEST_F(CliSolve, QuietAndOverridesFromTheCommandLine) {
