@@ -1,7 +1,9 @@
 // Orbit benchmark (issue 4): solves scenario files cold and reports construction time, IPOPT
 // iterations per stage, time per iteration split into NLP callbacks (derivatives) and IPOPT
 // (mostly MUMPS linear algebra), and total wall time.
-//   orbit_bench [scenario.toml ...]   (default: scenarios/ap2_single_power.toml, ap2_dual_power.toml)
+//   orbit_bench [--cold] [scenario.toml ...]
+//   (default: scenarios/ap2_single_power.toml, ap2_dual_power.toml; --cold: without the mesh
+//   continuation, the whole homotopy on the scenario's grid)
 #include <fmt/format.h>
 
 #include <chrono>
@@ -13,22 +15,31 @@
 
 int main(int argc, char** argv) {
   std::vector<std::string> files;
-  for (int i = 1; i < argc; ++i) files.emplace_back(argv[i]);
+  bool cold = false;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--cold") cold = true;
+    else files.emplace_back(argv[i]);
+  }
   if (files.empty())
     files = {std::string(AWEFARM_SOURCE_DIR) + "/scenarios/ap2_single_power.toml",
              std::string(AWEFARM_SOURCE_DIR) + "/scenarios/ap2_dual_power.toml"};
   for (const auto& f : files) {
-    const auto problem = awefarm::io::load_orbit_scenario(f);
+    auto problem = awefarm::io::load_orbit_scenario(f);
+    if (cold) problem.coarse_intervals = 0;
     const auto t0 = std::chrono::steady_clock::now();
     const auto sol = awefarm::study::solve_orbit(problem);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    fmt::print("{} ({} intervals, d = {}): {}\n", problem.name, problem.ocp.n_intervals,
-               problem.ocp.degree, sol.succeeded ? "converged" : "FAILED");
+    fmt::print("{} ({} intervals, d = {}, {}): {}\n", problem.name, problem.ocp.n_intervals,
+               problem.ocp.degree,
+               problem.coarse_intervals > 0
+                   ? fmt::format("mesh continuation from {} intervals", problem.coarse_intervals)
+                   : std::string("cold"),
+               sol.succeeded ? "converged" : "FAILED");
     fmt::print("  construction (model, tapes, transcription): {:.3f} s\n", sol.build_time);
     int iters = 0;
     double cb = 0, total = 0;
     for (const auto& s : sol.homotopy.stages) {
-      fmt::print("  {:<11} {:<28} {:4d} it  {:7.2f} s  ({:.1f} ms/it: {:.1f} callbacks + {:.1f} IPOPT)\n",
+      fmt::print("  {:<18} {:<28} {:4d} it  {:7.2f} s  ({:.1f} ms/it: {:.1f} callbacks + {:.1f} IPOPT)\n",
                  s.name, s.status_name, s.iterations, s.wall_time,
                  s.iterations ? 1e3 * s.wall_time / s.iterations : 0.0,
                  s.iterations ? 1e3 * s.callback_time / s.iterations : 0.0,

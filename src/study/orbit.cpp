@@ -146,6 +146,11 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
         track.ipopt.warm_start = true;
         track.ipopt.mu_init = 1e-2;
         fine_stages.insert(fine_stages.begin(), track);
+        // The objective stage starts from the tracked orbit alone: the tracking stage's
+        // multipliers belong to another objective (with them case B's fine objective stage took
+        // 282 + 149 iterations instead of 54 + 21).
+        fine_stages[1].ipopt.warm_start = false;
+        fine_stages[1].ipopt.mu_init = 1e-2;
       }
     for (auto& s : schedule) s.name = fmt::format("coarse {}", s.name);
     auto coarse_result = solver::solve_homotopy(*coarse, schedule, report);
