@@ -70,6 +70,9 @@ std::vector<HomotopyStage> default_schedule(int max_iter) {
   fin.ipopt.tol = 1e-8;
   fin.ipopt.mu_init = 1e-4;
   fin.allow_acceptable = false;
+  // The final stage must reach tol: no stop at IPOPT's "acceptable" level (the intermediate
+  // stages' acceptable_iter = 5 ended case C's final stage after 5 iterations at 1e-5).
+  fin.ipopt.acceptable_iter = 0;
   s.push_back(fin);
   return s;
 }

@@ -46,9 +46,10 @@ OrbitProblem paper_case(char label, const PaperSettings& st, int intervals) {
   p.ocp.n_intervals = intervals > 0 ? intervals : (dual ? 40 : 100);  // paper Sec. IV-C
   p.ocp.degree = 4;
   // Mesh continuation (docs/solver.md): the homotopy on a coarse grid, then the paper's grid
-  // from the resampled coarse optimum. Case B on 40 intervals: 67 s instead of 973 s, same
-  // optimum (docs/paper.md).
-  p.coarse_intervals = dual ? 10 : 20;
+  // from the resampled coarse optimum. Case B on 40 intervals: 47 s instead of 973 s, same
+  // optimum. S-AWES from 50 of 100: from 20, case C's coarse orbit lived on discretisation
+  // error (the nearest fine-grid orbit had P̄ ≈ 0); docs/solver.md.
+  p.coarse_intervals = dual ? 10 : 50;
   p.ocp.objective = ocp::ObjectiveKind::power_density;
   // Circular-orbit guesses (scenarios/paper_case_L.toml carry the same numbers): loop radius
   // and speed grow with the span (turning radius ∝ b, speed ∝ √b).
