@@ -38,7 +38,14 @@ pid_t spawn_logged(const std::vector<std::string>& args, const std::filesystem::
   return pid;
 }
 
-std::string self_executable() { return std::filesystem::read_symlink("/proc/self/exe").string(); }
+std::string self_executable() {
+  // If the binary was replaced while running (a rebuild), the link reads "<path> (deleted)":
+  // the path itself then names the new binary, which is what a child should run.
+  std::string p = std::filesystem::read_symlink("/proc/self/exe").string();
+  const std::string deleted = " (deleted)";
+  if (p.size() > deleted.size() && p.ends_with(deleted)) p.resize(p.size() - deleted.size());
+  return p;
+}
 
 int dispatch(CLI::App&, const GlobalOptions&) {
   for (const auto& c : registry())

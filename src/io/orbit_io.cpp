@@ -166,6 +166,9 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem) 
                      {"max_bound_violation", num(s.max_bound_violation)},
                      {"max_ellipse_ratio", num(s.max_ellipse_ratio)},
                      {"swept_area_m2", num(s.swept_area)},
+                     {"average_power_from_grid_W", num(s.check_average_power)},
+                     {"power_density_from_grid_W_per_m2", num(s.check_power_density)},
+                     {"induction_relation_residual", num(s.induction_residual)},
                      {"swept_area_overlap_fraction", num(s.swept_overlap_fraction)},
                      {"evaluated_at", "every collocation point, from the solution (not the solver)"}};
     std::vector<std::string> out_units;
@@ -243,6 +246,12 @@ std::string orbit_summary(const study::OrbitSolution& s, const study::OrbitProbl
                      s.max_dae_residual, s.max_path_violation,
                      s.worst_path_constraint.empty() ? "" : " (" + s.worst_path_constraint + ")",
                      s.max_bound_violation);
+    o += fmt::format("  re-evaluated from grid   P = {:.3f} kW ({:+.1e} relative){}\n",
+                     s.check_average_power / 1e3,
+                     s.average_power != 0 ? (s.check_average_power - s.average_power) / s.average_power : 0.0,
+                     p.system.options.averaged_induction
+                         ? fmt::format(", induction relation residual {:.1e}", s.induction_residual)
+                         : std::string());
     if (p.system.options.averaged_induction)
       o += fmt::format("  swept area (reel-out)    {:.0f} m^2, {:.1f} % of it swept twice (the "
                        "induction model assumes 0)\n",

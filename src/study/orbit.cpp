@@ -254,6 +254,7 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
   sol.l_t_min = std::numeric_limits<double>::infinity();
   sol.l_t_max = -sol.l_t_min;
   const bool reversed = params.options.no_overlap_reel_in == model::NoOverlapReelIn::reversed;
+  double q_energy = 0, q_force = 0, q_area = 0;
   for (int k = 0; k < N; ++k)
     for (int j = 1; j <= d; ++j) {
       const auto pt = onlp.point(w, k, j);
@@ -264,6 +265,19 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
       sol.u.emplace_back(pt.begin() + L.off_u(), pt.begin() + L.off_u() + L.u.size());
       model.outputs(pt.data(), out.data());
       sol.outputs.push_back(out);
+      {
+        // Quadrature of the integrands from the grid (Radau weights × interval length).
+        double iq[model::kNumIntegrands];
+        model.integrands(pt.data(), iq);
+        const bool ro = k < onlp.n_reel_out();
+        const double h = ro ? sm.t_ro / onlp.n_reel_out() : sm.t_ri / (N - onlp.n_reel_out());
+        const double wq = h * onlp.collocation().quadrature_weights()(j - 1);
+        q_energy += wq * iq[model::kPower];
+        if (ro) {
+          q_force += wq * iq[model::kInductionForce];
+          q_area += wq * iq[model::kSweptArea];
+        }
+      }
       // Independent re-evaluation of the model constraints at this point.
       model.residual(pt.data(), r.data());
       for (double v : r) sol.max_dae_residual = std::max(sol.max_dae_residual, std::abs(v));
@@ -294,6 +308,17 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
       for (std::size_t kk = 0; kk < arch.kites().size(); ++kk)
         sol.max_airspeed = std::max(sol.max_airspeed, out[arch.num_nodes() - 1 + 6 * kk]);
     }
+  // Independent re-evaluation of the objective and the induction relation from the grid
+  // (paper eq. (15) and Sec. III-B): P̄ = (1/T)∫P, PD = ρ_c P̄/(πR²), F̄ − 4a(1 − a)ΣA_s.
+  sol.check_average_power = q_energy / sm.period;
+  if (params.options.flight_cylinder && sol.radius > 0)
+    sol.check_power_density = problem.ocp.packing_density * sol.check_average_power /
+                              (std::numbers::pi * sol.radius * sol.radius);
+  if (params.options.averaged_induction) {
+    const double fbar = q_force / sm.period;
+    const double rhs = 4 * sol.induction * (1 - sol.induction) * q_area;
+    sol.induction_residual = std::abs(fbar - rhs) / std::max(std::abs(fbar), 1e-12);
+  }
   // A-posteriori check of the induction model (paper Sec. III-B): the reel-out swept areas in
   // the plane perpendicular to the wind do not overlap (between aircraft, or with themselves).
   {

@@ -43,6 +43,17 @@ TEST(PaperCases, CaseBCoarseConvergesToItsRegressionValues) {
   EXPECT_LT(sol.max_bound_violation, 1e-6);
   EXPECT_NEAR(sol.power_density, 0.7 * sol.average_power / (std::numbers::pi * sol.radius * sol.radius),
               1e-9 * sol.power_density);
+  // The objective and the induction relation re-evaluated by quadrature from the grid.
+  EXPECT_NEAR(sol.check_average_power, sol.average_power, 1e-6 * sol.average_power);
+  EXPECT_NEAR(sol.check_power_density, sol.power_density, 1e-6 * sol.power_density);
+  EXPECT_LT(sol.induction_residual, 1e-6);
+  // The reel-out bands of the two wings (width b) overlap only near the no-overlap plane
+  // (measured 11.9 % on 8 intervals; the no-overlap rows keep the aircraft centres apart, not
+  // their wing tips).
+  std::printf("swept area %.0f m2, %.1f %% swept twice\n", sol.swept_area,
+              100 * sol.swept_overlap_fraction);
+  EXPECT_GT(sol.swept_area, 100.0);
+  EXPECT_LT(sol.swept_overlap_fraction, 0.25);
   // Regression values measured at commit time (tolerances: local-optimum paths on other
   // machines): PD 8.07 MW/km², P̄ 13.38 kW, R 19.2 m, a 0.017, θe 53.2°.
   EXPECT_NEAR(sol.power_density, 8.07, 0.05 * 8.07);

@@ -88,6 +88,10 @@ struct OrbitSolution {
   /// twice (between aircraft or by one aircraft twice; study/swept_area.hpp). The averaged
   /// induction model assumes 0 (paper Sec. III-B).
   double swept_area = 0, swept_overlap_fraction = 0;
+  /// The objective and the induction relation re-evaluated from the grid by Radau quadrature of
+  /// the model's integrands (not from the solver's integral variables): P̄ [W], PD [W/m²], and
+  /// |F̄ − 4a(1 − a) ΣA_s| / F̄ (0 without the induction model).
+  double check_average_power = 0, check_power_density = 0, induction_residual = 0;
   /// The final NLP point (empty for a failed solve), to start other solves from.
   NlpPoint final_point;
 };
