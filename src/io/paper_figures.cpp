@@ -66,14 +66,15 @@ Figure trajectories_figure(const std::vector<EllipseView>& views, const std::str
     const auto& v = views[i];
     Panel& p = fig.panel(0, i);
     const double lim = 1.15 * v.radius;
-    p.set_limits(-lim, lim, -lim, 1.55 * lim, true);  // room above for the legend
+    p.set_limits(-lim, lim, -lim, 2.1 * lim, true);  // room above for the legend
+    const double off = -10 * lim;  // legend-only lines, outside the plotted area
     p.set_labels("y^ [m]", "z^ [m]", i == 0 ? fmt::format("{}: {}", title, v.label) : v.label);
     p.ellipse(0, 0, v.radius, v.radius * std::sin(v.elevation), 0, colors::kGrey, false, 1.0);
-    p.line({0, 0}, {0, 0}, colors::kGrey, 1.0, LineStyle::kSolid,
+    p.line({off, off}, {off, off}, colors::kGrey, 1.0, LineStyle::kSolid,
            fmt::format("cylinder R = {:.1f} m, theta_e = {:.1f} deg", v.radius, v.elevation / kDeg));
     if (v.ry > 0 && v.rz > 0) {
       p.ellipse(0, 0, v.ry, v.rz, 0, colors::kRed, false, 1.8);
-      p.line({0, 0}, {0, 0}, colors::kRed, 1.8, LineStyle::kSolid, "boundary (wing inside)");
+      p.line({off, off}, {off, off}, colors::kRed, 1.8, LineStyle::kSolid, "boundary (wing inside)");
     }
     if (v.no_overlap) {
       // h_no = ẑ cos φ0 − ŷ sin φ0 = 0: the line through the origin along (cos φ0, sin φ0).
