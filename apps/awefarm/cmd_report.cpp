@@ -3,6 +3,7 @@
 
 #include <memory>
 
+#include "awefarm/core/error.hpp"
 #include "awefarm/io/report.hpp"
 #include "commands.hpp"
 
@@ -12,10 +13,13 @@ Command* add_report_command(CLI::App& app, const GlobalOptions& global) {
   auto* sub = app.add_subcommand(
       "report", "one HTML page from the results in DIR (table.json, pareto.json; paper Figs. 1-4)");
   auto dir = std::make_shared<std::string>();
+  auto farm = std::make_shared<std::string>();
   sub->add_option("dir", *dir, "folder with a finished table and/or Pareto sweeps")->required();
-  return register_command(sub, [dir, &global] {
+  sub->add_option("--farm-case", *farm, "the case (A-E) whose unit d = 2R the farm figure uses (default B)");
+  return register_command(sub, [dir, farm, &global] {
+    if (farm->size() > 1) throw InputError("--farm-case", *farm, "must be one letter A-E");
     if (!global.quiet) fmt::print(stderr, "[report] collecting results in {}\n", *dir);
-    const auto r = io::write_report(*dir);
+    const auto r = io::write_report(*dir, farm->empty() ? 0 : (*farm)[0]);
     fmt::print("awefarm report: {} table(s), {} case(s), {} sweep(s) -> {} ({} figure files in "
                "report_figures/)\n",
                r.tables, r.cases, r.sweeps, r.html.string(), r.figures.size());

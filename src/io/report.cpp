@@ -74,7 +74,7 @@ std::string num(const json& v, const char* fmt_spec) {
 }
 }  // namespace
 
-ReportResult write_report(const fs::path& dir) {
+ReportResult write_report(const fs::path& dir, char farm_label) {
   if (!fs::is_directory(dir)) throw InputError("DIR", dir.string(), "must be a folder of results");
   const auto tables = find(dir, "table.json");
   const auto sweeps = find(dir, "pareto.json");
@@ -97,6 +97,9 @@ ReportResult write_report(const fs::path& dir) {
     }
   }
   res.cases = static_cast<int>(cases.size());
+  if (farm_label != 0 && !cases.contains(farm_label))
+    throw InputError("--farm-case", std::string(1, farm_label),
+                     "must be a converged case of the table found in DIR");
 
   OutputDir out(dir);
   const fs::path fig_dir = out.staging() / "report_figures";
@@ -205,7 +208,8 @@ ReportResult write_report(const fs::path& dir) {
            "Table I cases marked.");
   }
   // ---- Fig. 1 with a computed unit ----
-  const json* farm_case = cases.contains('B') ? &cases['B'] : (cases.empty() ? nullptr : &cases.begin()->second);
+  const char pick = farm_label != 0 ? farm_label : (cases.contains('B') ? 'B' : 0);
+  const json* farm_case = pick != 0 ? &cases[pick] : (cases.empty() ? nullptr : &cases.begin()->second);
   std::string farm_html;
   if (farm_case) {
     const auto farm = farm_of_solution(*farm_case);

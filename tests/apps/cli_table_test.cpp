@@ -75,6 +75,10 @@ TEST(CliTable, MainJobSolvesCaseBBesideThePaper) {
   EXPECT_EQ(awefarm::testing::png_size(out / "report_figures" / "fig2_trajectories_small.png"),
             (std::pair<std::uint32_t, std::uint32_t>{520, 560}));
   EXPECT_GT(fs::file_size(out / "report_figures" / "fig1_farm_computed_unit.svg"), 1000u);
+  // A case that is not in the table is refused.
+  const auto nofarm = run_cli("report --farm-case D " + out.string());
+  EXPECT_EQ(nofarm.exit_code, 2) << nofarm.out;
+  EXPECT_NE(nofarm.out.find("--farm-case = D"), std::string::npos) << nofarm.out;
   fs::remove_all(out);
 }
 

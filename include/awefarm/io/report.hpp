@@ -22,6 +22,8 @@ struct ReportResult {
 /// unit size d = 2R of case B (or the first converged case), and each sweep's points.
 /// @throws InputError("DIR", dir, rule) if DIR is not a folder or holds neither a table.json
 ///   nor a pareto.json.
-ReportResult write_report(const std::filesystem::path& dir);
+/// `farm_case` (A–E, 0: B or the first converged case) chooses the unit of the farm figure.
+/// @throws InputError("--farm-case", …) if that case is not among the converged cases found.
+ReportResult write_report(const std::filesystem::path& dir, char farm_case = 0);
 
 }  // namespace awefarm::io
