@@ -39,11 +39,18 @@ int main(int argc, char** argv) {
     int iters = 0;
     double cb = 0, total = 0;
     for (const auto& s : sol.homotopy.stages) {
-      fmt::print("  {:<18} {:<28} {:4d} it  {:7.2f} s  ({:.1f} ms/it: {:.1f} callbacks + {:.1f} IPOPT)\n",
+      fmt::print("  {:<18} {:<28} {:4d} it  {:7.2f} s  ({:.1f} ms/it: {:.1f} callbacks + {:.1f} IPOPT; "
+                 "{:.2f} factorisations/it, {:.1f} ms each, {:.0f} % of the time; {:.1f} solves/it, "
+                 "{:.0f} %)\n",
                  s.name, s.status_name, s.iterations, s.wall_time,
                  s.iterations ? 1e3 * s.wall_time / s.iterations : 0.0,
                  s.iterations ? 1e3 * s.callback_time / s.iterations : 0.0,
-                 s.iterations ? 1e3 * (s.wall_time - s.callback_time) / s.iterations : 0.0);
+                 s.iterations ? 1e3 * (s.wall_time - s.callback_time) / s.iterations : 0.0,
+                 s.iterations ? static_cast<double>(s.factorizations) / s.iterations : 0.0,
+                 s.factorizations ? 1e3 * s.factorization_time / s.factorizations : 0.0,
+                 s.wall_time > 0 ? 100 * s.factorization_time / s.wall_time : 0.0,
+                 s.iterations ? static_cast<double>(s.linear_solves) / s.iterations : 0.0,
+                 s.wall_time > 0 ? 100 * s.linear_solve_time / s.wall_time : 0.0);
       iters += s.iterations;
       cb += s.callback_time;
       total += s.wall_time;

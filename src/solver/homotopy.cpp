@@ -101,6 +101,10 @@ HomotopyResult solve_homotopy(ocp::PeriodicOcp& ocp, const std::vector<HomotopyS
     rep.iterations = r.iterations;
     rep.wall_time = r.wall_time;
     rep.callback_time = r.callback_times.total();
+    rep.factorizations = r.factorizations;
+    rep.factorization_time = r.factorization_time;
+    rep.linear_solves = r.linear_solves;
+    rep.linear_solve_time = r.linear_solve_time;
     rep.objective = r.objective;
     rep.primal_infeasibility = r.primal_infeasibility;
     rep.dual_infeasibility = r.dual_infeasibility;

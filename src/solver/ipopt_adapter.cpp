@@ -43,12 +43,36 @@ std::mutex& fallback_solve_mutex() {
 }
 }  // namespace
 
+namespace {
+/// MUMPS work of the calling thread (IPOPT calls MUMPS from the thread that runs the solve):
+/// counted per solve() to see how many factorisations an IPOPT iteration costs.
+struct MumpsCounters {
+  int factorizations = 0, solves = 0;
+  double factorization_time = 0, solve_time = 0;
+};
+thread_local MumpsCounters mumps_counters;
+}  // namespace
+
 extern "C" void dmumps_c(void* id) {
   using DmumpsC = void (*)(void*);
   static const DmumpsC real = reinterpret_cast<DmumpsC>(dlsym(RTLD_NEXT, "dmumps_c"));
   AWEFARM_DEMAND(real != nullptr);
-  std::lock_guard<std::mutex> lock(mumps_mutex());
-  real(id);
+  // DMUMPS_STRUC_C begins with MUMPS_INT sym, par, job (dmumps_c.h); job 2 = numerical
+  // factorisation, 3 = solve (IPOPT calls the phases separately).
+  const int job = static_cast<const int*>(id)[2];
+  const auto t0 = std::chrono::steady_clock::now();
+  {
+    std::lock_guard<std::mutex> lock(mumps_mutex());
+    real(id);
+  }
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (job == 2) {
+    ++mumps_counters.factorizations;
+    mumps_counters.factorization_time += dt;
+  } else if (job == 3) {
+    ++mumps_counters.solves;
+    mumps_counters.solve_time += dt;
+  }
 }
 
 namespace awefarm::solver {
@@ -412,12 +436,17 @@ SolveResult solve(ocp::Nlp& nlp, const IpoptSettings& settings, const WarmStart*
   Ipopt::SmartPtr<Ipopt::TNLP> tnlp = tnlp_raw;
 
   const auto start = Clock::now();
+  mumps_counters = MumpsCounters{};
   if (status == Ipopt::Solve_Succeeded) {
     std::unique_lock<std::mutex> whole_solve_lock(fallback_solve_mutex(), std::defer_lock);
     if (!mumps_calls_serialised()) whole_solve_lock.lock();
     status = app->OptimizeTNLP(tnlp);
   }
   result.wall_time = std::chrono::duration<double>(Clock::now() - start).count();
+  result.factorizations = mumps_counters.factorizations;
+  result.linear_solves = mumps_counters.solves;
+  result.factorization_time = mumps_counters.factorization_time;
+  result.linear_solve_time = mumps_counters.solve_time;
   if (tnlp_raw->error()) std::rethrow_exception(tnlp_raw->error());
 
   result.status = map_status(status);

@@ -29,6 +29,10 @@ struct StageReport {
   bool succeeded = false;
   int iterations = 0;
   double wall_time = 0, callback_time = 0;
+  int factorizations = 0;           ///< MUMPS factorisations (SolveResult::factorizations)
+  double factorization_time = 0;    ///< their wall time [s]
+  int linear_solves = 0;            ///< MUMPS triangular solves
+  double linear_solve_time = 0;     ///< their wall time [s]
   double objective = 0, primal_infeasibility = 0, dual_infeasibility = 0;
   std::string worst_constraint;  ///< where it failed (if it failed)
   double worst_violation = 0;

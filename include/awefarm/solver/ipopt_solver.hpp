@@ -135,6 +135,11 @@ struct SolveResult {
   std::vector<double> z_l, z_u;       ///< bound multipliers
   double wall_time = 0.0;             ///< total wall time of the IPOPT call [s]
   CallbackTimes callback_times;       ///< time in the Nlp callbacks; the rest is IPOPT's
+  /// MUMPS numerical factorisations and triangular solves of this solve, and their wall time
+  /// [s] (counted in the adapter's dmumps_c; 0 if the interposition is not in effect). More
+  /// factorisations than iterations are IPOPT's inertia corrections.
+  int factorizations = 0, linear_solves = 0;
+  double factorization_time = 0.0, linear_solve_time = 0.0;
   /// Worst violated constraint max(g_lb − g, g − g_ub) at w (index −1 if none is violated).
   int worst_constraint = -1;
   std::string worst_constraint_name;        ///< Nlp::constraint_name(worst_constraint)
