@@ -40,18 +40,7 @@ struct ParetoOptions {
   std::optional<int> intervals, max_iter;
 };
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) return json();
-  return json::parse(in, nullptr, false);
-}
+using io::read_json;
 
 std::string point_name(double r) { return fmt::format("R_{:09.4f}", r); }
 
@@ -87,7 +76,7 @@ int run_pareto(const ParetoOptions& o, const GlobalOptions& g) {
   const fs::path out(o.out);
   const json manifest{{"schema", "awefarm.pareto_sweep/1"},
                       {"scenario", fs::absolute(o.scenario).string()},
-                      {"scenario_text", read_file(o.scenario)},
+                      {"scenario_text", io::read_text(o.scenario)},
                       {"intervals", o.intervals ? json(*o.intervals) : json(nullptr)},
                       {"max_iter", o.max_iter ? json(*o.max_iter) : json(nullptr)},
                       {"radii", o.radii}};

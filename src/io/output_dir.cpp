@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <sstream>
 #include <random>
 
 #include "awefarm/core/error.hpp"
@@ -61,6 +62,19 @@ void write_text(const fs::path& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);
   f << text;
   if (!f) throw std::runtime_error("cannot write " + path.string());
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream f(path);
+  if (!f) return nlohmann::json::value_t::discarded;
+  return nlohmann::json::parse(f, nullptr, false);
 }
 
 }  // namespace awefarm::io

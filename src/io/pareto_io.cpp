@@ -25,6 +25,10 @@ std::vector<study::ParetoPoint> sorted(std::vector<study::ParetoPoint> p) {
 study::ParetoPoint pareto_point_from_solution(const json& sol, bool seed) {
   study::ParetoPoint p;
   p.seed = seed;
+  if (!sol.is_object()) {
+    p.status = "unreadable solution.json";
+    return p;
+  }
   p.converged = sol.value("succeeded", false) && sol["summary"].is_object();
   if (sol.contains("problem") && sol["problem"]["ocp"]["fixed_radius"].is_number())
     p.radius = sol["problem"]["ocp"]["fixed_radius"].get<double>();
@@ -66,6 +70,23 @@ json pareto_to_json(const std::vector<study::ParetoPoint>& points) {
                     {"iterations", p.iterations},
                     {"solve_time_s", p.solve_time}});
   return rows;
+}
+
+study::ParetoPoint pareto_point_from_json(const json& p) {
+  study::ParetoPoint pt;
+  pt.radius = p.value("radius_m", 0.0);
+  pt.seed = p.value("seed", false);
+  pt.converged = p.value("converged", false);
+  pt.status = p.value("status", "");
+  pt.power_density = p.value("power_density_MW_per_km2", 0.0);
+  pt.power_per_wing_area = 1e3 * p.value("power_per_wing_area_kW_per_m2", 0.0);
+  pt.average_power = 1e3 * p.value("average_power_kW", 0.0);
+  pt.elevation_deg = p.value("elevation_deg", 0.0);
+  pt.induction = p.value("induction_factor", 0.0);
+  pt.max_ellipse_ratio = p.value("max_ellipse_ratio", 0.0);
+  pt.iterations = p.value("iterations", 0);
+  pt.solve_time = p.value("solve_time_s", 0.0);
+  return pt;
 }
 
 std::string pareto_csv(const std::vector<study::ParetoPoint>& points) {

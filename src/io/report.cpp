@@ -21,19 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) return json();
-  return json::parse(in, nullptr, false);
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::string html_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
@@ -177,16 +164,7 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
                               num(doc["power_density_loss"], "{:.2f}"),
                               html_escape(doc.value("trends", "?")));
     for (const auto& p : doc["points"]) {
-      study::ParetoPoint pt;
-      pt.radius = p.value("radius_m", 0.0);
-      pt.seed = p.value("seed", false);
-      pt.converged = p.value("converged", false);
-      pt.status = p.value("status", "");
-      pt.power_density = p.value("power_density_MW_per_km2", 0.0);
-      pt.power_per_wing_area = 1e3 * p.value("power_per_wing_area_kW_per_m2", 0.0);
-      pt.average_power = 1e3 * p.value("average_power_kW", 0.0);
-      pt.elevation_deg = p.value("elevation_deg", 0.0);
-      pt.induction = p.value("induction_factor", 0.0);
+      const auto pt = pareto_point_from_json(p);
       front.points.push_back(pt);
       sweep_html += fmt::format(
           "<tr><td>{:.2f}</td><td>{:.3f}</td><td>{:.3f}</td><td>{:.2f}</td><td>{:.1f}</td>"

@@ -5,6 +5,7 @@
 /// staging folder is removed and nothing half-written is left behind.
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -36,5 +37,9 @@ class OutputDir {
 
 /// Writes `text` to `path` (whole file).
 void write_text(const std::filesystem::path& path, const std::string& text);
+/// The whole file at `path`; "" if it cannot be read.
+std::string read_text(const std::filesystem::path& path);
+/// The JSON document at `path`; a discarded (is_discarded()) value if it is missing or malformed.
+nlohmann::json read_json(const std::filesystem::path& path);
 
 }  // namespace awefarm::io

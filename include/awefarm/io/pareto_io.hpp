@@ -18,6 +18,8 @@ study::ParetoPoint pareto_point_from_solution(const nlohmann::json& solution, bo
 
 /// All points with units, sorted by R (seed first when R ties).
 nlohmann::json pareto_to_json(const std::vector<study::ParetoPoint>& points);
+/// One point of pareto_to_json's array read back (units converted to SI).
+study::ParetoPoint pareto_point_from_json(const nlohmann::json& row);
 /// One row per point: R, seed, status, PD, P̄_S, P̄, θe, a, ellipse ratio, iterations, time.
 std::string pareto_csv(const std::vector<study::ParetoPoint>& points);
 
