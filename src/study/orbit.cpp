@@ -130,6 +130,7 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
     if (progress) progress(st, it);
     return true;
   };
+  bool fine_ran = !continuation;  // false while only the coarse transcription has been solved
   if (continuation) {
     // Mesh continuation: the whole homotopy on the coarse grid, then on the fine grid from the
     // resampled coarse optimum (primal warm start): first the feasible fine-grid orbit nearest
@@ -137,21 +138,21 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
     // final stages. Without the tracking stage the fine objective stage of case A (20 → 100
     // intervals) wandered from the resampled point, which is infeasible by ~1 on the fine grid,
     // to an orbit with P̄ ≈ 0.
+    const auto fict = std::find_if(schedule.begin(), schedule.end(),
+                                   [](const auto& s) { return s.name == "fictitious"; });
+    AWEFARM_DEMAND(fict != schedule.end());
+    auto track = *fict;
+    track.name = "resampled";
+    track.settings.phase_fix = true;
+    track.ipopt.warm_start = true;
+    track.ipopt.mu_init = 1e-2;
     auto fine_stages = final_stages;
-    for (const auto& s : schedule)
-      if (s.name == "fictitious") {
-        auto track = s;
-        track.name = "resampled";
-        track.settings.phase_fix = true;
-        track.ipopt.warm_start = true;
-        track.ipopt.mu_init = 1e-2;
-        fine_stages.insert(fine_stages.begin(), track);
-        // The objective stage starts from the tracked orbit alone: the tracking stage's
-        // multipliers belong to another objective (with them case B's fine objective stage took
-        // 282 + 149 iterations instead of 54 + 21).
-        fine_stages[1].ipopt.warm_start = false;
-        fine_stages[1].ipopt.mu_init = 1e-2;
-      }
+    // The objective stage starts from the tracked orbit alone: the tracking stage's multipliers
+    // belong to another objective (with them case B's fine objective stage took 282 + 149
+    // iterations instead of 54 + 21).
+    fine_stages.front().ipopt.warm_start = false;
+    fine_stages.front().ipopt.mu_init = 1e-2;
+    fine_stages.insert(fine_stages.begin(), track);
     for (auto& s : schedule) s.name = fmt::format("coarse {}", s.name);
     auto coarse_result = solver::solve_homotopy(*coarse, schedule, report);
     sol.homotopy = coarse_result;
@@ -162,6 +163,7 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
       solver::WarmStart warm;
       warm.w = nlp.initial_point_ref();
       auto fine = solver::solve_homotopy(nlp, fine_stages, report, false, &warm);
+      fine_ran = true;
       sol.homotopy.stages.insert(sol.homotopy.stages.end(), fine.stages.begin(), fine.stages.end());
       sol.homotopy.last = std::move(fine.last);
       sol.homotopy.succeeded = fine.succeeded;
@@ -186,10 +188,7 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
     sol.homotopy = solver::solve_homotopy(nlp, schedule, report);
   }
   // The transcription the last solve ran on (the coarse one if the coarse homotopy failed).
-  const ocp::PeriodicOcp& onlp =
-      continuation && sol.homotopy.last.w.size() != static_cast<std::size_t>(nlp.num_variables())
-          ? *coarse
-          : nlp;
+  const ocp::PeriodicOcp& onlp = fine_ran ? nlp : *coarse;
   sol.solve_time = sol.homotopy.total_time();
   sol.succeeded = sol.homotopy.succeeded;
   const auto& w = sol.homotopy.last.w;
@@ -230,7 +229,6 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
   if (!params.options.flight_cylinder) sol.power_density = 0.0;  // R is not a design variable
 
   // ---- grid ----
-  for (const auto& b : L.x.blocks()) (void)b;
   for (int i = 0; i < L.x.size(); ++i) sol.x_names.push_back(L.x.component_name(i));
   for (int i = 0; i < L.z.size(); ++i) sol.z_names.push_back(L.z.component_name(i));
   for (int i = 0; i < L.u.size(); ++i) sol.u_names.push_back(L.u.component_name(i));

@@ -34,12 +34,13 @@ SweptAreaOverlap swept_area_overlap(const std::vector<std::vector<PlanePoint>>& 
   const double h = span / resolution, r2 = 0.25 * span * span;
   const int ny = static_cast<int>(std::ceil((hi_y - lo_y + span) / h)) + 1;
   const int nz = static_cast<int>(std::ceil((hi_z - lo_z + span) / h)) + 1;
-  // Per path: the cells its samples touch, each with the sample indices (in order).
-  std::vector<std::vector<int>> passes(static_cast<std::size_t>(ny) * nz, std::vector<int>());
-  std::vector<int> covering(passes.size(), 0);
+  // Number of passes over each cell, summed over the paths.
+  const std::size_t cells = static_cast<std::size_t>(ny) * nz;
+  std::vector<int> covering(cells, 0), last(cells), runs(cells);
   const int reach = static_cast<int>(std::ceil(0.5 * span / h));
   for (const auto& path : dense) {
-    std::vector<int> last(passes.size(), -2), runs(passes.size(), 0);
+    std::fill(last.begin(), last.end(), -2);
+    std::fill(runs.begin(), runs.end(), 0);
     for (int s = 0; s < static_cast<int>(path.size()); ++s) {
       const int cy = static_cast<int>(std::floor((path[s][0] - lo_y + 0.5 * span) / h));
       const int cz = static_cast<int>(std::floor((path[s][1] - lo_z + 0.5 * span) / h));
@@ -53,7 +54,7 @@ SweptAreaOverlap swept_area_overlap(const std::vector<std::vector<PlanePoint>>& 
           last[c] = s;
         }
     }
-    for (std::size_t c = 0; c < passes.size(); ++c) covering[c] += runs[c];
+    for (std::size_t c = 0; c < cells; ++c) covering[c] += runs[c];
   }
   for (int c : covering) {
     if (c >= 1) out.swept_area += h * h;

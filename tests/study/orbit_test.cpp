@@ -142,8 +142,15 @@ TEST(Orbit, Ap2SingleMatchesAweboxExampleWithinItsTolerance) {
   o.tether_force_limits = true;
   o.bounds.tether_force_min = 50;
   o.bounds.tether_force_max = 1800;
+  problem.coarse_intervals = 10;  // as scenarios/ap2_single_power.toml: mesh continuation 10 → 40
   const auto sol = solve_orbit(problem);
   ASSERT_TRUE(sol.succeeded);
+  ASSERT_EQ(sol.homotopy.stages.front().name, "coarse tracking");
+  EXPECT_EQ(sol.homotopy.stages.back().name, "final");
+  EXPECT_EQ(sol.time.size(), 40u * 4u) << "the solution is on the fine grid";
+  // The orbit of the cold solve on 40 intervals (measured: 4.729 kW, 38.24 s; docs/solver.md).
+  EXPECT_NEAR(sol.average_power, 4729.0, 0.01 * 4729.0);
+  EXPECT_NEAR(sol.period, 38.24, 0.01 * 38.24);
   std::printf("AP2 S-AWES (awebox example settings): P = %.3f kW (awebox 4.4), T = %.2f s (39.6)\n",
               sol.average_power / 1e3, sol.period);
   EXPECT_NEAR(sol.average_power / 1e3, 4.4, 0.2 * 4.4);
