@@ -75,7 +75,7 @@ void SimulateScenario::validate() const {
   const auto bd = model::ModelOptions{}.bounds;
   for (double a : c.ddl_t)
     require(std::abs(a) <= bd.ddl_t_max, "controls.ddl_t", a,
-            fmt::format("must be in [-{0:g}, {0:g}] [m/s^2] (model.md §10)", bd.ddl_t_max));
+            fmt::format("must be in [-{0:g}, {0:g}] [m/s^2] (docs/formulation-model.md §10)", bd.ddl_t_max));
 }
 
 SimulateScenario parse_simulate_scenario(const std::string& toml_text, const std::string& source) {
@@ -167,7 +167,7 @@ SimulationSetup build_simulation(const SimulateScenario& s) {
   s.validate();
   model::SystemParams p;
   p.options = model::ModelOptions::from_profile(s.profile, "system.profile");
-  p.aircraft = physics::upscale(physics::ap2(), s.span);  // paper Sec. III-A, model.md §6
+  p.aircraft = physics::upscale(physics::ap2(), s.span);  // paper Sec. III-A, docs/formulation-model.md §6
   p.wind.u_ref = s.u_ref;
   p.tether.diameter = s.initial.diam_t;
   p.aerodynamics = s.aerodynamics;
@@ -286,7 +286,7 @@ nlohmann::json trajectory_json(const SimulateScenario& s, const model::SystemMod
                                     {"max", e.max},
                                     {"mean", e.mean}};
   }
-  // Worst invariants over the run (model.md §5.6).
+  // Worst invariants over the run (docs/formulation-model.md §5.6).
   double c_max = 0, dc_max = 0, r_max = 0;
   const int n_seg = m.architecture().num_nodes() - 1;
   for (int i = 0; i < t.size(); ++i) {
@@ -305,7 +305,7 @@ nlohmann::json trajectory_json(const SimulateScenario& s, const model::SystemMod
   return json{
       {"schema", "awefarm.simulate/1"},
       {"source",
-       "IDAS (SUNDIALS) BDF integration of the model DAE (model.md §5.7); "
+       "IDAS (SUNDIALS) BDF integration of the model DAE (docs/formulation-model.md §5.7); "
        "docs/simulation.md"},
       {"system",
        {{"architecture", m.architecture().name()},

@@ -1,4 +1,4 @@
-// Collocation tables: the d = 4 Radau numbers of spec ocp.md §1.4 (CasADi), and for every
+// Collocation tables: the d = 4 Radau numbers of docs/formulation-ocp.md §1.4 (CasADi), and for every
 // degree the defining properties (polynomial exactness of quadrature, differentiation and
 // integration matrices) plus convergence of collocated linear ODEs.
 

@@ -145,7 +145,7 @@ class InfeasibleNlp : public ocp::Nlp {
 };
 
 /// Periodic optimal control of a forced harmonic oscillator, transcribed by Radau collocation
-/// (spec ocp.md §1.4: states at the interval start and at the collocation points, continuity
+/// (docs/formulation-ocp.md §1.4: states at the interval start and at the collocation points, continuity
 /// and full-state periodicity; controls at the collocation points, u_param 'poly'):
 ///   ẋ0 = x1,  ẋ1 = −ω² x0 + u,  x(0) = x(T),
 ///   fixed T:  min ∫₀ᵀ ½(x0 − cos(2πt/T))² + ½ρu² dt,

@@ -1,6 +1,6 @@
 #pragma once
 /// @file options.hpp
-/// Model options: the OPEN choices of model.md §12 as named fields, grouped into named profiles
+/// Model options: the OPEN choices of docs/formulation-model.md §12 as named fields, grouped into named profiles
 /// (`paper`: the paper's wording where it says something, the 2022 awebox code otherwise;
 /// `awebox2022`: the 2022 awebox code throughout). docs/model.md gives the argument for each.
 
@@ -11,7 +11,7 @@
 
 namespace awefarm::model {
 
-/// Tether mass/energy bookkeeping (model.md §5.1 vs §5.8).
+/// Tether mass/energy bookkeeping (docs/formulation-model.md §5.1 vs §5.8).
 enum class TetherEnergy {
   head,  ///< awebox HEAD: m_j = ρAL with L = ‖q_n − q_p‖, gravity on every segment
   p22,   ///< awebox 2022: m_j = ρAℓ (length variable), no gravity on kite segments, winch mass
@@ -19,7 +19,7 @@ enum class TetherEnergy {
 std::string_view to_string(TetherEnergy e);
 TetherEnergy tether_energy_from_string(std::string_view s, std::string_view field);
 
-/// Wing-span margin of the flight-cylinder ellipse (paper Sec. IV-B vs model.md §9.1).
+/// Wing-span margin of the flight-cylinder ellipse (paper Sec. IV-B vs docs/formulation-model.md §9.1).
 enum class EllipseMargin {
   paper,   ///< R̂_y = R − b/2, R̂_z = R sin θe − b/2
   awebox,  ///< r = R − b, R̂_y = r, R̂_z = r sin θe
@@ -27,7 +27,7 @@ enum class EllipseMargin {
 std::string_view to_string(EllipseMargin m);
 EllipseMargin ellipse_margin_from_string(std::string_view s, std::string_view field);
 
-/// Which force the averaged induction model balances (paper Sec. III-B vs model.md §8).
+/// Which force the averaged induction model balances (paper Sec. III-B vs docs/formulation-model.md §8).
 enum class InductionForce {
   main_tether,   ///< the paper: F_t = main-tether tension
   kite_tethers,  ///< awebox: Σ tensions of the segments ending at a kite
@@ -35,7 +35,7 @@ enum class InductionForce {
 std::string_view to_string(InductionForce f);
 InductionForce induction_force_from_string(std::string_view s, std::string_view field);
 
-/// No-overlap half planes during reel-in (paper eq. (14) and OCP vs model.md §9.2).
+/// No-overlap half planes during reel-in (paper eq. (14) and OCP vs docs/formulation-model.md §9.2).
 enum class NoOverlapReelIn {
   reversed,  ///< the paper: −h_no ≥ 0 on (T_ro, T]
   dropped,   ///< awebox: the rows are relaxed during reel-in
@@ -43,7 +43,7 @@ enum class NoOverlapReelIn {
 std::string_view to_string(NoOverlapReelIn n);
 NoOverlapReelIn no_overlap_reel_in_from_string(std::string_view s, std::string_view field);
 
-/// Bounds of the flight envelope and of the variables (paper Sec. IV-A, model.md §10).
+/// Bounds of the flight envelope and of the variables (paper Sec. IV-A, docs/formulation-model.md §10).
 struct EnvelopeBounds {
   double z_min = 100.0;            ///< altitude of every node [m] (paper)
   double l_t_min = 10.0;           ///< main-tether length [m]
@@ -69,7 +69,7 @@ struct ModelOptions {
   std::string profile = "paper";
   physics::SideSlipSign beta_sign = physics::SideSlipSign::p22;
   TetherEnergy tether_energy = TetherEnergy::p22;
-  double winch_mass = 50.0;    ///< P22 ground-station mass m_gs [kg] (model.md §5.8.4)
+  double winch_mass = 50.0;    ///< P22 ground-station mass m_gs [kg] (docs/formulation-model.md §5.8.4)
   double kappa = 1.0;          ///< Baumgarte constant κ of the tether constraints [1/s]
   double kappa_r = 1.0;        ///< orthonormality stabilisation κ_r of R [1/s]
   bool averaged_induction = true;   ///< a enters u_k = (1 − a) u∞ e_x − q̇ (paper Sec. III-B)
@@ -78,7 +78,7 @@ struct ModelOptions {
   EllipseMargin ellipse_margin = EllipseMargin::paper;
   bool no_overlap = true;           ///< half-plane rows (M-AWES only)
   NoOverlapReelIn no_overlap_reel_in = NoOverlapReelIn::reversed;
-  /// Optional envelope rows of awebox that the paper does not list (model.md §10, §12.13).
+  /// Optional envelope rows of awebox that the paper does not list (docs/formulation-model.md §10, §12.13).
   bool acceleration_limit = false;  ///< ‖q̈_i‖ ≤ acceleration_max on every node
   bool airspeed_limits = false;     ///< airspeed_min ≤ V_k ≤ airspeed_max
   bool anticollision = false;       ///< ‖q_a − q_b‖ ≥ anticollision_factor b_ref for kite pairs

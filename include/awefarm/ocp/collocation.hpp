@@ -1,6 +1,6 @@
 #pragma once
 /// @file collocation.hpp
-/// Collocation tables of one interval in normalised time τ ∈ [0, 1] (spec ocp.md §1.4; awebox
+/// Collocation tables of one interval in normalised time τ ∈ [0, 1] (docs/formulation-ocp.md §1.4; awebox
 /// awebox/ocp/collocation.py, CasADi collocation_points): nodes τ_0 = 0 < τ_1 < … < τ_d, the
 /// Lagrange basis ℓ_0..ℓ_d through them, its derivative matrix, continuity coefficients,
 /// quadrature weights and the integration (Butcher) matrix.
@@ -51,7 +51,7 @@ class Collocation {
   Eigen::VectorXd collocation_points() const { return tau_.tail(degree_); }
 
   /// C(r, j) = ℓ_r'(τ_j), r, j = 0..d ((d+1)×(d+1)); columns j = 1..d enter the collocation
-  /// equations Σ_r C(r, j) X_r = h f(X_j) (spec ocp.md §1.4 rows C0..C4 for d = 4).
+  /// equations Σ_r C(r, j) X_r = h f(X_j) (docs/formulation-ocp.md §1.4 rows C0..C4 for d = 4).
   const Eigen::MatrixXd& differentiation() const { return C_; }
   /// D(r) = ℓ_r(1) (size d+1): x_{k+1} = Σ_r D(r) X_r. Radau: D = e_d.
   const Eigen::VectorXd& continuity() const { return D_; }

@@ -1,6 +1,6 @@
 #pragma once
 /// @file homotopy.hpp
-/// The solve schedule (spec ocp.md §5): tracking of the initial guess with fictitious inputs
+/// The solve schedule (docs/formulation-ocp.md §5): tracking of the initial guess with fictitious inputs
 /// (γ = 1) → fictitious inputs driven out (γ = 0) → power objective with the tracking term
 /// faded out → final accurate solve. Every stage warm-starts from the previous primal-dual
 /// point; a stage that does not succeed stops the schedule and is reported as failed
