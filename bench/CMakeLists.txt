@@ -22,3 +22,9 @@ target_compile_options(orbit_bench PRIVATE -Wall -Wextra -Wpedantic)
 
 # Local development drivers (untracked, see .gitignore).
 include(${CMAKE_CURRENT_SOURCE_DIR}/dev.cmake OPTIONAL)
+
+# The awebox-HEAD dual-aircraft problem on its paper grid against awebox's optimum (issue 10).
+add_executable(awebox_head_bench awebox_head_bench.cpp)
+target_link_libraries(awebox_head_bench PRIVATE awefarm::awefarm)
+target_compile_definitions(awebox_head_bench PRIVATE AWEFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(awebox_head_bench PRIVATE -Wall -Wextra -Wpedantic)
