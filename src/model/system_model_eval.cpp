@@ -1,5 +1,5 @@
 // Templated point functions of SystemModel (docs/formulation-model.md §3–§10), instantiated for double and
-// ad::Var. Formulas carry their spec section; docs/model.md explains the choices.
+// ad::Var. Formulas carry their section of docs/formulation-model.md; docs/model.md explains the choices.
 #include <array>
 #include <cmath>
 #include <numbers>

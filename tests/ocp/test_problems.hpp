@@ -264,7 +264,7 @@ class OscillatorOcp : public ocp::Nlp {
           s0 += C(r, j) * w[x_index(k, r, 0)];
           s1 += C(r, j) * w[x_index(k, r, 1)];
         }
-        // Σ_r C(r,j) X_kr − h f(X_kj, U_kj) = 0, h = T/N (spec §1.4, multiplied by h).
+        // Σ_r C(r,j) X_kr − h f(X_kj, U_kj) = 0, h = T/N (docs/formulation-ocp.md §1.4, multiplied by h).
         g[row_collocation(k, j, 0)] = s0 - a * w[x_index(k, j, 1)];
         g[row_collocation(k, j, 1)] = s1 - a * (-w2 * w[x_index(k, j, 0)] + w[u_index(k, j)]);
       }
