@@ -10,6 +10,7 @@
 #include "awefarm/io/orbit_io.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
 #include "awefarm/io/output_dir.hpp"
+#include "awefarm/ocp/intervals.hpp"
 #include "awefarm/study/orbit.hpp"
 #include "commands.hpp"
 
@@ -60,9 +61,7 @@ int run_solve(const SolveOptions& o, const GlobalOptions& g) {
   if (o.max_iter) problem.max_iter = *o.max_iter;
   if (o.intervals) problem.ocp.n_intervals = *o.intervals;
   if (o.max_iter) require(*o.max_iter >= 1, "--max-iter", *o.max_iter, "must be >= 1");
-  if (o.intervals)
-    require(*o.intervals >= 4 && *o.intervals <= 2000, "--intervals", *o.intervals,
-            "must be in [4, 2000]");
+  if (o.intervals) ocp::require_interval_count(*o.intervals, "--intervals");
   if (o.fixed_radius) {
     require(problem.system.options.flight_cylinder, "--fixed-radius", *o.fixed_radius,
             "needs the flight cylinder (model.flight_cylinder = true in the scenario)");

@@ -154,11 +154,29 @@ SystemModel::SystemModel(Architecture arch, SystemParams params, ScalingHints hi
                                     arch_.label(arch_.kites()[b]), -kInf, 0.0});
 
   // ---- outputs ----
-  for (int n = 1; n < nn; ++n) output_names_.push_back("tension" + arch_.label(n));
+  for (int n = 1; n < nn; ++n) {
+    output_names_.push_back("tension" + arch_.label(n));
+    output_units_.push_back("N");
+  }
+  struct KiteOutput {
+    const char *name, *unit;
+  };
   for (int k : arch_.kites())
-    for (const char* s : {"airspeed", "alpha", "beta", "CL", "CD", "q_dyn"})
-      output_names_.push_back(s + arch_.label(k));
+    for (const KiteOutput o : {KiteOutput{"airspeed", "m/s"}, KiteOutput{"alpha", "rad"},
+                               KiteOutput{"beta", "rad"}, KiteOutput{"CL", "-"},
+                               KiteOutput{"CD", "-"}, KiteOutput{"q_dyn", "Pa"}}) {
+      output_names_.push_back(o.name + arch_.label(k));
+      output_units_.push_back(o.unit);
+    }
   output_names_.push_back("power");
+  output_units_.push_back("W");
+}
+
+std::pair<double, double> SystemModel::path_constraint_bounds(std::size_t c, bool reel_in) const {
+  const ConstraintInfo& info = constraints_.at(c);
+  if (!reel_in || info.phase != ConstraintPhase::no_overlap) return {info.lb, info.ub};
+  const bool reversed = params_.options.no_overlap_reel_in == NoOverlapReelIn::reversed;
+  return {-kInf, reversed ? 0.0 : kInf};
 }
 
 }  // namespace awefarm::model

@@ -6,6 +6,7 @@
 
 #include "awefarm/ad/eigen.hpp"
 #include "awefarm/ad/forward_dual.hpp"
+#include "awefarm/model/flight_cylinder.hpp"
 #include "awefarm/model/system_model.hpp"
 #include "awefarm/physics/aero.hpp"
 #include "awefarm/physics/tether.hpp"
@@ -392,34 +393,23 @@ void SystemModel::path_constraint_values(const T* in, T* out) const {
     out[row++] = -(proj - std::cos(opt.bounds.rotation_max_angle) * sqrt(dot(qh, qh))) / s_l;
   }
   if (opt.flight_cylinder) {
-    // Flight cylinder (paper Sec. IV-B, eqs. (8)–(12)): ŷ = q_y, ẑ = q_z cos θe − q_x sin θe,
-    // ẑ²/R̂_z² + ŷ²/R̂_y² − 1 ≤ 0, on every node.
+    // Flight cylinder (paper Sec. IV-B, eqs. (11)–(15), docs/formulation-model.md §9.1) on every node.
     const T R = P.th[off_.radius], te = P.th[off_.elevation];
-    const double b = ac.b_ref;
-    T ry, rz;
-    if (opt.ellipse_margin == EllipseMargin::paper) {
-      ry = R - 0.5 * b;
-      rz = R * sin(te) - 0.5 * b;
-    } else {  // awebox: r = R − b, r sin θe (docs/formulation-model.md §9.1)
-      ry = R - b;
-      rz = (R - b) * sin(te);
-    }
+    const auto axes = ellipse_axes(R, te, ac.b_ref, opt.ellipse_margin);
     for (int n = 1; n < arch_.num_nodes(); ++n) {
       const auto q = P.q(n);
-      const T zh = q[2] * cos(te) - q[0] * sin(te);
-      out[row++] = zh * zh / (rz * rz) + q[1] * q[1] / (ry * ry) - 1.0;
+      out[row++] = ellipse_row(cylinder_point(q[0], q[1], q[2], te), axes);
     }
   }
   if (opt.no_overlap && arch_.num_kites() == 2) {
-    // No-overlap half planes (paper eqs. (13)–(14)): h_no,k = ẑ cos φ0 − ŷ sin φ0; the first kite
-    // keeps h ≥ 0, the second −h ≥ 0 on reel-out (phase handling in the OCP).
+    // No-overlap half planes (paper eqs. (16)–(17)): the first kite keeps h_no ≥ 0, the second
+    // −h_no ≥ 0 on reel-out (phase handling: path_constraint_bounds).
     const T te = P.th[off_.elevation], phi0 = P.th[off_.phi0];
     const double scale = hints_.l_s;
     int sign = 1;
     for (int k : arch_.kites()) {
       const auto q = P.q(k);
-      const T zh = q[2] * cos(te) - q[0] * sin(te);
-      out[row++] = (sign * (zh * cos(phi0) - q[1] * sin(phi0))) / scale;
+      out[row++] = (sign * no_overlap_value(cylinder_point(q[0], q[1], q[2], te), phi0)) / scale;
       sign = -sign;
     }
   }

@@ -30,6 +30,12 @@ class Architecture {
   bool has_secondary_tethers() const { return num_nodes() > 2; }
   /// awebox label "n p", e.g. "10", "21".
   std::string label(int n) const { return std::to_string(n) + std::to_string(parent_[n]); }
+  /// label(n) for n = 1..N−1, the order of the nodes' position blocks q<label> in x.
+  std::vector<std::string> node_labels() const {
+    std::vector<std::string> out;
+    for (int n = 1; n < num_nodes(); ++n) out.push_back(label(n));
+    return out;
+  }
   /// "S-AWES" / "M-AWES" / "tree".
   std::string name() const;
 

@@ -8,6 +8,7 @@
 /// templated on the scalar (instantiated for double and ad::Var).
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "awefarm/ad/var.hpp"
@@ -72,7 +73,17 @@ class SystemModel {
   /// Residual row names ("dynamics_translation10[0]", "dynamics_constraint21", ...).
   const std::vector<std::string>& residual_names() const { return residual_names_; }
   const std::vector<ConstraintInfo>& path_constraints() const { return constraints_; }
+  /// Bounds [lb, ub] of path constraint `c` at a point of the reel-out (reel_in = false) or reel-in
+  /// phase: the constraint's own bounds, except that a no-overlap row is reversed (g ≤ 0) or
+  /// dropped during reel-in, as the options' `no_overlap_reel_in` says (paper eq. (17) and its OCP,
+  /// docs/formulation-model.md §9.2).
+  std::pair<double, double> path_constraint_bounds(std::size_t c, bool reel_in) const;
   const std::vector<std::string>& output_names() const { return output_names_; }
+  /// Unit of each output, in the order of output_names() ("N", "m/s", "rad", "Pa", "W", "-").
+  const std::vector<std::string>& output_units() const { return output_units_; }
+  /// Characteristic tether tension [N]: 10 m_k g per kite. Scales the multipliers λ, the stress
+  /// rows and the OCP's force integral (conditioning only).
+  double tension_scale() const { return tension_scale_; }
   int num_invariants() const;
 
   template <class T> void residual(const T* in, T* out) const;
@@ -103,7 +114,7 @@ class SystemModel {
   ScalingHints hints_;
   VariableLayout layout_;
   Offsets off_;
-  std::vector<std::string> residual_names_, output_names_;
+  std::vector<std::string> residual_names_, output_names_, output_units_;
   std::vector<ConstraintInfo> constraints_;
   double tension_scale_ = 1;
 };

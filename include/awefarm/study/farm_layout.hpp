@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "awefarm/model/flight_cylinder.hpp"
 #include "awefarm/study/circle_packing.hpp"
 
 namespace awefarm::study {
@@ -16,7 +17,7 @@ struct FarmLayoutParams {
   double park_diameter = 1000.0;  ///< D [m]
   int unit_count = 30;            ///< N [-]; 0: from the sizing rule N = ρ_circle D²/d²
   double unit_diameter = 160.0;   ///< d [m]; 0: from the sizing rule d = D √(ρ_circle/N)
-  double packing_density = 0.7;   ///< ρ_circle of the sizing rule [-]
+  double packing_density = model::kPaperPackingDensity;  ///< ρ_circle of the sizing rule [-]
   double elevation = 0.6981317007977318;  ///< θe [rad] (40°)
   double l_min = 420.0;           ///< tether length to the lowest point of the sky ellipse [m]
   double wind_direction = 0.0;    ///< direction the wind blows towards, from +x, CCW [rad]
