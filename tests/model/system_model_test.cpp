@@ -169,7 +169,7 @@ namespace {
 
 TEST(InductionModel, ZeroInductionEqualsNoInductionModel) {
   // Issue 5 sanity check: with a = 0 the averaged induction model is the model without
-  // induction (u_a = (1 − a) u∞ e_x − q̇, paper eq. (7)), at two points, S- and M-AWES.
+  // induction (u_a = (1 − a) u∞ e_x − q̇, paper eq. (10)), at two points, S- and M-AWES.
   for (auto arch : {Architecture::single(), Architecture::dual()}) {
     SystemParams with, without;
     without.options.averaged_induction = false;

@@ -35,7 +35,7 @@ std::string orbit_summary(const study::OrbitSolution& solution, const study::Orb
 
 /// Side view x–z and front view y–z of every node's path (reel-out and reel-in in different
 /// colours) with the tether at t = 0; with the flight cylinder, also the ellipse-frame view ŷ–ẑ
-/// with the ellipse boundary of paper eqs. (8)–(12) (solution's R and θe, margin option).
+/// with the ellipse boundary of paper eqs. (11)–(15) (solution's R and θe, margin option).
 /// The solution must have a grid (AWEFARM_DEMAND).
 Figure orbit_figure(const study::OrbitSolution& solution, const study::OrbitProblem& problem);
 

@@ -39,7 +39,7 @@ struct ScalingHints {
   double loop_period = 3.0; ///< [s]
 };
 
-/// How a path-constraint row depends on the phase (paper Sec. IV-C, eq. (14)).
+/// How a path-constraint row depends on the phase (paper Sec. IV-C, eq. (17)).
 enum class ConstraintPhase {
   always,      ///< lb ≤ g ≤ ub on the whole cycle
   no_overlap,  ///< g ≥ 0 on reel-out, then reversed (g ≤ 0) or dropped on reel-in
