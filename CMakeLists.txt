@@ -31,21 +31,35 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 set(AWEFARM_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 # --- the library: one static library per layer, data flows one way ---
-# core -> ad -> physics -> model -> ocp -> solver -> study -> io
+# core -> ad -> physics -> model -> {ocp, sim} -> solver -> study -> io. physics (plain templates
+# on double or ad::Var) and ad are independent; model uses both. sim (IDAS simulation of the
+# model's DAE) is a sibling of ocp: nothing below io uses it. A layer links only what its sources
+# include.
 awefarm_add_layer(core PUBLIC_LIBS Eigen3::Eigen fmt::fmt Threads::Threads)
 awefarm_add_layer(ad DEPS core)
-awefarm_add_layer(physics DEPS ad PRIVATE_LIBS PkgConfig::TOMLPLUSPLUS)
+awefarm_add_layer(physics DEPS core PRIVATE_LIBS PkgConfig::TOMLPLUSPLUS)
 include(EmbedData)
 awefarm_embed_text(awefarm_physics ${AWEFARM_DATA_DIR}/aircraft/ap2.toml awefarm/physics/embedded_ap2_toml.hpp ap2_toml)
-awefarm_add_layer(model DEPS physics)
+awefarm_add_layer(model DEPS ad physics)
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS idas sunlinsoldense sunmatrixdense nvecserial)
 awefarm_add_layer(sim DEPS model PRIVATE_LIBS SUNDIALS::idas SUNDIALS::sunlinsoldense
                   SUNDIALS::sunmatrixdense SUNDIALS::nvecserial)
-awefarm_add_layer(ocp DEPS sim)
+awefarm_add_layer(ocp DEPS model)
 awefarm_add_layer(solver DEPS ocp PRIVATE_LIBS PkgConfig::IPOPT)
 awefarm_add_layer(study DEPS solver)
-awefarm_add_layer(io DEPS study PUBLIC_LIBS nlohmann_json::nlohmann_json
+awefarm_add_layer(io DEPS study sim PUBLIC_LIBS nlohmann_json::nlohmann_json
                   PRIVATE_LIBS PkgConfig::TOMLPLUSPLUS PkgConfig::PLPLOT)
+
+# Opt-in for executables that run IPOPT solves on several threads: awefarm::mumps_serialised
+# defines MUMPS's C entry point dmumps_c for the whole process and forwards every call to the real
+# MUMPS under one mutex, so concurrent solves only wait for each other's linear algebra (and the
+# adapter counts factorisations and solves). Without it, solver::solve() serialises whole IPOPT
+# runs. Linked by the CLI, the benchmarks and the tests that exercise it (docs/solver.md "Threads").
+add_library(awefarm_mumps_serialised OBJECT src/mumps_serialised/dmumps_c.cpp)
+target_link_libraries(awefarm_mumps_serialised PUBLIC awefarm_solver)
+target_include_directories(awefarm_mumps_serialised PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(awefarm_mumps_serialised PRIVATE -Wall -Wextra -Wpedantic)
+add_library(awefarm::mumps_serialised ALIAS awefarm_mumps_serialised)
 
 # Point evaluations of the transcription run in parallel (OpenMP, part of GCC).
 target_link_libraries(awefarm_ocp PUBLIC OpenMP::OpenMP_CXX)

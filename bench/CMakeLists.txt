@@ -10,13 +10,13 @@ target_compile_options(model_bench PRIVATE -Wall -Wextra -Wpedantic)
 
 # IPOPT/MUMPS through the solver adapter on the test problems of tests/ocp (docs/solver.md).
 add_executable(solver_bench solver_bench.cpp)
-target_link_libraries(solver_bench PRIVATE awefarm_solver)
+target_link_libraries(solver_bench PRIVATE awefarm_solver awefarm::mumps_serialised)
 target_include_directories(solver_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(solver_bench PRIVATE -Wall -Wextra -Wpedantic)
 
 # Cold solves of scenario files (issue 4 benchmark).
 add_executable(orbit_bench orbit_bench.cpp)
-target_link_libraries(orbit_bench PRIVATE awefarm::awefarm)
+target_link_libraries(orbit_bench PRIVATE awefarm::awefarm awefarm::mumps_serialised)  # MUMPS counts
 target_compile_definitions(orbit_bench PRIVATE AWEFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(orbit_bench PRIVATE -Wall -Wextra -Wpedantic)
 

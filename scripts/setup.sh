@@ -9,6 +9,7 @@ packages=(
   coinor-libipopt-dev libopenblas-dev libsundials-dev
   libplplot-dev plplot-driver-cairo
   libgtest-dev
+  clang-format
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,6 +1,31 @@
 include(GoogleTest)
 # Every tests/<layer>/*_test.cpp becomes its own executable linked to awefarm_<layer>.
 file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# Files with full orbit solves that take tens of seconds get the ctest label `slow`. CI
+# (scripts/test.sh) still runs everything; locally `ctest -LE slow` skips them, `ctest -L slow`
+# runs only them. Add a file here when one of its tests takes more than ~20 s.
+set(_slow_tests
+    study/orbit_test.cpp
+    study/paper_cases_test.cpp)
 foreach(_t IN LISTS _tests)
-  awefarm_add_test(${_t})
+  file(RELATIVE_PATH _rel ${CMAKE_CURRENT_SOURCE_DIR} ${_t})
+  if(_rel IN_LIST _slow_tests)
+    awefarm_add_test(${_t} LABELS slow)
+  else()
+    awefarm_add_test(${_t})
+  endif()
 endforeach()
+
+# Tests that use a layer beside their own link it explicitly (a layer links only what its own
+# sources include): the AD checks of the physics templates, and the IDAS re-integration of a
+# solved orbit.
+target_link_libraries(physics_derivatives_test PRIVATE awefarm_ad)
+target_link_libraries(study_orbit_test PRIVATE awefarm_sim)
+
+# The MUMPS serialisation test once more, with the opt-in awefarm::mumps_serialised
+# (docs/solver.md "Threads"); the plain build above checks the default path.
+awefarm_add_test(${CMAKE_CURRENT_SOURCE_DIR}/solver/mumps_serialisation_test.cpp LAYER solver
+                 NAME solver_mumps_serialisation_optin_test)
+target_link_libraries(solver_mumps_serialisation_optin_test PRIVATE awefarm::mumps_serialised)
+target_compile_definitions(solver_mumps_serialisation_optin_test PRIVATE
+                           AWEFARM_EXPECT_MUMPS_SERIALISED=1)

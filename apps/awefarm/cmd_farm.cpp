@@ -57,7 +57,7 @@ int run_farm(const FarmOptions& o, const GlobalOptions& g, const char* title) {
                            in.layout.resolved().unit_count);
   const auto result = study::run_farm_study(in);
   io::OutputDir out(o.out);
-  io::write_text(out.stage("farm.json"), io::to_json(result).dump(2) + "\n");
+  io::write_text(out.stage("farm.json"), io::farm_json(result) + "\n");
   if (!g.quiet) fmt::print(stderr, "[farm] drawing the farm figure\n");
   for (const auto& f : io::farm_figure(result).save(out.staging() / "farm")) out.add(f);
   const auto files = out.commit();

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -72,7 +74,7 @@ study::FarmStudyInput load_farm_scenario(const std::filesystem::path& path) {
   return parse_farm_scenario(ss.str(), path.string());
 }
 
-nlohmann::json to_json(const study::FarmStudyResult& r) {
+std::string farm_json(const study::FarmStudyResult& r) {
   using nlohmann::json;
   const auto& L = r.layout;
   auto bound = [](const study::PowerDensityBound& b, double elevation) {
@@ -123,7 +125,8 @@ nlohmann::json to_json(const study::FarmStudyResult& r) {
         {"footprint_diameter_m", L.footprint_diameter},
         {"units", units}}},
       {"park_area_km2", r.park_area * 1e-6},
-      {"park_power_bound_MW", r.park_power_bound * 1e-6}};
+      {"park_power_bound_MW", r.park_power_bound * 1e-6}}
+      .dump(2);
 }
 
 std::string farm_summary(const study::FarmStudyResult& r) {
@@ -164,7 +167,7 @@ std::string farm_summary(const study::FarmStudyResult& r) {
 Figure farm_figure(const study::FarmStudyResult& r) {
   const auto& L = r.layout;
   const auto& p = L.params;
-  const double ce = std::cos(p.elevation), se = std::sin(p.elevation);
+  const double ce = std::cos(p.elevation);
   const Eigen::Vector2d w(std::cos(p.wind_direction), std::sin(p.wind_direction));
   const double half = p.park_diameter / 2, rd = p.unit_diameter / 2;
   // Maps a ground point g (a point of a ground circle) to its point on the sky plane.
@@ -240,7 +243,6 @@ Figure farm_figure(const study::FarmStudyResult& r) {
   side.arrow(smin + 0.05 * (smax - smin), 1.2 * zmax, smin + 0.25 * (smax - smin), 1.2 * zmax,
              colors::kRed, 2.0);
   side.text(smin + 0.05 * (smax - smin), 1.12 * zmax, "wind", colors::kRed, 0.0);
-  (void)se;
   return fig;
 }
 

@@ -20,30 +20,24 @@
 
 #include "awefarm/core/error.hpp"
 #include "awefarm/solver/ipopt_solver.hpp"
+#include "solver/mumps_hooks.hpp"
 
 // --- MUMPS serialisation -----------------------------------------------------------------
-// Debian's sequential MUMPS 5.5 keeps Fortran module state (e.g. DMUMPS_LOAD's load_flops) in
-// globals, so two concurrent dmumps_c calls crash ("Attempt to DEALLOCATE unallocated
-// 'load_flops'", measured with two threads; docs/solver.md). IPOPT calls MUMPS only through the
-// C entry point dmumps_c, which this definition interposes: the executable exports it because
-// libipopt.so references it, so libipopt binds to it, and it forwards to the real one (the next
-// definition, in libdmumps_seq) under a process-wide mutex. Only the linear-algebra calls are
-// serialised; NLP callbacks of concurrent solves still run in parallel. If the interposition is
-// not in effect (e.g. a build that binds dmumps_c otherwise), solve() serialises whole IPOPT
-// runs instead.
+// Debian's MUMPS is not thread-safe (docs/solver.md "Threads"). Two ways to make concurrent
+// solves safe:
+//  * opt-in: an executable links awefarm::mumps_serialised (src/mumps_serialised/dmumps_c.cpp),
+//    whose dmumps_c replaces MUMPS's entry point for the whole process and runs every MUMPS
+//    call under mumps_mutex(); only the linear algebra waits, and MUMPS work is counted;
+//  * default: solve() serialises whole IPOPT runs (fallback_solve_mutex()); no MUMPS counts.
+// The library itself never defines dmumps_c, so linking awefarm changes nothing in a binary.
+
+extern "C" void* awefarm_serialised_dmumps_c() __attribute__((weak));
 
 namespace {
-std::mutex& mumps_mutex() {
-  static std::mutex m;
-  return m;
-}
 std::mutex& fallback_solve_mutex() {
   static std::mutex m;
   return m;
 }
-}  // namespace
-
-namespace {
 /// MUMPS work of the calling thread (IPOPT calls MUMPS from the thread that runs the solve):
 /// counted per solve() to see how many factorisations an IPOPT iteration costs.
 struct MumpsCounters {
@@ -53,27 +47,21 @@ struct MumpsCounters {
 thread_local MumpsCounters mumps_counters;
 }  // namespace
 
-extern "C" void dmumps_c(void* id) {
-  using DmumpsC = void (*)(void*);
-  static const DmumpsC real = reinterpret_cast<DmumpsC>(dlsym(RTLD_NEXT, "dmumps_c"));
-  AWEFARM_DEMAND(real != nullptr);
-  // DMUMPS_STRUC_C begins with MUMPS_INT sym, par, job (dmumps_c.h); job 2 = numerical
-  // factorisation, 3 = solve (IPOPT calls the phases separately).
-  const int job = static_cast<const int*>(id)[2];
-  const auto t0 = std::chrono::steady_clock::now();
-  {
-    std::lock_guard<std::mutex> lock(mumps_mutex());
-    real(id);
-  }
-  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+namespace awefarm::solver::detail {
+std::mutex& mumps_mutex() {
+  static std::mutex m;
+  return m;
+}
+void count_mumps_call(int job, double seconds) {
   if (job == 2) {
     ++mumps_counters.factorizations;
-    mumps_counters.factorization_time += dt;
+    mumps_counters.factorization_time += seconds;
   } else if (job == 3) {
     ++mumps_counters.solves;
-    mumps_counters.solve_time += dt;
+    mumps_counters.solve_time += seconds;
   }
 }
+}  // namespace awefarm::solver::detail
 
 namespace awefarm::solver {
 
@@ -94,8 +82,9 @@ void single_threaded_blas() {
 }  // namespace
 
 bool mumps_calls_serialised() {
-  static const bool interposed =
-      dlsym(RTLD_DEFAULT, "dmumps_c") == reinterpret_cast<void*>(&::dmumps_c);
+  // Linked, and the definition the process resolves dmumps_c to (what libipopt calls).
+  static const bool interposed = awefarm_serialised_dmumps_c != nullptr &&
+                                 dlsym(RTLD_DEFAULT, "dmumps_c") == awefarm_serialised_dmumps_c();
   return interposed;
 }
 

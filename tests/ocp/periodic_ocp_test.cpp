@@ -1,83 +1,37 @@
 // The transcription's exact derivatives against central differences of its own objective and
-// constraints, on small S-AWES and M-AWES instances (issue 4: "NLP derivative checks").
+// constraints (ocp::check_nlp_derivatives), on small S-AWES and M-AWES instances (issue 4: "NLP derivative checks").
 #include "awefarm/ocp/periodic_ocp.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
+#include <vector>
+
+#include "awefarm/ocp/nlp_check.hpp"
 
 namespace awefarm::ocp {
 namespace {
 
-struct Dense {
-  int n, m;
-  std::vector<double> a;
-  double& operator()(int r, int c) { return a[static_cast<std::size_t>(r) * m + c]; }
-};
-
+/// Exact gradient, Jacobian and Lagrangian Hessian against central differences
+/// (ocp::check_nlp_derivatives) at a seeded point w ∈ [0.6, 1.4]ⁿ, multipliers in [−1, 1].
 void check_nlp(PeriodicOcp& nlp, std::uint64_t seed) {
-  const int n = nlp.num_variables(), m = nlp.num_constraints();
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> U(0.6, 1.4);
-  std::vector<double> w(n), lam(m);
+  std::vector<double> w(nlp.num_variables());
   for (auto& v : w) v = U(rng);
-  for (auto& v : lam) v = U(rng) - 1.0;
-  const double sigma = 0.7;
-  // Gradient and Jacobian.
-  std::vector<double> grad(n), jac(nlp.jacobian_pattern().nnz()), g(m), gp(m), gm(m);
-  nlp.gradient(w, true, grad);
-  nlp.jacobian(w, false, jac);
-  Dense J{m, n, std::vector<double>(static_cast<std::size_t>(m) * n, 0.0)};
-  for (std::size_t e = 0; e < jac.size(); ++e)
-    J(nlp.jacobian_pattern().rows[e], nlp.jacobian_pattern().cols[e]) += jac[e];
-  const double h = 1e-6;
-  double worst_g = 0, worst_j = 0;
-  auto lagr_grad = [&](std::vector<double>& x, std::vector<double>& out) {
-    std::vector<double> gr(n), jv(nlp.jacobian_pattern().nnz());
-    nlp.gradient(x, true, gr);
-    nlp.jacobian(x, false, jv);
-    out.assign(n, 0.0);
-    for (int i = 0; i < n; ++i) out[i] = sigma * gr[i];
-    for (std::size_t e = 0; e < jv.size(); ++e)
-      out[nlp.jacobian_pattern().cols[e]] += lam[nlp.jacobian_pattern().rows[e]] * jv[e];
-  };
-  Dense H{n, n, std::vector<double>(static_cast<std::size_t>(n) * n, 0.0)};
-  for (int c = 0; c < n; ++c) {
-    auto wp = w, wm = w;
-    wp[c] += h;
-    wm[c] -= h;
-    const double fd = (nlp.objective(wp, true) - nlp.objective(wm, true)) / (2 * h);
-    worst_g = std::max(worst_g, std::abs(fd - grad[c]) / (1 + std::abs(fd)));
-    nlp.constraints(wp, true, gp);
-    nlp.constraints(wm, true, gm);
-    for (int r = 0; r < m; ++r) {
-      const double d = (gp[r] - gm[r]) / (2 * h);
-      const double err = std::abs(d - J(r, c)) / (1 + std::abs(d));
-      if (err > worst_j) worst_j = err;
-      ASSERT_LT(err, 1e-5) << "dg/dw at " << nlp.constraint_name(r) << " / "
-                           << nlp.variable_name(c) << ": fd " << d << " exact " << J(r, c);
-    }
-    std::vector<double> lp, lm;
-    lagr_grad(wp, lp);
-    lagr_grad(wm, lm);
-    for (int r = 0; r < n; ++r) H(r, c) = (lp[r] - lm[r]) / (2 * h);
-  }
-  EXPECT_LT(worst_g, 1e-5);
-  std::vector<double> hv(nlp.hessian_pattern().nnz());
-  nlp.hessian(w, true, sigma, lam, true, hv);
-  Dense He{n, n, std::vector<double>(static_cast<std::size_t>(n) * n, 0.0)};
-  for (std::size_t e = 0; e < hv.size(); ++e)
-    He(nlp.hessian_pattern().rows[e], nlp.hessian_pattern().cols[e]) += hv[e];
-  for (int r = 0; r < n; ++r)
-    for (int c = 0; c <= r; ++c) {
-      const double fd = 0.5 * (H(r, c) + H(c, r));
-      const double err = std::abs(fd - He(r, c)) / (1 + std::abs(fd));
-      ASSERT_LT(err, 2e-5) << "Hessian at " << nlp.variable_name(r) << " / "
-                           << nlp.variable_name(c) << ": fd " << fd << " exact " << He(r, c);
-    }
-  for (std::size_t e = 0; e < hv.size(); ++e)
-    EXPECT_GE(nlp.hessian_pattern().rows[e], nlp.hessian_pattern().cols[e]);
+  NlpCheckOptions opt;
+  opt.tolerance = 2e-5;
+  opt.sigma = 0.7;
+  opt.seed = static_cast<std::uint32_t>(seed);
+  const NlpCheckReport rep = check_nlp_derivatives(nlp, w, opt);
+  EXPECT_TRUE(rep.passed()) << rep.to_string();
+  EXPECT_TRUE(rep.hessian_checked);
+  EXPECT_GT(rep.gradient.n_compared, 0);
+  EXPECT_GT(rep.jacobian.n_compared, 0);
+  EXPECT_GT(rep.hessian.n_compared, 0);
+  for (std::size_t e = 0; e < nlp.hessian_pattern().rows.size(); ++e)
+    EXPECT_GE(nlp.hessian_pattern().rows[e], nlp.hessian_pattern().cols[e]);  // lower triangle
 }
 
 TEST(PeriodicOcp, ExactDerivativesSingle) {

@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <stdexcept>
-#include <thread>
 #include <vector>
 
 #include "awefarm/core/error.hpp"
@@ -233,35 +232,6 @@ TEST(IpoptSolver, ExtraOptionsArePassedAndUnknownOnesRejected) {
   IpoptSettings bad_value;
   bad_value.string_options["mu_oracle"] = "telepathy";
   EXPECT_THROW(solve(nlp, bad_value), InputError);
-}
-
-TEST(IpoptSolver, ConcurrentSolvesOnSeparateProblemsAgree) {
-  // Each solve has its own IpoptApplication and MUMPS instance; MUMPS calls are serialised by
-  // the adapter (without that, this test crashed inside DMUMPS_LOAD). 2 threads × 20 solves.
-  EXPECT_TRUE(mumps_calls_serialised());
-  std::vector<std::vector<double>> x(2);
-  std::vector<int> failures(2, 0);
-  auto work = [&](int t) {
-    for (int rep = 0; rep < 20; ++rep) {
-      test::OscillatorOcp::Options o;
-      o.n_intervals = 10;
-      test::OscillatorOcp osc(o);
-      test::Hs071 nlp;
-      const SolveResult r = solve(nlp, IpoptSettings{});
-      const SolveResult q = solve(osc, IpoptSettings{});
-      if (!r.succeeded() || !q.succeeded()) ++failures[t];
-      if (rep == 0)
-        x[t] = r.w;
-      else if (r.w != x[t])
-        ++failures[t];  // bit-identical across repetitions
-    }
-  };
-  std::thread a(work, 0), b(work, 1);
-  a.join();
-  b.join();
-  EXPECT_EQ(failures[0], 0);
-  EXPECT_EQ(failures[1], 0);
-  EXPECT_EQ(x[0], x[1]);
 }
 
 }  // namespace

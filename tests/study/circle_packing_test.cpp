@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "awefarm/core/error.hpp"
 
 namespace awefarm::study {
@@ -27,13 +29,25 @@ TEST(CirclePacking, PaperFigureOneThirtyUnitsAtSixteenPercent) {
   EXPECT_NEAR(p.density, 0.768, 1e-12);
 }
 
-TEST(CirclePacking, SizingRuleDensity) {
-  // N = ρ_circle D²/d² with ρ_circle = 0.7 for several N.
-  for (int n : {7, 19, 50, 200, 1000}) {
-    const double d = 1000.0 * std::sqrt(0.7 / n);
-    const auto p = pack_circles(n, d, 1000.0);
-    expect_valid(p, n);
-    EXPECT_NEAR(p.density, 0.7, 1e-9);
+TEST(CirclePacking, SizingRuleLayoutsAreValid) {
+  // The farm sizing rule N = ρ_circle D²/d² with ρ_circle = 0.7: the packer finds a layout of
+  // N non-overlapping circles inside the park (checked geometrically by expect_valid) for small
+  // and large N.
+  for (int n : {7, 19, 50, 200, 1000}) expect_valid(pack_circles(n, 1000.0 * std::sqrt(0.7 / n), 1000.0), n);
+}
+
+TEST(CirclePacking, KnownOptimalPackingsBoundWhatFits) {
+  // Proven optimal packings of n equal circles in a circle (D/d): n = 2: 2; n = 3:
+  // 1 + 2/√3 = 2.1547; n = 7: 3 (hexagon around a centre). Slightly smaller circles fit, slightly
+  // larger ones cannot (an InputError, not a silently overlapping layout).
+  struct Known {
+    int n;
+    double ratio;
+  };
+  for (const Known k : {Known{2, 2.0}, Known{3, 1.0 + 2.0 / std::sqrt(3.0)}, Known{7, 3.0}}) {
+    const double d_opt = 1000.0 / k.ratio;
+    expect_valid(pack_circles(k.n, 0.98 * d_opt, 1000.0), k.n);
+    EXPECT_THROW(pack_circles(k.n, 1.02 * d_opt, 1000.0, {.restarts = 20}), InputError) << k.n;
   }
 }
 

@@ -9,13 +9,16 @@
 #include <cstdio>
 #include <numbers>
 
+#include "awefarm/model/flight_cylinder.hpp"
+
 namespace awefarm::study {
 namespace {
 
 TEST(PaperCases, TableValuesAndIdentity) {
-  // PD = ρ_circle P̄/(π R²) holds for the published rows to their printed precision.
+  // model::power_density (the one implementation of PD = ρ_circle P̄/(π R²)) reproduces the
+  // published PD of every row from its published P̄ and R, to the printed precision.
   for (const auto& r : paper_table()) {
-    const double pd = 0.7 * r.power_kw * 1e3 / (std::numbers::pi * r.radius * r.radius);
+    const double pd = model::power_density(r.power_kw * 1e3, r.radius, model::kPaperPackingDensity);
     EXPECT_NEAR(pd, r.power_density, 0.06 + 0.01 * r.power_density) << r.label;
   }
   EXPECT_THROW(paper_row('F'), InputError);
@@ -41,9 +44,8 @@ TEST(PaperCases, CaseBCoarseConvergesToItsRegressionValues) {
   // Independent checks on the solution (re-evaluated, not from the solver).
   EXPECT_LT(sol.max_path_violation, 1e-6) << sol.worst_path_constraint;
   EXPECT_LT(sol.max_bound_violation, 1e-6);
-  EXPECT_NEAR(sol.power_density, 0.7 * sol.average_power / (std::numbers::pi * sol.radius * sol.radius),
-              1e-9 * sol.power_density);
-  // The objective and the induction relation re-evaluated by quadrature from the grid.
+  // The objective and the induction relation re-evaluated by quadrature from the grid (not from
+  // the solver's integral variables).
   EXPECT_NEAR(sol.check_average_power, sol.average_power, 1e-6 * sol.average_power);
   EXPECT_NEAR(sol.check_power_density, sol.power_density, 1e-6 * sol.power_density);
   EXPECT_LT(sol.induction_residual, 1e-6);

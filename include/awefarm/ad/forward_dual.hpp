@@ -3,7 +3,7 @@
 /// Forward-mode dual numbers over any scalar S (double, ad::Var, or another Dual), for
 /// derivatives that must themselves become part of a recorded model: Dual<Dual<Var>> evaluates a
 /// Lagrangian energy term and yields d/dt(∂T/∂q̇) and ∂T/∂q as ordinary Var expressions on the
-/// tape (model/lagrangian.hpp). With S = Var, zero tangents are constant Vars and fold away.
+/// tape (SystemModel::residual, src/model/system_model_eval.cpp). With S = Var, zero tangents are constant Vars and fold away.
 
 #include <cmath>
 
@@ -64,9 +64,5 @@ template <class S> Dual<S> cos(const Dual<S>& a) {
   using std::sin;
   return {cos(a.v), -sin(a.v) * a.d};
 }
-
-/// Value of a (possibly nested) dual at the bottom level.
-inline double primal(double x) { return x; }
-template <class S> auto primal(const Dual<S>& a) { return primal(a.v); }
 
 }  // namespace awefarm::ad

@@ -5,8 +5,6 @@
 #include <filesystem>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "awefarm/io/figure.hpp"
 #include "awefarm/study/farm_study.hpp"
 
@@ -21,7 +19,8 @@ namespace awefarm::io {
 study::FarmStudyInput parse_farm_scenario(const std::string& toml_text, const std::string& source);
 study::FarmStudyInput load_farm_scenario(const std::filesystem::path& path);
 
-nlohmann::json to_json(const study::FarmStudyResult& r);
+/// farm.json: the result as JSON text (indented by 2, no trailing newline).
+std::string farm_json(const study::FarmStudyResult& r);
 /// A short human-readable table of the result.
 std::string farm_summary(const study::FarmStudyResult& r);
 /// Top and side view of the farm like paper Fig. 1.

@@ -14,7 +14,8 @@ namespace awefarm::model {
 /// ρ_circle, the circle-packing density the paper assumes for a farm (paper eq. (1)) [-].
 inline constexpr double kPaperPackingDensity = 0.7;
 
-/// Coordinates across the cylinder axis (paper eqs. (11)–(12)): ŷ = q_y, ẑ = q_z cos θe − q_x sin θe.
+/// Coordinates across the cylinder axis (paper eqs. (11)–(12)): ŷ = q_y, ẑ = q_z cos θe − q_x sin
+/// θe.
 template <class T>
 struct CylinderPoint {
   T y, z;
@@ -39,7 +40,8 @@ template <class T>
 EllipseAxes<T> ellipse_axes(const T& radius, const T& elevation, double span,
                             EllipseMargin margin) {
   using std::sin;
-  if (margin == EllipseMargin::paper) return {radius - 0.5 * span, radius * sin(elevation) - 0.5 * span};
+  if (margin == EllipseMargin::paper)
+    return {radius - 0.5 * span, radius * sin(elevation) - 0.5 * span};
   return {radius - span, (radius - span) * sin(elevation)};
 }
 

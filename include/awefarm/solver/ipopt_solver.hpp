@@ -136,7 +136,8 @@ struct SolveResult {
   double wall_time = 0.0;             ///< total wall time of the IPOPT call [s]
   CallbackTimes callback_times;       ///< time in the Nlp callbacks; the rest is IPOPT's
   /// MUMPS numerical factorisations and triangular solves of this solve, and their wall time
-  /// [s] (counted in the adapter's dmumps_c; 0 if the interposition is not in effect). More
+  /// [s] (counted by the opt-in awefarm::mumps_serialised; 0 without it, see
+  /// mumps_calls_serialised()). More
   /// factorisations than iterations are IPOPT's inertia corrections.
   int factorizations = 0, linear_solves = 0;
   double factorization_time = 0.0, linear_solve_time = 0.0;
@@ -157,8 +158,8 @@ struct SolveResult {
 };
 
 /// Solves `nlp` with IPOPT. Each call creates its own IpoptApplication: calls from several
-/// threads on different Nlp objects may run concurrently (MUMPS itself is serialised, see
-/// mumps_calls_serialised()). `warm` (optional) gives the
+/// threads on different Nlp objects may run concurrently; MUMPS is not thread-safe, so either its
+/// calls or whole solves are serialised (mumps_calls_serialised()). `warm` (optional) gives the
 /// starting point instead of nlp.initial_point(); `progress` (optional) sees every iteration.
 /// An exception thrown by an Nlp callback or by `progress` stops IPOPT and is rethrown.
 /// @throws InputError for invalid settings (see IpoptSettings::validate), an IPOPT option
@@ -166,9 +167,11 @@ struct SolveResult {
 SolveResult solve(ocp::Nlp& nlp, const IpoptSettings& settings, const WarmStart* warm = nullptr,
                   ProgressCallback progress = {});
 
-/// True if MUMPS calls of concurrent solves are serialised by the adapter's interposed
-/// dmumps_c (only the linear algebra waits); false if whole IPOPT runs are serialised instead.
-/// Debian's MUMPS is not thread-safe (docs/solver.md "Threads").
+/// True if the executable links the opt-in awefarm::mumps_serialised (its dmumps_c runs every
+/// MUMPS call under one mutex: concurrent solves wait only for each other's linear algebra, and
+/// SolveResult counts factorisations and solves); false otherwise: concurrent solve() calls then
+/// run one after the other and the MUMPS counts stay 0. Debian's MUMPS is not thread-safe
+/// (docs/solver.md "Threads").
 bool mumps_calls_serialised();
 
 /// The primal-dual point of a result, to warm-start the next solve.

@@ -1,0 +1,40 @@
+// Opt-in serialised MUMPS entry point (CMake target awefarm::mumps_serialised; docs/solver.md
+// "Threads"). Not part of any layer library: only an executable that links this object gets it.
+//
+// Debian's sequential MUMPS 5.5 keeps Fortran module state (e.g. DMUMPS_LOAD's load_flops) in
+// globals, so two concurrent dmumps_c calls crash ("Attempt to DEALLOCATE unallocated
+// 'load_flops'", measured with two threads). IPOPT calls MUMPS only through the C entry point
+// dmumps_c. An executable that links this object defines dmumps_c itself and exports it
+// (libipopt.so references it), so libipopt binds to this definition, which forwards to the real one
+// (the next definition, in libdmumps_seq) under a process-wide mutex and counts factorisations and
+// solves per thread. Only the linear-algebra calls are serialised; NLP callbacks of concurrent
+// solves still run in parallel. Without this object, solver::solve() serialises whole IPOPT runs
+// instead and reports no MUMPS counts (solver::mumps_calls_serialised() says which is in effect).
+
+#include <dlfcn.h>
+
+#include <chrono>
+#include <mutex>
+
+#include "awefarm/core/error.hpp"
+#include "solver/mumps_hooks.hpp"
+
+extern "C" void dmumps_c(void* id) {
+  using DmumpsC = void (*)(void*);
+  static const DmumpsC real = reinterpret_cast<DmumpsC>(dlsym(RTLD_NEXT, "dmumps_c"));
+  AWEFARM_DEMAND(real != nullptr);
+  // DMUMPS_STRUC_C begins with MUMPS_INT sym, par, job (dmumps_c.h); job 2 = numerical
+  // factorisation, 3 = solve (IPOPT calls the phases separately).
+  const int job = static_cast<const int*>(id)[2];
+  const auto t0 = std::chrono::steady_clock::now();
+  {
+    std::lock_guard<std::mutex> lock(awefarm::solver::detail::mumps_mutex());
+    real(id);
+  }
+  awefarm::solver::detail::count_mumps_call(
+      job, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
+
+/// The address of the dmumps_c above; the adapter declares it weak, so its presence tells that
+/// this object is linked (solver::mumps_calls_serialised()).
+extern "C" void* awefarm_serialised_dmumps_c() { return reinterpret_cast<void*>(&dmumps_c); }
