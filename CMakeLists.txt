@@ -30,6 +30,26 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 
 set(AWEFARM_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
+# --- Python package `awefarm` (python/, docs/python.md): on when pybind11 is found ---
+# Debian's python3-dev/-numpy/-pytest belong to /usr/bin/python3, which is used even when
+# another python3 (e.g. pyenv) comes first on PATH; -DPython3_EXECUTABLE=... chooses another.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the bindings")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+if(Python3_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+set(_awefarm_python_default OFF)
+if(Python3_FOUND AND pybind11_FOUND)
+  set(_awefarm_python_default ON)
+endif()
+option(AWEFARM_PYTHON "Build the Python package awefarm (pybind11)" ${_awefarm_python_default})
+if(AWEFARM_PYTHON)
+  # The layers' static libraries are linked into the extension module (a shared object).
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 # --- the library: one static library per layer, data flows one way ---
 # core -> ad -> physics -> model -> ocp -> solver -> study -> io
 awefarm_add_layer(core PUBLIC_LIBS Eigen3::Eigen fmt::fmt Threads::Threads)
@@ -60,6 +80,9 @@ if(BUILD_TESTING)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(AWEFARM_PYTHON)
+  add_subdirectory(python)  # the module, its install rules and (with BUILD_TESTING) pytest
 endif()
 if(BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

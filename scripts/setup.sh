@@ -9,6 +9,7 @@ packages=(
   coinor-libipopt-dev libopenblas-dev libsundials-dev
   libplplot-dev plplot-driver-cairo
   libgtest-dev
+  python3-dev python3-numpy python3-pytest pybind11-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -127,8 +127,7 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
   sol.name = problem.name;
   sol.build_time = build;
   const auto report = [&](const std::string& st, const solver::IterationInfo& it) {
-    if (progress) progress(st, it);
-    return true;
+    return progress ? progress(st, it) : true;
   };
   bool fine_ran = !continuation;  // false while only the coarse transcription has been solved
   if (continuation) {

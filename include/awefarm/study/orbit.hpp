@@ -96,7 +96,9 @@ struct OrbitSolution {
   NlpPoint final_point;
 };
 
-using OrbitProgress = std::function<void(const std::string& stage, const solver::IterationInfo&)>;
+/// Called for every IPOPT iteration with the homotopy stage's name; return false to stop the
+/// solve (the stage then ends with IPOPT status User_Requested_Stop and succeeded = false).
+using OrbitProgress = std::function<bool(const std::string& stage, const solver::IterationInfo&)>;
 
 /// Builds and solves the problem. A failed homotopy stage gives succeeded = false with the
 /// failing stage's report in `homotopy`; it never throws for a solver failure.

@@ -1,0 +1,122 @@
+"""Progress callbacks (stopping a solve), Ctrl-C, and solves in several Python threads."""
+
+import os
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import awefarm
+
+
+def tiny() -> awefarm.Scenario:
+    """Case B on 6 intervals with 25 iterations per stage: a short, deterministic run (it ends
+    in the tracking stage with Maximum_Iterations_Exceeded or later; what matters is that it
+    is the same run every time)."""
+    return awefarm.paper_case("B", intervals=6).set("solver.max_iter", 25)
+
+
+def test_progress_false_stops_the_solve():
+    calls = []
+
+    def progress(stage, iteration, objective, inf_pr, inf_du):
+        calls.append((stage, iteration, objective, inf_pr, inf_du))
+        return iteration < 3
+
+    sol = awefarm.solve(tiny(), progress=progress)
+    assert not sol.succeeded
+    assert sol.status == "User_Requested_Stop"
+    assert sol.failure["stage"] == calls[-1][0]
+    assert [c[1] for c in calls] == [0, 1, 2, 3]
+    assert all(isinstance(c[0], str) and all(isinstance(v, float) for v in c[2:]) for c in calls)
+    with pytest.raises(awefarm.SolverError) as e:
+        sol.raise_for_status()
+    assert e.value.status == "User_Requested_Stop"
+    assert e.value.solution is sol
+
+
+def test_progress_none_continues():
+    seen = []
+    sol = awefarm.solve(tiny(), progress=lambda *a: seen.append(a[1]))
+    assert sol.status != "User_Requested_Stop"
+    assert len(seen) > 25
+
+
+def test_exception_in_progress_propagates():
+    def progress(stage, iteration, *_):
+        if iteration == 2:
+            raise ZeroDivisionError("from the callback")
+        return True
+
+    t0 = time.monotonic()
+    with pytest.raises(ZeroDivisionError, match="from the callback"):
+        awefarm.solve(tiny(), progress=progress)
+    assert time.monotonic() - t0 < 60
+
+
+def test_ctrl_c_interrupts_a_solve():
+    """SIGINT while the solve runs with the GIL released: IPOPT stops at its next iteration
+    (PyErr_CheckSignals in the progress path) and solve() raises KeyboardInterrupt."""
+    state = {"solving": False, "interrupted": False}
+
+    def handler(signum, frame):
+        if state["solving"]:
+            state["interrupted"] = True
+            raise KeyboardInterrupt
+    old = signal.signal(signal.SIGINT, handler)
+    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
+    try:
+        state["solving"] = True
+        t0 = time.monotonic()
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            awefarm.solve(awefarm.paper_case("B", intervals=8))
+        elapsed = time.monotonic() - t0
+        state["solving"] = False
+    finally:
+        state["solving"] = False
+        timer.cancel()
+        signal.signal(signal.SIGINT, old)
+    assert state["interrupted"]
+    assert elapsed < 30
+
+
+def same_result(a: awefarm.Solution, b: awefarm.Solution) -> None:
+    assert a.status == b.status
+    assert [s["iterations"] for s in a.stages] == [s["iterations"] for s in b.stages]
+    np.testing.assert_array_equal(a.time, b.time)
+    for block in ("x", "z", "u", "outputs"):
+        np.testing.assert_array_equal(getattr(a, block).values, getattr(b, block).values)
+
+
+def test_two_threads_equal_sequential():
+    sequential = [awefarm.solve(tiny()) for _ in range(2)]
+    same_result(sequential[0], sequential[1])  # deterministic at all
+
+    events = []
+    results = [None, None]
+
+    def run(i):
+        def progress(stage, iteration, *_):
+            events.append(i)
+            return True
+        results[i] = awefarm.solve(tiny(), progress=progress)
+
+    threads = [threading.Thread(target=run, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for r in results:
+        same_result(r, sequential[0])
+    # The two solves ran at the same time (the GIL is released while solving): their
+    # iterations interleave instead of one solve's following the other's.
+    switches = sum(1 for a, b in zip(events, events[1:]) if a != b)
+    assert switches >= 3, events
+
+
+def test_mumps_calls_are_serialised_not_whole_solves():
+    # The module's dmumps_c interposition is in effect (docs/solver.md "Threads").
+    assert awefarm._core.mumps_calls_serialised()

@@ -1,0 +1,153 @@
+"""table(), pareto(), farm() and simulate(): the CLI's documents as Python objects."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import awefarm
+
+
+def test_table_row_is_the_solution(solution_b):
+    # The same problem as the shared solve, solved in a worker thread: the same optimum.
+    doc = awefarm.table("B", intervals=8, jobs=1)
+    assert doc["schema"] == "awefarm.table/1"
+    assert doc["settings"]["intervals"] == 8
+    (row,) = doc["rows"]
+    assert row["case"] == "B" and row["succeeded"] and row["exit_code"] == 0
+    assert row["paper"] == {"a": 0.21, "R_m": 18.4, "PD_MW_per_km2": 7.3, "P_kW": 11.0}
+    ours = row["ours"]
+    assert ours["P_kW"] == pytest.approx(solution_b.average_power_W / 1e3, rel=1e-9)
+    assert ours["R_m"] == pytest.approx(solution_b.radius_m, rel=1e-9)
+    assert ours["pd_identity_error"] < 1e-9
+    assert row["relative_difference"]["R"] == pytest.approx((ours["R_m"] - 18.4) / 18.4)
+    assert row["checks"] == solution_b.checks
+    json.dumps(doc)  # plain Python objects
+
+
+def test_table_failure_row():
+    doc = awefarm.table(["B"], intervals=6, max_iter=3, jobs=1)
+    (row,) = doc["rows"]
+    assert not row["succeeded"] and row["exit_code"] == 3
+    assert row["failure"].startswith("Maximum_Iterations_Exceeded in stage ")
+    assert "ours" not in row
+
+
+@pytest.mark.parametrize("kwargs,field", [
+    ({"cases": "BX"}, "cases"),
+    ({"cases": ""}, "cases"),
+    ({"cases": "B", "jobs": -1}, "jobs"),
+    ({"cases": "B", "max_iter": 0}, "max_iter"),
+    ({"cases": "B", "intervals": 1}, "intervals"),
+])
+def test_table_bad_input(kwargs, field):
+    with pytest.raises(awefarm.InputError) as e:
+        awefarm.table(**kwargs)
+    assert e.value.field == field
+
+
+def test_pareto_from_a_seed(case_b, solution_b):
+    r1 = solution_b.radius_m * 1.3
+    doc = awefarm.pareto(case_b, radii=[r1], seed=solution_b, jobs=1)
+    assert doc["schema"] == "awefarm.pareto/1"
+    assert doc["seed_radius_m"] == pytest.approx(solution_b.radius_m)
+    seed, point = doc["points"]
+    assert seed["seed"] and not point["seed"]
+    assert point["radius_m"] == pytest.approx(r1)
+    assert point["converged"], point["status"]
+    assert seed["power_density_MW_per_km2"] == pytest.approx(
+        solution_b.power_density_W_per_m2, rel=1e-9)
+    # Beyond the PD optimum a larger cylinder costs power density and gains power (Sec. V-B).
+    assert point["power_density_MW_per_km2"] < seed["power_density_MW_per_km2"]
+    assert point["average_power_kW"] >= seed["average_power_kW"] * (1 - 1e-3)
+    assert doc["trends"] == "PD non-increasing, P non-decreasing in R"
+    assert doc["power_gain"] == pytest.approx(point["average_power_kW"] / seed["average_power_kW"])
+    assert doc["all_converged"]
+
+
+@pytest.mark.parametrize("radii", ["0:1", "3:1:1", "x", 0, [], [-1.0]])
+def test_pareto_bad_radii(case_b, solution_b, radii):
+    with pytest.raises(awefarm.InputError) as e:
+        awefarm.pareto(case_b, radii=radii, seed=solution_b)
+    assert e.value.field == "radii"
+
+
+def test_pareto_radii_below_the_optimum(case_b, solution_b):
+    with pytest.raises(awefarm.InputError) as e:
+        awefarm.pareto(case_b, radii=[solution_b.radius_m / 2], seed=solution_b)
+    assert e.value.field == "radii" and "no radius above" in e.value.rule
+
+
+def test_pareto_needs_the_pd_problem(case_b, solution_b):
+    with pytest.raises(awefarm.InputError) as e:
+        awefarm.pareto(case_b.copy().set("model.flight_cylinder", False))
+    assert e.value.field == "model.flight_cylinder"
+    with pytest.raises(awefarm.InputError) as e:
+        awefarm.pareto(case_b.copy().set("ocp.fixed_radius", 30.0))
+    assert e.value.field == "ocp.fixed_radius"
+    with pytest.raises(awefarm.InputError) as e:
+        awefarm.pareto(awefarm.paper_case("B", intervals=10), seed=solution_b)
+    assert e.value.field == "seed"
+
+
+def test_farm_default_is_paper_fig1():
+    doc = awefarm.farm()
+    assert doc["schema"] == "awefarm.farm/1"
+    b = doc["bound_theta_45"]
+    # Wind power density of the cubic-mean 7 m/s at rho = 1.2: rho v^3 / 2 (hand calculation).
+    assert b["wind_power_density_W_per_m2"] == pytest.approx(0.5 * 1.2 * 7.0 ** 3)
+    assert b["pd_max_MW_per_km2"] == pytest.approx(b["eta_total"] * b["wind_power_density_W_per_m2"])
+    assert doc["layout"]["unit_count"] == 30
+    # Power density scales with the cube of the wind speed.
+    fast = awefarm.farm(wind_speed=14.0)
+    assert fast["bound_theta_45"]["pd_max_MW_per_km2"] == pytest.approx(8 * b["pd_max_MW_per_km2"])
+
+
+def test_farm_scenario_file_dict_and_files(source_dir, tmp_path):
+    from_file = awefarm.farm(source_dir / "scenarios" / "farm_weibull.toml")
+    assert from_file["site"]["wind"]["kind"] == "weibull"
+    d = awefarm.farm({"farm": {"elevation_deg": 30.0}}, out=tmp_path, figures=False)
+    assert d["layout"]["elevation_deg"] == pytest.approx(30.0)
+    assert json.loads((tmp_path / "farm.json").read_text()) == d
+    with pytest.raises(awefarm.InputError) as e:
+        awefarm.farm({"site": {"air_density": -1.0}})
+    assert e.value.field == "site.air_density"
+    with pytest.raises(awefarm.InputError) as e:
+        awefarm.farm(units=-1)
+    assert e.value.field == "units"
+    with pytest.raises(awefarm.InputError) as e:
+        awefarm.farm(wind_speed="7")
+    assert e.value.field == "wind_speed"
+
+
+def test_simulate_conserves_energy_without_aerodynamics(tmp_path):
+    # Gravity only, fixed tether length: the kite swings on its tether as a pendulum and the
+    # mechanical energy is constant (docs/simulation.md).
+    doc = awefarm.simulate({"system": {"aerodynamics": False, "tether_drag": False},
+                            "initial": {"ground_speed": 10.0},
+                            "simulation": {"t_end": 1.0, "output_step": 0.1}}, out=tmp_path)
+    assert doc["schema"] == "awefarm.simulate/1"
+    cols = doc["columns"]
+    rows = doc["rows"]
+    assert isinstance(rows, np.ndarray) and rows.shape == (11, len(cols))
+    assert cols[0] == "time [s]" and cols[-1] == "energy [J]"
+    np.testing.assert_allclose(rows[:, 0], np.linspace(0, 1, 11), atol=1e-9)
+    energy = rows[:, -1]
+    assert np.ptp(energy) <= 1e-4 * np.max(np.abs(energy))
+    on_disk = json.loads((tmp_path / "trajectory.json").read_text())
+    np.testing.assert_allclose(np.array(on_disk["rows"]), rows, rtol=1e-12)
+    assert (tmp_path / "trajectory.csv").exists()
+
+
+def test_simulate_bad_input(source_dir, tmp_path):
+    with pytest.raises(awefarm.InputError) as e:
+        awefarm.simulate({"simulation": {"t_end": -1.0}})
+    assert e.value.field.startswith("simulation.")
+    with pytest.raises(awefarm.InputError) as e:
+        awefarm.simulate(source_dir / "scenarios" / "nothing.toml")
+    assert e.value.field == "scenario"
+    short = tmp_path / "short.toml"
+    short.write_text((source_dir / "scenarios" / "simulate_single.toml").read_text()
+                     .replace("t_end = 8.0", "t_end = 0.2"))
+    assert math.isfinite(awefarm.simulate(short)["summary"]["energy_J"]["end"])
