@@ -407,8 +407,16 @@ class Variables(Mapping[str, np.ndarray]):
         return f"Variables({shapes})"
 
 
-def _grid_from_document(grid: Mapping[str, Any]) -> dict[str, Any]:
-    """The grid arrays from solution.json's grid (null = non-finite → NaN)."""
+def _component_key(name: str) -> tuple[str, int]:
+    """"q21[10]" → ("q21", 10): components of a vector in index order."""
+    base, _, index = name.partition("[")
+    return (base, int(index.rstrip("]")) if index.rstrip("]").isdigit() else -1)
+
+
+def _grid_from_document(grid: Mapping[str, Any], order: Sequence[str] = ()) -> dict[str, Any]:
+    """The grid arrays from solution.json's grid (null = non-finite → NaN). JSON objects do not
+    keep the model's component order: ``order`` gives it (trajectory.csv's columns); names not in
+    it follow in sorted order."""
     def values(v: Sequence[Any]) -> np.ndarray:
         return np.array([np.nan if e is None else e for e in v], dtype=float)
 
@@ -419,7 +427,8 @@ def _grid_from_document(grid: Mapping[str, Any]) -> dict[str, Any]:
     n = len(out["time"])
     for block in ("x", "z", "u", "outputs"):
         cols = grid[block]
-        names = list(cols)
+        rank = {name: i for i, name in enumerate(order)}
+        names = sorted(cols, key=lambda c: (rank.get(c, len(rank)), _component_key(c)))
         m = np.empty((n, len(names)))
         for k, name in enumerate(names):
             m[:, k] = values(cols[name]["values"])
@@ -616,7 +625,9 @@ class Solution:
         if not isinstance(doc, dict) or doc.get("schema") != "awefarm.solution/1":
             raise InputError(f"solution = {file}: is not an awefarm.solution/1 document",
                              "solution", str(file), "is not an awefarm.solution/1 document")
-        grid = _grid_from_document(doc["grid"]) if doc.get("grid") else None
+        grid = None
+        if doc.get("grid"):
+            grid = _grid_from_document(doc["grid"], _csv_columns(file.parent / "trajectory.csv"))
         light = {k: v for k, v in doc.items() if k != "grid"}
         if doc.get("grid"):
             light["grid"] = {k: v for k, v in doc["grid"].items()
@@ -670,6 +681,16 @@ class Solution:
         n = self.problem.get("ocp", {}).get("n_intervals", "?")
         return (f"<Solution {self.name!r}: {self.status}, {', '.join(parts)}, {n} intervals, "
                 f"{len(self.time)} grid points>")
+
+
+def _csv_columns(path: Path) -> list[str]:
+    """The column names of a trajectory.csv ("q21[0] [m]" → "q21[0]"); [] if there is none."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            header = f.readline().strip()
+    except OSError:
+        return []
+    return [h.rsplit(" [", 1)[0] for h in header.split(",")] if header else []
 
 
 def _copy_solution_files(sol: Solution, directory: Path, figures: bool) -> list[str]:

@@ -12,10 +12,10 @@ import awefarm
 
 
 def tiny() -> awefarm.Scenario:
-    """Case B on 6 intervals with 25 iterations per stage: a short, deterministic run (it ends
-    in the tracking stage with Maximum_Iterations_Exceeded or later; what matters is that it
-    is the same run every time)."""
-    return awefarm.paper_case("B", intervals=6).set("solver.max_iter", 25)
+    """Case B on 6 intervals with 12 iterations per stage: a short run that ends in the first
+    homotopy stage with Maximum_Iterations_Exceeded (what matters is that it is the same run
+    every time)."""
+    return awefarm.paper_case("B", intervals=6).set("solver.max_iter", 12)
 
 
 def test_progress_false_stops_the_solve():
@@ -41,7 +41,8 @@ def test_progress_none_continues():
     seen = []
     sol = awefarm.solve(tiny(), progress=lambda *a: seen.append(a[1]))
     assert sol.status != "User_Requested_Stop"
-    assert len(seen) > 25
+    assert sol.status == "Maximum_Iterations_Exceeded"
+    assert seen == list(range(13))  # iterations 0..12 of the first stage
 
 
 def test_exception_in_progress_propagates():
@@ -92,8 +93,7 @@ def same_result(a: awefarm.Solution, b: awefarm.Solution) -> None:
 
 
 def test_two_threads_equal_sequential():
-    sequential = [awefarm.solve(tiny()) for _ in range(2)]
-    same_result(sequential[0], sequential[1])  # deterministic at all
+    sequential = awefarm.solve(tiny())
 
     events = []
     results = [None, None]
@@ -110,7 +110,7 @@ def test_two_threads_equal_sequential():
     for t in threads:
         t.join()
     for r in results:
-        same_result(r, sequential[0])
+        same_result(r, sequential)
     # The two solves ran at the same time (the GIL is released while solving): their
     # iterations interleave instead of one solve's following the other's.
     switches = sum(1 for a, b in zip(events, events[1:]) if a != b)
