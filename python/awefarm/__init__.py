@@ -808,7 +808,7 @@ class _Pool:
 
     def __exit__(self, *exc: Any) -> None:
         self._stop.set()  # an exception (KeyboardInterrupt) stops the others; no-op when done
-        self._ex.shutdown(wait=True)
+        self._ex.shutdown(wait=True, cancel_futures=True)
 
 
 def _labels(cases: str | Sequence[str]) -> list[str]:

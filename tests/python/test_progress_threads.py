@@ -84,6 +84,29 @@ def test_ctrl_c_interrupts_a_solve():
     assert elapsed < 30
 
 
+def test_ctrl_c_stops_every_solve_of_a_table():
+    state = {"solving": False}
+
+    def handler(signum, frame):
+        if state["solving"]:
+            raise KeyboardInterrupt
+    old = signal.signal(signal.SIGINT, handler)
+    timer = threading.Timer(1.0, os.kill, (os.getpid(), signal.SIGINT))
+    try:
+        state["solving"] = True
+        t0 = time.monotonic()
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            awefarm.table("AB", intervals=8, jobs=2)
+        elapsed = time.monotonic() - t0
+    finally:
+        state["solving"] = False
+        timer.cancel()
+        signal.signal(signal.SIGINT, old)
+    assert elapsed < 40
+    assert not [t for t in threading.enumerate() if t.name.startswith("awefarm")]
+
+
 def same_result(a: awefarm.Solution, b: awefarm.Solution) -> None:
     assert a.status == b.status
     assert [s["iterations"] for s in a.stages] == [s["iterations"] for s in b.stages]
