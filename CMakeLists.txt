@@ -45,6 +45,11 @@ if(Python3_FOUND AND pybind11_FOUND)
   set(_awefarm_python_default ON)
 endif()
 option(AWEFARM_PYTHON "Build the Python package awefarm (pybind11)" ${_awefarm_python_default})
+if(AWEFARM_PYTHON AND NOT _awefarm_python_default)
+  message(FATAL_ERROR "AWEFARM_PYTHON needs pybind11 and Python 3 with its development files and "
+                      "numpy (Debian: pybind11-dev python3-dev python3-numpy)")
+endif()
+message(STATUS "awefarm Python package: ${AWEFARM_PYTHON} (${Python3_EXECUTABLE})")
 if(AWEFARM_PYTHON)
   # The layers' static libraries are linked into the extension module (a shared object).
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)

@@ -199,7 +199,8 @@ Result solve(const study::OrbitProblem& problem, std::optional<int> intervals,
 
 study::OrbitProblem paper_case(const std::string& label, int intervals, std::optional<double> u_ref,
                                std::optional<double> omega_max_deg, bool acceleration_limit) {
-  if (label.size() != 1) throw InputError("case", label, "must be one of A, B, C, D, E (paper Table I)");
+  if (label.size() != 1)
+    throw InputError("case", label, "must be one of A, B, C, D, E (paper Table I)");
   study::PaperSettings ps;
   if (u_ref) {
     require(std::isfinite(*u_ref) && *u_ref > 0, "u_ref", *u_ref, "must be > 0 [m/s]");
@@ -301,7 +302,8 @@ void translate(std::exception_ptr p) {
   } catch (const SolverError& e) {
     raise("SolverError", py::make_tuple(e.what(), e.status()), PyExc_RuntimeError, e.what());
   } catch (const InternalError& e) {
-    PyErr_SetString(PyExc_RuntimeError, (std::string("awefarm internal error: ") + e.what()).c_str());
+    PyErr_SetString(PyExc_RuntimeError,
+                    (std::string("awefarm internal error: ") + e.what()).c_str());
   }
 }
 
@@ -317,10 +319,12 @@ PYBIND11_MODULE(_core, m) {
 
   py::class_<study::OrbitProblem>(m, "Problem", "A validated orbit problem (study::OrbitProblem).")
       .def_property_readonly("name", [](const study::OrbitProblem& p) { return p.name; })
-      .def("to_dict", [](const study::OrbitProblem& p) { return json_to_py(scenario_json(p)); },
-           "The problem in the scenario file's layout (every key, angles in degrees).")
-      .def("echo", [](const study::OrbitProblem& p) { return json_to_py(io::problem_to_json(p)); },
-           "The problem as solution.json echoes it (io::problem_to_json).");
+      .def(
+          "to_dict", [](const study::OrbitProblem& p) { return json_to_py(scenario_json(p)); },
+          "The problem in the scenario file's layout (every key, angles in degrees).")
+      .def(
+          "echo", [](const study::OrbitProblem& p) { return json_to_py(io::problem_to_json(p)); },
+          "The problem as solution.json echoes it (io::problem_to_json).");
 
   py::class_<study::NlpPoint>(m, "NlpPoint", "A solved NLP point to start other solves from.")
       .def_property_readonly("size", [](const study::NlpPoint& p) { return p.w_si.size(); });
@@ -328,9 +332,11 @@ PYBIND11_MODULE(_core, m) {
   py::class_<Result>(m, "Result", "One solved orbit (study::OrbitSolution) with its problem.")
       .def_property_readonly("succeeded", [](const Result& r) { return r.solution.succeeded; })
       .def_property_readonly("status", [](const Result& r) { return status_of(r.solution); })
-      .def_property_readonly("failed_stage", [](const Result& r) { return failed_stage(r.solution); })
-      .def("document", [](const Result& r) { return json_to_py(document_without_columns(r)); },
-           "solution.json without the grid's columns (see grid()).")
+      .def_property_readonly("failed_stage",
+                             [](const Result& r) { return failed_stage(r.solution); })
+      .def(
+          "document", [](const Result& r) { return json_to_py(document_without_columns(r)); },
+          "solution.json without the grid's columns (see grid()).")
       .def("grid", &grid_arrays, "time, phase and the x, z, u, outputs blocks as numpy arrays.")
       .def("json_text",
            [](const Result& r) { return io::to_json(r.solution, r.problem).dump(1) + "\n"; })
@@ -342,25 +348,29 @@ PYBIND11_MODULE(_core, m) {
              if (r.solution.final_point.empty()) return std::nullopt;
              return r.solution.final_point;
            })
-      .def("pareto_point",
-           [](const Result& r, bool seed) {
-             const auto pt =
-                 io::pareto_point_from_solution(io::to_json(r.solution, r.problem), seed);
-             return json_to_py(io::pareto_to_json({pt})[0]);
-           },
-           py::arg("seed"), "The point of a Pareto front (one row of pareto.json's points).")
+      .def(
+          "pareto_point",
+          [](const Result& r, bool seed) {
+            const auto pt =
+                io::pareto_point_from_solution(io::to_json(r.solution, r.problem), seed);
+            return json_to_py(io::pareto_to_json({pt})[0]);
+          },
+          py::arg("seed"), "The point of a Pareto front (one row of pareto.json's points).")
       .def_property_readonly("problem", [](const Result& r) { return r.problem; });
 
-  m.def("parse_scenario",
-        [](const py::object& d, const std::string& source, const std::string& base_dir) {
-          return io::parse_orbit_scenario(dict_to_toml(d), source, base_dir);
-        },
-        py::arg("data"), py::arg("source") = "scenario", py::arg("base_dir") = "",
-        "A scenario dict (file layout) through the scenario file reader and its validation.");
-  m.def("load_scenario", [](const std::string& path) { return io::load_orbit_scenario(path); },
-        py::arg("path"));
-  m.def("to_toml", [](const py::object& d) { return dict_to_toml(d); }, py::arg("data"),
-        "A dict in scenario layout as TOML text.");
+  m.def(
+      "parse_scenario",
+      [](const py::object& d, const std::string& source, const std::string& base_dir) {
+        return io::parse_orbit_scenario(dict_to_toml(d), source, base_dir);
+      },
+      py::arg("data"), py::arg("source") = "scenario", py::arg("base_dir") = "",
+      "A scenario dict (file layout) through the scenario file reader and its validation.");
+  m.def(
+      "load_scenario", [](const std::string& path) { return io::load_orbit_scenario(path); },
+      py::arg("path"));
+  m.def(
+      "to_toml", [](const py::object& d) { return dict_to_toml(d); }, py::arg("data"),
+      "A dict in scenario layout as TOML text.");
   m.def("paper_case", &paper_case, py::arg("label"), py::arg("intervals") = 0,
         py::arg("u_ref") = py::none(), py::arg("omega_max_deg") = py::none(),
         py::arg("acceleration_limit") = true);
@@ -383,30 +393,34 @@ PYBIND11_MODULE(_core, m) {
         py::arg("start") = nullptr, py::arg("progress") = py::none(),
         "study::solve_orbit with the GIL released; progress(stage, iteration, objective, "
         "inf_pr, inf_du) is called for every IPOPT iteration, a false result stops the solve.");
-  m.def("load_nlp_point", [](const std::string& path) { return io::load_nlp_point(path); },
-        py::arg("path"));
-  m.def("sweep_radii",
-        [](const std::string& spec, double r_star) {
-          try {
-            return study::sweep_radii(study::parse_radii(spec), r_star);
-          } catch (const InputError& e) {
-            throw InputError("radii", e.value(), e.rule());
-          }
-        },
-        py::arg("spec"), py::arg("r_star"));
-  m.def("pareto_front",
-        [](const py::list& rows) {
-          std::vector<study::ParetoPoint> pts;
-          for (py::handle r : rows) pts.push_back(io::pareto_point_from_json(py_to_json(r)));
-          return py::make_tuple(json_to_py(io::pareto_to_json(pts)),
-                                study::check_front_trends(pts));
-        },
-        py::arg("rows"), "The points sorted as pareto.json lists them, and the trend check.");
-  m.def("pareto_point",
-        [](const py::object& doc, bool seed) {
-          return json_to_py(io::pareto_to_json({io::pareto_point_from_solution(py_to_json(doc), seed)})[0]);
-        },
-        py::arg("document"), py::arg("seed"), "The Pareto point of a solution.json document.");
+  m.def(
+      "load_nlp_point", [](const std::string& path) { return io::load_nlp_point(path); },
+      py::arg("path"));
+  m.def(
+      "sweep_radii",
+      [](const std::string& spec, double r_star) {
+        try {
+          return study::sweep_radii(study::parse_radii(spec), r_star);
+        } catch (const InputError& e) {
+          throw InputError("radii", e.value(), e.rule());
+        }
+      },
+      py::arg("spec"), py::arg("r_star"));
+  m.def(
+      "pareto_front",
+      [](const py::list& rows) {
+        std::vector<study::ParetoPoint> pts;
+        for (py::handle r : rows) pts.push_back(io::pareto_point_from_json(py_to_json(r)));
+        return py::make_tuple(json_to_py(io::pareto_to_json(pts)), study::check_front_trends(pts));
+      },
+      py::arg("rows"), "The points sorted as pareto.json lists them, and the trend check.");
+  m.def(
+      "pareto_point",
+      [](const py::object& doc, bool seed) {
+        return json_to_py(
+            io::pareto_to_json({io::pareto_point_from_solution(py_to_json(doc), seed)})[0]);
+      },
+      py::arg("document"), py::arg("seed"), "The Pareto point of a solution.json document.");
   m.def("farm", &farm, py::arg("toml_text"), py::arg("source"), py::arg("overrides"),
         py::arg("out") = "", py::arg("figures") = true);
   m.def("simulate", &simulate, py::arg("toml_text"), py::arg("source"), py::arg("out") = "");

@@ -48,12 +48,18 @@ toml::array to_array(py::handle seq, const std::string& path) {
   for (py::handle e0 : seq) {
     const std::string p = path + "[" + std::to_string(i++) + "]";
     py::object e = plain(e0);
-    if (PyBool_Check(e.ptr())) a.push_back(e.cast<bool>());
-    else if (PyLong_Check(e.ptr())) a.push_back(to_int64(e, p));
-    else if (PyFloat_Check(e.ptr())) a.push_back(e.cast<double>());
-    else if (PyUnicode_Check(e.ptr())) a.push_back(e.cast<std::string>());
-    else if (PyDict_Check(e.ptr())) a.push_back(to_table(e, p));
-    else if (PyList_Check(e.ptr()) || PyTuple_Check(e.ptr())) a.push_back(to_array(e, p));
+    if (PyBool_Check(e.ptr()))
+      a.push_back(e.cast<bool>());
+    else if (PyLong_Check(e.ptr()))
+      a.push_back(to_int64(e, p));
+    else if (PyFloat_Check(e.ptr()))
+      a.push_back(e.cast<double>());
+    else if (PyUnicode_Check(e.ptr()))
+      a.push_back(e.cast<std::string>());
+    else if (PyDict_Check(e.ptr()))
+      a.push_back(to_table(e, p));
+    else if (PyList_Check(e.ptr()) || PyTuple_Check(e.ptr()))
+      a.push_back(to_array(e, p));
     else
       throw InputError(p, show(e), "must be a number, true/false, a string, a list or a dict");
   }
@@ -68,12 +74,18 @@ toml::table to_table(py::handle dict, const std::string& path) {
     const std::string key = k.cast<std::string>();
     const std::string p = join(path, key);
     py::object v = plain(v0);
-    if (PyBool_Check(v.ptr())) t.insert_or_assign(key, v.cast<bool>());
-    else if (PyLong_Check(v.ptr())) t.insert_or_assign(key, to_int64(v, p));
-    else if (PyFloat_Check(v.ptr())) t.insert_or_assign(key, v.cast<double>());
-    else if (PyUnicode_Check(v.ptr())) t.insert_or_assign(key, v.cast<std::string>());
-    else if (PyDict_Check(v.ptr())) t.insert_or_assign(key, to_table(v, p));
-    else if (PyList_Check(v.ptr()) || PyTuple_Check(v.ptr())) t.insert_or_assign(key, to_array(v, p));
+    if (PyBool_Check(v.ptr()))
+      t.insert_or_assign(key, v.cast<bool>());
+    else if (PyLong_Check(v.ptr()))
+      t.insert_or_assign(key, to_int64(v, p));
+    else if (PyFloat_Check(v.ptr()))
+      t.insert_or_assign(key, v.cast<double>());
+    else if (PyUnicode_Check(v.ptr()))
+      t.insert_or_assign(key, v.cast<std::string>());
+    else if (PyDict_Check(v.ptr()))
+      t.insert_or_assign(key, to_table(v, p));
+    else if (PyList_Check(v.ptr()) || PyTuple_Check(v.ptr()))
+      t.insert_or_assign(key, to_array(v, p));
     else if (v.is_none())
       throw InputError(p, "None", "must be a value (leave the key out for the default)");
     else
