@@ -10,6 +10,7 @@ packages=(
   libplplot-dev plplot-driver-cairo
   libgtest-dev
   clang-format
+  python3-dev python3-numpy python3-pytest pybind11-dev
 )
 missing=()
 for p in "${packages[@]}"; do
