@@ -49,5 +49,15 @@ function(awefarm_add_test file)
   target_compile_definitions(${_name} PRIVATE AWEFARM_DATA_DIR="${AWEFARM_DATA_DIR}"
                                               AWEFARM_CLI="$<TARGET_FILE:awefarm_cli>"
                                               AWEFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${_name} TEST_PREFIX "${_name}." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${_layer};${T_LABELS}")
+  gtest_discover_tests(${_name} TEST_PREFIX "${_name}." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${_layer})
+  if(T_LABELS)
+    # gtest_discover_tests cannot pass a list-valued property (CMake 3.25 drops the escaping):
+    # a ctest include file, read after the discovered tests, sets the full label list.
+    set(_labels_file ${CMAKE_CURRENT_BINARY_DIR}/${_name}_labels.cmake)
+    file(WRITE ${_labels_file}
+         "foreach(_t IN LISTS ${_name}_TESTS)\n"
+         "  set_tests_properties(\"\${_t}\" PROPERTIES LABELS \"${_layer};${T_LABELS}\")\n"
+         "endforeach()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_labels_file})
+  endif()
 endfunction()

@@ -4,7 +4,13 @@ file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cp
 # Files with full orbit solves that take tens of seconds get the ctest label `slow`. CI
 # (scripts/test.sh) still runs everything; locally `ctest -LE slow` skips them, `ctest -L slow`
 # runs only them. Add a file here when one of its tests takes more than ~20 s.
+# Measured (ctest -j2, 2 shared cores): cli_table 169 s, paper_cases 129 s, orbit 104 + 69 s,
+# cli_pareto 100 s, dynamics 85 s (an IDAS run of the dual kite), cli_solve 22 s.
 set(_slow_tests
+    apps/cli_pareto_test.cpp
+    apps/cli_solve_test.cpp
+    apps/cli_table_test.cpp
+    model/dynamics_test.cpp
     study/orbit_test.cpp
     study/paper_cases_test.cpp)
 foreach(_t IN LISTS _tests)
