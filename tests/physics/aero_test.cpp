@@ -8,7 +8,7 @@
 namespace awefarm::physics {
 namespace {
 
-// Unit-test vector of docs/formulation-model.md §3.6 (computed from the spec formulas, not from awebox).
+// Reference values of docs/formulation-model.md §3.6 (hand-computed from its formulas, not from awebox).
 const Eigen::Vector3d kU(30.0, 0.6, 1.5);
 const Eigen::Vector3d kOmega(0.1, -0.2, 0.3);
 const Eigen::Vector3d kDelta(0.01, -0.02, 0.03);
