@@ -102,7 +102,7 @@ py::object grid_arrays(const Result& r) {
   g["z"] = block(s.z_names, s.z_units, s.z);
   g["u"] = block(s.u_names, s.u_units, s.u);
   g["outputs"] = block(s.output_names, out_units, s.outputs);
-  return std::move(g);
+  return g;
 }
 
 /// solution.json of the result without the grid's value columns (those come as arrays).
@@ -280,7 +280,7 @@ py::object simulate(const std::string& toml_text, const std::string& source,
   doc.erase("rows");
   py::dict d = json_to_py(doc);
   d["rows"] = a;
-  return std::move(d);
+  return d;
 }
 
 /// Raises the Python exception classes of awefarm/_errors.py for the library's errors.
