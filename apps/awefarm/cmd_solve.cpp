@@ -11,6 +11,7 @@
 #include "awefarm/io/orbit_scenario.hpp"
 #include "awefarm/io/output_dir.hpp"
 #include "awefarm/study/orbit.hpp"
+#include "awefarm/study/verification.hpp"
 #include "commands.hpp"
 
 namespace awefarm::cli {
@@ -98,7 +99,13 @@ int solve_and_write(const study::OrbitProblem& problem, const std::string& out_d
                                                  st.worst_constraint, st.worst_violation));
   }
 
-  io::write_text(out.stage("solution.json"), io::to_json(sol, problem).dump(1) + "\n");
+  // A-posteriori check of the optimum by simulation (study/verification.hpp; not run for a
+  // failed solve).
+  if (!g.quiet && sol.succeeded)
+    fmt::print(stderr, "[solve] verifying the optimum: every interval re-integrated with IDAS\n");
+  const auto verification = study::verify_orbit(problem, sol);
+  io::write_text(out.stage("solution.json"),
+                 io::to_json(sol, problem, &verification).dump(1) + "\n");
   if (sol.succeeded) {
     io::write_text(out.stage("trajectory.csv"), io::trajectory_csv(sol));
     io::write_text(out.stage("nlp_point.json"), io::nlp_point_to_json(sol.final_point, problem).dump() + "\n");
@@ -107,7 +114,7 @@ int solve_and_write(const study::OrbitProblem& problem, const std::string& out_d
     for (const auto& f : io::timeseries_figure(sol).save(out.staging() / "timeseries")) out.add(f);
   }
   const auto files = out.commit();
-  fmt::print("{}\n{}", title, io::orbit_summary(sol, problem));
+  fmt::print("{}\n{}", title, io::orbit_summary(sol, problem, &verification));
   fmt::print("  files                   ");
   for (const auto& f : files) fmt::print(" {}", f.string());
   fmt::print("\n");

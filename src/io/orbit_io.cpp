@@ -91,7 +91,43 @@ std::pair<double, double> extent(std::initializer_list<const std::vector<double>
 
 }  // namespace
 
-json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem) {
+json verification_to_json(const study::OrbitVerification& v) {
+  json defects = json::array();
+  for (double e : v.interval_defects) defects.push_back(num(e));
+  const auto& t = v.tolerances;
+  return {{"method",
+           "each collocation interval integrated by SUNDIALS IDAS from the solution's state at "
+           "its start with the interval's (zero-order-hold) control; docs/simulation.md"},
+          {"ran", v.ran},
+          {"passed", v.passed},
+          {"note", v.note},
+          {"intervals", v.intervals},
+          {"max_state_defect", num(v.max_state_defect)},
+          {"worst_interval", v.worst_interval},
+          {"worst_state", v.worst_state},
+          {"interval_state_defects", defects},
+          {"max_invariant_drift", num(v.max_invariant_drift)},
+          {"worst_invariant", v.worst_invariant},
+          {"max_start_invariant", num(v.max_start_invariant)},
+          {"average_power_sim_W", num(v.average_power_sim)},
+          {"average_power_opt_W", num(v.average_power_opt)},
+          {"average_power_rel_diff", num(v.average_power_rel_diff)},
+          {"peak_tension_sim_at_points_N", num(v.peak_tension_sim_at_points)},
+          {"peak_tension_sim_N", num(v.peak_tension_sim)},
+          {"peak_tension_opt_N", num(v.peak_tension_opt)},
+          {"peak_tension_rel_diff", num(v.peak_tension_rel_diff)},
+          {"peak_tension_excess_between_points", num(v.peak_tension_excess)},
+          {"tolerances",
+           {{"max_state_defect", t.state_defect},
+            {"max_invariant_drift", t.invariant_drift},
+            {"average_power_rel_diff", t.average_power},
+            {"peak_tension_rel_diff", t.peak_tension}}},
+          {"idas_steps", v.steps},
+          {"wall_time_s", v.wall_time}};
+}
+
+json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
+             const study::OrbitVerification* verification) {
   const bool cylinder = problem.system.options.flight_cylinder;
   const bool dual = problem.architecture == "dual";
   json doc{{"schema", "awefarm.solution/1"},
@@ -171,6 +207,10 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem) 
                      {"induction_relation_residual", num(s.induction_residual)},
                      {"swept_area_overlap_fraction", num(s.swept_overlap_fraction)},
                      {"evaluated_at", "every collocation point, from the solution (not the solver)"}};
+    if (verification) {
+      doc["checks"]["verification"] = verification_to_json(*verification);
+      doc["checks"]["verified"] = verification->ran ? json(verification->passed) : json(nullptr);
+    }
     std::vector<std::string> out_units;
     for (const auto& n : s.output_names) out_units.push_back(output_unit(n));
     json theta = json::object();
@@ -215,7 +255,8 @@ std::string trajectory_csv(const study::OrbitSolution& s) {
   return out;
 }
 
-std::string orbit_summary(const study::OrbitSolution& s, const study::OrbitProblem& p) {
+std::string orbit_summary(const study::OrbitSolution& s, const study::OrbitProblem& p,
+                          const study::OrbitVerification* verification) {
   std::string o;
   const auto* f = failed_stage(s);
   o += fmt::format("Periodic orbit '{}' ({}, {} intervals, Radau degree {}, objective {})\n", s.name,
@@ -256,6 +297,8 @@ std::string orbit_summary(const study::OrbitSolution& s, const study::OrbitProbl
       o += fmt::format("  swept area (reel-out)    {:.0f} m^2, {:.1f} % of it swept twice (the "
                        "induction model assumes 0)\n",
                        s.swept_area, 100 * s.swept_overlap_fraction);
+    if (verification)
+      o += fmt::format("  IDAS verification        {}\n", study::verification_brief(*verification));
   }
   for (const auto& st : s.homotopy.stages)
     o += fmt::format("  stage {:<18} {:<30} {:>5} iterations {:>8.2f} s\n", st.name,

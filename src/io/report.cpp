@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
-#include <numbers>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 
 #include "awefarm/core/error.hpp"
@@ -17,6 +17,37 @@
 #include "awefarm/study/paper_cases.hpp"
 
 namespace awefarm::io {
+
+std::string prefix_svg_ids(const std::string& svg, const std::string& prefix) {
+  std::string out;
+  out.reserve(svg.size() + svg.size() / 20);
+  // The three places an id occurs in cairo's SVG: the definition id="X" (after white space, so
+  // that e.g. data-id= is left alone), a reference href="#X" (also as xlink:href) and a paint
+  // or clip reference url(#X).
+  const auto is_space = [](char c) { return c == ' ' || c == '\n' || c == '\t' || c == '\r'; };
+  std::size_t i = 0;
+  const std::size_t n = svg.size();
+  while (i < n) {
+    const auto at = [&](std::string_view w) { return svg.compare(i, w.size(), w) == 0; };
+    if ((at("id=\"") || at("id='")) && i > 0 && is_space(svg[i - 1])) {
+      out.append(svg, i, 4);
+      out += prefix;
+      i += 4;
+    } else if (at("href=\"#") || at("href='#")) {
+      out.append(svg, i, 7);
+      out += prefix;
+      i += 7;
+    } else if (at("url(#")) {
+      out.append(svg, i, 5);
+      out += prefix;
+      i += 5;
+    } else {
+      out += svg[i++];
+    }
+  }
+  return out;
+}
+
 namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -25,11 +56,20 @@ std::string html_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '&':
+        o += "&amp;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -38,8 +78,10 @@ std::string html_escape(const std::string& s) {
 /// Files named `name` in dir and up to two levels below (sorted), skipping staging folders.
 std::vector<fs::path> find(const fs::path& dir, const std::string& name) {
   std::vector<fs::path> out;
-  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it) {
-    if (it->is_directory() && (it.depth() >= 2 || it->path().filename().string().starts_with("."))) {
+  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator();
+       ++it) {
+    if (it->is_directory() &&
+        (it.depth() >= 2 || it->path().filename().string().starts_with("."))) {
       it.disable_recursion_pending();
       continue;
     }
@@ -49,12 +91,41 @@ std::vector<fs::path> find(const fs::path& dir, const std::string& name) {
   return out;
 }
 
-/// The SVG of a saved figure, inlined (its XML declaration removed).
-std::string inline_svg(const fs::path& svg) {
+/// The SVG of a saved figure, inlined (its XML declaration removed), every internal id prefixed
+/// with `prefix` (see prefix_svg_ids).
+std::string inline_svg(const fs::path& svg, const std::string& prefix) {
   std::string s = read_text(svg);
   const auto p = s.find("<svg");
-  return p == std::string::npos ? std::string() : s.substr(p);
+  if (p == std::string::npos)
+    throw std::runtime_error("figure " + svg.string() + " is not an SVG document");
+  return prefix_svg_ids(s.substr(p), prefix);
 }
+
+/// The JSON document at `path` (a result `what` describes); InputError naming the file if it
+/// cannot be read or parsed.
+json load_result(const fs::path& path, const std::string& what) {
+  json doc = read_json(path);
+  if (doc.is_discarded())
+    throw InputError(path.string(), fs::exists(path) ? "not valid JSON" : "missing",
+                     "must be " + what);
+  return doc;
+}
+
+/// o[key] if o is an object holding it, else null (never inserts, never throws).
+json member(const json& o, const char* key) {
+  if (!o.is_object()) return json();
+  const auto it = o.find(key);
+  return it == o.end() ? json() : *it;
+}
+
+/// A number member of `o`, or 0 (missing, null).
+double number(const json& o, const char* key) {
+  const json v = member(o, key);
+  return v.is_number() ? v.get<double>() : 0.0;
+}
+
+/// A string member's text, or "?".
+std::string text(const json& v) { return v.is_string() ? v.get<std::string>() : "?"; }
 
 std::string num(const json& v, const char* fmt_spec) {
   return v.is_number() ? fmt::format(fmt::runtime(fmt_spec), v.get<double>()) : "–";
@@ -66,21 +137,55 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
   const auto tables = find(dir, "table.json");
   const auto sweeps = find(dir, "pareto.json");
   if (tables.empty() && sweeps.empty())
-    throw InputError("DIR", dir.string(),
-                     "holds neither a table.json (awefarm table/run) nor a pareto.json (awefarm pareto)");
+    throw InputError(
+        "DIR", dir.string(),
+        "holds neither a table.json (awefarm table/run) nor a pareto.json (awefarm pareto)");
   ReportResult res;
   res.tables = static_cast<int>(tables.size());
   res.sweeps = static_cast<int>(sweeps.size());
 
-  // Cases of the (first) table: label → solution.json.
+  // Cases of the (first) table: label → solution.json. A result that cannot be read is an
+  // error naming the file, never skipped: the page must not silently show less than DIR holds.
   std::map<char, json> cases;
   json table;
   if (!tables.empty()) {
-    table = read_json(tables.front());
+    const fs::path& tf = tables.front();
+    table = load_result(tf, "a table.json written by awefarm table/run");
+    if (!table.is_object() || !table.contains("rows") || !table["rows"].is_array())
+      throw InputError(tf.string(), "without a \"rows\" array",
+                       "must be a table.json written by awefarm table/run");
     for (const auto& row : table["rows"]) {
-      const std::string l = row.value("case", "?");
-      const json sol = read_json(tables.front().parent_path() / ("case_" + l) / "solution.json");
-      if (sol.is_object() && sol.value("succeeded", false)) cases[l[0]] = sol;
+      const json l_json = member(row, "case");
+      const std::string l = l_json.is_string() ? l_json.get<std::string>() : "";
+      if (!row.is_object() || l.size() != 1 || l[0] < 'A' || l[0] > 'E')
+        throw InputError(tf.string(), fmt::format("row {}", row.dump().substr(0, 80)),
+                         "every row must be an object with \"case\": one of A, B, C, D, E");
+      const bool converged = member(row, "succeeded") == json(true);
+      const fs::path sf = tf.parent_path() / ("case_" + l) / "solution.json";
+      // A failed case may have no solution.json (its solve never started); a converged one must.
+      if (!converged && !fs::exists(sf)) continue;
+      const json sol = load_result(sf, "a solution.json written by awefarm solve/case");
+      if (!sol.is_object() || sol.value("schema", "") != "awefarm.solution/1")
+        throw InputError(sf.string(), "not schema awefarm.solution/1",
+                         "must be a solution.json written by awefarm solve/case");
+      if (converged != (sol.value("succeeded", false) == true))
+        throw InputError(
+            sf.string(), fmt::format("succeeded = {}", sol.value("succeeded", false)),
+            fmt::format("must agree with its row of {} (succeeded = {})", tf.string(), converged));
+      if (!converged) continue;
+      if (!member(sol, "summary").is_object() || !member(sol, "grid").is_object())
+        throw InputError(sf.string(), "without summary or grid",
+                         "a converged solution.json must have both");
+      // What the figures read from it, checked here so that the error names the file.
+      try {
+        if (member(member(sol, "problem"), "model").value("flight_cylinder", false))
+          (void)ellipse_view(sol, l);
+      } catch (const json::exception& e) {
+        throw InputError(sf.string(), "malformed", std::string("cannot be drawn: ") + e.what());
+      } catch (const InputError& e) {
+        throw InputError(sf.string(), "malformed", std::string("cannot be drawn: ") + e.what());
+      }
+      cases[l[0]] = sol;
     }
   }
   res.cases = static_cast<int>(cases.size());
@@ -102,29 +207,34 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
   // ---- Table I ----
   if (!table.is_null()) {
     body += "<h2>Table I: PD-optimal (A–D) and recommended (E) solutions</h2>\n";
-    body += fmt::format("<p>From <code>{}</code>; settings: <code>{}</code>. Ours, with the paper's "
-                        "published value below each number.</p>\n",
-                        html_escape(fs::relative(tables.front(), dir).string()),
-                        html_escape(table["settings"].dump()));
-    body += "<table><tr><th>case</th><th>system</th><th>b [m]</th><th>status</th><th>a</th>"
-            "<th>R [m]</th><th>PD [MW/km²]</th><th>P̄ [kW]</th><th>θe [°]</th><th>T [s]</th>"
-            "<th>iterations</th><th>time [s]</th></tr>\n";
+    body += fmt::format(
+        "<p>From <code>{}</code>; settings: <code>{}</code>. Ours, with the paper's "
+        "published value below each number.</p>\n",
+        html_escape(fs::relative(tables.front(), dir).string()),
+        html_escape(table["settings"].dump()));
+    body +=
+        "<table><tr><th>case</th><th>system</th><th>b [m]</th><th>status</th><th>a</th>"
+        "<th>R [m]</th><th>PD [MW/km²]</th><th>P̄ [kW]</th><th>θe [°]</th><th>T [s]</th>"
+        "<th>iterations</th><th>time [s]</th></tr>\n";
     for (const auto& row : table["rows"]) {
-      const auto& o = row.contains("ours") ? row["ours"] : json::object();
-      const auto& pp = row["paper"];
+      const json o = member(row, "ours"), pp = member(row, "paper");
       body += fmt::format(
           "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}<br><i>{}</i></td>"
           "<td>{}<br><i>{}</i></td><td>{}<br><i>{}</i></td><td>{}<br><i>{}</i></td><td>{}</td>"
           "<td>{}</td><td>{}</td><td>{}</td></tr>\n",
-          row.value("case", "?"), row.value("system", "?"), num(row["span_m"], "{:.1f}"),
-          row.value("succeeded", false) ? "converged" : html_escape(row.value("failure", "FAILED")),
-          num(o.value("a", json()), "{:.3f}"), num(pp["a"], "{:.2f}"),
-          num(o.value("R_m", json()), "{:.1f}"), num(pp["R_m"], "{:.1f}"),
-          num(o.value("PD_MW_per_km2", json()), "{:.2f}"), num(pp["PD_MW_per_km2"], "{:.1f}"),
-          num(o.value("P_kW", json()), "{:.2f}"), num(pp["P_kW"], "{:.1f}"),
-          num(o.value("theta_e_deg", json()), "{:.1f}"), num(o.value("period_s", json()), "{:.2f}"),
-          row.contains("iterations") ? row["iterations"].dump() : "–",
-          num(row.value("solve_time_s", json()), "{:.0f}"));
+          text(member(row, "case")), html_escape(text(member(row, "system"))),
+          num(member(row, "span_m"), "{:.1f}"),
+          member(row, "succeeded") == json(true)
+              ? "converged"
+              : html_escape(member(row, "failure").is_string() ? text(member(row, "failure"))
+                                                               : "FAILED"),
+          num(member(o, "a"), "{:.3f}"), num(member(pp, "a"), "{:.2f}"),
+          num(member(o, "R_m"), "{:.1f}"), num(member(pp, "R_m"), "{:.1f}"),
+          num(member(o, "PD_MW_per_km2"), "{:.2f}"), num(member(pp, "PD_MW_per_km2"), "{:.1f}"),
+          num(member(o, "P_kW"), "{:.2f}"), num(member(pp, "P_kW"), "{:.1f}"),
+          num(member(o, "theta_e_deg"), "{:.1f}"), num(member(o, "period_s"), "{:.2f}"),
+          member(row, "iterations").is_null() ? "–" : html_escape(member(row, "iterations").dump()),
+          num(member(row, "solve_time_s"), "{:.0f}"));
     }
     body += "</table>\n";
   }
@@ -133,9 +243,9 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
     std::vector<EllipseView> v;
     for (char l : labels)
       if (cases.contains(l))
-        v.push_back(ellipse_view(cases[l], fmt::format("case {} ({}, b = {} m)", l,
-                                                       study::paper_row(l).system,
-                                                       study::paper_row(l).span)));
+        v.push_back(ellipse_view(
+            cases[l], fmt::format("case {} ({}, b = {} m)", l, study::paper_row(l).system,
+                                  study::paper_row(l).span)));
     return v;
   };
   if (auto v = views_of({'A', 'B'}); !v.empty())
@@ -151,20 +261,33 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
   std::vector<ParetoFront> fronts;
   std::string sweep_html;
   for (const auto& f : sweeps) {
-    const json doc = read_json(f);
-    if (!doc.is_object() || !doc["points"].is_array()) continue;
+    const json doc = load_result(f, "a pareto.json written by awefarm pareto");
+    if (!doc.is_object() || !member(doc, "points").is_array())
+      throw InputError(f.string(), "without a \"points\" array",
+                       "must be a pareto.json written by awefarm pareto");
+    for (const auto& p : doc["points"])
+      if (!p.is_object() || !member(p, "radius_m").is_number())
+        throw InputError(f.string(), fmt::format("point {}", p.dump().substr(0, 80)),
+                         "every point must be an object with a number radius_m");
     ParetoFront front;
-    front.label = doc.value("name", f.parent_path().filename().string());
-    sweep_html += fmt::format("<h3>Sweep {} (<code>{}</code>)</h3>\n<p>R* = {} m; P̄ gain ×{}, "
-                              "PD loss ×{}; trends: {}</p>\n<table><tr><th>R [m]</th><th>PD</th>"
-                              "<th>P̄_S [kW/m²]</th><th>P̄ [kW]</th><th>θe [°]</th><th>a</th>"
-                              "<th>status</th></tr>\n",
-                              html_escape(front.label), html_escape(fs::relative(f, dir).string()),
-                              num(doc["seed_radius_m"], "{:.2f}"), num(doc["power_gain"], "{:.2f}"),
-                              num(doc["power_density_loss"], "{:.2f}"),
-                              html_escape(doc.value("trends", "?")));
+    front.label = member(doc, "name").is_string() ? doc["name"].get<std::string>()
+                                                  : f.parent_path().filename().string();
+    sweep_html += fmt::format(
+        "<h3>Sweep {} (<code>{}</code>)</h3>\n<p>R* = {} m; P̄ gain ×{}, "
+        "PD loss ×{}; trends: {}</p>\n<table><tr><th>R [m]</th><th>PD</th>"
+        "<th>P̄_S [kW/m²]</th><th>P̄ [kW]</th><th>θe [°]</th><th>a</th>"
+        "<th>status</th></tr>\n",
+        html_escape(front.label), html_escape(fs::relative(f, dir).string()),
+        num(member(doc, "seed_radius_m"), "{:.2f}"), num(member(doc, "power_gain"), "{:.2f}"),
+        num(member(doc, "power_density_loss"), "{:.2f}"), html_escape(text(member(doc, "trends"))));
     for (const auto& p : doc["points"]) {
-      const auto pt = pareto_point_from_json(p);
+      study::ParetoPoint pt;
+      try {
+        pt = pareto_point_from_json(p);
+      } catch (const json::exception& e) {
+        throw InputError(f.string(), fmt::format("point {}", p.dump().substr(0, 80)),
+                         std::string("has a member of the wrong type: ") + e.what());
+      }
       front.points.push_back(pt);
       sweep_html += fmt::format(
           "<tr><td>{:.2f}</td><td>{:.3f}</td><td>{:.3f}</td><td>{:.2f}</td><td>{:.1f}</td>"
@@ -178,8 +301,8 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
   if (!fronts.empty() || !cases.empty()) {
     std::vector<MarkedPoint> marks;
     for (const auto& [l, sol] : cases)
-      marks.push_back({std::string(1, l), sol["summary"].value("power_per_wing_area_W_per_m2", 0.0),
-                       sol["summary"].value("power_density_W_per_m2", 0.0)});
+      marks.push_back({std::string(1, l), number(sol["summary"], "power_per_wing_area_W_per_m2"),
+                       number(sol["summary"], "power_density_W_per_m2")});
     if (!fronts.empty())
       save(pareto_figure(fronts, marks), "fig4_pareto",
            "Paper Fig. 4: Pareto fronts of power density against power per wing area, with the "
@@ -187,7 +310,8 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
   }
   // ---- Fig. 1 with a computed unit ----
   const char pick = farm_label != 0 ? farm_label : (cases.contains('B') ? 'B' : 0);
-  const json* farm_case = pick != 0 ? &cases[pick] : (cases.empty() ? nullptr : &cases.begin()->second);
+  const json* farm_case =
+      pick != 0 ? &cases[pick] : (cases.empty() ? nullptr : &cases.begin()->second);
   std::string farm_html;
   if (farm_case) {
     const auto farm = farm_of_solution(*farm_case);
@@ -195,15 +319,15 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
     save(farm_figure(farm), "fig1_farm_computed_unit",
          fmt::format("Paper Fig. 1 with the computed unit of {}: d = 2R = {:.1f} m, θe = {:.1f}°, "
                      "{} units in a park of D = {:.0f} m.",
-                     farm_case->value("name", "?"), lp.unit_diameter, lp.elevation * 180 / std::numbers::pi,
-                     lp.unit_count, lp.park_diameter));
+                     farm_case->value("name", "?"), lp.unit_diameter,
+                     lp.elevation * 180 / std::numbers::pi, lp.unit_count, lp.park_diameter));
     farm_html = fmt::format(
         "<p>Farm of {}: PD of the unit {} MW/km², {} units on {:.3f} km² give {:.2f} MW "
         "(ρ_circle P̄/(π R²) per unit).</p>\n",
         html_escape(farm_case->value("name", "?")),
-        num((*farm_case)["summary"]["power_density_W_per_m2"], "{:.2f}"), lp.unit_count,
+        num(member((*farm_case)["summary"], "power_density_W_per_m2"), "{:.2f}"), lp.unit_count,
         farm.park_area / 1e6,
-        (*farm_case)["summary"].value("power_density_W_per_m2", 0.0) * farm.park_area / 1e6);
+        number((*farm_case)["summary"], "power_density_W_per_m2") * farm.park_area / 1e6);
   }
 
   std::string html =
@@ -212,13 +336,19 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
       "table{border-collapse:collapse;margin:1em 0;}td,th{border:1px solid #bbb;padding:3px 8px;"
       "text-align:right;}th{background:#eee;}figure{margin:2em 0;}svg{max-width:100%;height:auto;}"
       "i{color:#777;}</style></head><body>\n"
-      "<h1>awefarm report</h1>\n<p>Results in <code>" + html_escape(fs::absolute(dir).string()) +
+      "<h1>awefarm report</h1>\n<p>Results in <code>" +
+      html_escape(fs::absolute(dir).string()) +
       "</code>: vertical airborne-wind-energy farms after De Schutter, Harzer, Diehl. Paper values "
-      "in italics.</p>\n" + body + farm_html;
+      "in italics.</p>\n" +
+      body + farm_html;
   if (!sweep_html.empty()) html += "<h2>Pareto sweeps (paper Sec. V-B)</h2>\n" + sweep_html;
-  for (const auto& [caption, svg] : figures)
-    html += "<figure>" + inline_svg(svg) + "<figcaption>" + html_escape(caption) +
-            "</figcaption></figure>\n";
+  // Every figure's ids get their own prefix: cairo numbers its glyphs and clip paths from 1 in
+  // every file, and inlined SVGs share the page's id space (a later figure would otherwise
+  // draw its text with the first figure's glyphs).
+  for (std::size_t k = 0; k < figures.size(); ++k)
+    html += fmt::format("<figure id=\"figure{}\">", k + 1) +
+            inline_svg(figures[k].second, fmt::format("f{}-", k + 1)) + "<figcaption>" +
+            html_escape(figures[k].first) + "</figcaption></figure>\n";
   html += "</body></html>\n";
   write_text(out.stage("report.html"), html);
   out.add(fig_dir);

@@ -9,6 +9,7 @@
 
 #include "awefarm/io/figure.hpp"
 #include "awefarm/study/orbit.hpp"
+#include "awefarm/study/verification.hpp"
 
 namespace awefarm::io {
 
@@ -16,8 +17,13 @@ namespace awefarm::io {
 /// per homotopy stage, build/solve times, the independent constraint checks and the full grid
 /// (time, phase, every x/z/u component and output by name with its unit, θ by name). For a
 /// failed solve `succeeded` is false and `note` says that the values are the last iterate of
-/// the failed stage, not an optimum.
-nlohmann::json to_json(const study::OrbitSolution& solution, const study::OrbitProblem& problem);
+/// the failed stage, not an optimum. `verification` (study/verification.hpp) goes into
+/// checks.verification, with checks.verified (true, false, or null if it did not run) beside it.
+nlohmann::json to_json(const study::OrbitSolution& solution, const study::OrbitProblem& problem,
+                       const study::OrbitVerification* verification = nullptr);
+/// checks.verification of solution.json: every number of the IDAS re-simulation, the tolerances
+/// and the verdict.
+nlohmann::json verification_to_json(const study::OrbitVerification& v);
 
 /// The final NLP point of a solution (schema "awefarm.nlp_point/1"): variables in SI units, their
 /// scales and the multipliers, to start another solve from (`awefarm solve --start`, Pareto).
@@ -30,8 +36,10 @@ study::NlpPoint load_nlp_point(const std::filesystem::path& path);
 std::string trajectory_csv(const study::OrbitSolution& solution);
 
 /// Console summary: status, average power, period, tether-length range, max tether force,
-/// iterations and wall time per stage, build time.
-std::string orbit_summary(const study::OrbitSolution& solution, const study::OrbitProblem& problem);
+/// iterations and wall time per stage, build time; with `verification`, one line with its verdict
+/// ("IDAS verification PASSED/FAILED ...").
+std::string orbit_summary(const study::OrbitSolution& solution, const study::OrbitProblem& problem,
+                          const study::OrbitVerification* verification = nullptr);
 
 /// Side view x–z and front view y–z of every node's path (reel-out and reel-in in different
 /// colours) with the tether at t = 0; with the flight cylinder, also the ellipse-frame view ŷ–ẑ

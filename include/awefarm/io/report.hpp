@@ -26,4 +26,9 @@ struct ReportResult {
 /// @throws InputError("--farm-case", …) if that case is not among the converged cases found.
 ReportResult write_report(const std::filesystem::path& dir, char farm_case = 0);
 
+/// `svg` with `prefix` put before every internal id and every reference to one (id="X",
+/// href="#X" and xlink:href="#X", url(#X)), so that several SVGs can be inlined into one HTML
+/// page without their ids clashing.
+std::string prefix_svg_ids(const std::string& svg, const std::string& prefix);
+
 }  // namespace awefarm::io
