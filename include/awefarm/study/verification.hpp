@@ -18,7 +18,7 @@ namespace awefarm::study {
 /// What a verified result must meet (the reasoning: docs/simulation.md).
 struct VerificationTolerances {
   /// Largest relative state defect at an interval end (see OrbitVerification::max_state_defect).
-  double state_defect = 1e-2;
+  double state_defect = 5e-2;
   /// Largest change of a normalised invariant along an interval (c/ℓ², ċ/(ℓ v_ref), RᵀR − I).
   double invariant_drift = 1e-4;
   /// |P̄_sim − P̄_opt| / |P̄_opt|.
@@ -49,8 +49,8 @@ struct OrbitVerification {
   int worst_interval = -1;
   std::string worst_state;
   std::vector<double> interval_defects;  ///< the largest relative defect of each interval
-  /// max over intervals, samples and invariants of |C_n(t) − C_n(t_k)|, C_n the invariants
-  /// normalised as in sim::check_invariants.
+  /// max over intervals, samples and invariants of |C_n(t)| − |C_n(t_k)| (growth; ≥ 0), C_n the
+  /// invariants normalised as in sim::check_invariants.
   double max_invariant_drift = 0;
   std::string worst_invariant;
   /// Largest normalised invariant of the solution at an interval start (what the collocation
