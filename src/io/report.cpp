@@ -215,13 +215,25 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
     body +=
         "<table><tr><th>case</th><th>system</th><th>b [m]</th><th>status</th><th>a</th>"
         "<th>R [m]</th><th>PD [MW/km²]</th><th>P̄ [kW]</th><th>θe [°]</th><th>T [s]</th>"
-        "<th>iterations</th><th>time [s]</th></tr>\n";
+        "<th>iterations</th><th>time [s]</th><th>IDAS verification</th></tr>\n";
     for (const auto& row : table["rows"]) {
       const json o = member(row, "ours"), pp = member(row, "paper");
+      // The a-posteriori simulation check of the case's solution.json (docs/simulation.md).
+      std::string verified = "–";
+      if (const auto it = cases.find(text(member(row, "case"))[0]); it != cases.end()) {
+        const json v = member(member(it->second, "checks"), "verification");
+        if (v.is_object() && member(v, "ran") == json(true))
+          verified = member(v, "passed") == json(true)
+                         ? fmt::format("passed (state defect {})",
+                                       num(member(v, "max_state_defect"), "{:.1e}"))
+                         : "<b>FAILED</b>: " + html_escape(text(member(v, "note")));
+        else
+          verified = "not run";
+      }
       body += fmt::format(
           "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}<br><i>{}</i></td>"
           "<td>{}<br><i>{}</i></td><td>{}<br><i>{}</i></td><td>{}<br><i>{}</i></td><td>{}</td>"
-          "<td>{}</td><td>{}</td><td>{}</td></tr>\n",
+          "<td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
           text(member(row, "case")), html_escape(text(member(row, "system"))),
           num(member(row, "span_m"), "{:.1f}"),
           member(row, "succeeded") == json(true)
@@ -234,7 +246,7 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
           num(member(o, "P_kW"), "{:.2f}"), num(member(pp, "P_kW"), "{:.1f}"),
           num(member(o, "theta_e_deg"), "{:.1f}"), num(member(o, "period_s"), "{:.2f}"),
           member(row, "iterations").is_null() ? "–" : html_escape(member(row, "iterations").dump()),
-          num(member(row, "solve_time_s"), "{:.0f}"));
+          num(member(row, "solve_time_s"), "{:.0f}"), verified);
     }
     body += "</table>\n";
   }
