@@ -9,7 +9,7 @@ packages=(
   coinor-libipopt-dev libopenblas-dev libsundials-dev
   libplplot-dev plplot-driver-cairo
   libgtest-dev
-  chromium  # headless rendering test of the HTML report (tests/io/report_render_test.cpp)
+  libpng-dev chromium  # headless rendering test of the HTML report (tests/io/report_render_test.cpp)
 )
 missing=()
 for p in "${packages[@]}"; do
