@@ -111,7 +111,7 @@ int solve_and_write(const study::OrbitProblem& problem, const std::string& out_d
     io::write_text(out.stage("nlp_point.json"), io::nlp_point_to_json(sol.final_point, problem).dump() + "\n");
     if (!g.quiet) fmt::print(stderr, "[solve] drawing the figures\n");
     for (const auto& f : io::orbit_figure(sol, problem).save(out.staging() / "orbit")) out.add(f);
-    for (const auto& f : io::timeseries_figure(sol).save(out.staging() / "timeseries")) out.add(f);
+    for (const auto& f : io::timeseries_figure(sol, problem.ocp.degree).save(out.staging() / "timeseries")) out.add(f);
   }
   const auto files = out.commit();
   fmt::print("{}\n{}", title, io::orbit_summary(sol, problem, &verification));

@@ -2,7 +2,10 @@
 
 #include <plplot/plstream.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <mutex>
 #include <numbers>
 
@@ -24,17 +27,24 @@ Panel::Prim make_prim(Panel::Prim::Kind kind, std::vector<double> x, std::vector
 
 void Panel::set_limits(double xmin, double xmax, double ymin, double ymax, bool equal_aspect) {
   AWEFARM_DEMAND(xmax > xmin && ymax > ymin);
-  xmin_ = xmin; xmax_ = xmax; ymin_ = ymin; ymax_ = ymax;
+  xmin_ = xmin;
+  xmax_ = xmax;
+  ymin_ = ymin;
+  ymax_ = ymax;
   equal_aspect_ = equal_aspect;
 }
 void Panel::set_labels(std::string x, std::string y, std::string title) {
-  xlabel_ = std::move(x); ylabel_ = std::move(y); title_ = std::move(title);
+  xlabel_ = std::move(x);
+  ylabel_ = std::move(y);
+  title_ = std::move(title);
 }
 void Panel::line(std::vector<double> x, std::vector<double> y, Color c, double width,
                  LineStyle style, std::string legend) {
   AWEFARM_DEMAND(x.size() == y.size());
   Prim p = make_prim(Prim::kLine, std::move(x), std::move(y), c);
-  p.width = width; p.style = style; p.legend = std::move(legend);
+  p.width = width;
+  p.style = style;
+  p.legend = std::move(legend);
   prims_.push_back(std::move(p));
 }
 void Panel::polygon(std::vector<double> x, std::vector<double> y, Color fill) {
@@ -44,7 +54,11 @@ void Panel::polygon(std::vector<double> x, std::vector<double> y, Color fill) {
 void Panel::ellipse(double x, double y, double a, double b, double rotation_deg, Color c,
                     bool filled, double width) {
   Prim p = make_prim(Prim::kEllipse, {x}, {y}, c);
-  p.a = a; p.b = b; p.rotation = rotation_deg; p.filled = filled; p.width = width;
+  p.a = a;
+  p.b = b;
+  p.rotation = rotation_deg;
+  p.filled = filled;
+  p.width = width;
   prims_.push_back(std::move(p));
 }
 void Panel::markers(std::vector<double> x, std::vector<double> y, Color c, std::string legend) {
@@ -60,15 +74,19 @@ void Panel::arrow(double x0, double y0, double x1, double y1, Color c, double wi
 }
 void Panel::text(double x, double y, std::string s, Color c, double just) {
   Prim p = make_prim(Prim::kText, {x}, {y}, c);
-  p.text = std::move(s); p.just = just;
+  p.text = std::move(s);
+  p.just = just;
   prims_.push_back(std::move(p));
 }
 
 std::string extension(ImageFormat f) {
   switch (f) {
-    case ImageFormat::kSvg: return "svg";
-    case ImageFormat::kPng: return "png";
-    case ImageFormat::kPdf: return "pdf";
+    case ImageFormat::kSvg:
+      return "svg";
+    case ImageFormat::kPng:
+      return "png";
+    case ImageFormat::kPdf:
+      return "pdf";
   }
   throw InternalError("unknown ImageFormat");
 }
@@ -89,9 +107,12 @@ std::mutex plplot_mutex;  // PLplot keeps process-global state
 
 const char* device(ImageFormat f) {
   switch (f) {
-    case ImageFormat::kSvg: return "svgcairo";
-    case ImageFormat::kPng: return "pngcairo";
-    case ImageFormat::kPdf: return "pdfcairo";
+    case ImageFormat::kSvg:
+      return "svgcairo";
+    case ImageFormat::kPng:
+      return "pngcairo";
+    case ImageFormat::kPdf:
+      return "pdfcairo";
   }
   return "";
 }
@@ -102,13 +123,111 @@ void use_color(plstream& pls, Color c) {
   pls.col0(15);
 }
 
-void draw_panel(plstream& pls, const Panel& p) {
+/// Text width per character as a fraction of the character height (PLplot's cairo sans font,
+/// digits and lower case; a generous average so that estimates err towards more room).
+constexpr double kCharAspect = 0.62;
+constexpr double kLegendTextScale = 1.0, kLegendSpacing = 1.7, kLegendPlotWidth = 0.05;
+
+std::size_t max_label_chars(double lo, double hi, double step) {
+  std::size_t n = 1;
+  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%g", std::abs(v) < 1e-12 * step ? 0.0 : v);
+    n = std::max(n, std::strlen(buf));
+  }
+  return n;
+}
+
+}  // namespace
+
+double nice_tick_step(double range, int max_labels) {
+  AWEFARM_DEMAND(range > 0);
+  max_labels = std::max(max_labels, 2);
+  const double raw = range / (max_labels - 1);
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * p >= raw * (1 - 1e-12)) return m * p;
+  return 10 * p;
+}
+
+PanelLayout compute_layout(const Panel& p, const LayoutMetrics& m) {
+  PanelLayout L;
+  // PLplot's standard viewport (plvsta) in subpage-normalised coordinates, less a band at the
+  // top for the legend: the legend sits above the data box, never on it or on the tick labels.
+  double x0 = m.vsta[0], x1 = m.vsta[1], y0 = m.vsta[2], y1 = m.vsta[3];
+  const double ch = m.char_mm;
+  int n = 0;
+  std::size_t chars = 0;
+  for (const auto& q : p.prims())
+    if (!q.legend.empty()) {
+      ++n;
+      chars = std::max(chars, q.legend.size());
+    }
+  L.legend_entries = n;
+  if (n > 0) {
+    const double w_mm = (x1 - x0) * m.width_mm;
+    const double entry_mm =
+        kLegendPlotWidth * w_mm +
+        (1.5 + kCharAspect * kLegendTextScale * static_cast<double>(chars)) * ch;
+    L.legend_columns = std::clamp(static_cast<int>(w_mm / entry_mm), 1, n);
+    L.legend_rows = (n + L.legend_columns - 1) / L.legend_columns;
+    const double band_mm = (L.legend_rows * kLegendSpacing * kLegendTextScale + 1.0) * ch;
+    y1 -= band_mm / m.height_mm;
+  }
+  if (p.equal_aspect_) {
+    // Equal data units on both axes: the largest such box inside, centred.
+    const double want = (p.ymax_ - p.ymin_) / (p.xmax_ - p.xmin_);  // height/width [mm/mm]
+    const double w = (x1 - x0) * m.width_mm, h = (y1 - y0) * m.height_mm;
+    if (h / w > want) {
+      const double hh = w * want / m.height_mm, c = y0;  // keep the box at the bottom: the
+      y1 = c + hh;                                       // band above stays next to it
+    } else {
+      const double ww = h / want / m.width_mm, c = 0.5 * (x0 + x1);
+      x0 = c - 0.5 * ww;
+      x1 = c + 0.5 * ww;
+    }
+  }
+  L.data = {x0, x1, y0, y1};
+  // Tick steps with room for every label: x labels side by side, y labels one above the other.
+  const double w_mm = (x1 - x0) * m.width_mm, h_mm = (y1 - y0) * m.height_mm;
+  double xstep = nice_tick_step(p.xmax_ - p.xmin_, 12);
+  for (int k = 0; k < 30; ++k) {
+    const double label_mm =
+        (kCharAspect * static_cast<double>(max_label_chars(p.xmin_, p.xmax_, xstep)) + 1.0) * ch;
+    const double labels = std::floor((p.xmax_ - p.xmin_) / xstep) + 1;
+    if (labels * label_mm <= w_mm) break;
+    xstep = nice_tick_step(p.xmax_ - p.xmin_, std::max(2, static_cast<int>(labels) - 1));
+  }
+  L.x_tick = xstep;
+  L.y_tick =
+      nice_tick_step(p.ymax_ - p.ymin_, std::clamp(static_cast<int>(h_mm / (2.2 * ch)), 2, 10));
+  return L;
+}
+
+namespace {
+
+PanelLayout draw_panel(plstream& pls, const Panel& p, int index, int rows, int cols) {
   pls.adv(0);
   pls.vsta();
-  if (p.equal_aspect_) {
-    pls.wind(p.xmin_, p.xmax_, p.ymin_, p.ymax_);
-    pls.vasp((p.ymax_ - p.ymin_) / (p.xmax_ - p.xmin_));
+  // Metrics of this subpage: PLplot's standard viewport, the subpage size and the character
+  // height in mm.
+  LayoutMetrics m;
+  {
+    PLFLT a, b, c, d;
+    pls.gvpd(a, b, c, d);  // normalised device (page) coordinates
+    const int r = index / cols, col = index % cols;
+    const double sx = 1.0 / cols, sy = 1.0 / rows, ox = col * sx, oy = 1.0 - (r + 1) * sy;
+    m.vsta = {(a - ox) / sx, (b - ox) / sx, (c - oy) / sy, (d - oy) / sy};
+    PLFLT mx0, mx1, my0, my1;
+    pls.gspa(mx0, mx1, my0, my1);
+    m.width_mm = mx1 - mx0;
+    m.height_mm = my1 - my0;
+    PLFLT def, ht;
+    pls.gchr(def, ht);
+    m.char_mm = ht;
   }
+  PanelLayout lay = compute_layout(p, m);
+  pls.vpor(lay.data[0], lay.data[1], lay.data[2], lay.data[3]);
   pls.wind(p.xmin_, p.xmax_, p.ymin_, p.ymax_);
   std::vector<std::pair<const Panel::Prim*, int>> legend;
   for (const auto& q : p.prims()) {
@@ -117,12 +236,18 @@ void draw_panel(plstream& pls, const Panel& p) {
     pls.lsty(q.style == LineStyle::kSolid ? 1 : q.style == LineStyle::kDashed ? 3 : 2);
     const int n = static_cast<int>(q.x.size());
     switch (q.kind) {
-      case Panel::Prim::kLine: pls.line(n, q.x.data(), q.y.data()); break;
-      case Panel::Prim::kPolygon: pls.fill(n, q.x.data(), q.y.data()); break;
+      case Panel::Prim::kLine:
+        pls.line(n, q.x.data(), q.y.data());
+        break;
+      case Panel::Prim::kPolygon:
+        pls.fill(n, q.x.data(), q.y.data());
+        break;
       case Panel::Prim::kEllipse:
         pls.arc(q.x[0], q.y[0], q.a, q.b, 0, 360, q.rotation, q.filled);
         break;
-      case Panel::Prim::kMarkers: pls.poin(n, q.x.data(), q.y.data(), 17); break;
+      case Panel::Prim::kMarkers:
+        pls.poin(n, q.x.data(), q.y.data(), 17);
+        break;
       case Panel::Prim::kArrow: {
         pls.line(2, q.x.data(), q.y.data());
         // Arrow head: two short strokes at ±25° from the shaft, 4 % of the panel width long.
@@ -136,15 +261,18 @@ void draw_panel(plstream& pls, const Panel& p) {
         }
         break;
       }
-      case Panel::Prim::kText: pls.ptex(q.x[0], q.y[0], 1, 0, q.just, q.text.c_str()); break;
+      case Panel::Prim::kText:
+        pls.ptex(q.x[0], q.y[0], 1, 0, q.just, q.text.c_str());
+        break;
     }
     pls.lsty(1);
     if (!q.legend.empty()) legend.emplace_back(&q, q.kind == Panel::Prim::kMarkers ? 1 : 0);
   }
   use_color(pls, colors::kBlack);
   pls.width(1);
-  pls.box("bcnst", 0, 0, "bcnstv", 0, 0);
-  pls.lab(p.xlabel_.c_str(), p.ylabel_.c_str(), p.title_.c_str());
+  pls.box("bcnst", lay.x_tick, 0, "bcnstv", lay.y_tick, 0);
+  pls.lab(p.xlabel_.c_str(), p.ylabel_.c_str(), "");
+  double title_disp = 1.6;  // [character heights above the data box]
   if (!legend.empty()) {
     const int n = static_cast<int>(legend.size());
     pls.scol0a(14, 0, 0, 0, 1.0);  // slot 14: black text and bounding box
@@ -163,14 +291,25 @@ void draw_panel(plstream& pls, const Panel& p) {
       line_styles[i] = q->style == LineStyle::kSolid ? 1 : q->style == LineStyle::kDashed ? 3 : 2;
       texts[i] = q->legend.c_str();
     }
-    PLFLT lw, lh;
-    pls.legend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-               PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE, 0.02, 0.02, 0.08, 0, 14,
-               1, 0, 0, n, opts.data(), 1.0, 0.7, 1.8, 0.0, text_colors.data(), texts.data(),
-               box_colors.data(), box_patterns.data(), box_scales.data(), box_line_widths.data(),
-               line_colors.data(), line_styles.data(), line_widths.data(), marker_colors.data(),
-               marker_scales.data(), nsymbols.data(), symbols.data());
+    // Above the data box, outside it (centred), in the rows and columns the layout reserved.
+    const double y_off = 0.25 * m.char_mm / ((lay.data[3] - lay.data[2]) * m.height_mm);
+    PLFLT lw = 0, lh = 0;
+    pls.legend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX | PL_LEGEND_ROW_MAJOR,
+               PL_POSITION_TOP | PL_POSITION_OUTSIDE, 0.0, y_off, kLegendPlotWidth, 0, 14, 1,
+               lay.legend_rows, lay.legend_columns, n, opts.data(), 1.0, kLegendTextScale,
+               kLegendSpacing, 0.0, text_colors.data(), texts.data(), box_colors.data(),
+               box_patterns.data(), box_scales.data(), box_line_widths.data(), line_colors.data(),
+               line_styles.data(), line_widths.data(), marker_colors.data(), marker_scales.data(),
+               nsymbols.data(), symbols.data());
+    // The legend's box as PLplot drew it (its size in normalised viewport units), in
+    // subpage-normalised coordinates like the data box.
+    const double vw = lay.data[1] - lay.data[0], vh = lay.data[3] - lay.data[2];
+    lay.legend = {lay.data[0] + (0.5 - 0.5 * lw) * vw, lay.data[0] + (0.5 + 0.5 * lw) * vw,
+                  lay.data[3] + y_off * vh, lay.data[3] + (y_off + lh) * vh};
+    title_disp += (y_off + lh) * vh * m.height_mm / m.char_mm;
   }
+  if (!p.title_.empty()) pls.mtex("t", title_disp, 0.5, 0.5, p.title_.c_str());
+  return lay;
 }
 
 }  // namespace
@@ -189,9 +328,11 @@ std::vector<std::filesystem::path> Figure::save(const std::filesystem::path& ste
       pls.spage(0, 0, width_, height_, 0, 0);
       pls.scolbg(255, 255, 255);
       pls.ssub(cols_, rows_);
-      pls.schr(0, 0.9);
+      pls.schr(0, kCharScale);
       pls.init();
-      for (const auto& p : panels_) draw_panel(pls, p);
+      layouts_.clear();
+      for (std::size_t i = 0; i < panels_.size(); ++i)
+        layouts_.push_back(draw_panel(pls, panels_[i], static_cast<int>(i), rows_, cols_));
     }  // the stream's destructor finishes and closes the file
     if (!std::filesystem::exists(path) || std::filesystem::file_size(path) == 0)
       throw std::runtime_error("figure " + path.string() + " was not written by PLplot");

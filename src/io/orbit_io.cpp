@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <fstream>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -18,8 +18,8 @@ namespace awefarm::io {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180;
-using nlohmann::json;
 using detail::phase_paths;
+using nlohmann::json;
 
 /// A finite number, or null (JSON has no inf/nan).
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
@@ -170,7 +170,8 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
     sum["power_density_W_per_m2"] = cylinder ? num(s.power_density) : json(nullptr);
     sum["radius_m"] = cylinder ? num(s.radius) : json(nullptr);
     sum["elevation_deg"] = cylinder ? num(s.elevation / kDeg) : json(nullptr);
-    sum["phi0_deg"] = dual && problem.system.options.no_overlap ? num(s.phi0 / kDeg) : json(nullptr);
+    sum["phi0_deg"] =
+        dual && problem.system.options.no_overlap ? num(s.phi0 / kDeg) : json(nullptr);
     sum["l_s_m"] = dual ? num(s.l_s) : json(nullptr);
     sum["diam_s_m"] = dual ? num(s.diam_s) : json(nullptr);
     doc["summary"] = sum;
@@ -196,17 +197,18 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
   doc["build_time_s"] = s.build_time;
   doc["solve_time_s"] = s.solve_time;
   if (has_grid) {
-    doc["checks"] = {{"max_dae_residual", num(s.max_dae_residual)},
-                     {"max_path_violation", num(s.max_path_violation)},
-                     {"worst_path_constraint", s.worst_path_constraint},
-                     {"max_bound_violation", num(s.max_bound_violation)},
-                     {"max_ellipse_ratio", num(s.max_ellipse_ratio)},
-                     {"swept_area_m2", num(s.swept_area)},
-                     {"average_power_from_grid_W", num(s.check_average_power)},
-                     {"power_density_from_grid_W_per_m2", num(s.check_power_density)},
-                     {"induction_relation_residual", num(s.induction_residual)},
-                     {"swept_area_overlap_fraction", num(s.swept_overlap_fraction)},
-                     {"evaluated_at", "every collocation point, from the solution (not the solver)"}};
+    doc["checks"] = {
+        {"max_dae_residual", num(s.max_dae_residual)},
+        {"max_path_violation", num(s.max_path_violation)},
+        {"worst_path_constraint", s.worst_path_constraint},
+        {"max_bound_violation", num(s.max_bound_violation)},
+        {"max_ellipse_ratio", num(s.max_ellipse_ratio)},
+        {"swept_area_m2", num(s.swept_area)},
+        {"average_power_from_grid_W", num(s.check_average_power)},
+        {"power_density_from_grid_W_per_m2", num(s.check_power_density)},
+        {"induction_relation_residual", num(s.induction_residual)},
+        {"swept_area_overlap_fraction", num(s.swept_overlap_fraction)},
+        {"evaluated_at", "every collocation point, from the solution (not the solver)"}};
     if (verification) {
       doc["checks"]["verification"] = verification_to_json(*verification);
       doc["checks"]["verified"] = verification->ran ? json(verification->passed) : json(nullptr);
@@ -216,17 +218,17 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
     json theta = json::object();
     for (std::size_t i = 0; i < s.theta_names.size(); ++i)
       theta[s.theta_names[i]] = {{"unit", s.theta_units[i]}, {"value", num(s.theta[i])}};
-    doc["grid"] = {
-        {"points", s.time.size()},
-        {"description", "collocation points (k, j = 1..d) in time order; the last one is the "
-                        "periodic node x(T) = x(0)"},
-        {"time", {{"unit", "s"}, {"values", s.time}}},
-        {"phase", {{"unit", "0 reel-out, 1 reel-in"}, {"values", s.phase}}},
-        {"x", named_columns(s.x_names, s.x_units, s.x)},
-        {"z", named_columns(s.z_names, s.z_units, s.z)},
-        {"u", named_columns(s.u_names, s.u_units, s.u)},
-        {"outputs", named_columns(s.output_names, out_units, s.outputs)},
-        {"theta", theta}};
+    doc["grid"] = {{"points", s.time.size()},
+                   {"description",
+                    "collocation points (k, j = 1..d) in time order; the last one is the "
+                    "periodic node x(T) = x(0)"},
+                   {"time", {{"unit", "s"}, {"values", s.time}}},
+                   {"phase", {{"unit", "0 reel-out, 1 reel-in"}, {"values", s.phase}}},
+                   {"x", named_columns(s.x_names, s.x_units, s.x)},
+                   {"z", named_columns(s.z_names, s.z_units, s.z)},
+                   {"u", named_columns(s.u_names, s.u_units, s.u)},
+                   {"outputs", named_columns(s.output_names, out_units, s.outputs)},
+                   {"theta", theta}};
   } else {
     doc["checks"] = nullptr;
     doc["grid"] = nullptr;
@@ -237,7 +239,8 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
 std::string trajectory_csv(const study::OrbitSolution& s) {
   std::string out = "time [s],phase [-]";
   auto header = [&](const std::vector<std::string>& names, const std::vector<std::string>& units) {
-    for (std::size_t i = 0; i < names.size(); ++i) out += fmt::format(",{} [{}]", names[i], units[i]);
+    for (std::size_t i = 0; i < names.size(); ++i)
+      out += fmt::format(",{} [{}]", names[i], units[i]);
   };
   header(s.x_names, s.x_units);
   header(s.z_names, s.z_units);
@@ -259,17 +262,17 @@ std::string orbit_summary(const study::OrbitSolution& s, const study::OrbitProbl
                           const study::OrbitVerification* verification) {
   std::string o;
   const auto* f = failed_stage(s);
-  o += fmt::format("Periodic orbit '{}' ({}, {} intervals, Radau degree {}, objective {})\n", s.name,
-                   p.architecture == "dual" ? "M-AWES" : "S-AWES", p.ocp.n_intervals,
+  o += fmt::format("Periodic orbit '{}' ({}, {} intervals, Radau degree {}, objective {})\n",
+                   s.name, p.architecture == "dual" ? "M-AWES" : "S-AWES", p.ocp.n_intervals,
                    p.ocp.degree, ocp::to_string(p.ocp.objective));
   if (s.succeeded)
     o += "  status                   converged (every homotopy stage succeeded)\n";
   else
-    o += fmt::format("  status                   FAILED{}\n",
-                     f ? fmt::format(" in stage '{}': {} (worst constraint {}, violation {:.3g})",
-                                     f->name, f->status_name, f->worst_constraint,
-                                     f->worst_violation)
-                       : "");
+    o += fmt::format(
+        "  status                   FAILED{}\n",
+        f ? fmt::format(" in stage '{}': {} (worst constraint {}, violation {:.3g})", f->name,
+                        f->status_name, f->worst_constraint, f->worst_violation)
+          : "");
   if (!s.time.empty()) {
     const char* tag = s.succeeded ? "" : "  [last iterate]";
     o += fmt::format("  average power            {:.3f} kW{}\n", s.average_power / 1e3, tag);
@@ -279,30 +282,34 @@ std::string orbit_summary(const study::OrbitSolution& s, const study::OrbitProbl
     o += fmt::format("  max tether force         {:.2f} kN\n", s.max_tension / 1e3);
     o += fmt::format("  max airspeed             {:.1f} m/s\n", s.max_airspeed);
     if (p.system.options.flight_cylinder)
-      o += fmt::format("  flight cylinder          R = {:.1f} m, theta_e = {:.1f} deg, PD = {:.3f} "
-                       "W/m^2, a = {:.3f}\n",
-                       s.radius, s.elevation / kDeg, s.power_density, s.induction);
-    o += fmt::format("  checks                   max DAE residual {:.2e}, max path violation {:.2e}"
-                     "{}, max bound violation {:.2e}\n",
-                     s.max_dae_residual, s.max_path_violation,
-                     s.worst_path_constraint.empty() ? "" : " (" + s.worst_path_constraint + ")",
-                     s.max_bound_violation);
-    o += fmt::format("  re-evaluated from grid   P = {:.3f} kW ({:+.1e} relative){}\n",
-                     s.check_average_power / 1e3,
-                     s.average_power != 0 ? (s.check_average_power - s.average_power) / s.average_power : 0.0,
-                     p.system.options.averaged_induction
-                         ? fmt::format(", induction relation residual {:.1e}", s.induction_residual)
-                         : std::string());
+      o += fmt::format(
+          "  flight cylinder          R = {:.1f} m, theta_e = {:.1f} deg, PD = {:.3f} "
+          "W/m^2, a = {:.3f}\n",
+          s.radius, s.elevation / kDeg, s.power_density, s.induction);
+    o += fmt::format(
+        "  checks                   max DAE residual {:.2e}, max path violation {:.2e}"
+        "{}, max bound violation {:.2e}\n",
+        s.max_dae_residual, s.max_path_violation,
+        s.worst_path_constraint.empty() ? "" : " (" + s.worst_path_constraint + ")",
+        s.max_bound_violation);
+    o += fmt::format(
+        "  re-evaluated from grid   P = {:.3f} kW ({:+.1e} relative){}\n",
+        s.check_average_power / 1e3,
+        s.average_power != 0 ? (s.check_average_power - s.average_power) / s.average_power : 0.0,
+        p.system.options.averaged_induction
+            ? fmt::format(", induction relation residual {:.1e}", s.induction_residual)
+            : std::string());
     if (p.system.options.averaged_induction)
-      o += fmt::format("  swept area (reel-out)    {:.0f} m^2, {:.1f} % of it swept twice (the "
-                       "induction model assumes 0)\n",
-                       s.swept_area, 100 * s.swept_overlap_fraction);
+      o += fmt::format(
+          "  swept area (reel-out)    {:.0f} m^2, {:.1f} % of it swept twice (the "
+          "induction model assumes 0)\n",
+          s.swept_area, 100 * s.swept_overlap_fraction);
     if (verification)
       o += fmt::format("  IDAS verification        {}\n", study::verification_brief(*verification));
   }
   for (const auto& st : s.homotopy.stages)
-    o += fmt::format("  stage {:<18} {:<30} {:>5} iterations {:>8.2f} s\n", st.name,
-                     st.status_name, st.iterations, st.wall_time);
+    o += fmt::format("  stage {:<18} {:<30} {:>5} iterations {:>8.2f} s\n", st.name, st.status_name,
+                     st.iterations, st.wall_time);
   o += fmt::format("  build time               {:.2f} s; solve time {:.2f} s\n", s.build_time,
                    s.solve_time);
   return o;
@@ -360,7 +367,7 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
     for (const auto& l : labels) phase_paths(side, s.phase, q[l][0], q[l][2], false);
     tether(side, 0, 2, false);
   }
-  // Front view y–z (looking upwind), zoomed to the orbit, room above it for the legend.
+  // Front view y–z (looking upwind), zoomed to the orbit (the legend is drawn above the axes).
   {
     auto& front = fig.panel(0, 1);
     std::vector<double> ny, nz;  // the flying nodes only (not the ground station)
@@ -373,7 +380,7 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
     const double span = std::max(fy1 - fy0, fz1 - fz0), pad = 0.08 * span + 1.0;
     const double y0 = fy0, y1 = fy1, z0 = fz0, z1 = fz1;
     // Not narrower than 0.8 × its height (legible ticks).
-    const double zlo = z0 - pad, zhi = z1 + pad + 0.9 * span, yc = 0.5 * (y0 + y1);
+    const double zlo = z0 - pad, zhi = z1 + pad, yc = 0.5 * (y0 + y1);
     const double yhalf = std::max(0.5 * (y1 - y0) + pad, 0.5 * (zhi - zlo));
     front.set_limits(yc - yhalf, yc + yhalf, zlo, zhi, true);
     front.set_labels("y [m]", "z (altitude) [m]", "front view (orbit)");
@@ -400,16 +407,17 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
       rz = (R - b) * std::sin(te);
     }
     const double lim = 1.25 * std::max({R, std::abs(ry), std::abs(rz)});
-    ell.set_limits(-lim, lim, -lim, 1.8 * lim, true);  // room above for the legend
-    ell.set_labels("y^ [m]", "z^ [m]", "ellipse frame");
+    ell.set_limits(-lim, lim, -lim, lim, true);
+    ell.set_labels("y^ [m]", "z^ [m]",
+                   fmt::format("ellipse frame, theta_e = {:.1f} deg", te / kDeg));
     ell.ellipse(0, 0, R, R * std::sin(te), 0, colors::kGrey, false, 1.0);
     // Zero-length lines carry the legend entries of the two ellipses.
     ell.line({0, 0}, {0, 0}, colors::kGrey, 1.0, LineStyle::kSolid,
-             fmt::format("R = {:.1f} m, theta_e = {:.1f} deg", R, te / kDeg));
+             fmt::format("cylinder R = {:.1f} m", R));
     if (ry > 0 && rz > 0) {
       ell.ellipse(0, 0, ry, rz, 0, colors::kRed, false, 1.8);
       ell.line({0, 0}, {0, 0}, colors::kRed, 1.8, LineStyle::kSolid,
-               fmt::format("boundary, {} margin", to_string(p.system.options.ellipse_margin)));
+               fmt::format("boundary ({} margin)", to_string(p.system.options.ellipse_margin)));
     }
     bool legend = false;
     for (const auto& l : labels) {
@@ -422,9 +430,9 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
   return fig;
 }
 
-Figure timeseries_figure(const study::OrbitSolution& s) {
+Figure timeseries_figure(const study::OrbitSolution& s, int degree) {
   AWEFARM_DEMAND(!s.time.empty());
-  Figure fig(1100, 900, 4, 1);
+  Figure fig(1100, 1000, 4, 1);
   // The grid starts at the first collocation point: prepend t = 0 from the periodic node.
   std::vector<double> t{0.0};
   t.insert(t.end(), s.time.begin(), s.time.end());
@@ -434,10 +442,15 @@ Figure timeseries_figure(const study::OrbitSolution& s) {
   };
   const double T = s.period > 0 ? s.period : s.time.back();
   const double t_ro = s.t_ro;
+  const int d = degree > 0 && s.time.size() % degree == 0 ? degree : 0;
 
+  // `per_interval`: the series is algebraic (λ-based: power, tensions); with the controls held
+  // per interval it jumps at every interval start, so it is drawn as one line per collocation
+  // interval through its d points (no line across a boundary), with the points marked.
+  // Otherwise (states) one line through the periodic node and every point.
   auto panel = [&](int row, const std::vector<std::vector<double>>& ys,
                    const std::vector<std::string>& names, const std::string& ylabel,
-                   const std::string& title) {
+                   const std::string& title, bool per_interval) {
     auto& p = fig.panel(row, 0);
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (const auto& y : ys)
@@ -445,35 +458,49 @@ Figure timeseries_figure(const study::OrbitSolution& s) {
         lo = std::min(lo, v);
         hi = std::max(hi, v);
       }
-    const double pad = range_pad(lo, hi, 0.1);
+    const double pad = range_pad(lo, hi, 0.08);
     lo -= pad;
-    hi += 3 * pad;  // room for the legend
+    hi += pad;
     p.set_limits(0, T, lo, hi);
     p.set_labels(row == 3 ? "time [s]" : "", ylabel, title);
     p.polygon({0, t_ro, t_ro, 0}, {lo, lo, hi, hi}, Color{160, 200, 235, 0.35});
     const Color palette[] = {colors::kBlue, colors::kOrange, colors::kGreen, colors::kPurple};
-    for (std::size_t i = 0; i < ys.size(); ++i)
-      p.line(t, ys[i], palette[i % 4], 1.6, LineStyle::kSolid, names[i]);
+    for (std::size_t i = 0; i < ys.size(); ++i) {
+      const Color c = palette[i % 4];
+      if (per_interval && d > 0) {
+        // ys[i] is on the grid (no periodic node prepended): interval k is points k d .. k d + d
+        // − 1.
+        for (std::size_t k = 0; k * d < s.time.size(); ++k) {
+          const auto b = static_cast<std::ptrdiff_t>(k * d), e = b + d;
+          p.line({s.time.begin() + b, s.time.begin() + e}, {ys[i].begin() + b, ys[i].begin() + e},
+                 c, 1.6, LineStyle::kSolid, k == 0 ? names[i] : "");
+        }
+      } else {
+        p.line(per_interval ? s.time : t, ys[i], c, 1.6, LineStyle::kSolid, names[i]);
+      }
+    }
     if (lo < 0 && hi > 0) p.line({0, T}, {0, 0}, colors::kGrey, 0.8, LineStyle::kDotted);
-    p.text(0.5 * t_ro, hi - 0.6 * pad, "reel-out", colors::kGrey, 0.5);
   };
 
   std::vector<double> power;
   for (double v : output_column(s, "power")) power.push_back(v / 1e3);
-  panel(0, {periodic(power)}, {"P = lambda10 l_t dl_t/dt"}, "power [kW]",
-        fmt::format("mechanical power (average {:.2f} kW), reel-out shaded", s.average_power / 1e3));
+  const std::string per = d > 0 ? ", one line per collocation interval" : "";
+  panel(0, {power}, {"P = lambda10 l_t dl_t/dt"}, "power [kW]",
+        fmt::format("mechanical power (average {:.2f} kW){}; reel-out shaded",
+                    s.average_power / 1e3, per),
+        true);
   std::vector<std::vector<double>> tensions;
   std::vector<std::string> tnames;
   for (const auto& n : s.output_names)
     if (starts_with(n, "tension")) {
       std::vector<double> v;
       for (double x : output_column(s, n)) v.push_back(x / 1e3);
-      tensions.push_back(periodic(v));
+      tensions.push_back(v);
       tnames.push_back("segment " + n.substr(7));
     }
-  panel(1, tensions, tnames, "tether force [kN]", "tether forces");
-  panel(2, {periodic(x_column(s, "l_t"))}, {"l_t"}, "l_t [m]", "main-tether length");
-  panel(3, {periodic(x_column(s, "dl_t"))}, {"dl_t/dt"}, "dl_t/dt [m/s]", "reel speed");
+  panel(1, tensions, tnames, "tether force [kN]", "tether forces" + per, true);
+  panel(2, {periodic(x_column(s, "l_t"))}, {"l_t"}, "l_t [m]", "main-tether length", false);
+  panel(3, {periodic(x_column(s, "dl_t"))}, {"dl_t/dt"}, "dl_t/dt [m/s]", "reel speed", false);
   return fig;
 }
 
@@ -505,13 +532,15 @@ study::NlpPoint load_nlp_point(const std::filesystem::path& path) {
     p.z_l = doc.at("z_l").get<std::vector<double>>();
     p.z_u = doc.at("z_u").get<std::vector<double>>();
   } catch (const json::exception& e) {
-    throw InputError("start", path.string(), std::string("has a missing or malformed vector: ") + e.what());
+    throw InputError("start", path.string(),
+                     std::string("has a missing or malformed vector: ") + e.what());
   }
   if (p.w_si.empty() || p.scales.size() != p.w_si.size() || p.z_l.size() != p.w_si.size() ||
       p.z_u.size() != p.w_si.size())
     throw InputError("start", path.string(), "must have w_si, scales, z_l and z_u of one size > 0");
   for (double v : p.scales)
-    if (!(v > 0) || !std::isfinite(v)) throw InputError("start", path.string(), "has a scale that is not > 0");
+    if (!(v > 0) || !std::isfinite(v))
+      throw InputError("start", path.string(), "has a scale that is not > 0");
   return p;
 }
 

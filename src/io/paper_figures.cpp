@@ -66,15 +66,17 @@ Figure trajectories_figure(const std::vector<EllipseView>& views, const std::str
     const auto& v = views[i];
     Panel& p = fig.panel(0, i);
     const double lim = 1.15 * v.radius;
-    p.set_limits(-lim, lim, -lim, 2.1 * lim, true);  // room above for the legend
+    p.set_limits(-lim, lim, -lim, lim, true);
     const double off = -10 * lim;  // legend-only lines, outside the plotted area
     p.set_labels("y^ [m]", "z^ [m]", i == 0 ? fmt::format("{}: {}", title, v.label) : v.label);
     p.ellipse(0, 0, v.radius, v.radius * std::sin(v.elevation), 0, colors::kGrey, false, 1.0);
-    p.line({off, off}, {off, off}, colors::kGrey, 1.0, LineStyle::kSolid,
-           fmt::format("cylinder R = {:.1f} m, theta_e = {:.1f} deg", v.radius, v.elevation / kDeg));
+    p.line(
+        {off, off}, {off, off}, colors::kGrey, 1.0, LineStyle::kSolid,
+        fmt::format("cylinder R = {:.1f} m, theta_e = {:.1f} deg", v.radius, v.elevation / kDeg));
     if (v.ry > 0 && v.rz > 0) {
       p.ellipse(0, 0, v.ry, v.rz, 0, colors::kRed, false, 1.8);
-      p.line({off, off}, {off, off}, colors::kRed, 1.8, LineStyle::kSolid, "boundary (wing inside)");
+      p.line({off, off}, {off, off}, colors::kRed, 1.8, LineStyle::kSolid,
+             "boundary (wing inside)");
     }
     if (v.no_overlap) {
       // h_no = ẑ cos φ0 − ŷ sin φ0 = 0: the line through the origin along (cos φ0, sin φ0).
@@ -104,7 +106,7 @@ study::FarmStudyResult farm_of_solution(const json& sol, int units) {
   auto& L = in.layout;
   L.unit_diameter = 2 * v.radius;  // d = 2R (paper Sec. IV-B)
   L.elevation = v.elevation;
-  L.unit_count = 0;                 // from the sizing rule N = ρ D²/d²
+  L.unit_count = 0;  // from the sizing rule N = ρ D²/d²
   L.park_diameter = L.unit_diameter * std::sqrt(units / L.packing_density);
   L.l_min = sol["summary"]["l_t_min_m"];
   return study::run_farm_study(in);

@@ -3,6 +3,7 @@
 /// A retained-mode description of a multi-panel figure, rendered by PLplot (cairo drivers) to
 /// SVG, PNG and PDF. Study and CLI code build a Figure; only src/io/figure.cpp sees PLplot.
 
+#include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -59,6 +60,32 @@ class Panel {
   std::vector<Prim> prims_;
 };
 
+/// Where the renderer put one panel's parts, in subpage-normalised coordinates ([0, 1]² is the
+/// panel's share of the figure): boxes are {x0, x1, y0, y1}.
+struct PanelLayout {
+  std::array<double, 4> data{};    ///< the data box (axes frame; ticks inside, labels outside)
+  std::array<double, 4> legend{};  ///< the legend's box as drawn (all 0 without a legend)
+  int legend_entries = 0, legend_rows = 0, legend_columns = 0;
+  double x_tick = 0, y_tick = 0;  ///< tick spacing chosen so that no two labels collide [data]
+};
+/// What the layout needs of the renderer: PLplot's standard viewport (plvsta) in subpage-
+/// normalised coordinates, the subpage size and the character height [mm].
+struct LayoutMetrics {
+  std::array<double, 4> vsta{0.1, 0.9, 0.1, 0.9};
+  double width_mm = 100, height_mm = 100, char_mm = 3;
+};
+/// The layout of `panel`: the legend gets a band above the data box (so it never covers data,
+/// ticks or tick labels), an equal-aspect box is fitted into the rest, and the tick steps leave
+/// room for every label (estimated from the character height).
+PanelLayout compute_layout(const Panel& panel, const LayoutMetrics& metrics);
+/// The smallest step 1, 2 or 5 × 10^k with at most `max_labels` labels over `range`.
+double nice_tick_step(double range, int max_labels);
+
+/// Character scale passed to plschr before plinit. (PLplot 5.15's plinit resets the character
+/// height to its subpage default, so this has no effect today; scaling after plinit shrinks
+/// the data boxes of many-row figures too much. Column-width legibility is still open.)
+inline constexpr double kCharScale = 1.0;
+
 enum class ImageFormat { kSvg, kPng, kPdf };
 std::string extension(ImageFormat f);
 
@@ -72,14 +99,17 @@ class Figure {
 
   /// Writes `<stem>.svg`, `.png`, `.pdf` (as requested); returns the written paths.
   /// Rendering is serialised (PLplot keeps global state).
-  std::vector<std::filesystem::path> save(
-      const std::filesystem::path& stem,
-      const std::vector<ImageFormat>& formats = {ImageFormat::kSvg, ImageFormat::kPng,
-                                                 ImageFormat::kPdf}) const;
+  std::vector<std::filesystem::path> save(const std::filesystem::path& stem,
+                                          const std::vector<ImageFormat>& formats = {
+                                              ImageFormat::kSvg, ImageFormat::kPng,
+                                              ImageFormat::kPdf}) const;
+  /// The layout of every panel (row-major) as the last save() drew it.
+  const std::vector<PanelLayout>& layouts() const { return layouts_; }
 
  private:
   int width_, height_, rows_, cols_;
   std::vector<Panel> panels_;
+  mutable std::vector<PanelLayout> layouts_;
 };
 
 }  // namespace awefarm::io

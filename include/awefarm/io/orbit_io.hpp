@@ -47,8 +47,10 @@ std::string orbit_summary(const study::OrbitSolution& solution, const study::Orb
 /// The solution must have a grid (AWEFARM_DEMAND).
 Figure orbit_figure(const study::OrbitSolution& solution, const study::OrbitProblem& problem);
 
-/// Power, tether force(s), l_t and l̇_t over one period, the reel-out phase shaded.
-/// The solution must have a grid (AWEFARM_DEMAND).
-Figure timeseries_figure(const study::OrbitSolution& solution);
+/// Power, tether force(s), l_t and l̇_t over one period, the reel-out phase shaded. With the
+/// collocation `degree` d (> 0), power and forces (algebraic: they jump where the piecewise-
+/// constant controls switch) are drawn per interval, through its d points, never across an
+/// interval boundary. The solution must have a grid (AWEFARM_DEMAND).
+Figure timeseries_figure(const study::OrbitSolution& solution, int degree = 0);
 
 }  // namespace awefarm::io
