@@ -11,6 +11,7 @@ packages=(
   libgtest-dev
   clang-format
   python3-dev python3-numpy python3-pytest pybind11-dev
+  libpng-dev chromium  # headless rendering test of the HTML report (tests/io/report_render_test.cpp)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -35,3 +35,13 @@ awefarm_add_test(${CMAKE_CURRENT_SOURCE_DIR}/solver/mumps_serialisation_test.cpp
 target_link_libraries(solver_mumps_serialisation_optin_test PRIVATE awefarm::mumps_serialised)
 target_compile_definitions(solver_mumps_serialisation_optin_test PRIVATE
                            AWEFARM_EXPECT_MUMPS_SERIALISED=1)
+
+# The report's rendering test drives headless Chromium (scripts/setup.sh installs it) and reads
+# PNGs with libpng.
+find_program(AWEFARM_CHROMIUM NAMES chromium chromium-browser)
+find_package(PNG REQUIRED)
+if(TARGET io_report_render_test)
+  target_link_libraries(io_report_render_test PRIVATE PNG::PNG)
+  target_compile_definitions(io_report_render_test PRIVATE
+                             AWEFARM_CHROMIUM="$<$<BOOL:${AWEFARM_CHROMIUM}>:${AWEFARM_CHROMIUM}>")
+endif()
