@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs awefarm's dependencies (Debian packages only, idempotent: present packages are skipped)
-# and builds the project into build/. Used by scripts/run.sh, scripts/test.sh and .ci/run.
+# and builds the project into build/ (clang, compiler-rt and libomp: the sanitizer and fuzz
+# stage, scripts/sanitize.sh). Used by scripts/run.sh, scripts/test.sh and .ci/run.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 packages=(
@@ -9,6 +10,7 @@ packages=(
   coinor-libipopt-dev libopenblas-dev libsundials-dev
   libplplot-dev plplot-driver-cairo
   libgtest-dev
+  clang libclang-rt-14-dev libomp-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -24,8 +24,7 @@ struct FarmOptions {
 };
 
 void add_farm_options(CLI::App* sub, FarmOptions& o) {
-  sub->add_option("scenario", o.scenario, "farm scenario (TOML); default: paper Fig. 1")
-      ->check(CLI::ExistingFile);
+  sub->add_option("scenario", o.scenario, "farm scenario (TOML); default: paper Fig. 1");
   sub->add_option("-o,--out", o.out, "output folder (farm.json, farm.svg/.png/.pdf)");
   sub->add_option("--wind-speed", o.wind_speed, "cubic-mean wind speed [m/s]");
   sub->add_option("--elevation", o.elevation_deg, "tether elevation theta_e [deg]");
@@ -55,13 +54,15 @@ int run_farm(const FarmOptions& o, const GlobalOptions& g, const char* title) {
 
   if (!g.quiet) fmt::print(stderr, "[farm] packing {} units and computing the layout\n",
                            in.layout.resolved().unit_count);
+  io::OutputDir out(o.out);  // checked before the work starts
   const auto result = study::run_farm_study(in);
-  io::OutputDir out(o.out);
+  // The summary reaches stdout even if writing the files fails afterwards (exit 1, OS error).
+  fmt::print("{}\n{}", title, io::farm_summary(result));
+  std::fflush(stdout);
   io::write_text(out.stage("farm.json"), io::to_json(result).dump(2) + "\n");
   if (!g.quiet) fmt::print(stderr, "[farm] drawing the farm figure\n");
   for (const auto& f : io::farm_figure(result).save(out.staging() / "farm")) out.add(f);
   const auto files = out.commit();
-  fmt::print("{}\n{}", title, io::farm_summary(result));
   fmt::print("  files                   ");
   for (const auto& f : files) fmt::print(" {}", f.string());
   fmt::print("\n");

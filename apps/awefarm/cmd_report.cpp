@@ -11,7 +11,9 @@ namespace awefarm::cli {
 
 Command* add_report_command(CLI::App& app, const GlobalOptions& global) {
   auto* sub = app.add_subcommand(
-      "report", "one HTML page from the results in DIR (table.json, pareto.json; paper Figs. 1-4)");
+      "report",
+      "one HTML page from the results in DIR (table.json, pareto.json; paper Figs. 1-4), written "
+      "to DIR/report.html with its figures in DIR/report_figures/");
   auto dir = std::make_shared<std::string>();
   auto farm = std::make_shared<std::string>();
   sub->add_option("dir", *dir, "folder with a finished table and/or Pareto sweeps")->required();

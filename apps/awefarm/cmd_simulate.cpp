@@ -28,14 +28,16 @@ int run_simulate(const SimulateOptions& o, const GlobalOptions& g) {
   if (!g.quiet)
     fmt::print(stderr, "[simulate] integrating {:g} .. {:g} s with IDAS (rtol {:g})\n",
                scenario.options.t_start, scenario.options.t_end, scenario.options.rtol);
+  io::OutputDir out(o.out);  // checked before the work starts
   const auto traj =
       sim::simulate(setup.model, setup.fns, setup.initial_point, setup.controls, scenario.options);
-  io::OutputDir out(o.out);
+  // The summary reaches stdout even if writing the files fails afterwards (exit 1, OS error).
+  fmt::print("{}", io::simulation_summary(scenario, setup.model, traj));
+  std::fflush(stdout);
   io::write_text(out.stage("trajectory.csv"), io::trajectory_csv(setup.model, traj));
   io::write_text(out.stage("trajectory.json"),
                  io::trajectory_json(scenario, setup.model, traj).dump(1) + "\n");
   const auto files = out.commit();
-  fmt::print("{}", io::simulation_summary(scenario, setup.model, traj));
   fmt::print("  files                   ");
   for (const auto& f : files) fmt::print(" {}", f.string());
   fmt::print("\n");
@@ -49,8 +51,7 @@ Command* add_simulate_command(CLI::App& app, const GlobalOptions& global) {
       "simulate", "integrate the DAE of one system from a scenario's initial state (IDAS)");
   auto opts = std::make_shared<SimulateOptions>();
   sub->add_option("scenario", opts->scenario, "simulation scenario (TOML)")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   sub->add_option("-o,--out", opts->out, "output folder (trajectory.csv, trajectory.json)");
   return register_command(sub, [opts, &global] { return run_simulate(*opts, global); });
 }

@@ -98,6 +98,10 @@ int solve_and_write(const study::OrbitProblem& problem, const std::string& out_d
                                                  st.worst_constraint, st.worst_violation));
   }
 
+  // The summary reaches stdout first: if writing the files fails afterwards (exit 1 with the OS
+  // error), the result of the solve is not lost.
+  fmt::print("{}\n{}", title, io::orbit_summary(sol, problem));
+  std::fflush(stdout);
   io::write_text(out.stage("solution.json"), io::to_json(sol, problem).dump(1) + "\n");
   if (sol.succeeded) {
     io::write_text(out.stage("trajectory.csv"), io::trajectory_csv(sol));
@@ -107,7 +111,6 @@ int solve_and_write(const study::OrbitProblem& problem, const std::string& out_d
     for (const auto& f : io::timeseries_figure(sol).save(out.staging() / "timeseries")) out.add(f);
   }
   const auto files = out.commit();
-  fmt::print("{}\n{}", title, io::orbit_summary(sol, problem));
   fmt::print("  files                   ");
   for (const auto& f : files) fmt::print(" {}", f.string());
   fmt::print("\n");
@@ -137,8 +140,7 @@ Command* add_solve_command(CLI::App& app, const GlobalOptions& global) {
       "solve", "power-optimal periodic orbit of one system (Radau collocation + IPOPT)");
   auto opts = std::make_shared<SolveOptions>();
   sub->add_option("scenario", opts->scenario, "orbit scenario (TOML, docs/solve.md)")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   sub->add_option("-o,--out", opts->out,
                   "output folder (solution.json, trajectory.csv, orbit.*, timeseries.*)");
   sub->add_option("--max-iter", opts->max_iter, "IPOPT iterations per homotopy stage");
@@ -147,8 +149,7 @@ Command* add_solve_command(CLI::App& app, const GlobalOptions& global) {
                   "fix the flight-cylinder radius R [m] (overrides ocp.fixed_radius)");
   sub->add_option("--start", opts->start,
                   "start from a previous solution's nlp_point.json (same structure) instead of "
-                  "the circular guess; runs only the objective and final stages")
-      ->check(CLI::ExistingFile);
+                  "the circular guess; runs only the objective and final stages");
   return register_command(sub, [opts, &global] { return run_solve(*opts, global); });
 }
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/io/atomic_file.hpp"
 #include "toml_reader.hpp"
 
 namespace awefarm::io {
@@ -65,11 +66,7 @@ study::FarmStudyInput parse_farm_scenario(const std::string& toml_text, const st
 }
 
 study::FarmStudyInput load_farm_scenario(const std::filesystem::path& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError("scenario", path.string(), "cannot be read (no such file?)");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parse_farm_scenario(ss.str(), path.string());
+  return parse_farm_scenario(read_input_file(path, "scenario"), path.string());
 }
 
 nlohmann::json to_json(const study::FarmStudyResult& r) {

@@ -2,11 +2,14 @@
 
 #include <plplot/plstream.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
 #include <numbers>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/io/atomic_file.hpp"
 
 namespace awefarm::io {
 
@@ -175,6 +178,36 @@ void draw_panel(plstream& pls, const Panel& p) {
 
 }  // namespace
 
+namespace {
+/// True if the file ends the way a complete file of its format ends (PLplot's cairo drivers
+/// do not report write errors, so a disk that fills up leaves a truncated file behind).
+bool complete_image(const std::filesystem::path& path, ImageFormat f) {
+  std::FILE* fp = std::fopen(path.c_str(), "rb");
+  if (!fp) return false;
+  std::string tail(64, '\0');
+  std::fseek(fp, 0, SEEK_END);
+  const long size = std::ftell(fp);
+  const long n = std::min<long>(size, static_cast<long>(tail.size()));
+  std::fseek(fp, size - n, SEEK_SET);
+  tail.resize(std::fread(tail.data(), 1, static_cast<std::size_t>(n), fp));
+  std::string head(8, '\0');
+  std::fseek(fp, 0, SEEK_SET);
+  head.resize(std::fread(head.data(), 1, head.size(), fp));
+  const bool read_ok = !std::ferror(fp);
+  std::fclose(fp);
+  if (!read_ok) return false;
+  switch (f) {
+    case ImageFormat::kPng:  // signature, and the IEND chunk (+ CRC) as the last 12 bytes
+      return head.starts_with("\x89PNG") && tail.size() >= 12 &&
+             tail.compare(tail.size() - 8, 4, "IEND") == 0;
+    case ImageFormat::kPdf:
+      return head.starts_with("%PDF") && tail.find("%%EOF") != std::string::npos;
+    case ImageFormat::kSvg: return tail.find("</svg>") != std::string::npos;
+  }
+  return false;
+}
+}  // namespace
+
 std::vector<std::filesystem::path> Figure::save(const std::filesystem::path& stem,
                                                 const std::vector<ImageFormat>& formats) const {
   std::lock_guard lock(plplot_mutex);
@@ -182,19 +215,22 @@ std::vector<std::filesystem::path> Figure::save(const std::filesystem::path& ste
   for (auto f : formats) {
     auto path = stem;
     path += "." + extension(f);
-    {
-      plstream pls;
-      pls.sdev(device(f));
-      pls.sfnam(path.string().c_str());
-      pls.spage(0, 0, width_, height_, 0, 0);
-      pls.scolbg(255, 255, 255);
-      pls.ssub(cols_, rows_);
-      pls.schr(0, 0.9);
-      pls.init();
-      for (const auto& p : panels_) draw_panel(pls, p);
-    }  // the stream's destructor finishes and closes the file
-    if (!std::filesystem::exists(path) || std::filesystem::file_size(path) == 0)
-      throw std::runtime_error("figure " + path.string() + " was not written by PLplot");
+    // PLplot renders to a temporary name; only a complete file is renamed into place
+    // (io/atomic_file.hpp), else WriteError.
+    produce_file_atomic(
+        path,
+        [&](const std::filesystem::path& tmp) {
+          plstream pls;
+          pls.sdev(device(f));
+          pls.sfnam(tmp.string().c_str());
+          pls.spage(0, 0, width_, height_, 0, 0);
+          pls.scolbg(255, 255, 255);
+          pls.ssub(cols_, rows_);
+          pls.schr(0, 0.9);
+          pls.init();
+          for (const auto& p : panels_) draw_panel(pls, p);
+        },  // the stream's destructor (plend) finishes and closes the file
+        [f](const std::filesystem::path& tmp) { return complete_image(tmp, f); });
     written.push_back(path);
   }
   return written;

@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/io/atomic_file.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
 #include "awefarm/io/simulate_scenario.hpp"  // output_unit
 #include "plot_util.hpp"
@@ -252,7 +253,9 @@ std::string orbit_summary(const study::OrbitSolution& s, const study::OrbitProbl
                      p.system.options.averaged_induction
                          ? fmt::format(", induction relation residual {:.1e}", s.induction_residual)
                          : std::string());
-    if (p.system.options.averaged_induction)
+    if (p.system.options.averaged_induction && !std::isfinite(s.swept_overlap_fraction))
+      o += "  swept area (reel-out)    not computed (orbit too large for the bounded check)\n";
+    else if (p.system.options.averaged_induction)
       o += fmt::format("  swept area (reel-out)    {:.0f} m^2, {:.1f} % of it swept twice (the "
                        "induction model assumes 0)\n",
                        s.swept_area, 100 * s.swept_overlap_fraction);
@@ -448,10 +451,9 @@ json nlp_point_to_json(const study::NlpPoint& p, const study::OrbitProblem& prob
 }
 
 study::NlpPoint load_nlp_point(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("start", path.string(), "cannot be read (no such file?)");
-  const json doc = json::parse(in, nullptr, false);
-  if (!doc.is_object() || doc.value("schema", "") != "awefarm.nlp_point/1")
+  const json doc = json::parse(read_input_file(path, "start"), nullptr, false);
+  if (!doc.is_object() || !doc.contains("schema") || !doc["schema"].is_string() ||
+      doc["schema"].get<std::string>() != "awefarm.nlp_point/1")
     throw InputError("start", path.string(),
                      "must be an nlp_point.json written by awefarm (schema awefarm.nlp_point/1)");
   study::NlpPoint p;

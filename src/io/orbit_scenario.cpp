@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/io/atomic_file.hpp"
 #include "awefarm/physics/params.hpp"
 #include "toml_reader.hpp"
 
@@ -57,8 +58,16 @@ study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std
     std::filesystem::path path(data);
     if (path.is_relative() && !base_dir.empty()) path = base_dir / path;
     try {
-      p.system.aircraft = physics::load_aircraft_toml(path.string());
+      // Read here (a regular file of bounded size, io/atomic_file.hpp), parsed by physics.
+      std::string text;
+      try {
+        text = read_input_file(path, ac.path_of("data"));
+      } catch (const InputError& e) {  // the file itself (missing, a folder, too large)
+        throw InputError(ac.path_of("data"), "\"" + data + "\"", e.rule());
+      }
+      p.system.aircraft = physics::parse_aircraft_toml(text, path.string());
     } catch (const InputError& e) {
+      if (e.field() == ac.path_of("data")) throw;
       throw InputError(ac.path_of("data"), "\"" + data + "\"",
                        std::string("is not a valid aircraft file: ") + e.what());
     }
@@ -242,7 +251,71 @@ study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std
   return p;
 }
 
+namespace {
+/// `field = v` must be finite and in [lo, hi] (a physical range; bounds stated in the message).
+void in_range(const char* field, double v, double lo, double hi, const char* unit) {
+  require(std::isfinite(v) && v >= lo && v <= hi, field, v,
+          fmt::format("must be in [{:g}, {:g}]{}", lo, hi, *unit ? fmt::format(" [{}]", unit) : ""));
+}
+/// Every number of the problem finite and in a physical range, whichever way it was set
+/// (scenario file, CLI override, paper case): checked before any model or NLP is built.
+void check_physical_ranges(const study::OrbitProblem& p) {
+  const auto& W = p.system.wind;
+  const auto& T = p.system.tether;
+  const auto& O = p.system.options;
+  const auto& B = O.bounds;
+  const auto& G = p.guess;
+  const auto& C = p.ocp;
+  const double deg = kDeg;
+  in_range("aircraft.span", p.span, 0.1, 200, "m");
+  if (p.reference_mass) in_range("aircraft.reference_mass", *p.reference_mass, 1e-3, 1e6, "kg");
+  in_range("wind.u_ref", W.u_ref, 0.1, 100, "m/s");
+  in_range("wind.z_ref", W.z_ref, 0.1, 1e4, "m");
+  in_range("wind.z0", W.z0, 1e-6, 100, "m");
+  in_range("tether.density", T.rho, 1, 1e5, "kg/m^3");
+  in_range("tether.cd", T.cd, 0, 10, "");
+  in_range("tether.safety_factor", T.stress_safety_factor, 1, 1000, "");
+  in_range("tether.max_stress", T.max_stress, 1e3, 1e12, "Pa");
+  in_range("tether.diameter_min", T.diameter_min, 1e-6, 1, "m");
+  in_range("tether.diameter_max", T.diameter_max, 1e-6, 1, "m");
+  in_range("model.kappa", O.kappa, 1e-6, 1e4, "1/s");
+  in_range("model.kappa_r", O.kappa_r, 0, 1e4, "1/s");
+  in_range("model.winch_mass", O.winch_mass, 0, 1e6, "kg");
+  in_range("bounds.z_min", B.z_min, 0, 1e4, "m");
+  in_range("bounds.l_t_min", B.l_t_min, 0.1, 1e5, "m");
+  in_range("bounds.l_t_max", B.l_t_max, B.l_t_min, 1e5, "m");
+  in_range("bounds.dl_t_min", B.dl_t_min, -100, 0, "m/s");
+  in_range("bounds.dl_t_max", B.dl_t_max, 0, 100, "m/s");
+  in_range("bounds.ddl_t_max", B.ddl_t_max, 1e-3, 1e4, "m/s^2");
+  in_range("bounds.omega_max_deg", B.omega_max / deg, 0.1, 36000, "deg/s");
+  in_range("bounds.l_s_min", B.l_s_min, 1e-3, 1e4, "m");
+  in_range("bounds.l_s_max", B.l_s_max, B.l_s_min, 1e4, "m");
+  in_range("bounds.a_min", B.a_min, 0, 0.5, "");
+  in_range("bounds.a_max", B.a_max, B.a_min, 0.5, "");
+  in_range("bounds.radius_min", B.radius_min, 0, 1e5, "m");
+  in_range("bounds.acceleration_max", B.acceleration_max, 1e-2, 1e5, "m/s^2");
+  in_range("bounds.airspeed_min", B.airspeed_min, 0, 500, "m/s");
+  in_range("bounds.airspeed_max", B.airspeed_max, std::max(B.airspeed_min, 0.1), 500, "m/s");
+  in_range("bounds.anticollision_factor", B.anticollision_factor, 0, 1000, "");
+  in_range("bounds.tether_force_min", B.tether_force_min, 0, 1e9, "N");
+  in_range("bounds.tether_force_max", B.tether_force_max, std::max(B.tether_force_min, 1e-3), 1e9,
+           "N");
+  in_range("ocp.packing_density", C.packing_density, 1e-3, 1, "");
+  in_range("ocp.phase_time_min", C.phase_time_min, 1e-3, 1e4, "s");
+  in_range("ocp.phase_time_max", C.phase_time_max, C.phase_time_min, 1e4, "s");
+  if (p.fixed_radius) in_range("ocp.fixed_radius", *p.fixed_radius, 0.1, 1e5, "m");
+  in_range("guess.l_t", G.l_t, 0.1, 1e5, "m");
+  in_range("guess.l_s", G.l_s, 1e-3, 1e4, "m");
+  in_range("guess.groundspeed", G.groundspeed, 0.1, 500, "m/s");
+  in_range("guess.radius", G.radius, 0, 1e5, "m");
+  in_range("guess.induction", G.induction, 0, 0.5, "");
+  in_range("guess.diam_t", G.diam_t, 1e-6, 1, "m");
+  in_range("guess.diam_s", G.diam_s, 1e-6, 1, "m");
+}
+}  // namespace
+
 void validate_orbit_problem(const study::OrbitProblem& p) {
+  check_physical_ranges(p);
   p.validate();
   const auto& B = p.system.options.bounds;
   const auto& G = p.guess;
@@ -295,11 +368,15 @@ void validate_orbit_problem(const study::OrbitProblem& p) {
 }
 
 study::OrbitProblem load_orbit_scenario(const std::filesystem::path& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError("scenario", path.string(), "cannot be read (no such file?)");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parse_orbit_scenario(ss.str(), path.string(), path.parent_path());
+  const std::string text = read_input_file(path, "scenario");
+  // No silent default system: a file without [system] (e.g. a farm scenario, or an empty file)
+  // is not an orbit scenario.
+  if (!detail::parse_toml(text, path.string()).contains("system"))
+    throw InputError("system", "(missing)",
+                     fmt::format("{} has no [system] table; an orbit scenario names its system "
+                                 "(name, architecture, profile)",
+                                 path.filename().string()));
+  return parse_orbit_scenario(text, path.string(), path.parent_path());
 }
 
 nlohmann::json problem_to_json(const study::OrbitProblem& p) {

@@ -3,28 +3,33 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstdio>
+
 #include <fstream>
 #include <sstream>
 #include <random>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/io/atomic_file.hpp"
 
 namespace awefarm::io {
 namespace fs = std::filesystem;
 
-OutputDir::OutputDir(fs::path dir) : dir_(std::move(dir)) {
+OutputDir::OutputDir(fs::path dir, const std::string& field) : dir_(std::move(dir)) {
   std::error_code ec;
+  if (dir_.empty()) throw InputError(field, "\"\"", "must name a folder");
   if (fs::exists(dir_, ec) && !fs::is_directory(dir_, ec))
-    throw InputError("--out", dir_.string(), "exists and is not a folder");
+    throw InputError(field, dir_.string(), "exists and is not a folder");
   if (!fs::exists(dir_, ec)) {
     fs::create_directories(dir_, ec);
-    if (ec) throw InputError("--out", dir_.string(), "cannot be created: " + ec.message());
+    if (ec) throw InputError(field, dir_.string(), "cannot be created: " + ec.message());
     created_dir_ = true;
   }
   std::random_device rd;
   staging_ = dir_ / fmt::format(".awefarm-staging-{}-{:08x}", ::getpid(), rd());
   fs::create_directory(staging_, ec);
-  if (ec) throw InputError("--out", dir_.string(), "is not writable: " + ec.message());
+  if (ec) throw InputError(field, dir_.string(), "is not writable: " + ec.message());
 }
 
 OutputDir::~OutputDir() {
@@ -51,18 +56,17 @@ std::vector<fs::path> OutputDir::commit() {
     if (!fs::exists(from)) throw InternalError("staged file " + from.string() + " missing");
     fs::create_directories(to.parent_path());
     if (fs::is_directory(from) && fs::exists(to)) fs::remove_all(to);  // replace an older result
-    fs::rename(from, to);  // same file system: atomic per file
+    // Same file system: atomic per file; a failure names the OS error.
+    if (::rename(from.c_str(), to.c_str()) != 0)
+      throw WriteError(std::error_code(errno, std::generic_category()), to, "rename");
     out.push_back(to);
   }
+  sync_directory(dir_);
   committed_ = true;
   return out;
 }
 
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary);
-  f << text;
-  if (!f) throw std::runtime_error("cannot write " + path.string());
-}
+void write_text(const fs::path& path, const std::string& text) { write_file_atomic(path, text); }
 
 std::string read_text(const fs::path& path) {
   std::ifstream f(path, std::ios::binary);

@@ -88,7 +88,7 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
     throw InputError("--farm-case", std::string(1, farm_label),
                      "must be a converged case of the table found in DIR");
 
-  OutputDir out(dir);
+  OutputDir out(dir, "report DIR");  // report has no --out: name its argument
   const fs::path fig_dir = out.staging() / "report_figures";
   fs::create_directories(fig_dir);
   std::vector<std::pair<std::string, fs::path>> figures;  // caption, svg

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/io/atomic_file.hpp"
 #include "awefarm/physics/params.hpp"
 #include "toml_reader.hpp"
 
@@ -38,10 +39,33 @@ void SimulateScenario::validate() const {
   (void)model::ModelOptions::from_profile(profile, "system.profile");
   require(std::isfinite(span) && span > 0, "system.span", span, "must be > 0 [m]");
   require(span <= 100, "system.span", span, "must be <= 100 [m]");
-  require(std::isfinite(u_ref) && u_ref >= 0, "wind.u_ref", u_ref, "must be >= 0 [m/s]");
+  require(std::isfinite(u_ref) && u_ref >= 0 && u_ref <= 100, "wind.u_ref", u_ref,
+          "must be in [0, 100] [m/s]");
   const auto& i = initial;
-  require(std::abs(i.elevation) < std::numbers::pi / 2, "initial.elevation_deg", i.elevation / kDeg,
-          "must be in (-90, 90)");
+  // Physical ranges of every number, checked before any model is built (field names as in the
+  // scenario file).
+  const auto in_range = [](const char* field, double v, double lo, double hi, const char* unit) {
+    require(std::isfinite(v) && v >= lo && v <= hi, field, v,
+            fmt::format("must be in [{:g}, {:g}]{}", lo, hi, *unit ? fmt::format(" [{}]", unit) : ""));
+  };
+  require(i.elevation > 0 && i.elevation < std::numbers::pi / 2, "initial.elevation_deg",
+          i.elevation / kDeg, "must be in (0, 90) (the kite starts above the ground)");
+  in_range("initial.tether_length", i.tether_length, 1, 1e5, "m");
+  in_range("initial.ground_speed", i.ground_speed, 0, 500, "m/s");
+  in_range("initial.reel_speed", i.reel_speed, -100, 100, "m/s");
+  in_range("initial.loop_rate", i.loop_rate, -100, 100, "rad/s");
+  in_range("initial.azimuth_deg", i.azimuth / kDeg, -360, 360, "deg");
+  in_range("initial.heading_deg", i.heading / kDeg, -360, 360, "deg");
+  in_range("initial.phase_deg", i.phase / kDeg, -360, 360, "deg");
+  in_range("tether.secondary_length", i.secondary_length, 1e-3, 1e4, "m");
+  in_range("tether.diameter", i.diam_t, 1e-6, 1, "m");
+  in_range("tether.secondary_diameter", i.diam_s, 1e-6, 1, "m");
+  in_range("simulation.t_start", options.t_start, -1e6, 1e6, "s");
+  in_range("simulation.t_end", options.t_end, options.t_start + 1e-6, 1e6, "s");
+  in_range("simulation.output_step", options.output_step, 1e-9, 1e6, "s");
+  in_range("simulation.rtol", options.rtol, 1e-14, 0.1, "");
+  in_range("simulation.atol", options.atol, 1e-16, 1, "");
+  in_range("simulation.max_step", options.max_step, 0, 1e6, "s");
   require(std::abs(i.angle_of_attack) < std::numbers::pi / 4, "initial.angle_of_attack_deg",
           i.angle_of_attack / kDeg, "must be in (-45, 45)");
   require(i.cone_angle > 0 && i.cone_angle <= std::numbers::pi / 2, "initial.cone_angle_deg",
@@ -156,11 +180,7 @@ SimulateScenario parse_simulate_scenario(const std::string& toml_text, const std
 }
 
 SimulateScenario load_simulate_scenario(const std::filesystem::path& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError("scenario", path.string(), "cannot be read (no such file?)");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parse_simulate_scenario(ss.str(), path.string());
+  return parse_simulate_scenario(read_input_file(path, "scenario"), path.string());
 }
 
 SimulationSetup build_simulation(const SimulateScenario& s) {
@@ -180,6 +200,7 @@ SimulationSetup build_simulation(const SimulateScenario& s) {
   model::SystemModel m(
       s.architecture == "dual" ? model::Architecture::dual() : model::Architecture::single(), p,
       hints);
+  sim::check_output_memory(m, s.options);  // refused before the model is recorded
   auto fns = model::ModelFunctions::record(m);
   const auto& L = m.layout();
   const auto& off = m.offsets();

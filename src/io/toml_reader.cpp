@@ -23,6 +23,8 @@ std::string type_name(const toml::node& n) {
 }
 std::string show(const toml::node& n) {
   if (const auto* str = n.as_string()) return "\"" + str->get() + "\"";
+  if (n.is_table()) return "(a table)";
+  if (n.is_array()) return fmt::format("(an array of {})", n.as_array()->size());
   std::ostringstream os;
   n.visit([&](auto&& v) { os << v; });
   std::string s = os.str();

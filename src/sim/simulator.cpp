@@ -298,11 +298,35 @@ void check(int flag, const char* what) {
 
 }  // namespace
 
+double output_bytes(const model::SystemModel& model, const SimulationOptions& options) {
+  const auto& L = model.layout();
+  const double samples = std::floor((options.t_end - options.t_start) / options.output_step) + 2;
+  // Per sample: time, ẋ, x, u, z, outputs, invariants and energy, each stored in the trajectory
+  // (8 bytes) and again in the files written from it (CSV text and the JSON rows, ~56 bytes
+  // per value while they are built).
+  const double values = 2.0 + 2.0 * L.x.size() + L.u.size() + L.z.size() +
+                        static_cast<double>(model.output_names().size()) + model.num_invariants();
+  return samples * values * 64.0;
+}
+
+void check_output_memory(const model::SystemModel& model, const SimulationOptions& options) {
+  const double bytes = output_bytes(model, options);
+  if (!(bytes <= kMaxOutputBytes))
+    throw InputError(
+        "simulation.output_step", fmt::format("{:g}", options.output_step),
+        fmt::format("with simulation.t_end = {:g} s gives {:.3g} samples, about {:.3g} GB of "
+                    "output (at most {:g} GB): raise simulation.output_step or lower "
+                    "simulation.t_end",
+                    options.t_end, std::floor((options.t_end - options.t_start) / options.output_step) + 1,
+                    bytes / 1e9, kMaxOutputBytes / 1e9));
+}
+
 Trajectory simulate(const model::SystemModel& model, const model::ModelFunctions& fns,
                     std::span<const double> initial_point, const Controls& controls,
                     const SimulationOptions& options) {
   const auto wall0 = std::chrono::steady_clock::now();
   options.validate();
+  check_output_memory(model, options);  // before any sample is allocated
   check_point(model, initial_point);
   const auto& L = model.layout();
   controls.validate(L.u.size(), options.t_start);

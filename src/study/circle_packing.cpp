@@ -134,7 +134,11 @@ double minimize_lbfgs(PackingEnergy& energy, VectorXd& x, int max_iter, double e
 VectorXd hex_start(int n, double a, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0, 1);
   const double ox = u(rng) * a, oy = u(rng) * a, phi = u(rng) * std::numbers::pi / 3;
-  const int m = static_cast<int>(std::ceil(1.5 / a)) + 2;
+  // The n lattice points nearest the origin lie within radius a (√n + 2) of it; in the skew
+  // lattice coordinates that is |i|, |j| <= 2 (√n + 2) (|j| from the height a √3/2 j, |i| from
+  // |x| + |j|/2). Bounding m by n (not only by the disc, 1.5/a) keeps the work O(n) for tiny a.
+  const double m_disc = std::ceil(1.5 / a) + 2, m_count = 2 * (std::ceil(std::sqrt(n)) + 2);
+  const int m = static_cast<int>(std::min(m_disc, m_count));
   std::vector<Eigen::Vector2d> pts;
   for (int i = -m; i <= m; ++i)
     for (int j = -m; j <= m; ++j) {
@@ -167,13 +171,19 @@ VectorXd random_start(int n, double r, std::mt19937_64& rng) {
 
 CirclePacking pack_circles(int count, double circle_diameter, double park_diameter,
                            const CirclePackingOptions& options) {
-  require(count >= 1 && count <= 20000, "farm.layout.unit_count", count, "must be in [1, 20000]");
+  require(count >= 1 && count <= kMaxPackedCircles, "farm.layout.unit_count", count,
+          fmt::format("must be in [1, {}]", kMaxPackedCircles));
   require(std::isfinite(park_diameter) && park_diameter > 0, "farm.layout.park_diameter",
           park_diameter, "must be > 0 [m]");
   require(std::isfinite(circle_diameter) && circle_diameter > 0, "farm.layout.unit_diameter",
           circle_diameter, "must be > 0 [m]");
   require(circle_diameter <= park_diameter, "farm.layout.unit_diameter", circle_diameter,
           fmt::format("must be <= farm.layout.park_diameter ({:g} m)", park_diameter));
+  // The cell list addresses cells of 2r in the unit disc by 21-bit indices: d/D >= 1e-6.
+  require(circle_diameter >= kMinCircleRatio * park_diameter, "farm.layout.unit_diameter",
+          circle_diameter,
+          fmt::format("must be >= {:g} x farm.layout.park_diameter ({:g} m)", kMinCircleRatio,
+                      park_diameter));
   const double density = count * std::pow(circle_diameter / park_diameter, 2);
   // No packing of two or more equal circles in a circle is denser than the hexagonal lattice.
   if (count >= 2 && density > std::numbers::pi / (2 * std::sqrt(3.0)))

@@ -1,5 +1,6 @@
 #include "awefarm/study/farm_study.hpp"
 
+#include <cmath>
 #include <numbers>
 
 #include "awefarm/core/error.hpp"
@@ -7,11 +8,12 @@
 namespace awefarm::study {
 
 void FarmStudyInput::validate() const {
-  require(std::isfinite(air_density) && air_density > 0, "site.air_density", air_density,
-          "must be > 0 [kg/m^3]");
+  require(std::isfinite(air_density) && air_density > 0 && air_density <= 10, "site.air_density",
+          air_density, "must be in (0, 10] [kg/m^3]");
   wind.validate();
-  require(conventional_spacing >= 1, "conventional.spacing_rotor_diameters", conventional_spacing,
-          "must be >= 1");
+  require(std::isfinite(conventional_spacing) && conventional_spacing >= 1 &&
+              conventional_spacing <= 1000,
+          "conventional.spacing_rotor_diameters", conventional_spacing, "must be in [1, 1000]");
   (void)layout.resolved();
 }
 

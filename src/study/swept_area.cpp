@@ -6,14 +6,51 @@
 
 namespace awefarm::study {
 
+namespace {
+
+SweptAreaOverlap not_computed() {
+  SweptAreaOverlap out;
+  out.computed = false;
+  out.swept_area = out.overlap_area = std::numeric_limits<double>::quiet_NaN();
+  return out;
+}
+
+}  // namespace
+
 SweptAreaOverlap swept_area_overlap(const std::vector<std::vector<PlanePoint>>& paths,
                                     double span, int resolution) {
   SweptAreaOverlap out;
-  if (!(span > 0) || resolution < 1) return out;
+  if (!(span > 0) || !std::isfinite(span) || resolution < 1) return not_computed();
+  // The work is bounded before anything is allocated: the path length in spans bounds the dense
+  // samples (each visits (2·reach + 1)² cells), the extent bounds the grid. An absurd orbit (a
+  // failed solve far from any physical one, non-finite points) gets "not computed".
+  double lo_y = std::numeric_limits<double>::infinity(), hi_y = -lo_y, lo_z = lo_y, hi_z = -lo_y;
+  double samples = 0;
+  for (const auto& p : paths)
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!std::isfinite(p[i][0]) || !std::isfinite(p[i][1])) return not_computed();
+      if (i > 0)
+        samples += std::ceil(std::hypot(p[i][0] - p[i - 1][0], p[i][1] - p[i - 1][1]) / (0.1 * span));
+      samples += 1;
+      lo_y = std::min(lo_y, p[i][0]);
+      hi_y = std::max(hi_y, p[i][0]);
+      lo_z = std::min(lo_z, p[i][1]);
+      hi_z = std::max(hi_z, p[i][1]);
+    }
+  if (!std::isfinite(lo_y)) return out;
+  if (!(samples <= kSweptAreaMaxSamples)) return not_computed();
+  double h = span / resolution;
+  const auto cells_at = [&](double hh) {
+    return (std::ceil((hi_y - lo_y + span) / hh) + 1) * (std::ceil((hi_z - lo_z + span) / hh) + 1);
+  };
+  if (!(cells_at(h) <= kSweptAreaMaxCells)) {
+    // Coarsen the grid to the cell budget while a cell stays below half the span.
+    h = std::sqrt((hi_y - lo_y + span) * (hi_z - lo_z + span) / kSweptAreaMaxCells) * 1.05;
+    if (!(h <= 0.5 * span) || !(cells_at(h) <= kSweptAreaMaxCells)) return not_computed();
+  }
   // Dense samples of every path (spacing ≤ span/10), so that "consecutive samples near a cell"
   // means one pass.
   std::vector<std::vector<PlanePoint>> dense(paths.size());
-  double lo_y = std::numeric_limits<double>::infinity(), hi_y = -lo_y, lo_z = lo_y, hi_z = -lo_y;
   for (std::size_t k = 0; k < paths.size(); ++k) {
     const auto& p = paths[k];
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -24,14 +61,9 @@ SweptAreaOverlap swept_area_overlap(const std::vector<std::vector<PlanePoint>>& 
           dense[k].push_back({p[i - 1][0] + dy * s / n, p[i - 1][1] + dz * s / n});
       }
       dense[k].push_back(p[i]);
-      lo_y = std::min(lo_y, p[i][0]);
-      hi_y = std::max(hi_y, p[i][0]);
-      lo_z = std::min(lo_z, p[i][1]);
-      hi_z = std::max(hi_z, p[i][1]);
     }
   }
-  if (!std::isfinite(lo_y)) return out;
-  const double h = span / resolution, r2 = 0.25 * span * span;
+  const double r2 = 0.25 * span * span;
   const int ny = static_cast<int>(std::ceil((hi_y - lo_y + span) / h)) + 1;
   const int nz = static_cast<int>(std::ceil((hi_z - lo_z + span) / h)) + 1;
   // Number of passes over each cell, summed over the paths.

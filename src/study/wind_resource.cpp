@@ -26,12 +26,19 @@ WindResourceKind wind_resource_kind_from_string(const std::string& name, const s
 void WindResource::validate() const {
   switch (kind) {
     case WindResourceKind::kCubicMean:
-      require(std::isfinite(speed) && speed > 0, "site.wind.speed", speed, "must be > 0 [m/s]");
+      require(std::isfinite(speed) && speed > 0 && speed <= kMaxWindSpeed, "site.wind.speed", speed,
+              fmt::format("must be in (0, {:g}] [m/s]", kMaxWindSpeed));
       break;
     case WindResourceKind::kWeibull:
-      require(std::isfinite(weibull_k) && weibull_k > 0, "site.wind.k", weibull_k, "must be > 0");
-      require(std::isfinite(weibull_a) && weibull_a > 0, "site.wind.A", weibull_a,
-              "must be > 0 [m/s]");
+      // Wind-speed Weibull shapes lie near 1..4; k < 0.3 gives E[v³] = A³ Γ(1 + 3/k) > 10⁶ A³.
+      require(std::isfinite(weibull_k) && weibull_k >= 0.3 && weibull_k <= 20, "site.wind.k",
+              weibull_k, "must be in [0.3, 20]");
+      require(std::isfinite(weibull_a) && weibull_a > 0 && weibull_a <= kMaxWindSpeed,
+              "site.wind.A", weibull_a, fmt::format("must be in (0, {:g}] [m/s]", kMaxWindSpeed));
+      require(cubic_mean_speed() <= kMaxWindSpeed, "site.wind.A", weibull_a,
+              fmt::format("gives a cubic-mean speed of {:g} m/s with site.wind.k = {:g}; it must "
+                          "be <= {:g} m/s",
+                          cubic_mean_speed(), weibull_k, kMaxWindSpeed));
       break;
     case WindResourceKind::kTable: {
       if (speeds.empty())
@@ -42,10 +49,12 @@ void WindResource::validate() const {
                                      speeds.size()));
       double total = 0;
       for (std::size_t i = 0; i < speeds.size(); ++i) {
-        require(std::isfinite(speeds[i]) && speeds[i] >= 0, fmt::format("site.wind.speeds[{}]", i),
-                speeds[i], "must be >= 0 [m/s]");
-        require(std::isfinite(frequencies[i]) && frequencies[i] >= 0,
-                fmt::format("site.wind.frequencies[{}]", i), frequencies[i], "must be >= 0");
+        require(std::isfinite(speeds[i]) && speeds[i] >= 0 && speeds[i] <= kMaxWindSpeed,
+                fmt::format("site.wind.speeds[{}]", i), speeds[i],
+                fmt::format("must be in [0, {:g}] [m/s]", kMaxWindSpeed));
+        require(std::isfinite(frequencies[i]) && frequencies[i] >= 0 && frequencies[i] <= 1e12,
+                fmt::format("site.wind.frequencies[{}]", i), frequencies[i],
+                "must be in [0, 1e12]");
         total += frequencies[i];
       }
       require(total > 0, "site.wind.frequencies", total, "must have a positive sum");

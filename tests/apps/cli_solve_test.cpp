@@ -160,7 +160,7 @@ TEST_F(CliSolve, BadInputExitsTwoAndWritesNothing) {
       {"bad_max_iter", "", "--max-iter 0", "--max-iter = 0: must be >= 1"},
   };
   for (const auto& c : cases) {
-    const auto s = write(std::string(c.name) + ".toml", c.toml);
+    const auto s = write(std::string(c.name) + ".toml", std::string("[system]\nname = \"x\"\n") + c.toml);
     const auto out = dir_ / (std::string("out_") + c.name);
     const auto r = run_cli("solve " + s.string() + " " + c.args + " --out " + out.string());
     EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.out;

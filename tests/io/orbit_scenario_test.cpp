@@ -215,11 +215,11 @@ TEST(OrbitScenario, AircraftDataFileResolvesAgainstTheScenarioFolder) {
   const auto dir = fs::temp_directory_path() / "awefarm_orbit_scenario_test";
   fs::create_directories(dir / "sub");
   std::ofstream(dir / "sub" / "kite.toml") << awefarm::physics::embedded_ap2_toml();
-  std::ofstream(dir / "s.toml") << "[aircraft]\ndata = \"sub/kite.toml\"\n";
+  std::ofstream(dir / "s.toml") << "[system]\n[aircraft]\ndata = \"sub/kite.toml\"\n";
   const auto p = awefarm::io::load_orbit_scenario(dir / "s.toml");
   EXPECT_EQ(p.system.aircraft, awefarm::physics::ap2());
   EXPECT_DOUBLE_EQ(p.span, awefarm::physics::ap2().b_ref);  // the file's span by default
-  std::ofstream(dir / "bad.toml") << "[aircraft]\ndata = \"missing.toml\"\n";
+  std::ofstream(dir / "bad.toml") << "[system]\n[aircraft]\ndata = \"missing.toml\"\n";
   try {
     (void)awefarm::io::load_orbit_scenario(dir / "bad.toml");
     ADD_FAILURE() << "no error";

@@ -56,5 +56,28 @@ TEST(CirclePacking, ImpossibleDensityIsAnInputError) {
   EXPECT_THROW(pack_circles(3, -1.0, 1000.0), InputError);
 }
 
+// Issue 11 item 1: the lattice start used to hold (2·ceil(1.5/a) + 5)² points (an int overflow
+// and a segfault for d/D = 1e-12, 88 million points for d/D = 1.6e-4); it is O(N) now.
+TEST(CirclePackingBounds, TinyCirclesInAHugeParkPackAtOnce) {
+  const auto p = pack_circles(30, 1e-3, 1000.0);  // d/D = 1e-6, the smallest accepted
+  expect_valid(p, 30);
+  EXPECT_EQ(p.restarts_used, 1);  // the hexagonal start is already overlap-free
+}
+
+TEST(CirclePackingBounds, RatiosBelowTheLimitAndTooManyCirclesAreRefused) {
+  try {
+    (void)pack_circles(30, 1e-9, 1000.0);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "farm.layout.unit_diameter");
+  }
+  try {
+    (void)pack_circles(kMaxPackedCircles + 1, 1.0, 1e5);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "farm.layout.unit_count");
+  }
+}
+
 }  // namespace
 }  // namespace awefarm::study

@@ -92,5 +92,29 @@ TEST(FarmLayout, SizingRuleFillsTheMissingValue) {
   EXPECT_THROW(p.resolved(), InputError);
 }
 
+// Issue 11 items 1, 10, 11: the sizing rule's N = ρ D²/d² is bounded before it becomes an int
+// (d = 1e-6 m used to print an overflowed count), and D, l_min have physical upper bounds.
+TEST(FarmLayoutBounds, SizingRuleCountAndParkSizeAreBoundedUpFront) {
+  FarmLayoutParams p;
+  p.unit_count = 0;
+  p.unit_diameter = 1e-6;
+  try {
+    (void)p.resolved();
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "farm.layout.unit_diameter");
+    EXPECT_NE(std::string(e.what()).find("7e+11 units"), std::string::npos) << e.what();
+  }
+  p = FarmLayoutParams{};
+  p.park_diameter = 1e308;
+  EXPECT_THROW(p.resolved(), InputError);
+  p = FarmLayoutParams{};
+  p.l_min = 1e300;
+  EXPECT_THROW(p.resolved(), InputError);
+  p = FarmLayoutParams{};
+  p.unit_count = kMaxPackedCircles + 1;
+  EXPECT_THROW(p.resolved(), InputError);
+}
+
 }  // namespace
 }  // namespace awefarm::study

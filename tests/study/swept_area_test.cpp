@@ -50,3 +50,38 @@ TEST(SweptArea, OnePathSweepingTwiceIsASelfOverlap) {
 }
 
 }  // namespace
+
+// ---- bounded work (issue 11 item 4): the check of an absurd orbit never allocates without
+// bound and never throws ----
+namespace {
+TEST(SweptAreaBounds, AbsurdOrbitIsNotComputedInsteadOfExhaustingMemory) {
+  // A failed solve with random values: a path spanning 1e9 m at a 5 m span would need 1e17
+  // cells (std::bad_alloc before).
+  const auto r = swept_area_overlap({line(-1e9, -1e9, 1e9, 1e9, 3)}, 5.0);
+  EXPECT_FALSE(r.computed);
+  EXPECT_TRUE(std::isnan(r.swept_area));
+  EXPECT_TRUE(std::isnan(r.fraction()));
+}
+
+TEST(SweptAreaBounds, NonFinitePointsAreNotComputed) {
+  auto p = line(0, 0, 10, 0);
+  p[3][1] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(swept_area_overlap({p}, 5.0).computed);
+  p[3][1] = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(swept_area_overlap({p}, 5.0).computed);
+}
+
+TEST(SweptAreaBounds, LargeButSaneOrbitIsComputedOnACoarserGrid) {
+  // 4000 m × 5 m band: 16000 × 20 cells at resolution 20 fits; a 3000 m square frame at
+  // resolution 20 (12000² cells) does not and is coarsened, with the band area still right.
+  const double span = 5.0, side = 3000.0;
+  std::vector<PlanePoint> frame = line(0, 0, side, 0, 600);
+  for (const auto& q : line(side, 0, side, side, 600)) frame.push_back(q);
+  for (const auto& q : line(side, side, 0, side, 600)) frame.push_back(q);
+  for (const auto& q : line(0, side, 0, 0, 600)) frame.push_back(q);
+  const auto r = swept_area_overlap({frame}, span);
+  ASSERT_TRUE(r.computed);
+  // Four bands of 3000 m × 5 m (corners counted once): 4 · 3000 · 5 within the grid error.
+  EXPECT_NEAR(r.swept_area, 4 * side * span, 0.05 * 4 * side * span);
+}
+}  // namespace

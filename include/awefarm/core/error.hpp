@@ -9,7 +9,12 @@
 
 namespace awefarm {
 
-/// Bad user input (scenario file, CLI option, parameter): "field = value: rule".
+/// `text` fit for a terminal: control characters escaped (\n, \t, \xNN) and at most
+/// `max_chars` characters kept (the rest is summarised as "... (N bytes in all)").
+std::string printable(std::string_view text, std::size_t max_chars = 80);
+
+/// Bad user input (scenario file, CLI option, parameter): "field = value: rule"; the message
+/// shows the field and the value escaped and truncated to 80 characters (printable()).
 /// The CLI maps it to exit code 2 and writes no output files.
 class InputError : public std::runtime_error {
  public:

@@ -22,7 +22,9 @@ study::OrbitProblem parse_orbit_scenario(const std::string& toml_text,
                                          const std::string& source = "scenario",
                                          const std::filesystem::path& base_dir = {});
 
-/// Reads and parses a scenario file (relative data paths resolve against its folder).
+/// Reads and parses a scenario file (relative data paths resolve against its folder). Unlike
+/// parse_orbit_scenario (where "" gives the library defaults), a file must have a [system]
+/// table; it must be a regular file of at most 16 MiB (io/atomic_file.hpp).
 /// @throws InputError if it cannot be read or is invalid.
 study::OrbitProblem load_orbit_scenario(const std::filesystem::path& path);
 

@@ -13,8 +13,9 @@ namespace awefarm::io {
 
 class OutputDir {
  public:
-  /// @throws InputError if `dir` exists and is not a folder, or cannot be created.
-  explicit OutputDir(std::filesystem::path dir);
+  /// @throws InputError(field, dir, rule) if `dir` is empty, exists and is not a folder, or
+  ///         cannot be created or written; `field` names the option that gave `dir`.
+  explicit OutputDir(std::filesystem::path dir, const std::string& field = "--out");
   ~OutputDir();
   OutputDir(const OutputDir&) = delete;
   OutputDir& operator=(const OutputDir&) = delete;
@@ -35,7 +36,8 @@ class OutputDir {
   bool created_dir_ = false, committed_ = false;
 };
 
-/// Writes `text` to `path` (whole file).
+/// Writes `text` to `path` (whole file) atomically (io/atomic_file.hpp).
+/// @throws WriteError with the OS error if any write, the fsync, the close or the rename fails.
 void write_text(const std::filesystem::path& path, const std::string& text);
 /// The whole file at `path`; "" if it cannot be read.
 std::string read_text(const std::filesystem::path& path);

@@ -116,6 +116,15 @@ struct Trajectory {
 ///   "initial_state.c10 = 0.031: tether constraint ½(‖q_n − q_p‖² − ℓ²)/ℓ² must be ≈ 0 ...".
 void check_invariants(const model::SystemModel& model, std::span<const double> point, double tol);
 
+/// Memory the stored samples of a run take, with the files written from them [bytes] (an
+/// upper estimate: every sample of every stored quantity, as numbers and as text).
+double output_bytes(const model::SystemModel& model, const SimulationOptions& options);
+/// Largest output_bytes() a simulation accepts (1 GB).
+inline constexpr double kMaxOutputBytes = 1e9;
+/// @throws InputError naming simulation.output_step (and t_end) if output_bytes() exceeds
+///         kMaxOutputBytes; simulate() calls it before it allocates anything.
+void check_output_memory(const model::SystemModel& model, const SimulationOptions& options);
+
 /// Integrates the DAE from `initial_point` ([ẋ, x, u, z, θ, p], layout().point_size()) over
 /// [options.t_start, options.t_end]. θ and p are held fixed; u follows `controls`.
 /// @param model         the system (its parameters were validated on construction)

@@ -11,6 +11,11 @@
 
 namespace awefarm::study {
 
+/// Largest number of circles pack_circles accepts (the work is O(N) per energy evaluation).
+inline constexpr int kMaxPackedCircles = 20000;
+/// Smallest circle diameter relative to the park diameter pack_circles accepts.
+inline constexpr double kMinCircleRatio = 1e-6;
+
 struct CirclePackingOptions {
   int restarts = 400;              ///< multi-start budget before giving up
   int max_iterations = 4000;       ///< L-BFGS iterations per relaxation
@@ -31,6 +36,8 @@ struct CirclePacking {
 /// Places `count` circles of diameter `circle_diameter` in a circle of diameter `park_diameter`
 /// without overlap, by relaxing a penalty energy (overlap depth squared) with L-BFGS from
 /// lattice and random starts while the radius is inflated gradually.
+/// The work is bounded by the inputs: count <= kMaxPackedCircles, d/D >= kMinCircleRatio, and
+/// the lattice start holds O(count) points whatever d/D is.
 /// @throws InputError if the arguments are invalid or no overlap-free packing was found within
 ///         the budget (the message states the density asked for).
 CirclePacking pack_circles(int count, double circle_diameter, double park_diameter,

@@ -12,6 +12,11 @@
 
 namespace awefarm::study {
 
+/// Largest park diameter accepted [m] (100 km: beyond any AWE farm).
+inline constexpr double kMaxParkDiameter = 1e5;
+/// Largest tether length l_min accepted [m].
+inline constexpr double kMaxTetherLength = 1e5;
+
 struct FarmLayoutParams {
   double park_diameter = 1000.0;  ///< D [m]
   int unit_count = 30;            ///< N [-]; 0: from the sizing rule N = ρ_circle D²/d²

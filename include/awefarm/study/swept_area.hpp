@@ -5,23 +5,37 @@
 /// for S-AWES within the one path. Pure geometry in the plane perpendicular to the wind.
 
 #include <array>
+#include <limits>
 #include <vector>
 
 namespace awefarm::study {
 
 using PlanePoint = std::array<double, 2>;  ///< (y, z) [m]
 
+/// Largest grid the check allocates (three ints per cell: 48 MB) [cells].
+inline constexpr double kSweptAreaMaxCells = 4e6;
+/// Largest number of path samples at span/10 spacing (a path 20000 spans long) [-].
+inline constexpr double kSweptAreaMaxSamples = 2e5;
+
 struct SweptAreaOverlap {
+  /// false if the paths are not finite or too long/large for the bounded grid (e.g. a failed
+  /// solve far from any physical orbit); the areas are then NaN.
+  bool computed = true;
   double swept_area = 0;    ///< area covered at least once [m²]
   double overlap_area = 0;  ///< area covered twice or more [m²]
-  double fraction() const { return swept_area > 0 ? overlap_area / swept_area : 0.0; }
+  double fraction() const {
+    if (!computed) return std::numeric_limits<double>::quiet_NaN();
+    return swept_area > 0 ? overlap_area / swept_area : 0.0;
+  }
 };
 
 /// Each path (one per aircraft, in time order) sweeps a band of width `span` (the wing). A cell
 /// of a grid of spacing span/`resolution` is swept where its centre lies within span/2 of the
 /// path; it is swept twice if two aircraft sweep it, or one aircraft in two separate passes (the
 /// path samples within span/2 of the cell form more than one run along the path). Paths are
-/// resampled to span/10 between their points.
+/// resampled to span/10 between their points. The work and memory are bounded
+/// (kSweptAreaMaxCells, kSweptAreaMaxSamples): a grid too fine for the extent is coarsened to
+/// at most span/2 per cell, beyond that the result is "not computed"; it never throws.
 SweptAreaOverlap swept_area_overlap(const std::vector<std::vector<PlanePoint>>& paths,
                                     double span, int resolution = 20);
 

@@ -15,6 +15,9 @@ std::string to_string(WindResourceKind kind);
 WindResourceKind wind_resource_kind_from_string(const std::string& name, const std::string& field);
 
 /// A wind resource: one cubic-mean speed, a Weibull distribution or a speed/frequency table.
+/// Largest wind speed accepted anywhere in a wind resource [m/s] (beyond any recorded gust).
+inline constexpr double kMaxWindSpeed = 100.0;
+
 struct WindResource {
   WindResourceKind kind = WindResourceKind::kCubicMean;
   double speed = 7.0;                ///< cubic-mean speed [m/s] (kCubicMean)
