@@ -77,6 +77,9 @@ int run_solve(const SolveOptions& o, const GlobalOptions& g) {
 
 int solve_and_write(const study::OrbitProblem& problem, const std::string& out_dir,
                     const GlobalOptions& g, const std::string& title) {
+  // Every number in its physical range before anything is built, whichever way the problem was
+  // made (a scenario file, CLI overrides, a paper case).
+  io::validate_orbit_problem(problem);
   io::OutputDir out(out_dir);
 
   if (!g.quiet)

@@ -18,9 +18,9 @@ namespace fs = std::filesystem;
 namespace {
 std::error_code errno_code(int e) { return {e, std::generic_category()}; }
 
-std::string what_text(const std::error_code& ec, const fs::path& path, const std::string& what) {
-  return fmt::format("cannot write {}{}: {}", path.string(), what.empty() ? "" : " (" + what + ")",
-                     ec.message());
+// std::system_error appends ": <ec.message()>".
+std::string what_text(const fs::path& path, const std::string& what) {
+  return fmt::format("cannot write {}{}", path.string(), what.empty() ? "" : " (" + what + ")");
 }
 
 /// Closes the descriptor and removes the temporary file unless released.
@@ -52,7 +52,7 @@ void fsync_and_rename(TempFile& t, const fs::path& path) {
 }  // namespace
 
 WriteError::WriteError(std::error_code ec, const fs::path& path, const std::string& what)
-    : std::system_error(ec, what_text(ec, path, what)), path_(path) {}
+    : std::system_error(ec, what_text(path, what)), path_(path) {}
 
 fs::path temporary_name(const fs::path& path) {
   static thread_local std::mt19937_64 rng{std::random_device{}()};

@@ -315,8 +315,8 @@ void check_physical_ranges(const study::OrbitProblem& p) {
 }  // namespace
 
 void validate_orbit_problem(const study::OrbitProblem& p) {
+  p.validate();  // its cross-field rules first (their messages name both fields)
   check_physical_ranges(p);
-  p.validate();
   const auto& B = p.system.options.bounds;
   const auto& G = p.guess;
   const auto& T = p.system.tether;

@@ -45,6 +45,11 @@ FarmLayoutParams FarmLayoutParams::resolved() const {
   }
   require(p.unit_diameter <= park_diameter, "farm.layout.unit_diameter", p.unit_diameter,
           fmt::format("must be <= farm.layout.park_diameter ({:g} m)", park_diameter));
+  // The packing's resolution limit (circle_packing.hpp), checked before any work is done.
+  require(p.unit_diameter >= kMinCircleRatio * park_diameter, "farm.layout.unit_diameter",
+          p.unit_diameter,
+          fmt::format("must be >= {:g} x farm.layout.park_diameter ({:g} m)", kMinCircleRatio,
+                      park_diameter));
   return p;
 }
 

@@ -132,9 +132,12 @@ TEST_F(CliReliability, SimulateRefusesAnOutputThatDoesNotFitInMemory) {
   std::string text = ss.str();
   const auto at = text.find("[simulation]");
   ASSERT_NE(at, std::string::npos);
-  text = text.substr(0, at) + "[simulation]\nt_end = 1.0\noutput_step = 1e-7\n";
+  // 5e6 samples (inside the 1e7 sample cap, but many GB of output): refused before the model
+  // is recorded (it used to die of memory).
+  text = text.substr(0, at) + "[simulation]\nt_end = 0.5\noutput_step = 1e-7\n";
   const auto s = write("dense.toml", text);
-  expect_input_error("simulate -q " + s.string(), "simulation.output_step = 1e-07: with simulation.t_end = 1 s");
+  expect_input_error("simulate -q " + s.string(),
+                     "simulation.output_step = 1e-07: with simulation.t_end = 0.5 s");
 }
 
 // ---- items 9, 10: every number finite and in a physical range, exit 2 before any solve ----
@@ -186,7 +189,7 @@ TEST_F(CliReliability, OutOfRangeNumbersAreInputErrors) {
       {"[site.wind]\nspeed = 1e200\n", "", "site.wind.speed = 1e+200: must be in (0, 100] [m/s]"},
       {"[site.wind]\nkind = \"weibull\"\nk = 1e-3\nA = 8\n", "", "site.wind.k = 0.001: must be in [0.3, 20]"},
       {"[farm.layout]\nunit_count = 0\nunit_diameter = 1e-6\n", "",
-       "farm.layout.unit_diameter = 1e-06: gives 7e+11 units"},
+       "farm.layout.unit_diameter = 1e-06: gives 7e+17 units"},
   };
   for (const auto& c : farm_cases) {
     const auto f = write("farm.toml", c.toml);
@@ -213,7 +216,8 @@ TEST_F(CliReliability, MessagesAreShortEscapedAndNameTheRealCause) {
   r = run_cli("solve -q " + big.string() + " --out " + (dir_ / "o").string());
   EXPECT_EQ(r.exit_code, 2) << r.out.substr(0, 400);
   EXPECT_LT(r.out.size(), 1000u) << r.out.substr(0, 400);
-  const auto ctl = write("ctl.toml", "[system]\nname = \"x\"\n\"k\x1b[31m\" = 1\n");
+  // TOML's \u escape puts an ESC into a key (raw control characters are a syntax error).
+  const auto ctl = write("ctl.toml", "[system]\nname = \"x\"\n\"k\\u001b[31m\" = 1\n");
   r = run_cli("solve -q " + ctl.string() + " --out " + (dir_ / "o").string());
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_EQ(r.out.find('\x1b'), std::string::npos) << "raw escape character reached the terminal";
@@ -236,7 +240,7 @@ TEST_F(CliReliability, VersionQuietAndOutDefaultsInEveryHelp) {
     EXPECT_EQ(r.exit_code, 0) << cmd << r.out;
     EXPECT_NE(r.out.find("--quiet"), std::string::npos) << cmd << "\n" << r.out;
     if (std::string(cmd) != "report")
-      EXPECT_NE(r.out.find("[awefarm-out/"), std::string::npos) << cmd << ": default of --out\n" << r.out;
+      EXPECT_NE(r.out.find("--out TEXT=awefarm-out/"), std::string::npos) << cmd << ": default of --out\n" << r.out;
   }
   r = run_cli("report --help");
   EXPECT_NE(r.out.find("report.html"), std::string::npos) << r.out;

@@ -173,6 +173,19 @@ TEST_F(AtomicFile, TruncatedFigureIsNotCalledComplete) {
   EXPECT_EQ(entries(), 3);  // only the three complete figures; no temporaries
 }
 
+TEST_F(AtomicFile, OutputDirNamesTheArgumentThatGaveTheFolder) {
+  // `report DIR` has no --out: its folder errors must not name one (/proc refuses new folders,
+  // even for root).
+  try {
+    awefarm::io::OutputDir out("/proc/awefarm-no-such-folder", "report DIR");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "report DIR");
+    EXPECT_EQ(std::string(e.what()).find("--out"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(awefarm::io::OutputDir(""), InputError);  // `--out ''`
+}
+
 TEST_F(AtomicFile, ReadInputFileRefusesFoldersDevicesAndHugeFiles) {
   const auto expect_refused = [](const fs::path& p, std::uintmax_t max, const char* rule) {
     try {

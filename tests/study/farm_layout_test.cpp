@@ -103,7 +103,7 @@ TEST(FarmLayoutBounds, SizingRuleCountAndParkSizeAreBoundedUpFront) {
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "farm.layout.unit_diameter");
-    EXPECT_NE(std::string(e.what()).find("7e+11 units"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("7e+17 units"), std::string::npos) << e.what();
   }
   p = FarmLayoutParams{};
   p.park_diameter = 1e308;

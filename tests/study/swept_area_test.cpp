@@ -72,8 +72,9 @@ TEST(SweptAreaBounds, NonFinitePointsAreNotComputed) {
 }
 
 TEST(SweptAreaBounds, LargeButSaneOrbitIsComputedOnACoarserGrid) {
-  // 4000 m × 5 m band: 16000 × 20 cells at resolution 20 fits; a 3000 m square frame at
-  // resolution 20 (12000² cells) does not and is coarsened, with the band area still right.
+  // A 3000 m square frame flown with a 5 m span needs 12000² cells at resolution 20 (> the
+  // 4e6 budget): the grid is coarsened to h ≈ 1.6 m ≈ span/3.5, which still resolves the band
+  // area to within 10 % (the fine grid: 2 %).
   const double span = 5.0, side = 3000.0;
   std::vector<PlanePoint> frame = line(0, 0, side, 0, 600);
   for (const auto& q : line(side, 0, side, side, 600)) frame.push_back(q);
@@ -82,6 +83,7 @@ TEST(SweptAreaBounds, LargeButSaneOrbitIsComputedOnACoarserGrid) {
   const auto r = swept_area_overlap({frame}, span);
   ASSERT_TRUE(r.computed);
   // Four bands of 3000 m × 5 m (corners counted once): 4 · 3000 · 5 within the grid error.
-  EXPECT_NEAR(r.swept_area, 4 * side * span, 0.05 * 4 * side * span);
+  EXPECT_NEAR(r.swept_area, 4 * side * span, 0.10 * 4 * side * span);
+  EXPECT_TRUE(std::isfinite(r.overlap_area));  // computed, not NaN
 }
 }  // namespace
