@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs awefarm's dependencies (Debian packages only, idempotent: present packages are skipped)
-# and builds the project into build/. Used by scripts/run.sh, scripts/test.sh and .ci/run.
+# and builds the project into build/ (clang, compiler-rt and libomp: the sanitizer and fuzz
+# stage, scripts/sanitize.sh). Used by scripts/run.sh, scripts/test.sh and .ci/run.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 packages=(
@@ -12,6 +13,7 @@ packages=(
   clang-format
   python3-dev python3-numpy python3-pytest pybind11-dev
   libpng-dev chromium  # headless rendering test of the HTML report (tests/io/report_render_test.cpp)
+  clang libclang-rt-14-dev libomp-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -4,3 +4,4 @@ set_target_properties(awefarm_cli PROPERTIES OUTPUT_NAME awefarm RUNTIME_OUTPUT_
 # table and pareto solve cases on several threads: serialise MUMPS calls only (CMakeLists.txt).
 target_link_libraries(awefarm_cli PRIVATE awefarm::awefarm awefarm::mumps_serialised CLI11::CLI11)
 target_compile_options(awefarm_cli PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(awefarm_cli PRIVATE AWEFARM_VERSION="${PROJECT_VERSION}")
