@@ -41,6 +41,9 @@ OrbitProblem paper_case(char label, const PaperSettings& st, int intervals) {
   p.system.wind.u_ref = st.u_ref;
   auto& o = p.system.options;  // "paper" profile defaults: docs/model.md
   o.acceleration_limit = st.acceleration_limit;
+  o.anticollision = st.anticollision;
+  o.induction_force =
+      st.kite_tether_force ? model::InductionForce::kite_tethers : model::InductionForce::main_tether;
   if (st.omega_max) o.bounds.omega_max = *st.omega_max;
   o.no_overlap = dual;  // S-AWES: the no-overlap rows are omitted (paper Sec. IV-C)
   p.ocp.n_intervals = intervals > 0 ? intervals : (dual ? 40 : 100);  // paper Sec. IV-C

@@ -50,19 +50,20 @@ TEST(PaperCases, CaseBCoarseConvergesToItsRegressionValues) {
   EXPECT_NEAR(sol.check_power_density, sol.power_density, 1e-6 * sol.power_density);
   EXPECT_LT(sol.induction_residual, 1e-6);
   // The reel-out bands of the two wings (width b) overlap only near the no-overlap plane
-  // (measured 11.9 % on 8 intervals; the no-overlap rows keep the aircraft centres apart, not
+  // (measured 0.9 % on 10 intervals with the anticollision distance of 5 b; the no-overlap rows keep the aircraft centres apart, not
   // their wing tips).
   std::printf("swept area %.0f m2, %.1f %% swept twice\n", sol.swept_area,
               100 * sol.swept_overlap_fraction);
   EXPECT_GT(sol.swept_area, 100.0);
   EXPECT_LT(sol.swept_overlap_fraction, 0.25);
-  // Regression values measured at commit time (tolerances: local-optimum paths on other
-  // machines): PD 8.07 MW/km², P̄ 13.38 kW, R 19.2 m, a 0.017, θe 53.2°.
-  EXPECT_NEAR(sol.power_density, 8.07, 0.05 * 8.07);
-  EXPECT_NEAR(sol.average_power / 1e3, 13.38, 0.05 * 13.38);
-  EXPECT_NEAR(sol.radius, 19.2, 0.03 * 19.2);
-  EXPECT_NEAR(sol.induction, 0.017, 0.005);
-  EXPECT_NEAR(sol.elevation * 180 / std::numbers::pi, 53.2, 2.0);
+  // Regression values measured at commit time with the reading of docs/paper.md (u_ref 7 m/s, no
+  // 12 g limit, anticollision 5 b, kite-tether induction force; tolerances: local-optimum paths on
+  // other machines): PD 8.45 MW/km², P̄ 21.63 kW, R 23.88 m, a 0.128, θe 45.4°.
+  EXPECT_NEAR(sol.power_density, 8.45, 0.05 * 8.45);
+  EXPECT_NEAR(sol.average_power / 1e3, 21.63, 0.05 * 21.63);
+  EXPECT_NEAR(sol.radius, 23.88, 0.03 * 23.88);
+  EXPECT_NEAR(sol.induction, 0.128, 0.01);
+  EXPECT_NEAR(sol.elevation * 180 / std::numbers::pi, 45.4, 2.0);
 }
 
 }  // namespace

@@ -33,10 +33,17 @@ const PaperRow& paper_row(char label);
 /// 40 (M-AWES) or 100 (S-AWES) intervals of Radau degree 4. `intervals` > 0 overrides the grid.
 OrbitProblem paper_case(char label, int intervals = 0);
 
-/// The configuration shared by all cases (u_ref and the unstated bounds); docs/paper.md.
+/// The configuration shared by all cases: the settings the paper does not state, as chosen by
+/// the reading study of docs/paper.md ("The reading study"; one reading for all five cases).
 struct PaperSettings {
-  double u_ref = 10.0;              ///< reference wind speed at 100 m [m/s]
-  bool acceleration_limit = true;   ///< 12 g on every node (awebox default of the paper era)
+  double u_ref = 7.0;                ///< reference wind speed at 100 m [m/s] (the paper's Sec. II speed)
+  bool acceleration_limit = false;   ///< 12 g node-acceleration limit (not in the paper's list)
+  /// Kite distance ≥ 5 b between the two aircraft of an M-AWES (the paper-era awebox default;
+  /// no rows for an S-AWES).
+  bool anticollision = true;
+  /// The induction balance's force: the sum of the kite-tether tensions (the paper-era awebox
+  /// code) instead of the main-tether tension of the paper's text.
+  bool kite_tether_force = true;
   /// Body angular-rate bound per axis [rad/s]; default: the paper profile's ±360 °/s (awebox's
   /// ±50 °/s cannot fly case B's R ≈ 18 m loops; docs/paper.md).
   std::optional<double> omega_max;
