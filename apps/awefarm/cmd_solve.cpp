@@ -10,6 +10,7 @@
 #include "awefarm/io/orbit_io.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
 #include "awefarm/io/output_dir.hpp"
+#include "awefarm/io/scenario_overrides.hpp"
 #include "awefarm/study/orbit.hpp"
 #include "commands.hpp"
 
@@ -22,6 +23,8 @@ struct SolveOptions {
   std::optional<int> max_iter, intervals;
   std::optional<double> fixed_radius;
   std::string start;
+  std::vector<std::string> overrides;  // --set KEY=VALUE
+  bool dry_run = false;
 };
 
 /// Progress on stderr: the first and every 10th IPOPT iteration of each stage, and the last
@@ -56,7 +59,8 @@ class ProgressPrinter {
 
 int run_solve(const SolveOptions& o, const GlobalOptions& g) {
   // Everything is checked before the solve starts: the scenario, the overrides, --out.
-  auto problem = io::load_orbit_scenario(o.scenario);
+  const auto overrides = io::parse_overrides(o.overrides);
+  auto problem = io::load_orbit_scenario(o.scenario, overrides);
   if (o.max_iter) problem.max_iter = *o.max_iter;
   if (o.intervals) problem.ocp.n_intervals = *o.intervals;
   if (o.max_iter) require(*o.max_iter >= 1, "--max-iter", *o.max_iter, "must be >= 1");
@@ -69,6 +73,10 @@ int run_solve(const SolveOptions& o, const GlobalOptions& g) {
     problem.fixed_radius = *o.fixed_radius;
   }
   io::validate_orbit_problem(problem);
+  if (o.dry_run) {
+    fmt::print("{}", io::resolved_scenario_text(problem, o.scenario, overrides));
+    return 0;
+  }
   if (!o.start.empty()) problem.start = io::load_nlp_point(o.start);
   return solve_and_write(problem, o.out, g, "awefarm solve");
 }
@@ -149,6 +157,21 @@ Command* add_solve_command(CLI::App& app, const GlobalOptions& global) {
                   "start from a previous solution's nlp_point.json (same structure) instead of "
                   "the circular guess; runs only the objective and final stages")
       ->check(CLI::ExistingFile);
+  add_set_option(sub, opts->overrides);
+  sub->add_flag("--dry-run", opts->dry_run, "print the resolved problem; solve and write nothing");
+  return register_command(sub, [opts, &global] { return run_solve(*opts, global); });
+}
+
+Command* add_check_command(CLI::App& app, const GlobalOptions& global) {
+  auto* sub = app.add_subcommand(
+      "check", "validate a scenario (with --set overrides) and print the resolved problem; "
+               "solves and writes nothing (same as solve --dry-run)");
+  auto opts = std::make_shared<SolveOptions>();
+  sub->add_option("scenario", opts->scenario, "orbit scenario (TOML, docs/solve.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  add_set_option(sub, opts->overrides);
+  opts->dry_run = true;
   return register_command(sub, [opts, &global] { return run_solve(*opts, global); });
 }
 

@@ -39,12 +39,11 @@ Command* add_table_command(CLI::App& app, const GlobalOptions& global);
 Command* add_pareto_command(CLI::App& app, const GlobalOptions& global);
 Command* add_report_command(CLI::App& app, const GlobalOptions& global);
 
-/// Runs `args` (args[0] the executable) with stdout and stderr into the file `log`; returns the
-/// pid (commands.cpp). Children share the caller's process group.
-pid_t spawn_logged(const std::vector<std::string>& args, const std::filesystem::path& log);
-/// This program's own executable (/proc/self/exe), to run sub-commands as child processes:
-/// MUMPS keeps process-global state, so parallel solves need separate processes.
-std::string self_executable();
+Command* add_check_command(CLI::App& app, const GlobalOptions& global);
+Command* add_study_command(CLI::App& app, const GlobalOptions& global);
+
+/// `--set KEY=VALUE` (repeatable; one KEY=VALUE per --set): scenario overrides.
+void add_set_option(CLI::App* sub, std::vector<std::string>& overrides);
 
 /// Runs the parsed sub-command; returns the exit code.
 int dispatch(CLI::App& app, const GlobalOptions& global);

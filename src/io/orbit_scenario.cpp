@@ -9,6 +9,7 @@
 
 #include "awefarm/core/error.hpp"
 #include "awefarm/physics/params.hpp"
+#include "scenario_overrides.hpp"
 #include "toml_reader.hpp"
 
 namespace awefarm::io {
@@ -33,8 +34,10 @@ void positive(detail::TomlReader& t, const std::string& key, double v, const cha
 }  // namespace
 
 study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std::string& source,
-                                         const std::filesystem::path& base_dir) {
-  const auto doc = detail::parse_toml(toml_text, source);
+                                         const std::filesystem::path& base_dir,
+                                         const std::vector<ScenarioOverride>& overrides) {
+  auto doc = detail::parse_toml(toml_text, source);
+  detail::apply_overrides(doc, overrides);  // --set (scenario_overrides.cpp)
   detail::TomlReader root(doc, "");
   study::OrbitProblem p;
 
@@ -294,12 +297,13 @@ void validate_orbit_problem(const study::OrbitProblem& p) {
   require(p.max_iter <= 100000, "solver.max_iter", p.max_iter, "must be <= 100000");
 }
 
-study::OrbitProblem load_orbit_scenario(const std::filesystem::path& path) {
+study::OrbitProblem load_orbit_scenario(const std::filesystem::path& path,
+                                        const std::vector<ScenarioOverride>& overrides) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError("scenario", path.string(), "cannot be read (no such file?)");
   std::stringstream ss;
   ss << f.rdbuf();
-  return parse_orbit_scenario(ss.str(), path.string(), path.parent_path());
+  return parse_orbit_scenario(ss.str(), path.string(), path.parent_path(), overrides);
 }
 
 nlohmann::json problem_to_json(const study::OrbitProblem& p) {

@@ -28,6 +28,12 @@ TEST(CliTable, BadInputExitsTwoAndWritesNothing) {
       {"table --cases A,Q", "--cases = Q: must be one of A, B, C, D, E"},
       {"table --cases ,", "--cases = ,: must list at least one"},
       {"table --cases B --jobs -1", "--jobs = -1: must be >= 0"},
+      {"table --cases B,B", "--cases = B,B: lists case B twice"},
+      {"table --cases B --u-ref inf", "wind.u_ref = inf"},
+      {"table --cases B --set bounds.bogus=1", "bounds.bogus = 1: unknown key"},
+      {"table --cases B --set model.acceleration_limit=3", "model.acceleration_limit = 3: must be true or false"},
+      {"case B --set wind.u_ref=-1", "wind.u_ref = -1: must be > 0"},
+      {"case B --set nodot=1", "--set = nodot=1: KEY must name a table and a key"},
   };
   for (const auto& c : cases) {
     const auto out = dir / "out";
@@ -54,7 +60,7 @@ TEST(CliTable, MainJobSolvesCaseBBesideThePaper) {
   EXPECT_NE(r.out.find("( 7.3)"), std::string::npos) << "paper PD beside ours: " << r.out;
   EXPECT_NE(r.out.find("(  11.0)"), std::string::npos) << "paper P beside ours: " << r.out;
   for (const char* f : {"table.json", "table.csv", "case_B/solution.json", "case_B/orbit.png",
-                        "case_B.log"})
+                        "case_B/solve.log", "case_B/run.json"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   std::ifstream in(out / "table.json");
   const auto doc = nlohmann::json::parse(in);

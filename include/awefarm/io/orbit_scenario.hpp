@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "awefarm/io/scenario_overrides.hpp"
 #include "awefarm/study/orbit.hpp"
 
 namespace awefarm::io {
@@ -17,14 +18,17 @@ namespace awefarm::io {
 /// @param toml_text scenario contents
 /// @param source    name used in messages (file name)
 /// @param base_dir  folder against which a relative `aircraft.data` path is resolved
+/// @param overrides `--set KEY=VALUE` applied to the parsed table before it is read
 /// @throws InputError for syntax errors, unknown keys, wrong types or invalid values.
 study::OrbitProblem parse_orbit_scenario(const std::string& toml_text,
                                          const std::string& source = "scenario",
-                                         const std::filesystem::path& base_dir = {});
+                                         const std::filesystem::path& base_dir = {},
+                                         const std::vector<ScenarioOverride>& overrides = {});
 
 /// Reads and parses a scenario file (relative data paths resolve against its folder).
 /// @throws InputError if it cannot be read or is invalid.
-study::OrbitProblem load_orbit_scenario(const std::filesystem::path& path);
+study::OrbitProblem load_orbit_scenario(const std::filesystem::path& path,
+                                        const std::vector<ScenarioOverride>& overrides = {});
 
 /// Cross-field checks of a problem beyond OrbitProblem::validate() (the guess inside the
 /// bounds, fixed values inside their bounds). Called by parse_orbit_scenario; call it again
