@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   awefarm::cli::add_pareto_command(app, global);
   awefarm::cli::add_report_command(app, global);
   awefarm::cli::add_check_command(app, global);
+  awefarm::cli::add_study_command(app, global);
   (void)run;
   (void)farm;
   try {

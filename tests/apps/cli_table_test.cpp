@@ -2,7 +2,17 @@
 #include <gtest/gtest.h>
 
 #include "cli_test_util.hpp"
+
+#include <signal.h>
+#include <spawn.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
 #include "png_size.hpp"
+
+#include <fcntl.h>
+#include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
@@ -11,10 +21,78 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+extern char** environ;
+
 namespace {
 namespace fs = std::filesystem;
 
 using awefarm::testing::run_cli;
+
+/// The pid of a running process whose command line contains `needle` (0: none).
+pid_t find_process(const std::string& needle) {
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream f(e.path() / "cmdline", std::ios::binary);
+    std::string cmd((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    for (auto& c : cmd)
+      if (c == '\0') c = ' ';
+    if (cmd.find(needle) != std::string::npos) return std::stoi(name);
+  }
+  return 0;
+}
+
+// Issue 11 item 2: a case whose child is killed (or fails) loses nothing: every case's outcome,
+// folder and log are kept and reported, and table.json claims no convergence that did not happen.
+TEST(CliTable, EveryOutcomeIsKeptWhenACaseIsKilledOrFails) {
+  const auto out = fs::temp_directory_path() / "awefarm_cli_table_kill";
+  fs::remove_all(out);
+  std::vector<std::string> args = {AWEFARM_CLI, "--quiet", "table", "--cases", "B,E", "--intervals",
+                                   "8", "--max-iter", "3", "--jobs", "2", "--out", out.string()};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string log = (out / "table.out").string();
+  fs::create_directories(out);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, args[0].c_str(), &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  // Kill case B's solve as soon as it runs.
+  bool killed = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!killed && std::chrono::steady_clock::now() < deadline) {
+    if (const pid_t child = find_process((out / ".tmp_case_B").string() + " "))
+      killed = ::kill(child, SIGKILL) == 0;
+    else
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 3) << "not every case converged";
+  ASSERT_TRUE(killed) << "case B's solve was never seen running";
+  std::ifstream in(out / "table.json");
+  const auto doc = nlohmann::json::parse(in);
+  ASSERT_EQ(doc["rows"].size(), 2u);
+  const auto& b = doc["rows"][0];
+  const auto& e = doc["rows"][1];
+  EXPECT_EQ(b["case"], "B");
+  EXPECT_EQ(b["outcome"], "killed");
+  EXPECT_FALSE(b["succeeded"].get<bool>());
+  EXPECT_NE(b["failure"].get<std::string>().find("SIGKILL"), std::string::npos) << b.dump();
+  EXPECT_EQ(e["case"], "E");
+  EXPECT_EQ(e["succeeded"].get<bool>(), e["outcome"] == "converged");
+  EXPECT_FALSE(doc["all_converged"].get<bool>());
+  for (const char* f : {"case_B/solve.log", "case_B/run.json", "case_E/solve.log", "case_E/solution.json",
+                        "table.csv"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  for (const auto& entry : fs::recursive_directory_iterator(out))
+    EXPECT_FALSE(entry.path().filename().string().starts_with(".")) << entry.path();
+  fs::remove_all(out);
+}
 
 TEST(CliTable, BadInputExitsTwoAndWritesNothing) {
   const auto dir = fs::temp_directory_path() / "awefarm_cli_table_test";

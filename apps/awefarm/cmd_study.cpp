@@ -1,0 +1,33 @@
+// `awefarm study STUDY.toml`: a design study over scenario keys (docs/study.md). Argument
+// parsing only; the study is io::run_study (src/io/study_run.cpp) on the run engine.
+#include <memory>
+
+#include "awefarm/io/study_run.hpp"
+#include "commands.hpp"
+
+namespace awefarm::cli {
+
+Command* add_study_command(CLI::App& app, const GlobalOptions& global) {
+  auto* sub = app.add_subcommand(
+      "study",
+      "a design study: factors (scenario keys with levels) over a scenario or the "
+      "paper cases, full factorial, one at a time or given points (docs/study.md)");
+  auto opts = std::make_shared<io::StudyRequest>();
+  sub->add_option("study", opts->study_file,
+                  "study file (TOML: [study], [base], [factors], [[points]])")
+      ->required();
+  sub->add_option("-o,--out", opts->out,
+                  "study folder (study.json, study.csv, figures/, runs/); default "
+                  "awefarm-out/study/<study.name>");
+  sub->add_option("-j,--jobs", opts->jobs, "runs solved at once (default: number of cores)");
+  sub->add_flag("--resume", opts->resume, "continue the study in --out (same study file)");
+  sub->add_flag("--force", opts->force, "run a design larger than 200 runs");
+  sub->add_flag("--dry-run", opts->dry_run,
+                "validate every run and list them; solve and write nothing");
+  return register_command(sub, [opts, &global] {
+    opts->quiet = global.quiet;
+    return io::run_study(*opts);
+  });
+}
+
+}  // namespace awefarm::cli

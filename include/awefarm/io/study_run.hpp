@@ -1,0 +1,55 @@
+#pragma once
+/// @file study_run.hpp
+/// `awefarm study STUDY.toml` (docs/study.md): a design study over scenario keys, each point
+/// a run (or, for a paper-case base, one run per case) of the run engine (runs.hpp). Writes
+/// study.json, study.csv (one row per run), study_points.csv (paper cases: one row per point
+/// with every case's quantities and the distance to Table I) and figures/ (main effects, the
+/// distance per point).
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "awefarm/study/study_design.hpp"
+
+namespace awefarm::io {
+
+struct StudyRequest {
+  std::filesystem::path study_file;
+  std::filesystem::path out;  ///< default: awefarm-out/study/<study.name>
+  int jobs = 0;
+  bool resume = false;
+  bool force = false;    ///< allow a design larger than kMaxStudyRuns
+  bool dry_run = false;  ///< validate and list the runs; solve and write nothing
+  bool quiet = false;
+};
+
+/// Largest number of runs a study may have without --force.
+inline constexpr int kMaxStudyRuns = 200;
+
+/// A parsed and validated study (every run's problem resolved once).
+struct StudyPlan {
+  std::string name;
+  study::DesignKind design = study::DesignKind::kFull;
+  std::filesystem::path scenario;      ///< base scenario file (absolute), or empty
+  std::vector<char> cases;             ///< paper-case base, or empty
+  std::vector<std::string> base_set;   ///< KEY=VALUE applied to every run
+  std::vector<study::Factor> factors;  ///< (points design: the keys its points set)
+  std::vector<study::DesignPoint> points;
+  std::string text;  ///< the study file's text
+};
+
+/// Parses and validates a study file (every run resolved and validated).
+/// @throws InputError naming the key ("factors.bounds.ddl_t_max = []: ...").
+StudyPlan load_study(const std::filesystem::path& file, bool force);
+
+/// Runs the study; returns 0 if every run converged, 3 otherwise, 128 + signal when
+/// interrupted (--resume continues).
+int run_study(const StudyRequest& request);
+
+/// The study's summary as text (one line per point, best first for a paper-case study), for
+/// the terminal and for a report page.
+std::string study_summary(const nlohmann::json& study_json);
+
+}  // namespace awefarm::io

@@ -1,0 +1,700 @@
+#include "awefarm/io/study_run.hpp"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "awefarm/core/error.hpp"
+#include "awefarm/io/figure.hpp"
+#include "awefarm/io/orbit_scenario.hpp"
+#include "awefarm/io/output_dir.hpp"
+#include "awefarm/io/runs.hpp"
+#include "awefarm/io/scenario_overrides.hpp"
+#include "awefarm/io/table_run.hpp"
+#include "awefarm/study/paper_cases.hpp"
+#include "run_tables.hpp"
+#include "toml_reader.hpp"
+
+namespace awefarm::io {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string toml_text(const toml::node& n) {
+  std::ostringstream os;
+  n.visit([&](auto&& v) { os << v; });
+  return os.str();
+}
+
+std::string shown(const std::string& s) { return s.size() > 60 ? s.substr(0, 57) + "..." : s; }
+
+/// Leaves of a TOML table as (dotted key, node); tables are walked, arrays are leaves.
+void leaves(const toml::table& t, const std::string& prefix,
+            std::vector<std::pair<std::string, const toml::node*>>& out) {
+  for (const auto& [k, v] : t) {
+    const std::string key =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const auto* sub = v.as_table())
+      leaves(*sub, key, out);
+    else
+      out.emplace_back(key, &v);
+  }
+}
+
+/// A factor level's text for a CSV cell: TOML strings without their quotes.
+std::string cell_text(const std::string& level) {
+  if (level.size() >= 2 && level.front() == '"' && level.back() == '"')
+    return level.substr(1, level.size() - 2);
+  return level;
+}
+
+struct Quantity {
+  const char* column;  // CSV / JSON name
+  const char* label;   // figure axis
+};
+const std::vector<Quantity>& quantities() {
+  static const std::vector<Quantity> q = {
+      {"PD_MW_per_km2", "PD [MW/km2]"}, {"P_kW", "P [kW]"},   {"R_m", "R [m]"}, {"a", "a [-]"},
+      {"theta_e_deg", "theta_e [deg]"}, {"period_s", "T [s]"}};
+  return q;
+}
+
+/// Table I quantities of a solution (null where the solve did not converge or has no value).
+json quantities_of(const RunRecord& r) {
+  json q = json::object();
+  const json& sol = r.solution;
+  const bool ok = r.outcome == RunOutcome::kConverged && sol.is_object() &&
+                  sol.value("succeeded", false) && sol["summary"].is_object();
+  auto get = [&](const char* k, double scale) -> json {
+    if (!ok) return nullptr;
+    const json& v = sol["summary"].value(k, json());
+    return v.is_number() ? json(v.get<double>() * scale) : json(nullptr);
+  };
+  q["PD_MW_per_km2"] = get("power_density_W_per_m2", 1.0);
+  q["P_kW"] = get("average_power_W", 1e-3);
+  q["R_m"] = get("radius_m", 1.0);
+  q["a"] = get("induction_factor", 1.0);
+  q["theta_e_deg"] = get("elevation_deg", 1.0);
+  q["period_s"] = get("period_s", 1.0);
+  return q;
+}
+
+double num_or(const json& v, double fallback) { return v.is_number() ? v.get<double>() : fallback; }
+
+}  // namespace
+
+StudyPlan load_study(const fs::path& file, bool force) {
+  StudyPlan plan;
+  {
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec))
+      throw InputError("study", file.string(), "cannot be read (no such file?)");
+    if (fs::file_size(file, ec) > (1u << 20))
+      throw InputError("study", file.string(), "is larger than 1 MB");
+  }
+  plan.text = read_text(file);
+  const toml::table doc = detail::parse_toml(plan.text, file.string());
+  for (const auto& [k, v] : doc) {
+    const std::string key(k.str());
+    if (key != "study" && key != "base" && key != "factors" && key != "points")
+      throw InputError(key, shown(toml_text(v)),
+                       "unknown key (known: study, base, factors, points)");
+  }
+  // ---- [study] ----
+  std::string design = "full";
+  plan.name = file.stem().string();
+  if (doc.contains("study")) {
+    const auto* t = doc["study"].as_table();
+    if (!t) throw InputError("study", shown(toml_text(*doc.get("study"))), "must be a table");
+    detail::TomlReader st(*t, "study");
+    plan.name = st.get_string("name", plan.name);
+    design = st.get_string("design", design);
+    st.finish();
+  }
+  if (plan.name.empty() || plan.name.find_first_of("/\\") != std::string::npos ||
+      plan.name.starts_with("."))
+    throw InputError("study.name", "\"" + shown(plan.name) + "\"",
+                     "must be a plain non-empty name");
+  plan.design = study::design_kind_from_string(design, "study.design");
+  // ---- [base] ----
+  const toml::table* base = doc["base"].as_table();
+  if (!base)
+    throw InputError("base",
+                     doc.contains("base") ? shown(toml_text(*doc.get("base"))) : "<missing>",
+                     "must be a table with scenario = \"FILE\" or cases = [\"A\", ...]");
+  for (const auto& [k, v] : *base) {
+    const std::string key(k.str());
+    if (key == "scenario") {
+      const auto* s = v.as_string();
+      if (!s)
+        throw InputError("base.scenario", shown(toml_text(v)),
+                         "must be a string (a scenario file)");
+      fs::path p(s->get());
+      if (p.is_relative()) p = fs::absolute(file).parent_path() / p;
+      std::error_code ec;
+      if (!fs::is_regular_file(p, ec))
+        throw InputError(
+            "base.scenario", "\"" + shown(s->get()) + "\"",
+            "cannot be read (no such file? relative paths start at the study file's folder)");
+      plan.scenario = fs::absolute(p).lexically_normal();
+    } else if (key == "cases") {
+      const auto* a = v.as_array();
+      if (!a || a->empty())
+        throw InputError("base.cases", shown(toml_text(v)),
+                         "must be a non-empty list of Table I labels (\"A\" ... \"E\")");
+      std::string list;
+      for (const auto& e : *a) {
+        const auto* s = e.as_string();
+        if (!s)
+          throw InputError("base.cases", shown(toml_text(v)),
+                           "must list strings (\"A\" ... \"E\")");
+        list += (list.empty() ? "" : ",") + s->get();
+      }
+      try {
+        plan.cases = parse_case_labels(list);
+      } catch (const InputError& e) {
+        throw InputError("base.cases", shown(toml_text(v)), e.rule());
+      }
+    } else if (key == "set") {
+      const auto* t = v.as_table();
+      if (!t) throw InputError("base.set", shown(toml_text(v)), "must be a table of scenario keys");
+      std::vector<std::pair<std::string, const toml::node*>> ls;
+      leaves(*t, "", ls);
+      for (const auto& [kk, n] : ls) plan.base_set.push_back(kk + "=" + toml_text(*n));
+    } else {
+      throw InputError("base." + key, shown(toml_text(v)),
+                       "unknown key (known: scenario, cases, set)");
+    }
+  }
+  if (plan.scenario.empty() == plan.cases.empty())
+    throw InputError("base", plan.scenario.empty() ? "{}" : "scenario and cases",
+                     "must name exactly one of scenario = \"FILE\" and cases = [\"A\", ...]");
+  // ---- [factors] / [[points]] ----
+  if (doc.contains("factors")) {
+    const auto* t = doc["factors"].as_table();
+    if (!t)
+      throw InputError("factors", shown(toml_text(*doc.get("factors"))),
+                       "must be a table KEY = [levels]");
+    std::vector<std::pair<std::string, const toml::node*>> ls;
+    leaves(*t, "", ls);
+    for (const auto& [k, n] : ls) {
+      const auto* a = n->as_array();
+      if (!a)
+        throw InputError("factors." + k, shown(toml_text(*n)),
+                         "must be a list of values (e.g. [2.4, 8])");
+      if (a->empty()) throw InputError("factors." + k, "[]", "must list at least one value");
+      study::Factor f{k, {}};
+      std::set<std::string> seen;
+      for (const auto& e : *a) {
+        const std::string lv = toml_text(e);
+        if (!seen.insert(lv).second)
+          throw InputError("factors." + k, shown(toml_text(*n)), "lists " + lv + " twice");
+        f.levels.push_back(lv);
+      }
+      plan.factors.push_back(std::move(f));
+    }
+  }
+  if (doc.contains("points")) {
+    const auto* a = doc["points"].as_array();
+    if (!a || !a->is_array_of_tables())
+      throw InputError("points", shown(toml_text(*doc.get("points"))),
+                       "must be an array of tables [[points]]");
+    if (plan.design != study::DesignKind::kPoints)
+      throw InputError("points", "[[points]]", "needs study.design = \"points\"");
+    for (const auto& e : *a) {
+      std::vector<std::pair<std::string, const toml::node*>> ls;
+      leaves(*e.as_table(), "", ls);
+      study::DesignPoint p;
+      for (const auto& [k, n] : ls) p.settings.emplace_back(k, toml_text(*n));
+      plan.points.push_back(std::move(p));
+    }
+  }
+  if (plan.design == study::DesignKind::kPoints) {
+    if (plan.points.empty())
+      throw InputError("points", "<missing>",
+                       "study.design = \"points\" needs at least one [[points]] table");
+    if (!plan.factors.empty())
+      throw InputError(
+          "factors", plan.factors.front().key,
+          "must be empty for study.design = \"points\" (each [[points]] sets its keys)");
+    for (const auto& p : plan.points)  // the keys the points set are the study's factors
+      for (const auto& [k, v] : p.settings) {
+        auto it = std::find_if(plan.factors.begin(), plan.factors.end(),
+                               [&](const auto& f) { return f.key == k; });
+        if (it == plan.factors.end()) plan.factors.push_back({k, {}}), it = plan.factors.end() - 1;
+        if (std::find(it->levels.begin(), it->levels.end(), v) == it->levels.end())
+          it->levels.push_back(v);
+      }
+  } else if (plan.factors.empty()) {
+    throw InputError("factors", "<missing>", "must list at least one scenario key with its levels");
+  }
+  for (const auto& f : plan.factors)
+    for (const auto& s : plan.base_set)
+      if (s.substr(0, s.find('=')) == f.key)
+        throw InputError("factors." + f.key, "",
+                         "is also set in base.set (a key is either fixed or a factor)");
+  // ---- size, then every run resolved and validated ----
+  const double n_runs = study::design_size(plan.design, plan.factors, plan.points.size()) *
+                        std::max<std::size_t>(1, plan.cases.size());
+  if (n_runs > kMaxStudyRuns && !force)
+    throw InputError("design", fmt::format("{:.0f} runs", n_runs),
+                     fmt::format("is larger than {} runs: pass --force to run it", kMaxStudyRuns));
+  plan.points = study::expand_design(plan.design, plan.factors, plan.points);
+  for (std::size_t i = 0; i < plan.points.size(); ++i) {
+    std::vector<std::string> ov = plan.base_set;
+    for (const auto& [k, v] : plan.points[i].settings) ov.push_back(k + "=" + v);
+    const auto where = [&](const std::string& c) {
+      std::string s = fmt::format(" (study point {}", i + 1);
+      for (const auto& [k, v] : plan.points[i].settings) s += " " + k + "=" + shown(v);
+      return s + (c.empty() ? "" : ", case " + c) + ")";
+    };
+    try {
+      if (plan.cases.empty()) {
+        (void)load_orbit_scenario(plan.scenario, parse_overrides(ov));
+      } else {
+        for (char l : plan.cases) {
+          CaseSettings cs;
+          cs.overrides = ov;
+          try {
+            (void)paper_case_problem(l, cs);
+          } catch (const InputError& e) {
+            if (e.field().empty()) throw;
+            throw InputError(e.field(), e.value(), e.rule() + where(std::string(1, l)));
+          }
+        }
+      }
+    } catch (const InputError& e) {
+      if (e.field().empty() || !plan.cases.empty()) throw;
+      throw InputError(e.field(), e.value(), e.rule() + where(""));
+    }
+  }
+  return plan;
+}
+
+std::string study_summary(const json& s) {
+  std::string out =
+      fmt::format("awefarm study '{}': {} design, {} point(s), {} run(s)\n", s.value("name", "?"),
+                  s.value("design", "?"), s["points"].size(), s["runs"].size());
+  const bool cases = s["base"].contains("cases");
+  std::vector<json> pts(s["points"].begin(), s["points"].end());
+  if (cases)
+    std::stable_sort(pts.begin(), pts.end(), [](const json& a, const json& b) {
+      return num_or(a["distance"], std::numeric_limits<double>::infinity()) <
+             num_or(b["distance"], std::numeric_limits<double>::infinity());
+    });
+  for (const auto& p : pts) {
+    std::string set;
+    for (const auto& [k, v] : p["settings"].items())
+      set += fmt::format(" {}={}", k, v.get<std::string>());
+    if (set.empty()) set = " (base)";
+    if (cases) {
+      out += fmt::format(
+          "  p{:04d} distance to Table I {:>9}  converged {}/{}  {}\n", p["point"].get<int>(),
+          p["distance"].is_number() ? fmt::format("{:.3f}", p["distance"].get<double>()) : "-",
+          p["converged"].get<int>(), p["runs"].get<int>(), set);
+    } else {
+      const json& r = s["runs"][p["runs_index"].front().get<std::size_t>()];
+      const json& q = r["quantities"];
+      out += fmt::format(
+          "  p{:04d} {:<10} PD {:>8} P {:>9} kW R {:>7} m a {:>6} th_e {:>5}  {}\n",
+          p["point"].get<int>(), r["outcome"].get<std::string>(),
+          q["PD_MW_per_km2"].is_number() ? fmt::format("{:.3f}", q["PD_MW_per_km2"].get<double>())
+                                         : "-",
+          q["P_kW"].is_number() ? fmt::format("{:.3f}", q["P_kW"].get<double>()) : "-",
+          q["R_m"].is_number() ? fmt::format("{:.2f}", q["R_m"].get<double>()) : "-",
+          q["a"].is_number() ? fmt::format("{:.3f}", q["a"].get<double>()) : "-",
+          q["theta_e_deg"].is_number() ? fmt::format("{:.1f}", q["theta_e_deg"].get<double>())
+                                       : "-",
+          set);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+/// Main effect of each factor on `q`: one panel per factor, one line per case (or one line),
+/// the mean of the converged runs at each level.
+Figure main_effect_figure(const StudyPlan& plan, const json& runs, const Quantity& q) {
+  const int nf = static_cast<int>(plan.factors.size());
+  const int cols = std::min(3, nf), rows = (nf + cols - 1) / cols;
+  Figure fig(360 * cols, 300 * rows + 20, rows, cols);
+  const std::vector<Color> palette = {colors::kBlue, colors::kOrange, colors::kGreen, colors::kRed,
+                                      colors::kPurple};
+  std::vector<std::string> series;
+  if (plan.cases.empty()) series.push_back("");
+  for (char c : plan.cases) series.push_back(std::string(1, c));
+  for (int f = 0; f < nf; ++f) {
+    const auto& fac = plan.factors[f];
+    Panel& p = fig.panel(f / cols, f % cols);
+    // Numeric levels on a numeric axis; others (booleans, names) at 0, 1, 2 ... with labels.
+    std::vector<double> x;
+    bool numeric = true;
+    for (const auto& l : fac.levels) {
+      char* end = nullptr;
+      const double v = std::strtod(l.c_str(), &end);
+      numeric = numeric && end && *end == '\0' && std::isfinite(v);
+      x.push_back(v);
+    }
+    if (!numeric)
+      for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<double>(i);
+    double ylo = std::numeric_limits<double>::infinity(), yhi = -ylo;
+    std::vector<std::vector<double>> ys(series.size());
+    for (std::size_t s = 0; s < series.size(); ++s) {
+      for (const auto& lv : fac.levels) {
+        double sum = 0;
+        int n = 0;
+        for (const auto& r : runs) {
+          if (!series[s].empty() && r.value("case", "") != series[s]) continue;
+          const json& set = r["settings"];
+          if (!set.contains(fac.key) || set[fac.key].get<std::string>() != cell_text(lv)) continue;
+          const json& v = r["quantities"][q.column];
+          if (!v.is_number()) continue;
+          sum += v.get<double>();
+          ++n;
+        }
+        ys[s].push_back(n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN());
+      }
+      for (double y : ys[s])
+        if (std::isfinite(y)) ylo = std::min(ylo, y), yhi = std::max(yhi, y);
+    }
+    if (!std::isfinite(ylo)) ylo = 0, yhi = 1;
+    if (yhi - ylo < 1e-12 * std::max(1.0, std::abs(yhi)))
+      ylo -= 0.5 * std::max(1e-3, std::abs(ylo)), yhi += 0.5 * std::max(1e-3, std::abs(yhi));
+    const double pad = 0.12 * (yhi - ylo);
+    double xlo = *std::min_element(x.begin(), x.end()), xhi = *std::max_element(x.begin(), x.end());
+    if (xhi - xlo < 1e-12) xlo -= 0.5, xhi += 0.5;
+    const double xpad = 0.08 * (xhi - xlo);
+    p.set_limits(xlo - xpad, xhi + xpad, ylo - pad, yhi + pad);
+    p.set_labels(fac.key, q.label, "main effect of " + fac.key);
+    for (std::size_t s = 0; s < series.size(); ++s) {
+      std::vector<double> xs, yv;
+      for (std::size_t i = 0; i < x.size(); ++i)
+        if (std::isfinite(ys[s][i])) xs.push_back(x[i]), yv.push_back(ys[s][i]);
+      if (xs.empty()) continue;
+      const Color c = palette[s % palette.size()];
+      const std::string legend = series[s].empty() ? "" : "case " + series[s];
+      if (xs.size() > 1) p.line(xs, yv, c, 1.5, LineStyle::kSolid, legend);
+      p.markers(xs, yv, c, xs.size() > 1 ? "" : legend);
+    }
+    if (!numeric)
+      for (std::size_t i = 0; i < x.size(); ++i)
+        p.text(x[i], ylo - 0.6 * pad, cell_text(fac.levels[i]), colors::kBlack, 0.5);
+  }
+  return fig;
+}
+
+Figure distance_figure(const json& points) {
+  Figure fig(720, 420);
+  Panel& p = fig.panel(0, 0);
+  std::vector<double> x, y;
+  double best = std::numeric_limits<double>::infinity();
+  int best_i = 0;
+  for (const auto& pt : points) {
+    if (!pt["distance"].is_number()) continue;
+    x.push_back(pt["point"].get<int>());
+    y.push_back(pt["distance"].get<double>());
+    if (y.back() < best) best = y.back(), best_i = pt["point"].get<int>();
+  }
+  double yhi = y.empty() ? 1 : *std::max_element(y.begin(), y.end());
+  const double n = static_cast<double>(points.size());
+  p.set_limits(0.5, n + 0.5, 0, 1.1 * std::max(yhi, 1e-6));
+  p.set_labels("study point", "distance to Table I",
+               "distance to the paper's Table I per point (lower is closer)");
+  for (std::size_t i = 0; i < x.size(); ++i) p.line({x[i], x[i]}, {0, y[i]}, colors::kSky, 6.0);
+  p.markers(x, y, colors::kBlue);
+  if (!x.empty())
+    p.text(best_i, best + 0.04 * yhi, fmt::format("best p{:04d}", best_i), colors::kRed, 0.5);
+  return fig;
+}
+
+}  // namespace
+
+int run_study(const StudyRequest& o) {
+  const StudyPlan plan = load_study(o.study_file, o.force);
+  require(o.jobs >= 0, "--jobs", o.jobs, "must be >= 0 (0: number of cores)");
+  const fs::path out = o.out.empty() ? fs::path("awefarm-out/study") / plan.name : o.out;
+  // The runs.
+  std::vector<RunSpec> specs;
+  std::vector<std::string> case_text;
+  for (char l : plan.cases) case_text.push_back(paper_case_scenario(l, CaseSettings{}));
+  const std::map<char, double> cost = {{'A', 5}, {'C', 4}, {'B', 3}, {'D', 2}, {'E', 1}};
+  for (std::size_t i = 0; i < plan.points.size(); ++i) {
+    std::vector<std::string> ov = plan.base_set;
+    json settings = json::object();
+    for (const auto& [k, v] : plan.points[i].settings) {
+      ov.push_back(k + "=" + v);
+      settings[k] = cell_text(v);
+    }
+    const std::size_t nc = std::max<std::size_t>(1, plan.cases.size());
+    for (std::size_t c = 0; c < nc; ++c) {
+      RunSpec s;
+      s.overrides = ov;
+      s.tag = {{"point", i + 1}, {"settings", settings}};
+      if (plan.cases.empty()) {
+        s.id = fmt::format("runs/p{:04d}", i + 1);
+        s.scenario_file = plan.scenario;
+      } else {
+        const char l = plan.cases[c];
+        s.id = fmt::format("runs/p{:04d}_{}", i + 1, l);
+        s.scenario_text = case_text[c];
+        s.cost = cost.at(l);
+        s.tag["case"] = std::string(1, l);
+      }
+      specs.push_back(std::move(s));
+    }
+  }
+  if (o.dry_run) {
+    fmt::print(
+        "awefarm study '{}': {} design, {} point(s), {} run(s) into {} (validated; nothing solved "
+        "or written)\n",
+        plan.name, to_string(plan.design), plan.points.size(), specs.size(), out.string());
+    for (const auto& s : specs) {
+      std::string set;
+      for (const auto& v : s.overrides) set += " --set " + v;
+      fmt::print(
+          "  {}: {}{}\n", s.id,
+          plan.cases.empty() ? plan.scenario.string() : "case " + s.tag["case"].get<std::string>(),
+          set);
+    }
+    return 0;
+  }
+  const json manifest{
+      {"schema", "awefarm.study_plan/1"},
+      {"study_file", fs::absolute(o.study_file).string()},
+      {"study_text", plan.text},
+      {"scenario_text", plan.scenario.empty() ? json(nullptr) : json(read_text(plan.scenario))},
+      {"runs", specs.size()}};
+  const fs::path plan_file = out / "study_plan.json";
+  if (fs::exists(plan_file)) {
+    if (!o.resume)
+      throw InputError("--out", out.string(),
+                       "already holds a study (study_plan.json): pass --resume to continue it, or "
+                       "choose another folder");
+    const json old = read_json(plan_file);
+    if (!old.is_object() || old.value("study_text", "") != plan.text ||
+        old.value("scenario_text", json()) != manifest["scenario_text"])
+      throw InputError("--resume", out.string(),
+                       "the folder's study was started with another study file or base scenario; "
+                       "resume it with the same ones");
+  } else if (fs::exists(out) && !fs::is_directory(out)) {
+    throw InputError("--out", out.string(), "exists and is not a folder");
+  }
+  EngineOptions eo;
+  eo.jobs = o.jobs;
+  eo.resume = o.resume;
+  eo.quiet = o.quiet;
+  eo.label = "study";
+  eo.describe = [](const RunRecord& r) {
+    const json q = quantities_of(r);
+    if (!q["PD_MW_per_km2"].is_number() && !q["P_kW"].is_number())
+      return std::string(to_string(r.outcome)) + (r.detail.empty() ? "" : ": " + r.detail);
+    return fmt::format(
+        "converged: PD {} MW/km², P {:.3f} kW, R {} m, a {}, {:.0f} s",
+        q["PD_MW_per_km2"].is_number() ? fmt::format("{:.3f}", q["PD_MW_per_km2"].get<double>())
+                                       : "-",
+        num_or(q["P_kW"], 0.0),
+        q["R_m"].is_number() ? fmt::format("{:.2f}", q["R_m"].get<double>()) : "-",
+        q["a"].is_number() ? fmt::format("{:.3f}", q["a"].get<double>()) : "-", r.wall_time);
+  };
+  RunEngine engine(out, eo);
+  if (!fs::exists(plan_file)) {
+    write_text(out / ".tmp_study_plan.json", manifest.dump(1) + "\n");
+    fs::rename(out / ".tmp_study_plan.json", plan_file);
+  }
+  for (auto& s : specs) engine.add(std::move(s));
+  const auto records = engine.run();
+  if (engine.interrupted()) return interrupted_exit_code(engine.interrupted());
+
+  // ---- rows: one per run ----
+  json runs = json::array();
+  std::vector<std::string> check_keys;
+  std::vector<std::vector<std::pair<std::string, json>>> flat_checks;
+  bool all_ok = true;
+  for (const auto& r : records) {
+    json row{{"run", r.spec.id},
+             {"point", r.spec.tag["point"]},
+             {"settings", r.spec.tag["settings"]},
+             {"outcome", to_string(r.outcome)},
+             {"detail", r.detail},
+             {"resumed", r.resumed},
+             {"wall_time_s", r.wall_time},
+             {"quantities", quantities_of(r)}};
+    if (r.spec.tag.contains("case")) row["case"] = r.spec.tag["case"];
+    const json& sol = r.solution;
+    row["iterations"] = sol.is_object() ? sol.value("total_iterations", json()) : json();
+    row["solve_time_s"] = sol.is_object() ? sol.value("solve_time_s", json()) : json();
+    row["checks"] = sol.is_object() ? sol.value("checks", json()) : json();
+    std::vector<std::pair<std::string, json>> flat;
+    if (row["checks"].is_object()) detail::flatten(row["checks"], "", flat);
+    for (const auto& [k, v] : flat) detail::add_key(check_keys, k);
+    flat_checks.push_back(flat);
+    if (r.spec.tag.contains("case")) {
+      const json& q = row["quantities"];
+      study::CaseResult cr{r.spec.tag["case"].get<std::string>()[0],
+                           r.outcome == RunOutcome::kConverged,
+                           num_or(q["a"], 0),
+                           num_or(q["R_m"], 0),
+                           num_or(q["PD_MW_per_km2"], 0),
+                           num_or(q["P_kW"], 0),
+                           num_or(q["theta_e_deg"], 0)};
+      const double d = study::table_distance_term(cr);
+      row["distance_term"] = std::isfinite(d) ? json(d) : json(nullptr);
+    }
+    all_ok = all_ok && r.outcome == RunOutcome::kConverged;
+    runs.push_back(row);
+  }
+  // ---- points ----
+  json points = json::array();
+  for (std::size_t i = 0; i < plan.points.size(); ++i) {
+    json pt{{"point", i + 1}, {"settings", json::object()}, {"runs_index", json::array()}};
+    for (const auto& [k, v] : plan.points[i].settings) pt["settings"][k] = cell_text(v);
+    int n = 0, conv = 0;
+    double dist = 0;
+    json cases = json::object();
+    for (std::size_t j = 0; j < runs.size(); ++j) {
+      if (runs[j]["point"].get<std::size_t>() != i + 1) continue;
+      pt["runs_index"].push_back(j);
+      ++n;
+      conv += runs[j]["outcome"] == "converged" ? 1 : 0;
+      if (runs[j].contains("case")) {
+        dist += num_or(runs[j]["distance_term"], std::numeric_limits<double>::infinity());
+        cases[runs[j]["case"].get<std::string>()] = {{"outcome", runs[j]["outcome"]},
+                                                     {"quantities", runs[j]["quantities"]},
+                                                     {"distance_term", runs[j]["distance_term"]}};
+      }
+    }
+    pt["runs"] = n;
+    pt["converged"] = conv;
+    if (!plan.cases.empty()) {
+      pt["distance"] = std::isfinite(dist) ? json(dist) : json(nullptr);
+      pt["cases"] = cases;
+    }
+    points.push_back(pt);
+  }
+  json ranking = json::array();
+  if (!plan.cases.empty()) {
+    std::vector<std::pair<double, int>> order;
+    for (const auto& p : points)
+      if (p["distance"].is_number())
+        order.emplace_back(p["distance"].get<double>(), p["point"].get<int>());
+    std::sort(order.begin(), order.end());
+    for (const auto& [d, i] : order) ranking.push_back(i);
+  }
+  json factors = json::array();
+  for (const auto& f : plan.factors) {
+    json lv = json::array();
+    for (const auto& l : f.levels) lv.push_back(cell_text(l));
+    factors.push_back({{"key", f.key}, {"levels", lv}});
+  }
+  json base = json::object();
+  if (plan.cases.empty())
+    base["scenario"] = plan.scenario.string();
+  else {
+    base["cases"] = json::array();
+    for (char c : plan.cases) base["cases"].push_back(std::string(1, c));
+  }
+  base["set"] = plan.base_set;
+  json doc{{"schema", "awefarm.study/1"},
+           {"name", plan.name},
+           {"design", to_string(plan.design)},
+           {"base", base},
+           {"factors", factors},
+           {"all_converged", all_ok},
+           {"distance_definition",
+            plan.cases.empty()
+                ? json(nullptr)
+                : json("sum over cases of log^2(PD/PD_paper) + log^2(P/P_paper) + "
+                       "log^2(R/R_paper) (not E: R fixed) + ((a - a_paper)/0.05)^2 + "
+                       "((theta_e - 40 deg)/5 deg)^2 (A-D); null if a case did not converge")},
+           {"ranking_by_distance", ranking},
+           {"points", points},
+           {"runs", runs}};
+
+  // ---- study.csv: one row per run ----
+  std::string csv = "run,point";
+  if (!plan.cases.empty()) csv += ",case";
+  for (const auto& f : plan.factors) csv += "," + detail::csv_field(f.key);
+  csv += ",outcome,detail";
+  for (const auto& q : quantities()) csv += std::string(",") + q.column;
+  csv += ",iterations,solve_time_s,wall_time_s";
+  if (!plan.cases.empty()) csv += ",distance_term";
+  for (const auto& k : check_keys) csv += ",check." + k;
+  csv += "\n";
+  for (std::size_t j = 0; j < runs.size(); ++j) {
+    const json& r = runs[j];
+    csv += detail::csv_field(r["run"]) + "," + r["point"].dump();
+    if (!plan.cases.empty()) csv += "," + r["case"].get<std::string>();
+    for (const auto& f : plan.factors)
+      csv += "," + detail::csv_field(r["settings"].value(f.key, json()));
+    csv += "," + r["outcome"].get<std::string>() + "," + detail::csv_field(r["detail"]);
+    for (const auto& q : quantities()) csv += "," + detail::csv_field(r["quantities"][q.column]);
+    csv += "," + detail::csv_field(r["iterations"]) + "," + detail::csv_field(r["solve_time_s"]) +
+           "," + detail::csv_field(r["wall_time_s"]);
+    if (!plan.cases.empty()) csv += "," + detail::csv_field(r["distance_term"]);
+    for (const auto& k : check_keys) {
+      json v;
+      for (const auto& [kk, vv] : flat_checks[j])
+        if (kk == k) v = vv;
+      csv += "," + detail::csv_field(v);
+    }
+    csv += "\n";
+  }
+  OutputDir files(out);
+  write_text(files.stage("study.json"), doc.dump(1) + "\n");
+  write_text(files.stage("study.csv"), csv);
+  // ---- study_points.csv (paper cases): one row per point, every case's quantities ----
+  if (!plan.cases.empty()) {
+    std::string pc = "point";
+    for (const auto& f : plan.factors) pc += "," + detail::csv_field(f.key);
+    pc += ",converged,runs,distance";
+    for (char c : plan.cases) {
+      pc += fmt::format(",{}.outcome", c);
+      for (const auto& q : quantities()) pc += fmt::format(",{}.{}", c, q.column);
+      pc += fmt::format(",{}.distance_term", c);
+    }
+    pc += "\n";
+    for (const auto& p : points) {
+      pc += p["point"].dump();
+      for (const auto& f : plan.factors)
+        pc += "," + detail::csv_field(p["settings"].value(f.key, json()));
+      pc += "," + p["converged"].dump() + "," + p["runs"].dump() + "," +
+            detail::csv_field(p["distance"]);
+      for (char c : plan.cases) {
+        const json& cj = p["cases"].value(std::string(1, c), json::object());
+        pc += "," + detail::csv_field(cj.value("outcome", json()));
+        for (const auto& q : quantities())
+          pc += "," +
+                detail::csv_field(cj.contains("quantities") ? cj["quantities"][q.column] : json());
+        pc += "," + detail::csv_field(cj.value("distance_term", json()));
+      }
+      pc += "\n";
+    }
+    write_text(files.stage("study_points.csv"), pc);
+  }
+  // ---- figures ----
+  const std::vector<ImageFormat> fmts = {ImageFormat::kSvg, ImageFormat::kPng};
+  const fs::path fig_dir = files.staging() / "figures";
+  fs::create_directories(fig_dir);
+  for (const auto& q : quantities())
+    for (const auto& f : main_effect_figure(plan, runs, q)
+                             .save(fig_dir / fmt::format("main_effect_{}", q.column), fmts))
+      files.add(f);
+  if (!plan.cases.empty())
+    for (const auto& f : distance_figure(points).save(fig_dir / "distance", fmts)) files.add(f);
+  files.commit();
+  fmt::print("{}", study_summary(doc));
+  fmt::print("  files: {}/study.json, study.csv{}, figures/, runs/\n", out.string(),
+             plan.cases.empty() ? "" : ", study_points.csv");
+  return all_ok ? 0 : 3;
+}
+
+}  // namespace awefarm::io
