@@ -40,7 +40,7 @@ struct RunSpec {
   /// its folder), or, when empty, `scenario_text` written to <run>/scenario.toml.
   std::filesystem::path scenario_file;
   std::string scenario_text;
-  /// KEY=VALUE scenario overrides (docs/solve.md "--set"), passed as --set.
+  /// KEY=VALUE scenario overrides (docs/study.md "Overrides"), passed as --set.
   std::vector<std::string> overrides;
   /// Further `awefarm solve` options (e.g. {"--fixed-radius", "30"}); part of the identity.
   std::vector<std::string> args;

@@ -4,7 +4,7 @@
 /// name (`bounds.ddl_t_max`, `model.acceleration_limit`) set to a TOML value in the parsed
 /// scenario table before it is read and validated, so an override obeys every rule of the file
 /// (unknown key, wrong type, range). Values: true/false, numbers, "quoted" or bare strings,
-/// TOML arrays ([1, 2]). docs/solve.md "Overrides".
+/// TOML arrays ([1, 2]). docs/study.md "Overrides".
 
 #include <string>
 #include <vector>
