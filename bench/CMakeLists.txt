@@ -22,3 +22,8 @@ target_compile_options(orbit_bench PRIVATE -Wall -Wextra -Wpedantic)
 
 # Local development drivers (untracked, see .gitignore).
 include(${CMAKE_CURRENT_SOURCE_DIR}/dev.cmake OPTIONAL)
+
+# Scheduling overhead of the run engine per run (docs/runs.md).
+add_executable(runs_bench runs_bench.cpp)
+target_link_libraries(runs_bench PRIVATE awefarm::awefarm)
+target_compile_options(runs_bench PRIVATE -Wall -Wextra -Wpedantic)

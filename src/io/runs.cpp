@@ -2,9 +2,11 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/prctl.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -118,6 +120,7 @@ struct RunEngine::Impl {
     std::streamoff log_offset = 0;
     std::string partial;
     Clock::time_point last_iter_line;
+    int pidfd = -1;  // readable when the child exits (poll() wakes at once); -1: unavailable
   };
   std::map<pid_t, Running> running;
   std::vector<std::size_t> resumed_now;  // reused at add(), reported by run()
@@ -248,7 +251,10 @@ struct RunEngine::Impl {
       ::execv(argv[0], argv.data());
       ::_exit(127);
     }
-    Running run{i, pid, tmp, Clock::now(), 0, {}, Clock::now() - std::chrono::hours(1)};
+    Running run{i, pid, tmp, Clock::now(), 0, {}, Clock::now() - std::chrono::hours(1), -1};
+#ifdef SYS_pidfd_open
+    run.pidfd = static_cast<int>(::syscall(SYS_pidfd_open, pid, 0));
+#endif
     running.emplace(pid, std::move(run));
     std::string how =
         r.warm_start_used.empty()
@@ -419,6 +425,7 @@ RunEngine::~RunEngine() {
   for (auto& [pid, run] : m.running) {  // only after an exception inside run()
     ::kill(pid, SIGKILL);
     ::waitpid(pid, nullptr, 0);
+    if (run.pidfd >= 0) ::close(run.pidfd);
     std::error_code ec;
     fs::remove_all(run.tmp, ec);
   }
@@ -570,6 +577,7 @@ std::vector<RunRecord> RunEngine::run(const std::function<void(const RunRecord&)
       if (it == m.running.end()) continue;  // not ours
       Impl::Running run = std::move(it->second);
       m.running.erase(it);
+      if (run.pidfd >= 0) ::close(run.pidfd);
       m.finish(run, status);
       if (m.records[run.rec].outcome == RunOutcome::kInterrupted) continue;
       notify(run.rec);
@@ -578,7 +586,15 @@ std::vector<RunRecord> RunEngine::run(const std::function<void(const RunRecord&)
     if (pid < 0 && errno != EINTR && errno != ECHILD)
       throw std::runtime_error(fmt::format("waitpid failed: {}", std::strerror(errno)));
     for (auto& [p, run] : m.running) m.tail(run);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    // Wait up to 100 ms (the progress tick) for a child to exit: poll() on the children's
+    // pidfds returns as soon as one exits, or when a signal arrives.
+    std::vector<pollfd> fds;
+    for (const auto& [p, run] : m.running)
+      if (run.pidfd >= 0) fds.push_back({run.pidfd, POLLIN, 0});
+    if (fds.size() == m.running.size())
+      ::poll(fds.data(), fds.size(), 100);
+    else
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   if (m.interrupt != 0 && !m.opt.quiet) {
     std::size_t finished = 0;

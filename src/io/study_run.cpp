@@ -684,10 +684,15 @@ int run_study(const StudyRequest& o) {
   const std::vector<ImageFormat> fmts = {ImageFormat::kSvg, ImageFormat::kPng};
   const fs::path fig_dir = files.staging() / "figures";
   fs::create_directories(fig_dir);
-  for (const auto& q : quantities())
+  for (const auto& q : quantities()) {
+    // A quantity no run has (e.g. PD and R without the flight cylinder) gets no figure.
+    bool any = false;
+    for (const auto& r : runs) any = any || r["quantities"][q.column].is_number();
+    if (!any) continue;
     for (const auto& f : main_effect_figure(plan, runs, q)
                              .save(fig_dir / fmt::format("main_effect_{}", q.column), fmts))
       files.add(f);
+  }
   if (!plan.cases.empty())
     for (const auto& f : distance_figure(points).save(fig_dir / "distance", fmts)) files.add(f);
   files.commit();
