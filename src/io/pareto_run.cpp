@@ -84,6 +84,7 @@ int run_pareto(const ParetoRequest& o) {
   eo.jobs = o.jobs;
   eo.resume = o.resume;
   eo.quiet = o.quiet;
+  eo.launcher = o.launcher;
   eo.label = "pareto";
   eo.describe = [](const RunRecord& r) {
     if (!r.solution.is_object()) return std::string(to_string(r.outcome)) + ": " + r.detail;

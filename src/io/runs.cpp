@@ -104,6 +104,86 @@ std::string signal_name(int sig) {
   return fmt::format("signal {}", sig);
 }
 
+namespace {
+
+/// The local backend: children of this process. A child never outlives the engine: it is
+/// started with PR_SET_PDEATHSIG = SIGKILL, so even when the engine itself is SIGKILLed no
+/// orphan keeps writing into a folder that a resumed engine is cleaning up.
+class LocalLauncher final : public RunLauncher {
+ public:
+  explicit LocalLauncher(int jobs) : jobs_(jobs) {}
+  ~LocalLauncher() override {
+    for (const auto& [pid, fd] : children_)
+      if (fd >= 0) ::close(fd);
+  }
+  int slots() const override { return jobs_; }
+  long start(const std::vector<std::string>& args, const fs::path& log) override {
+    // Everything the child needs is prepared before fork(): after it only async-signal-safe
+    // calls (prctl, open, dup2, execv).
+    std::vector<std::string> a = args;
+    std::vector<char*> argv;
+    for (auto& x : a) argv.push_back(x.data());
+    argv.push_back(nullptr);
+    const std::string log_s = log.string();
+    const pid_t parent = ::getpid();
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
+    if (pid == 0) {
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (::getppid() != parent) ::_exit(127);
+      ::signal(SIGINT, SIG_DFL);
+      ::signal(SIGTERM, SIG_DFL);
+      const int fd = ::open(log_s.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd < 0) ::_exit(127);
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+      ::close(fd);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+    int pidfd = -1;
+#ifdef SYS_pidfd_open
+    pidfd = static_cast<int>(::syscall(SYS_pidfd_open, pid, 0));
+#endif
+    children_[pid] = pidfd;
+    return pid;
+  }
+  std::vector<std::pair<long, int>> wait(int timeout_ms) override {
+    auto reap = [&] {
+      std::vector<std::pair<long, int>> out;
+      for (auto it = children_.begin(); it != children_.end();) {
+        int status = 0;
+        if (::waitpid(static_cast<pid_t>(it->first), &status, WNOHANG) == it->first) {
+          out.emplace_back(it->first, status);
+          if (it->second >= 0) ::close(it->second);
+          it = children_.erase(it);
+        } else {
+          ++it;
+        }
+      }
+      return out;
+    };
+    auto out = reap();
+    if (!out.empty() || children_.empty()) return out;
+    // poll() on the children's pidfds returns as soon as one exits, or when a signal arrives.
+    std::vector<pollfd> fds;
+    for (const auto& [pid, fd] : children_)
+      if (fd >= 0) fds.push_back({fd, POLLIN, 0});
+    if (fds.size() == children_.size())
+      ::poll(fds.data(), fds.size(), timeout_ms);
+    else
+      std::this_thread::sleep_for(std::chrono::milliseconds(std::min(timeout_ms, 20)));
+    return reap();
+  }
+  void signal(long handle, int sig) override { ::kill(static_cast<pid_t>(handle), sig); }
+
+ private:
+  int jobs_;
+  std::map<long, int> children_;  // pid → pidfd
+};
+
+}  // namespace
+
 struct RunEngine::Impl {
   fs::path root;
   EngineOptions opt;
@@ -112,17 +192,17 @@ struct RunEngine::Impl {
   std::vector<RunRecord> records;            // in add order
   std::map<std::string, std::size_t> index;  // id → records
   std::deque<std::size_t> waiting;           // added, not started, not finished
+  std::shared_ptr<RunLauncher> launcher;
   struct Running {
     std::size_t rec;
-    pid_t pid;
+    long handle;
     fs::path tmp;
     Clock::time_point start;
     std::streamoff log_offset = 0;
     std::string partial;
     Clock::time_point last_iter_line;
-    int pidfd = -1;  // readable when the child exits (poll() wakes at once); -1: unavailable
   };
-  std::map<pid_t, Running> running;
+  std::map<long, Running> running;
   std::vector<std::size_t> resumed_now;  // reused at add(), reported by run()
   Clock::time_point t0 = Clock::now();
   double solved_time = 0;  // sum of wall times of the runs solved by this engine
@@ -227,35 +307,9 @@ struct RunEngine::Impl {
       }
     }
     const fs::path log = tmp / "solve.log";
-    // Everything the child needs is prepared before fork(): after it only async-signal-safe
-    // calls (prctl, open, dup2, execv).
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const std::string log_s = log.string();
-    const pid_t parent = ::getpid();
-    const pid_t pid = ::fork();
-    if (pid < 0) throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
-    if (pid == 0) {
-      // A child never outlives the engine: if the engine dies (even by SIGKILL), so does the
-      // child, and --resume finds no stray solve writing into a folder.
-      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-      if (::getppid() != parent) ::_exit(127);
-      ::signal(SIGINT, SIG_DFL);
-      ::signal(SIGTERM, SIG_DFL);
-      const int fd = ::open(log_s.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (fd < 0) ::_exit(127);
-      ::dup2(fd, 1);
-      ::dup2(fd, 2);
-      ::close(fd);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-    Running run{i, pid, tmp, Clock::now(), 0, {}, Clock::now() - std::chrono::hours(1), -1};
-#ifdef SYS_pidfd_open
-    run.pidfd = static_cast<int>(::syscall(SYS_pidfd_open, pid, 0));
-#endif
-    running.emplace(pid, std::move(run));
+    const long h = launcher->start(args, log);
+    Running run{i, h, tmp, Clock::now(), 0, {}, Clock::now() - std::chrono::hours(1)};
+    running.emplace(h, std::move(run));
     std::string how =
         r.warm_start_used.empty()
             ? (s.warm_start.empty()
@@ -376,6 +430,8 @@ RunEngine::RunEngine(fs::path root, EngineOptions options) : impl_(std::make_uni
   require(m.opt.jobs >= 0, "--jobs", m.opt.jobs, "must be >= 0 (0: number of cores)");
   m.jobs = m.opt.jobs > 0 ? m.opt.jobs
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  m.launcher = m.opt.launcher ? m.opt.launcher : std::make_shared<LocalLauncher>(m.jobs);
+  m.jobs = m.launcher->slots();
   m.self = m.opt.executable;
   if (m.self.empty()) {
     m.self = fs::read_symlink("/proc/self/exe").string();
@@ -422,10 +478,12 @@ RunEngine::RunEngine(fs::path root, EngineOptions options) : impl_(std::make_uni
 
 RunEngine::~RunEngine() {
   auto& m = *impl_;
-  for (auto& [pid, run] : m.running) {  // only after an exception inside run()
-    ::kill(pid, SIGKILL);
-    ::waitpid(pid, nullptr, 0);
-    if (run.pidfd >= 0) ::close(run.pidfd);
+  // Only after an exception inside run(): stop the children, remove their staging folders.
+  for (auto& [h, run] : m.running) m.launcher->signal(h, SIGKILL);
+  const auto until = Clock::now() + std::chrono::seconds(10);
+  std::size_t ended = 0;
+  while (ended < m.running.size() && Clock::now() < until) ended += m.launcher->wait(100).size();
+  for (auto& [h, run] : m.running) {
     std::error_code ec;
     fs::remove_all(run.tmp, ec);
   }
@@ -528,11 +586,11 @@ std::vector<RunRecord> RunEngine::run(const std::function<void(const RunRecord&)
       if (!m.opt.quiet)
         fmt::print(stderr, "[{}] {} received: stopping {} running run(s); --resume continues\n",
                    m.opt.label, signal_name(m.interrupt), m.running.size());
-      for (auto& [pid, run] : m.running) ::kill(pid, m.interrupt);
+      for (auto& [h, run] : m.running) m.launcher->signal(h, m.interrupt);
       kill_deadline = Clock::now() + std::chrono::seconds(10);
     }
     if (m.interrupt != 0 && Clock::now() > kill_deadline)
-      for (auto& [pid, run] : m.running) ::kill(pid, SIGKILL);
+      for (auto& [h, run] : m.running) m.launcher->signal(h, SIGKILL);
     // Skip runs whose warm start did not converge; start ready runs, costliest first.
     if (m.interrupt == 0) {
       bool changed = true;
@@ -570,31 +628,17 @@ std::vector<RunRecord> RunEngine::run(const std::function<void(const RunRecord&)
         throw InternalError("run engine: runs wait for a warm start that never finishes");
       continue;
     }
-    int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
-    if (pid > 0) {
-      auto it = m.running.find(pid);
-      if (it == m.running.end()) continue;  // not ours
+    const auto ended = m.launcher->wait(100);
+    for (const auto& [h, status] : ended) {
+      auto it = m.running.find(h);
+      if (it == m.running.end()) continue;
       Impl::Running run = std::move(it->second);
       m.running.erase(it);
-      if (run.pidfd >= 0) ::close(run.pidfd);
       m.finish(run, status);
-      if (m.records[run.rec].outcome == RunOutcome::kInterrupted) continue;
-      notify(run.rec);
-      continue;
+      if (m.records[run.rec].outcome != RunOutcome::kInterrupted) notify(run.rec);
     }
-    if (pid < 0 && errno != EINTR && errno != ECHILD)
-      throw std::runtime_error(fmt::format("waitpid failed: {}", std::strerror(errno)));
-    for (auto& [p, run] : m.running) m.tail(run);
-    // Wait up to 100 ms (the progress tick) for a child to exit: poll() on the children's
-    // pidfds returns as soon as one exits, or when a signal arrives.
-    std::vector<pollfd> fds;
-    for (const auto& [p, run] : m.running)
-      if (run.pidfd >= 0) fds.push_back({run.pidfd, POLLIN, 0});
-    if (fds.size() == m.running.size())
-      ::poll(fds.data(), fds.size(), 100);
-    else
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (ended.empty())
+      for (auto& [h, run] : m.running) m.tail(run);
   }
   if (m.interrupt != 0 && !m.opt.quiet) {
     std::size_t finished = 0;

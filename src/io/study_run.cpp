@@ -492,6 +492,7 @@ int run_study(const StudyRequest& o) {
   eo.jobs = o.jobs;
   eo.resume = o.resume;
   eo.quiet = o.quiet;
+  eo.launcher = o.launcher;
   eo.label = "study";
   eo.describe = [](const RunRecord& r) {
     const json q = quantities_of(r);

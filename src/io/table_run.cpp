@@ -114,6 +114,7 @@ int run_table(const TableRequest& o) {
   eo.resume = o.resume;
   eo.replace_existing = true;
   eo.quiet = o.quiet;
+  eo.launcher = o.launcher;
   eo.label = "table";
   eo.describe = [](const RunRecord& r) {
     if (r.outcome != RunOutcome::kConverged || !r.solution.is_object() ||

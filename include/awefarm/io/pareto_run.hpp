@@ -5,6 +5,9 @@
 /// with the largest smaller R, until the flight cylinder is inactive or P̄ stops growing.
 
 #include <filesystem>
+#include <memory>
+
+#include "awefarm/io/runs.hpp"
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,6 +23,8 @@ struct ParetoRequest {
   bool quiet = false;
   std::optional<int> intervals, max_iter;
   std::vector<std::string> overrides;  ///< KEY=VALUE (--set) for every point
+  /// Where the runs execute (default: local child processes; io::RunLauncher).
+  std::shared_ptr<RunLauncher> launcher;
 };
 
 /// Returns 0 if the seed and every point converged, 3 otherwise, 128 + signal when interrupted.

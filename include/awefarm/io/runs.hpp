@@ -28,6 +28,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace awefarm::io {
@@ -79,6 +80,23 @@ struct RunRecord {
 /// "SIGSEGV" for SIGSEGV, etc.
 std::string signal_name(int sig);
 
+/// Where runs execute (docs/runs.md "Backends"). The engine keeps the folders, outcomes and the
+/// scheduling; a launcher only starts commands and reports how they ended. The local backend
+/// (the default) forks children; another backend (e.g. MPI ranks) only has to implement this.
+class RunLauncher {
+ public:
+  virtual ~RunLauncher() = default;
+  /// Runs at once.
+  virtual int slots() const = 0;
+  /// Starts `argv` (argv[0] the executable) with stdout and stderr into `log`; returns a handle.
+  virtual long start(const std::vector<std::string>& argv, const std::filesystem::path& log) = 0;
+  /// Waits up to `timeout_ms` for started commands to end; returns (handle, waitpid status) of
+  /// those that ended (at once if some already have; early, maybe empty, on a signal).
+  virtual std::vector<std::pair<long, int>> wait(int timeout_ms) = 0;
+  /// Sends `sig` to a started command.
+  virtual void signal(long handle, int sig) = 0;
+};
+
 struct EngineOptions {
   int jobs = 0;         ///< runs at once (0: the number of cores)
   bool resume = false;  ///< reuse finished runs with an unchanged identity
@@ -90,6 +108,9 @@ struct EngineOptions {
   std::string executable;      ///< the awefarm binary (default: this program)
   /// Forward the children's stage changes (and every ~10 s their IPOPT iteration) to stderr.
   bool forward_progress = true;
+  /// Where the runs execute (default: child processes here, `jobs` at once; otherwise the
+  /// launcher's slots() at once).
+  std::shared_ptr<RunLauncher> launcher;
   /// One-line description of a finished run for its progress line (default: its outcome).
   std::function<std::string(const RunRecord&)> describe;
 };

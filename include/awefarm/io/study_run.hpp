@@ -7,6 +7,9 @@
 /// distance per point).
 
 #include <filesystem>
+#include <memory>
+
+#include "awefarm/io/runs.hpp"
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -23,6 +26,8 @@ struct StudyRequest {
   bool force = false;    ///< allow a design larger than kMaxStudyRuns
   bool dry_run = false;  ///< validate and list the runs; solve and write nothing
   bool quiet = false;
+  /// Where the runs execute (default: local child processes; io::RunLauncher).
+  std::shared_ptr<RunLauncher> launcher;
 };
 
 /// Largest number of runs a study may have without --force.

@@ -5,6 +5,9 @@
 /// engine (runs.hpp), each `awefarm solve case_L/scenario.toml` in a child process.
 
 #include <filesystem>
+#include <memory>
+
+#include "awefarm/io/runs.hpp"
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +45,8 @@ struct TableRequest {
   bool resume = false;
   bool quiet = false;
   bool dry_run = false;  ///< print the resolved problems, solve nothing, write nothing
+  /// Where the runs execute (default: local child processes; io::RunLauncher).
+  std::shared_ptr<RunLauncher> launcher;
 };
 
 /// Solves the cases (longest first: A, C, B, D, E) with the run engine and writes table.json,
