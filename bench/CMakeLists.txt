@@ -28,3 +28,8 @@ add_executable(awebox_head_bench awebox_head_bench.cpp)
 target_link_libraries(awebox_head_bench PRIVATE awefarm::awefarm)
 target_compile_definitions(awebox_head_bench PRIVATE AWEFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(awebox_head_bench PRIVATE -Wall -Wextra -Wpedantic)
+
+# Scheduling overhead of the run engine per run (docs/runs.md).
+add_executable(runs_bench runs_bench.cpp)
+target_link_libraries(runs_bench PRIVATE awefarm::awefarm)
+target_compile_options(runs_bench PRIVATE -Wall -Wextra -Wpedantic)

@@ -63,6 +63,8 @@ int main(int argc, char** argv) {
   awefarm::cli::add_table_command(app, global);
   awefarm::cli::add_pareto_command(app, global);
   awefarm::cli::add_report_command(app, global);
+  awefarm::cli::add_check_command(app, global);
+  awefarm::cli::add_study_command(app, global);
   // Every sub-command lists --quiet in its own help and shows the default of --out.
   for (auto* sub : app.get_subcommands([](CLI::App*) { return true; })) {
     if (!sub->get_option_no_throw("--quiet"))

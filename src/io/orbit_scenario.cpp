@@ -10,6 +10,7 @@
 #include "awefarm/core/error.hpp"
 #include "awefarm/io/atomic_file.hpp"
 #include "awefarm/physics/params.hpp"
+#include "scenario_overrides.hpp"
 #include "toml_reader.hpp"
 
 namespace awefarm::io {
@@ -34,8 +35,10 @@ void positive(detail::TomlReader& t, const std::string& key, double v, const cha
 }  // namespace
 
 study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std::string& source,
-                                         const std::filesystem::path& base_dir) {
-  const auto doc = detail::parse_toml(toml_text, source);
+                                         const std::filesystem::path& base_dir,
+                                         const std::vector<ScenarioOverride>& overrides) {
+  auto doc = detail::parse_toml(toml_text, source);
+  detail::apply_overrides(doc, overrides);  // --set (scenario_overrides.cpp)
   detail::TomlReader root(doc, "");
   study::OrbitProblem p;
 
@@ -367,7 +370,8 @@ void validate_orbit_problem(const study::OrbitProblem& p) {
   require(p.max_iter <= 100000, "solver.max_iter", p.max_iter, "must be <= 100000");
 }
 
-study::OrbitProblem load_orbit_scenario(const std::filesystem::path& path) {
+study::OrbitProblem load_orbit_scenario(const std::filesystem::path& path,
+                                        const std::vector<ScenarioOverride>& overrides) {
   const std::string text = read_input_file(path, "scenario");
   // No silent default system: a file without [system] (e.g. a farm scenario, or an empty file)
   // is not an orbit scenario.
@@ -376,7 +380,7 @@ study::OrbitProblem load_orbit_scenario(const std::filesystem::path& path) {
                      fmt::format("{} has no [system] table; an orbit scenario names its system "
                                  "(name, architecture, profile)",
                                  path.filename().string()));
-  return parse_orbit_scenario(text, path.string(), path.parent_path());
+  return parse_orbit_scenario(text, path.string(), path.parent_path(), overrides);
 }
 
 nlohmann::json problem_to_json(const study::OrbitProblem& p) {
