@@ -74,7 +74,7 @@ TEST_F(CliFarm, MalformedScenariosFailWithExitTwoAndWriteNothing) {
       {"wrong_type", "[farm.layout]\npark_diameter = \"big\"\n",
        "farm.layout.park_diameter = \"big\": must be a number (got a string)"},
       {"negative_diameter", "[farm.layout]\npark_diameter = -5.0\n",
-       "farm.layout.park_diameter = -5: must be > 0 [m]"},
+       "farm.layout.park_diameter = -5: must be in (0, 100000] [m]"},
       {"elevation_range", "[farm]\nelevation_deg = 95\n", "farm.elevation_deg = 95: must be in (0, 90)"},
       {"packing_range", "[farm]\npacking_density = 1.5\n",
        "farm.packing_density = 1.5: must be in (0, 1]"},
@@ -86,7 +86,7 @@ TEST_F(CliFarm, MalformedScenariosFailWithExitTwoAndWriteNothing) {
        "site.wind.frequencies = 1 entries"},
       {"overfull_park", "[farm.layout]\nunit_count = 100\nunit_diameter = 100\n",
        "cannot exceed the hexagonal packing density"},
-      {"negative_speed", "[site.wind]\nspeed = -7\n", "site.wind.speed = -7: must be > 0"},
+      {"negative_speed", "[site.wind]\nspeed = -7\n", "site.wind.speed = -7: must be in (0, 100] [m/s]"},
   };
   for (const auto& c : cases) {
     const auto s = write(std::string(c.name) + ".toml", c.toml);
