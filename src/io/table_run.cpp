@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -212,14 +213,25 @@ int run_table(const TableRequest& o) {
           l, pr.system, pr.span, status, a, pr.induction, R, pr.radius, pd, pr.power_density, p,
           pr.power_kw, th, T, rec.resumed ? "  (resumed)" : "");
       const auto& ck = sol["checks"];
+      // A check that was not computed is null in solution.json (e.g. the bounded swept-area
+      // check of an absurd orbit): shown as nan, never a crash.
+      auto check = [&ck](const char* key) {
+        const auto it = ck.find(key);
+        return it != ck.end() && it->is_number() ? it->get<double>()
+                                                 : std::numeric_limits<double>::quiet_NaN();
+      };
+      const auto verified = ck.find("verified");
+      const std::string idas = verified == ck.end() || !verified->is_boolean()
+                                   ? "not run"
+                                   : (verified->get<bool>() ? "passed" : "FAILED");
       table += fmt::format(
           "{:<21}vs paper: a {:+.0f} %, R {:+.0f} %, PD {:+.0f} %, P {:+.0f} %;  IPOPT {}, "
           "max path violation {:.1e}, DAE residual {:.1e}, PD = rho P/(pi R^2) to {:.0e}, "
-          "swept area overlapping {:.1f} %\n",
+          "swept area overlapping {:.1f} %, IDAS verification {}\n",
           "", 100 * rel(a, pr.induction), 100 * rel(R, pr.radius), 100 * rel(pd, pr.power_density),
           100 * rel(p, pr.power_kw), sol["stages"].back().value("ipopt_status", "?"),
-          ck.value("max_path_violation", 0.0), ck.value("max_dae_residual", 0.0),
-          std::abs(pd_check - pd) / pd, 100 * ck.value("swept_area_overlap_fraction", 0.0));
+          check("max_path_violation"), check("max_dae_residual"), std::abs(pd_check - pd) / pd,
+          100 * check("swept_area_overlap_fraction"), idas);
       csv = fmt::format(
           "{},{},{},converged,{:.4f},{},{:.3f},{},{:.4f},{},{:.4f},{},{:.2f},{:.4f},{},{:.2f},{:."
           "3g}",
