@@ -87,7 +87,10 @@ int solve_and_write(const study::OrbitProblem& problem, const std::string& out_d
                problem.ocp.n_intervals, problem.ocp.degree, ocp::to_string(problem.ocp.objective));
   ProgressPrinter printer;
   study::OrbitProgress progress;
-  if (!g.quiet) progress = [&printer](const std::string& st, const solver::IterationInfo& it) { printer(st, it); };
+  if (!g.quiet) progress = [&printer](const std::string& st, const solver::IterationInfo& it) {
+    printer(st, it);
+    return true;
+  };
   const auto sol = study::solve_orbit(problem, progress);
   if (!g.quiet) {
     printer.flush();

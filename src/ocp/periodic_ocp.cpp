@@ -36,6 +36,13 @@ ObjectiveKind objective_kind_from_string(const std::string& s, const std::string
   throw InputError(field, "\"" + s + "\"", "must be \"power_density\" or \"average_power\"");
 }
 
+std::pair<double, double> path_constraint_bounds(const model::ConstraintInfo& c, bool reel_in,
+                                                 const model::ModelOptions& options) {
+  if (c.phase == model::ConstraintPhase::no_overlap && reel_in)
+    return {-kInf, options.no_overlap_reel_in == model::NoOverlapReelIn::reversed ? 0.0 : kInf};
+  return {c.lb, c.ub};
+}
+
 void OcpOptions::validate() const {
   require(n_intervals >= 4 && n_intervals <= 2000, "ocp.n_intervals", n_intervals,
           "must be in [4, 2000]");
@@ -428,6 +435,7 @@ void PeriodicOcp::build_blocks() {
           g_names_.push_back(fmt::format("path[{},{}].{}", k, j, cons[c].name));
           if (cons[c].phase == model::ConstraintPhase::no_overlap) {
             no_overlap_rows_.push_back(row);
+            no_overlap_cons_.push_back(c);
             no_overlap_reel_in_.push_back(k >= n_ro_ ? 1 : 0);
           }
           g_lb_.push_back(cons[c].lb);
@@ -601,17 +609,11 @@ void PeriodicOcp::set_reference(std::vector<double> w_ref) {
   cache_valid_ = false;
 }
 
-void PeriodicOcp::fix_theta(const std::string& name, double value) {
-  const int i = idx_theta(name);
+void PeriodicOcp::fix_theta(int theta_index, double value) {
+  AWEFARM_DEMAND(theta_index >= 0 && theta_index < nth_);
+  const int i = idx_theta(theta_index);
   w_lb_[i] = w_ub_[i] = value / scale_[i];
   w0_[i] = value / scale_[i];
-}
-
-void PeriodicOcp::release_theta(const std::string& name) {
-  const int i = idx_theta(name);
-  const auto& b = model_.layout().theta.block(name);
-  w_lb_[i] = b.lb[0] / scale_[i];
-  w_ub_[i] = b.ub[0] / scale_[i];
 }
 
 void PeriodicOcp::equilibrate_rows(std::span<const double> w) {
@@ -668,13 +670,14 @@ void PeriodicOcp::bounds(std::span<double> w_lb, std::span<double> w_ub, std::sp
     }
   }
   // No-overlap rows during reel-in: reversed (paper eq. (14)) or dropped (awebox).
-  const bool reversed =
-      model_.params().options.no_overlap_reel_in == model::NoOverlapReelIn::reversed;
+  const auto& cons = model_.path_constraints();
   for (std::size_t e = 0; e < no_overlap_rows_.size(); ++e) {
     if (!no_overlap_reel_in_[e]) continue;
     const int r = no_overlap_rows_[e];
-    g_lb[r] = -kInf;
-    g_ub[r] = reversed ? 0.0 : kInf;
+    const auto [lb, ub] =
+        path_constraint_bounds(cons[no_overlap_cons_[e]], true, model_.params().options);
+    g_lb[r] = lb;
+    g_ub[r] = ub;
   }
   if (stage_.freeze_cylinder) {
     for (int r : {idx_theta(model_.offsets().radius), idx_theta(model_.offsets().elevation)})

@@ -110,4 +110,25 @@ WarmStart warm_start_from(const SolveResult& result) {
   return WarmStart{result.w, result.lambda, result.z_l, result.z_u};
 }
 
+StageReport stage_report(const std::string& name, const SolveResult& r, bool allow_acceptable) {
+  StageReport rep;
+  rep.name = name;
+  rep.status = r.status;
+  rep.status_name = r.status_name;
+  rep.succeeded = r.succeeded(allow_acceptable);
+  rep.iterations = r.iterations;
+  rep.wall_time = r.wall_time;
+  rep.callback_time = r.callback_times.total();
+  rep.factorizations = r.factorizations;
+  rep.factorization_time = r.factorization_time;
+  rep.linear_solves = r.linear_solves;
+  rep.linear_solve_time = r.linear_solve_time;
+  rep.objective = r.objective;
+  rep.primal_infeasibility = r.primal_infeasibility;
+  rep.dual_infeasibility = r.dual_infeasibility;
+  rep.worst_constraint = r.worst_constraint_name;
+  rep.worst_violation = r.worst_constraint_violation;
+  return rep;
+}
+
 }  // namespace awefarm::solver

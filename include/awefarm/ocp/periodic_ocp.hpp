@@ -26,6 +26,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "awefarm/model/model_functions.hpp"
@@ -72,6 +73,12 @@ struct StageSettings {
   bool freeze_cylinder = false;
 };
 
+/// Bounds of path constraint `c` at a point of the reel-out (reel_in = false) or reel-in phase:
+/// the model's bounds, except the no-overlap rows on reel-in, reversed (g ≤ 0, paper eq. (14))
+/// or dropped as `options.no_overlap_reel_in` says. The one implementation of that rule.
+std::pair<double, double> path_constraint_bounds(const model::ConstraintInfo& c, bool reel_in,
+                                                 const model::ModelOptions& options);
+
 class PeriodicOcp final : public Nlp {
  public:
   PeriodicOcp(const model::SystemModel& model, const model::ModelFunctions& functions,
@@ -102,9 +109,13 @@ class PeriodicOcp final : public Nlp {
   const StageSettings& stage() const { return stage_; }
   /// Reference for the tracking term (scaled w).
   void set_reference(std::vector<double> w_ref);
-  /// Fixes θ `name` at `value` (SI) through its bounds, or releases it to the model bounds.
-  void fix_theta(const std::string& name, double value);
-  void release_theta(const std::string& name);
+  /// Fixes θ component `theta_index` (a model::SystemModel::Offsets θ entry) at `value` (SI)
+  /// through its bounds, and moves the initial point there.
+  void fix_theta(int theta_index, double value);
+  /// θ component `theta_index` of w in SI units.
+  double theta_si(std::span<const double> w, int theta_index) const {
+    return w[idx_theta(theta_index)] * scale_[idx_theta(theta_index)];
+  }
   /// Initial point (scaled w).
   void set_initial_point(std::vector<double> w0);
   /// Row equilibration: every constraint row is divided by the largest |∂g/∂w| of that row at
@@ -170,7 +181,7 @@ class PeriodicOcp final : public Nlp {
   std::vector<double> scale_, w_lb_, w_ub_, g_lb_, g_ub_, w0_, w_ref_, track_w_;
   std::vector<std::string> g_names_;
   std::vector<double> row_scale_;  ///< multiplies every constraint row
-  std::vector<int> no_overlap_rows_, no_overlap_reel_in_;
+  std::vector<int> no_overlap_rows_, no_overlap_reel_in_, no_overlap_cons_;
   std::vector<int> dl_t_vars_;  ///< (variable, phase code) pairs flattened: phase code in dl_t_code_
   std::vector<int> dl_t_code_;  ///< 0 reel-out ≥ 0, 1 reel-in ≤ 0, 2 = 0
   std::vector<int> diag_fict_, diag_ctrl_;  ///< variable indices of regularised controls

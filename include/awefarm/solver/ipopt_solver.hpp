@@ -156,6 +156,27 @@ struct SolveResult {
   std::string brief_report() const;
 };
 
+/// Report of one named solve (a homotopy stage): status, effort and where it failed.
+struct StageReport {
+  std::string name;
+  SolveStatus status = SolveStatus::kInternalError;
+  std::string status_name;
+  bool succeeded = false;
+  int iterations = 0;
+  double wall_time = 0, callback_time = 0;
+  int factorizations = 0;         ///< MUMPS factorisations (SolveResult::factorizations)
+  double factorization_time = 0;  ///< their wall time [s]
+  int linear_solves = 0;          ///< MUMPS triangular solves
+  double linear_solve_time = 0;   ///< their wall time [s]
+  double objective = 0, primal_infeasibility = 0, dual_infeasibility = 0;
+  std::string worst_constraint;  ///< where it failed (if it failed)
+  double worst_violation = 0;
+};
+
+/// The report of `result` under `name`; succeeded as SolveResult::succeeded(allow_acceptable).
+StageReport stage_report(const std::string& name, const SolveResult& result,
+                         bool allow_acceptable);
+
 /// Solves `nlp` with IPOPT. Each call creates its own IpoptApplication: calls from several
 /// threads on different Nlp objects may run concurrently (MUMPS itself is serialised, see
 /// mumps_calls_serialised()). `warm` (optional) gives the

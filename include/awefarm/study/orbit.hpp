@@ -13,8 +13,8 @@
 
 #include "awefarm/model/system_model.hpp"
 #include "awefarm/ocp/periodic_ocp.hpp"
-#include "awefarm/solver/homotopy.hpp"
-#include "awefarm/solver/initial_guess.hpp"
+#include "awefarm/study/continuation.hpp"
+#include "awefarm/study/initial_guess.hpp"
 
 namespace awefarm::study {
 
@@ -38,7 +38,7 @@ struct OrbitProblem {
   model::SystemParams system;            ///< aircraft (reference), tether, atmosphere, wind, options
   model::ScalingHints hints;
   ocp::OcpOptions ocp;
-  solver::CircularOrbitParams guess;
+  CircularOrbitParams guess;
   std::optional<double> fixed_radius;     ///< fixes R (case E, Pareto sweeps) [m]
   std::optional<double> fixed_elevation;  ///< fixes θe [rad]
   bool fixed_tether_diameter = false;     ///< keep diam_t at guess.diam_t
@@ -51,8 +51,8 @@ struct OrbitProblem {
   /// instead of the circular guess: only the homotopy's objective and final stages run, warm-
   /// started with its multipliers. Fixed R/θe of this problem override the point's values.
   std::optional<NlpPoint> start;
-  /// Extra IPOPT options for every stage (integers, numbers or strings by their text).
-  std::map<std::string, std::string> ipopt_options;
+  /// Extra IPOPT options for every stage, by type.
+  IpoptOverrides ipopt;
   /// @throws InputError naming the field.
   void validate() const;
 };
@@ -61,7 +61,7 @@ struct OrbitProblem {
 struct OrbitSolution {
   std::string name;
   bool succeeded = false;
-  solver::HomotopyResult homotopy;
+  HomotopyResult homotopy;
   double build_time = 0;   ///< model + tape recording + transcription [s]
   double solve_time = 0;   ///< all homotopy stages [s]
   // Summary.
@@ -96,7 +96,9 @@ struct OrbitSolution {
   NlpPoint final_point;
 };
 
-using OrbitProgress = std::function<void(const std::string& stage, const solver::IterationInfo&)>;
+/// Called for every IPOPT iteration with the stage name; return false to stop the solve (the
+/// stage ends with status User_Requested_Stop and the solve fails).
+using OrbitProgress = std::function<bool(const std::string& stage, const solver::IterationInfo&)>;
 
 /// Builds and solves the problem. A failed homotopy stage gives succeeded = false with the
 /// failing stage's report in `homotopy`; it never throws for a solver failure.

@@ -1,4 +1,4 @@
-#include "awefarm/solver/initial_guess.hpp"
+#include "awefarm/study/initial_guess.hpp"
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
@@ -9,7 +9,7 @@
 #include "awefarm/core/error.hpp"
 #include "awefarm/physics/wind.hpp"
 
-namespace awefarm::solver {
+namespace awefarm::study {
 
 void CircularOrbitParams::validate() const {
   require(l_t > 0, "guess.l_t", l_t, "must be > 0 [m]");
@@ -158,4 +158,4 @@ std::vector<double> circular_orbit_guess(const ocp::PeriodicOcp& ocp,
   return w;
 }
 
-}  // namespace awefarm::solver
+}  // namespace awefarm::study

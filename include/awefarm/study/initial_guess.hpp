@@ -9,7 +9,7 @@
 
 #include "awefarm/ocp/periodic_ocp.hpp"
 
-namespace awefarm::solver {
+namespace awefarm::study {
 
 struct CircularOrbitParams {
   double l_t = 400.0;          ///< main-tether length [m]
@@ -35,4 +35,4 @@ OrbitGeometry orbit_geometry(const model::Architecture& arch, const CircularOrbi
 /// The initial point (scaled NLP variables of `ocp`) for the orbit `p`.
 std::vector<double> circular_orbit_guess(const ocp::PeriodicOcp& ocp, const CircularOrbitParams& p);
 
-}  // namespace awefarm::solver
+}  // namespace awefarm::study

@@ -1,0 +1,94 @@
+#pragma once
+/// @file continuation.hpp
+/// The continuation strategy of an orbit solve: the homotopy (docs/formulation-ocp.md §5) and
+/// the mesh continuation (docs/solver.md).
+///
+/// Homotopy: tracking of the initial guess with fictitious inputs (γ = 1) → fictitious inputs
+/// driven out (γ = 0) → power objective with the tracking term faded out → the problem's
+/// objective → final accurate solve. Every stage warm-starts from the previous primal-dual
+/// point; a stage that does not succeed stops the schedule and is reported as failed
+/// (Maximum_Iterations_Exceeded is a failure, unlike in awebox).
+///
+/// The stages know the flight cylinder (StageSettings::freeze_cylinder) and the paper's
+/// objective, so they live here, above the generic IPOPT adapter (solver/).
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "awefarm/ocp/periodic_ocp.hpp"
+#include "awefarm/solver/ipopt_solver.hpp"
+
+namespace awefarm::study {
+
+/// The stages of the homotopy, in schedule order, and the tracking stage of the mesh
+/// continuation on the fine grid (`resampled`).
+enum class StageId { tracking, fictitious, power, objective, final_solve, resampled };
+/// The stage's name in reports: "tracking", "fictitious", "power", "objective", "final",
+/// "resampled".
+std::string_view to_string(StageId id);
+
+/// Where a stage runs: on the problem's grid, or on the coarse grid of a mesh continuation
+/// (reported with the prefix "coarse ").
+enum class StageGrid { problem, coarse };
+
+struct HomotopyStage {
+  StageId id = StageId::tracking;
+  StageGrid grid = StageGrid::problem;
+  ocp::StageSettings settings;
+  solver::IpoptSettings ipopt;
+  bool allow_acceptable = true;  ///< intermediate stages may end at the acceptable level
+  /// The name in reports and progress: to_string(id), prefixed "coarse " on the coarse grid.
+  std::string name() const;
+};
+
+using solver::StageReport;
+
+struct HomotopyResult {
+  bool succeeded = false;  ///< every stage succeeded, the last one with Solve_Succeeded
+  std::vector<StageReport> stages;
+  solver::SolveResult last;  ///< the last solve (failed or not)
+  int total_iterations() const;
+  double total_time() const;
+};
+
+/// IPOPT options by type, applied to every stage on top of the schedule's settings.
+struct IpoptOverrides {
+  std::optional<int> print_level;  ///< IPOPT's console output (0: none)
+  std::map<std::string, int> int_options;
+  std::map<std::string, double> double_options;
+  std::map<std::string, std::string> string_options;
+  bool empty() const {
+    return !print_level && int_options.empty() && double_options.empty() && string_options.empty();
+  }
+  void apply(solver::IpoptSettings& s) const;
+};
+
+/// Default schedule: tracking, fictitious inputs out, average power at fixed R, the problem's
+/// objective, final accurate solve.
+std::vector<HomotopyStage> default_schedule(int max_iter = 1000);
+
+/// Called for every IPOPT iteration with the stage name; return false to stop the solve (the
+/// stage ends with status User_Requested_Stop).
+using StageProgress = std::function<bool(const std::string& stage, const solver::IterationInfo&)>;
+
+/// Runs the schedule on `ocp` from its initial point (the tracking reference is that point).
+/// `start` (optional) warm-starts the first stage with its primal-dual point (the first stage
+/// must have ipopt.warm_start set for the multipliers to be used).
+HomotopyResult solve_homotopy(ocp::PeriodicOcp& ocp, const std::vector<HomotopyStage>& schedule,
+                              StageProgress progress = {},
+                              const solver::WarmStart* start = nullptr);
+
+/// The schedule of a solve started from a solution: the objective and final stages only.
+std::vector<HomotopyStage> final_stages(const std::vector<HomotopyStage>& schedule);
+
+/// The fine-grid schedule of the mesh continuation: first the feasible fine-grid orbit nearest
+/// to the resampled coarse optimum (the `fictitious` stage's tracking with phase fixing on,
+/// warm-started), then the objective and final stages, the objective stage from the tracked
+/// orbit alone (primal warm start).
+std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& schedule);
+
+}  // namespace awefarm::study

@@ -1,0 +1,171 @@
+#include "awefarm/study/continuation.hpp"
+
+#include <algorithm>
+#include <vector>
+
+#include "awefarm/core/enum_names.hpp"
+#include "awefarm/core/error.hpp"
+
+namespace awefarm::study {
+
+namespace {
+constexpr EnumNames<StageId, 6> kStageNames{{{StageId::tracking, "tracking"},
+                                             {StageId::fictitious, "fictitious"},
+                                             {StageId::power, "power"},
+                                             {StageId::objective, "objective"},
+                                             {StageId::final_solve, "final"},
+                                             {StageId::resampled, "resampled"}}};
+}  // namespace
+
+std::string_view to_string(StageId id) { return enum_name(kStageNames, id); }
+
+std::string HomotopyStage::name() const {
+  const std::string n(to_string(id));
+  return grid == StageGrid::coarse ? "coarse " + n : n;
+}
+
+int HomotopyResult::total_iterations() const {
+  int n = 0;
+  for (const auto& s : stages) n += s.iterations;
+  return n;
+}
+double HomotopyResult::total_time() const {
+  double t = 0;
+  for (const auto& s : stages) t += s.wall_time;
+  return t;
+}
+
+void IpoptOverrides::apply(solver::IpoptSettings& s) const {
+  if (print_level) s.print_level = *print_level;
+  for (const auto& [k, v] : int_options) s.int_options[k] = v;
+  for (const auto& [k, v] : double_options) s.double_options[k] = v;
+  for (const auto& [k, v] : string_options) s.string_options[k] = v;
+}
+
+std::vector<HomotopyStage> default_schedule(int max_iter) {
+  std::vector<HomotopyStage> s;
+  solver::IpoptSettings loose;
+  loose.max_iter = max_iter;
+  loose.tol = 1e-4;
+  loose.mu_init = 1.0;
+  loose.mu_target = 0.0;
+  loose.warm_start = false;
+  loose.acceptable_iter = 5;
+  loose.mu_strategy = "adaptive";
+  // MUMPS ordering AMD: case B on 10 intervals solved in 38 s against 87 s with MUMPS's automatic
+  // choice (same iterates, ~2x less time per factorisation; docs/solver.md).
+  loose.int_options["mumps_pivot_order"] = 0;
+  // MUMPS workspace: IPOPT's default mumps_mem_percent = 1000 makes MUMPS allocate (and the
+  // kernel zero) 10x its estimated workspace at every factorisation: a third of the CPU time was
+  // system time. 20 % headroom: case B on 10 intervals 41 s -> 19 s, the AP2 power orbit
+  // 20.6 s -> 12.4 s, same iterates (docs/solver.md). IPOPT enlarges it if MUMPS asks for more.
+  loose.int_options["mumps_mem_percent"] = 20;
+  // 1. Tracking of the initial guess; fictitious inputs carry what the guess lacks (γ = 1).
+  HomotopyStage track{StageId::tracking, StageGrid::problem, {}, loose};
+  track.settings.gamma = 1.0;
+  track.settings.power_weight = 0.0;
+  track.settings.tracking_weight = 1.0;
+  track.settings.fictitious_weight = 1e-2;
+  track.settings.phase_fix = false;
+  track.settings.freeze_cylinder = true;
+  s.push_back(track);
+  // 2. Fictitious inputs removed: the true model (γ = 0), still tracking.
+  HomotopyStage fict = track;
+  fict.id = StageId::fictitious;
+  fict.settings.gamma = 0.0;
+  fict.ipopt.warm_start = true;
+  fict.ipopt.mu_init = 1e-2;
+  s.push_back(fict);
+  // 3. Power objective (average power at the current R), tracking faded out, phase fixing on.
+  HomotopyStage power = fict;
+  power.id = StageId::power;
+  power.settings.power_weight = 1.0;
+  power.settings.tracking_weight = 1e-3;
+  power.settings.phase_fix = true;
+  power.settings.power_instead_of_density = true;
+  s.push_back(power);
+  // 4. The problem's objective (power density with R free, or average power).
+  HomotopyStage dens = power;
+  dens.id = StageId::objective;
+  dens.settings.tracking_weight = 0.0;
+  dens.settings.power_instead_of_density = false;
+  dens.settings.freeze_cylinder = false;
+  s.push_back(dens);
+  // 5. Final: same problem, full accuracy.
+  HomotopyStage fin = dens;
+  fin.id = StageId::final_solve;
+  fin.ipopt.tol = 1e-8;
+  fin.ipopt.mu_init = 1e-4;
+  fin.allow_acceptable = false;
+  // The final stage must reach tol: no stop at IPOPT's "acceptable" level (the intermediate
+  // stages' acceptable_iter = 5 ended case C's final stage after 5 iterations at 1e-5).
+  fin.ipopt.acceptable_iter = 0;
+  s.push_back(fin);
+  return s;
+}
+
+std::vector<HomotopyStage> final_stages(const std::vector<HomotopyStage>& schedule) {
+  auto out = schedule;
+  std::erase_if(out, [](const HomotopyStage& s) {
+    return s.id != StageId::objective && s.id != StageId::final_solve;
+  });
+  return out;
+}
+
+std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& schedule) {
+  // Without the tracking stage the fine objective stage of case A (20 → 100 intervals) wandered
+  // from the resampled point, which is infeasible by ~1 on the fine grid, to an orbit with
+  // P̄ ≈ 0.
+  const auto fict = std::find_if(schedule.begin(), schedule.end(),
+                                 [](const auto& s) { return s.id == StageId::fictitious; });
+  AWEFARM_DEMAND(fict != schedule.end());
+  auto track = *fict;
+  track.id = StageId::resampled;
+  track.grid = StageGrid::problem;
+  track.settings.phase_fix = true;
+  track.ipopt.warm_start = true;
+  track.ipopt.mu_init = 1e-2;
+  auto fine = final_stages(schedule);
+  AWEFARM_DEMAND(!fine.empty());
+  // The objective stage starts from the tracked orbit alone: the tracking stage's multipliers
+  // belong to another objective (with them case B's fine objective stage took 282 + 149
+  // iterations instead of 54 + 21).
+  fine.front().ipopt.warm_start = false;
+  fine.front().ipopt.mu_init = 1e-2;
+  fine.insert(fine.begin(), track);
+  return fine;
+}
+
+HomotopyResult solve_homotopy(ocp::PeriodicOcp& ocp, const std::vector<HomotopyStage>& schedule,
+                              StageProgress progress, const solver::WarmStart* start) {
+  HomotopyResult out;
+  ocp.set_reference(ocp.initial_point_ref());
+  solver::WarmStart warm;
+  bool have_warm = false;
+  if (start) {
+    warm = *start;
+    have_warm = true;
+  }
+  for (const auto& st : schedule) {
+    ocp.set_stage(st.settings);
+    const std::string name = st.name();
+    solver::ProgressCallback cb;
+    if (progress) cb = [&](const solver::IterationInfo& it) { return progress(name, it); };
+    solver::SolveResult r =
+        solver::solve(ocp, st.ipopt, have_warm && st.ipopt.warm_start ? &warm : nullptr, cb);
+    StageReport rep = solver::stage_report(name, r, st.allow_acceptable);
+    out.stages.push_back(rep);
+    const bool ok = rep.succeeded;
+    if (ok) {
+      warm = solver::warm_start_from(r);
+      have_warm = true;
+      ocp.set_initial_point(r.w);
+    }
+    out.last = std::move(r);
+    if (!ok) return out;
+  }
+  out.succeeded = true;
+  return out;
+}
+
+}  // namespace awefarm::study

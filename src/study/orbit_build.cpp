@@ -1,0 +1,130 @@
+// Problem builder and continuation strategy of study::solve_orbit (src/study/orbit_build.hpp).
+#include "orbit_build.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "awefarm/core/error.hpp"
+
+namespace awefarm::study::detail {
+
+OrbitBuild::OrbitBuild(const OrbitProblem& problem) : problem_(problem), params_(problem.system) {
+  params_.aircraft = problem_aircraft(problem);
+  const auto arch =
+      problem.architecture == "dual" ? model::Architecture::dual() : model::Architecture::single();
+  // Scaling hints from the guess: tether lengths, loop period and airspeed of the circular orbit.
+  model::ScalingHints hints = problem.hints;
+  const auto geo = orbit_geometry(arch, problem.guess);
+  hints.l_t = problem.guess.l_t;
+  hints.l_s = problem.guess.l_s;
+  hints.loop_period = geo.period;
+  hints.airspeed = std::hypot(problem.guess.groundspeed, params_.wind.u_ref);
+  model_ = std::make_unique<model::SystemModel>(arch, params_, hints);
+  fns_ = std::make_unique<model::ModelFunctions>(model::ModelFunctions::record(*model_));
+  nlp_ = std::make_unique<ocp::PeriodicOcp>(*model_, *fns_, problem.ocp);
+  guess_ = problem.guess;
+  if (!params_.options.averaged_induction) guess_.induction = 0.0;
+  if (problem.fixed_radius) guess_.radius = *problem.fixed_radius;
+  if (problem.fixed_elevation) guess_.elevation = *problem.fixed_elevation;
+}
+
+std::unique_ptr<ocp::PeriodicOcp> OrbitBuild::transcription(int n_intervals) const {
+  auto opt = problem_.ocp;
+  opt.n_intervals = n_intervals;
+  return std::make_unique<ocp::PeriodicOcp>(*model_, *fns_, opt);
+}
+
+void OrbitBuild::prepare(ocp::PeriodicOcp& o, std::vector<double> w0) const {
+  const auto& off = model_->offsets();
+  const auto& opts = params_.options;
+  o.set_initial_point(std::move(w0));
+  if (problem_.fixed_radius) o.fix_theta(off.radius, *problem_.fixed_radius);
+  if (problem_.fixed_elevation) o.fix_theta(off.elevation, *problem_.fixed_elevation);
+  if (problem_.fixed_tether_diameter) o.fix_theta(off.diam_t, guess_.diam_t);
+  if (!opts.averaged_induction) o.fix_theta(off.a, 0.0);
+  if (!opts.flight_cylinder) {
+    // Without the cylinder R and θe do not enter; keep them at their guess values.
+    o.fix_theta(off.radius, o.theta_si(o.initial_point_ref(), off.radius));
+    o.fix_theta(off.elevation, guess_.elevation);
+  }
+  if (!(opts.no_overlap && architecture().num_kites() == 2))
+    o.fix_theta(off.phi0, o.theta_si(o.initial_point_ref(), off.phi0));
+}
+
+ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& progress,
+                                     std::unique_ptr<ocp::PeriodicOcp>& coarse) {
+  using Clock = std::chrono::steady_clock;
+  const auto& problem = build.problem();
+  auto& nlp = build.nlp();
+  ContinuationOutcome out;
+  out.solved_on = &nlp;
+  auto schedule = default_schedule(problem.max_iter);
+  for (auto& s : schedule) {
+    s.settings.induction = build.params().options.averaged_induction;
+    problem.ipopt.apply(s.ipopt);
+  }
+
+  if (problem.start) {
+    // A previous solution of the same structure (Pareto sweeps): its SI values in this
+    // problem's scales; the fixings then move R/θe to this problem's values. Warm-started with
+    // the point's multipliers when they belong to the same scaling (otherwise primal only).
+    const auto& st = *problem.start;
+    const auto& sc = nlp.scales();
+    if (static_cast<int>(st.w_si.size()) != nlp.num_variables() || st.scales.size() != sc.size())
+      throw InputError("start", fmt::format("{} variables", st.w_si.size()),
+                       fmt::format("must match this problem's {} NLP variables (same architecture, "
+                                   "intervals, degree and options)",
+                                   nlp.num_variables()));
+    std::vector<double> w0(sc.size());
+    for (std::size_t i = 0; i < sc.size(); ++i) w0[i] = st.w_si[i] / sc[i];
+    build.prepare(nlp, std::move(w0));
+    solver::WarmStart warm;
+    warm.w = nlp.initial_point_ref();
+    bool same_scales = st.lambda.size() == static_cast<std::size_t>(nlp.num_constraints());
+    for (std::size_t i = 0; same_scales && i < st.scales.size(); ++i)
+      same_scales = std::abs(st.scales[i] - nlp.scales()[i]) <= 1e-12 * std::abs(nlp.scales()[i]);
+    if (same_scales) {
+      warm.lambda = st.lambda;
+      warm.z_l = st.z_l;
+      warm.z_u = st.z_u;
+    }
+    auto stages = final_stages(schedule);
+    stages.front().ipopt.mu_init = same_scales ? 1e-4 : 1e-2;
+    out.homotopy = solve_homotopy(nlp, stages, progress, &warm);
+    return out;
+  }
+
+  const int coarse_n = problem.coarse_intervals;
+  if (!(coarse_n > 0 && coarse_n < problem.ocp.n_intervals)) {
+    build.prepare(nlp, circular_orbit_guess(nlp, build.guess()));
+    out.homotopy = solve_homotopy(nlp, schedule, progress);
+    return out;
+  }
+
+  // Mesh continuation: the whole homotopy on the coarse grid, then on the fine grid from the
+  // resampled coarse optimum (primal warm start): first the feasible fine-grid orbit nearest
+  // to it (tracking, the true model, phase fixing on, cylinder frozen), then the objective and
+  // final stages (fine_grid_stages).
+  coarse = build.transcription(coarse_n);
+  build.prepare(*coarse, circular_orbit_guess(*coarse, build.guess()));
+  const auto fine_stages = fine_grid_stages(schedule);
+  for (auto& s : schedule) s.grid = StageGrid::coarse;
+  out.solved_on = coarse.get();
+  out.homotopy = solve_homotopy(*coarse, schedule, progress);
+  if (!out.homotopy.succeeded) return out;
+  const auto t1 = Clock::now();
+  build.prepare(nlp, nlp.resample_from(*coarse, out.homotopy.last.w));
+  out.build_time += std::chrono::duration<double>(Clock::now() - t1).count();
+  solver::WarmStart warm;
+  warm.w = nlp.initial_point_ref();
+  auto fine = solve_homotopy(nlp, fine_stages, progress, &warm);
+  out.solved_on = &nlp;
+  out.homotopy.stages.insert(out.homotopy.stages.end(), fine.stages.begin(), fine.stages.end());
+  out.homotopy.last = std::move(fine.last);
+  out.homotopy.succeeded = fine.succeeded;
+  return out;
+}
+
+}  // namespace awefarm::study::detail

@@ -1,0 +1,91 @@
+// Solution checks of study::solve_orbit (src/study/orbit_build.hpp).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "awefarm/study/swept_area.hpp"
+#include "orbit_build.hpp"
+
+namespace awefarm::study::detail {
+
+void check_solution(const OrbitBuild& build, const ocp::PeriodicOcp& onlp,
+                    std::span<const double> w, OrbitSolution& sol) {
+  const auto& model = build.model();
+  const auto& params = build.params();
+  const auto& arch = build.architecture();
+  const auto& problem = build.problem();
+  const auto sm = onlp.summary(w);
+  const auto& L = model.layout();
+  const auto& o = model.offsets();
+  const int N = onlp.options().n_intervals, d = onlp.options().degree;
+  const auto& cons = model.path_constraints();
+  std::vector<double> r(model.num_residuals()), g(cons.size());
+  const auto xl = L.x.lower(), xu = L.x.upper(), zl = L.z.lower();
+  double q_energy = 0, q_force = 0, q_area = 0;
+  for (int k = 0; k < N; ++k)
+    for (int j = 1; j <= d; ++j) {
+      const auto pt = onlp.point(w, k, j);
+      const bool ro = k < onlp.n_reel_out();
+      {
+        // Quadrature of the integrands from the grid (Radau weights × interval length).
+        double iq[model::kNumIntegrands];
+        model.integrands(pt.data(), iq);
+        const double h = ro ? sm.t_ro / onlp.n_reel_out() : sm.t_ri / (N - onlp.n_reel_out());
+        const double wq = h * onlp.collocation().quadrature_weights()(j - 1);
+        q_energy += wq * iq[model::kPower];
+        if (ro) {
+          q_force += wq * iq[model::kInductionForce];
+          q_area += wq * iq[model::kSweptArea];
+        }
+      }
+      // Independent re-evaluation of the model constraints at this point.
+      model.residual(pt.data(), r.data());
+      for (double v : r) sol.max_dae_residual = std::max(sol.max_dae_residual, std::abs(v));
+      model.path_constraint_values(pt.data(), g.data());
+      for (std::size_t c = 0; c < cons.size(); ++c) {
+        const auto [lb, ub] = ocp::path_constraint_bounds(cons[c], !ro, params.options);
+        if (cons[c].name.starts_with("ellipse"))
+          sol.max_ellipse_ratio = std::max(sol.max_ellipse_ratio, g[c] + 1.0);
+        const double viol = std::max({0.0, lb - g[c], g[c] - ub});
+        if (viol > sol.max_path_violation) {
+          sol.max_path_violation = viol;
+          sol.worst_path_constraint = cons[c].name;
+        }
+      }
+      const double* x = pt.data() + L.off_x();
+      for (int i = 0; i < L.x.size(); ++i)
+        sol.max_bound_violation = std::max({sol.max_bound_violation, xl[i] - x[i], x[i] - xu[i]});
+      const double* z = pt.data() + L.off_z();
+      for (int i = 0; i < L.z.size(); ++i)
+        sol.max_bound_violation = std::max(sol.max_bound_violation, zl[i] - z[i]);
+    }
+  // Independent re-evaluation of the objective and the induction relation from the grid
+  // (paper eq. (15) and Sec. III-B): P̄ = (1/T)∫P, PD = ρ_c P̄/(πR²), F̄ − 4a(1 − a)ΣA_s.
+  sol.check_average_power = q_energy / sm.period;
+  if (params.options.flight_cylinder && sol.radius > 0)
+    sol.check_power_density = problem.ocp.packing_density * sol.check_average_power /
+                              (std::numbers::pi * sol.radius * sol.radius);
+  if (params.options.averaged_induction) {
+    const double fbar = q_force / sm.period;
+    const double rhs = 4 * sol.induction * (1 - sol.induction) * q_area;
+    sol.induction_residual = std::abs(fbar - rhs) / std::max(std::abs(fbar), 1e-12);
+  }
+  // A-posteriori check of the induction model (paper Sec. III-B): the reel-out swept areas in
+  // the plane perpendicular to the wind do not overlap (between aircraft, or with themselves).
+  std::vector<std::vector<PlanePoint>> paths;
+  for (int kite : arch.kites()) {
+    std::vector<PlanePoint> p;
+    const auto add = [&](std::size_t i) {
+      p.push_back({sol.x[i][o.q[kite] + 1], sol.x[i][o.q[kite] + 2]});
+    };
+    add(sol.x.size() - 1);  // the periodic node x(T) = x(0) starts the reel-out phase
+    for (std::size_t i = 0; i < sol.x.size() && sol.phase[i] == 0; ++i) add(i);
+    paths.push_back(std::move(p));
+  }
+  const auto ov = swept_area_overlap(paths, params.aircraft.b_ref);
+  sol.swept_area = ov.swept_area;
+  sol.swept_overlap_fraction = ov.fraction();
+}
+
+}  // namespace awefarm::study::detail
