@@ -136,25 +136,23 @@ ad::Workspace& PeriodicOcp::workspace(int tape) {
 // ------------------------------------------------------------------------------------------
 // Variables
 
-int PeriodicOcp::idx_theta(int i) const { return i; }
 int PeriodicOcp::idx_theta(const std::string& name) const {
   return model_.layout().theta.offset(name);
 }
-int PeriodicOcp::idx_t_phase(int phase) const { return nth_ + phase; }
-int PeriodicOcp::idx_integral(int q) const { return nth_ + 2 + q; }
-namespace {
-inline int interval_size(int nx, int nu, int nz, int d) { return nu + d * (nx + nz); }
-}  // namespace
-int PeriodicOcp::idx_u(int k, int i) const {
-  return off_glob_ + k * interval_size(nx_, nu_, nz_, opt_.degree) + i;
+
+const PeriodicOcp::ConstraintSetInfo& PeriodicOcp::constraint_set(const std::string& name) const {
+  for (const auto& c : sets_)
+    if (c.name == name) return c;
+  throw std::out_of_range("PeriodicOcp: no constraint set \"" + name + "\"");
 }
-int PeriodicOcp::idx_x(int k, int j, int i) const {
-  return idx_u(k, 0) + nu_ + (j - 1) * (nx_ + nz_) + i;
-}
-int PeriodicOcp::idx_z(int k, int j, int i) const { return idx_x(k, j, 0) + nx_ + i; }
-int PeriodicOcp::idx_node_x(int k, int i) const {
-  const int N = opt_.n_intervals;
-  return idx_x((k + N - 1) % N, opt_.degree, i);
+
+int PeriodicOcp::add_row(int set, std::string name, double lb, double ub) {
+  const int row = static_cast<int>(g_names_.size());
+  g_names_.push_back(std::move(name));
+  g_lb_.push_back(lb);
+  g_ub_.push_back(ub);
+  sets_[set].rows.push_back(row);
+  return row;
 }
 
 double PeriodicOcp::time(int k, int j, double t_ro, double t_ri) const {
@@ -219,8 +217,9 @@ std::vector<double> PeriodicOcp::resample_from(const PeriodicOcp& from,
 void PeriodicOcp::build_variables() {
   const auto& L = model_.layout();
   const int N = opt_.n_intervals, d = opt_.degree;
-  off_glob_ = nth_ + 2 + 3;
-  n_w_ = off_glob_ + N * interval_size(nx_, nu_, nz_, d);
+  index_ = VariableIndex(nth_, nx_, nu_, nz_, N, d);
+  off_glob_ = index_.globals();
+  n_w_ = index_.size();
   scale_.assign(n_w_, 1.0);
   w_lb_.assign(n_w_, -kInf);
   w_ub_.assign(n_w_, kInf);
@@ -292,7 +291,7 @@ void PeriodicOcp::build_variables() {
   w0_.assign(n_w_, 0.0);
   for (int i = 0; i < n_w_; ++i)
     w0_[i] = std::clamp(0.0, w_lb_[i], w_ub_[i]);
-  w_ref_ = w0_;
+  stage_.w_ref = w0_;
 }
 
 // ------------------------------------------------------------------------------------------
@@ -340,23 +339,55 @@ ad::Function record_quadrature(const model::SystemModel& m) {
   return rec.finish(q);
 }
 
-/// Global tape: inputs [I_E, I_F, I_A, T_ro, T_ri, a, R] → [I_E, I_F, I_A,
-/// I_F/T − 4a(1 − a) I_A, −ρ_c I_E/(T π R²), −I_E/T] (paper Sec. III-B, eq. (15)).
+/// Inputs of the global tape (SI).
+enum GlobalInput : int {
+  kInEnergy,     ///< I_E [J]
+  kInTension,    ///< I_F [N s]
+  kInSweptArea,  ///< I_A [N m]
+  kInTro,        ///< T_ro [s]
+  kInTri,        ///< T_ri [s]
+  kInInduction,  ///< a [-]
+  kInRadius,     ///< R [m]
+  kNumGlobalInputs
+};
+/// Outputs of the global tape.
+enum GlobalOutput : int {
+  kOutEnergy,        ///< I_E (the integral-definition rows subtract the quadrature)
+  kOutTension,       ///< I_F
+  kOutSweptArea,     ///< I_A
+  kOutInduction,     ///< F̄ − 4a(1 − a) I_A with F̄ = I_F/T (paper Sec. III-B) [N]
+  kOutPowerDensity,  ///< −ρ_c P̄/(πR²) with P̄ = I_E/T (paper eq. (15)) [W/m²]
+  kOutPower,         ///< −P̄ [W]
+  kNumGlobalOutputs
+};
+
+/// Global tape: the induction relation and the two objectives from the integrals, the phase
+/// durations, a and R.
 ad::Function record_global(double packing) {
-  std::vector<double> x0 = {1, 1, 1, 1, 1, 0.1, 20};
+  std::vector<double> x0(kNumGlobalInputs, 1.0);
+  x0[kInInduction] = 0.1;
+  x0[kInRadius] = 20;
   ad::Recorder rec;
-  auto v = rec.independent(x0);
-  const ad::Var T = v[3] + v[4];
-  const ad::Var ind = v[1] / T - 4.0 * v[5] * (1.0 - v[5]) * v[2];
-  const ad::Var pd = -(packing / std::numbers::pi) * v[0] / (T * v[6] * v[6]);
-  const ad::Var pw = -v[0] / T;
-  return rec.finish({v[0], v[1], v[2], ind, pd, pw});
+  const auto v = rec.independent(x0);
+  const ad::Var &I_E = v[kInEnergy], &I_F = v[kInTension], &I_A = v[kInSweptArea];
+  const ad::Var &a = v[kInInduction], &R = v[kInRadius];
+  const ad::Var T = v[kInTro] + v[kInTri];
+  const ad::Var induction = I_F / T - 4.0 * a * (1.0 - a) * I_A;
+  const ad::Var power_density = -(packing / std::numbers::pi) * I_E / (T * R * R);
+  const ad::Var power = -I_E / T;
+  std::vector<ad::Var> out(kNumGlobalOutputs);
+  out[kOutEnergy] = I_E;
+  out[kOutTension] = I_F;
+  out[kOutSweptArea] = I_A;
+  out[kOutInduction] = induction;
+  out[kOutPowerDensity] = power_density;
+  out[kOutPower] = power;
+  return rec.finish(out);
 }
 
 }  // namespace
 
 void PeriodicOcp::build_blocks() {
-  const auto& L = model_.layout();
   const auto& o = model_.offsets();
   const int N = opt_.n_intervals, d = opt_.degree;
   tapes_.push_back(record_collocation(model_));  // 0
@@ -369,7 +400,10 @@ void PeriodicOcp::build_blocks() {
   const auto& bq = coll_.quadrature_weights();
   const auto& cons = model_.path_constraints();
   const int ng = static_cast<int>(cons.size());
-  int row = 0;
+  // The constraint sets; rows are numbered in build order (per collocation point its DAE rows,
+  // then its path rows; then the integrals and the induction equality).
+  enum Set : int { kCollocation, kPath, kIntegrals, kInduction };
+  sets_ = {{"collocation", {}}, {"path", {}}, {"integrals", {}}, {"averaged_induction", {}}};
   // Period reference for the β term.
   const double t_ref = model_.hints().loop_period;
 
@@ -411,13 +445,11 @@ void PeriodicOcp::build_blocks() {
         add_xdot_inputs(*b, k, j);
         add_point_inputs(*b, k, j);
         for (int r = 0; r < model_.num_residuals(); ++r) {
-          b->out_row.push_back(row);
+          b->out_row.push_back(add_row(
+              kCollocation, fmt::format("collocation[{},{}].{}", k, j, model_.residual_names()[r]),
+              0.0, 0.0));
           b->out_c.push_back(1.0);
           b->out_group.push_back(kGroupNone);
-          g_names_.push_back(fmt::format("collocation[{},{}].{}", k, j, model_.residual_names()[r]));
-          g_lb_.push_back(0.0);
-          g_ub_.push_back(0.0);
-          ++row;
         }
         blocks_.push_back(std::move(b));
       }
@@ -429,32 +461,28 @@ void PeriodicOcp::build_blocks() {
         add_xdot_inputs(*b, k, j);
         add_point_inputs(*b, k, j);
         for (int c = 0; c < ng; ++c) {
+          const int row =
+              add_row(kPath, fmt::format("path[{},{}].{}", k, j, cons[c].name), cons[c].lb, cons[c].ub);
           b->out_row.push_back(row);
           b->out_c.push_back(1.0);
           b->out_group.push_back(kGroupNone);
-          g_names_.push_back(fmt::format("path[{},{}].{}", k, j, cons[c].name));
           if (cons[c].phase == model::ConstraintPhase::no_overlap) {
             no_overlap_rows_.push_back(row);
             no_overlap_cons_.push_back(c);
             no_overlap_reel_in_.push_back(k >= n_ro_ ? 1 : 0);
           }
-          g_lb_.push_back(cons[c].lb);
-          g_ub_.push_back(cons[c].ub);
-          ++row;
         }
         blocks_.push_back(std::move(b));
       }
     }
   }
   // Rows of the integral definitions and the induction equality.
-  const int row_e = row++, row_f = row++, row_a = row++, row_ind = row++;
-  for (const char* n : {"integral.energy", "integral.tension", "integral.swept_area",
-                        "averaged_induction"}) {
-    g_names_.push_back(n);
-    g_lb_.push_back(0.0);
-    g_ub_.push_back(0.0);
-  }
-  n_g_ = row;
+  const int row_e = add_row(kIntegrals, "integral.energy", 0.0, 0.0);
+  const int row_f = add_row(kIntegrals, "integral.tension", 0.0, 0.0);
+  const int row_a = add_row(kIntegrals, "integral.swept_area", 0.0, 0.0);
+  const int row_ind = add_row(kInduction, "averaged_induction", 0.0, 0.0);
+  induction_row_ = row_ind;
+  n_g_ = static_cast<int>(g_names_.size());
   const double s_e = scale_[idx_integral(0)], s_f = scale_[idx_integral(1)],
                s_a = scale_[idx_integral(2)];
   // (3) quadrature contributions
@@ -478,20 +506,23 @@ void PeriodicOcp::build_blocks() {
     auto b = std::make_unique<Block>();
     b->f = &tapes_[2];
     b->tape = 2;
-    for (int q = 0; q < 3; ++q) b->add_input({{idx_integral(q), scale_[idx_integral(q)]}});
-    for (int ph = 0; ph < 2; ++ph) b->add_input({{idx_t_phase(ph), scale_[idx_t_phase(ph)]}});
-    b->add_input({{idx_theta(o.a), scale_[idx_theta(o.a)]}});
-    b->add_input({{idx_theta(o.radius), scale_[idx_theta(o.radius)]}});
-    // Induction row scaled by a tension scale; objective terms normalised to O(1).
-    const auto& P = model_.params();
+    // Inputs in GlobalInput order: SI values of the integrals, phase durations, a and R.
+    const auto si = [&](int w) { return std::pair{w, scale_[w]}; };
+    const std::array<int, kNumGlobalInputs> inputs = {
+        idx_integral(VariableIndex::kEnergy), idx_integral(VariableIndex::kTension),
+        idx_integral(VariableIndex::kSweptArea), idx_t_phase(0), idx_t_phase(1),
+        idx_theta(o.a), idx_theta(o.radius)};
+    for (int w : inputs) b->add_input({si(w)});
+    // Outputs in GlobalOutput order. Induction row scaled by a tension scale; objective terms
+    // normalised to O(1).
     const double f_ref = s_f / model_.hints().loop_period;
     const double p_ref = s_e / model_.hints().loop_period;
     const double pd_ref = p_ref / (std::numbers::pi * 50.0 * 50.0);
-    (void)P;
     b->out_row = {row_e, row_f, row_a, row_ind, kObjectiveRow, kObjectiveRow};
     b->out_c = {1.0 / s_e, 1.0 / s_f, 1.0 / s_a, 1.0 / f_ref, 1.0 / pd_ref, 1.0 / p_ref};
     b->out_group = {kGroupNone, kGroupNone, kGroupNone, kGroupNone, kGroupPowerDensity,
                     kGroupPower};
+    static_assert(kNumGlobalOutputs == 6);
     blocks_.push_back(std::move(b));
   }
   // Buffers.
@@ -504,7 +535,6 @@ void PeriodicOcp::build_blocks() {
     AWEFARM_DEMAND(static_cast<int>(b->offset.size()) == static_cast<int>(b->f->n_in()));
     AWEFARM_DEMAND(b->out_row.size() == b->f->n_out());
   }
-  (void)L;
 }
 
 void PeriodicOcp::build_patterns() {
@@ -581,31 +611,31 @@ void PeriodicOcp::build_patterns() {
 // Stage control
 
 void PeriodicOcp::set_stage(const StageSettings& s) {
-  stage_ = s;
+  stage_.settings = s;
   for (auto& b : blocks_)
     if (b->gamma_input >= 0) b->offset[b->gamma_input] = s.gamma;
   // Quadratic weights per variable: tracking on X and Z, regularisation of controls.
   const int N = opt_.n_intervals, d = opt_.degree;
-  track_w_.assign(n_w_, 0.0);
+  stage_.weights.assign(n_w_, 0.0);
   const auto& bq = coll_.quadrature_weights();
   const double nn = static_cast<double>(N) * model_.architecture().num_nodes();
   for (int k = 0; k < N; ++k)
     for (int j = 1; j <= d; ++j) {
-      for (int i = 0; i < nx_; ++i) track_w_[idx_x(k, j, i)] = s.tracking_weight * bq(j - 1) / nn;
-      for (int i = 0; i < nz_; ++i) track_w_[idx_z(k, j, i)] = s.tracking_weight * bq(j - 1) / nn;
+      for (int i = 0; i < nx_; ++i) stage_.weights[idx_x(k, j, i)] = s.tracking_weight * bq(j - 1) / nn;
+      for (int i = 0; i < nz_; ++i) stage_.weights[idx_z(k, j, i)] = s.tracking_weight * bq(j - 1) / nn;
     }
   const double nk = static_cast<double>(N) * model_.architecture().num_kites();
-  for (int i : diag_fict_) track_w_[i] = s.fictitious_weight / nk;
-  for (int i : diag_ctrl_) track_w_[i] = s.control_weight / nk;
+  for (int i : diag_fict_) stage_.weights[i] = s.fictitious_weight / nk;
+  for (int i : diag_ctrl_) stage_.weights[i] = s.control_weight / nk;
   cache_valid_ = false;
 }
 
 void PeriodicOcp::set_reference(std::vector<double> w_ref) {
   AWEFARM_DEMAND(static_cast<int>(w_ref.size()) == n_w_);
-  w_ref_ = std::move(w_ref);
+  stage_.w_ref = std::move(w_ref);
   // Controls regularise towards zero, whatever the reference.
-  for (int i : diag_fict_) w_ref_[i] = 0.0;
-  for (int i : diag_ctrl_) w_ref_[i] = 0.0;
+  for (int i : diag_fict_) stage_.w_ref[i] = 0.0;
+  for (int i : diag_ctrl_) stage_.w_ref[i] = 0.0;
   cache_valid_ = false;
 }
 
@@ -638,14 +668,14 @@ void PeriodicOcp::set_initial_point(std::vector<double> w0) {
 double PeriodicOcp::objective_weight(int group) const {
   switch (group) {
     case kGroupPowerDensity:
-      return opt_.objective == ObjectiveKind::power_density && !stage_.power_instead_of_density
-                 ? stage_.power_weight
+      return opt_.objective == ObjectiveKind::power_density && !stage_.settings.power_instead_of_density
+                 ? stage_.settings.power_weight
                  : 0.0;
     case kGroupPower:
-      return opt_.objective == ObjectiveKind::average_power || stage_.power_instead_of_density
-                 ? stage_.power_weight
+      return opt_.objective == ObjectiveKind::average_power || stage_.settings.power_instead_of_density
+                 ? stage_.settings.power_weight
                  : 0.0;
-    case kGroupBeta: return stage_.beta_weight;
+    case kGroupBeta: return stage_.settings.beta_weight;
     default: return 0.0;
   }
 }
@@ -661,7 +691,7 @@ void PeriodicOcp::bounds(std::span<double> w_lb, std::span<double> w_ub, std::sp
     g_lb[r] = g_lb_[r] * row_scale_[r];
     g_ub[r] = g_ub_[r] * row_scale_[r];
   }
-  if (stage_.phase_fix) {
+  if (stage_.settings.phase_fix) {
     for (std::size_t e = 0; e < dl_t_vars_.size(); ++e) {
       const int i = dl_t_vars_[e];
       if (dl_t_code_[e] == 0) w_lb[i] = std::max(w_lb[i], 0.0);
@@ -679,15 +709,15 @@ void PeriodicOcp::bounds(std::span<double> w_lb, std::span<double> w_ub, std::sp
     g_lb[r] = lb;
     g_ub[r] = ub;
   }
-  if (stage_.freeze_cylinder) {
+  if (stage_.settings.freeze_cylinder) {
     for (int r : {idx_theta(model_.offsets().radius), idx_theta(model_.offsets().elevation)})
       w_lb[r] = w_ub[r] = w0_[r];
   }
-  if (!stage_.induction) {
+  if (!stage_.settings.induction) {
     const int a = idx_theta(model_.offsets().a);
     w_lb[a] = w_ub[a] = w0_[a];
-    g_lb[n_g_ - 1] = -kInf;
-    g_ub[n_g_ - 1] = kInf;
+    g_lb[induction_row_] = -kInf;
+    g_ub[induction_row_] = kInf;
   }
 }
 
@@ -728,10 +758,10 @@ void PeriodicOcp::evaluate_first_order(std::span<const double> w) {
   for (int r = 0; r < n_g_; ++r) g_cache_[r] *= row_scale_[r];
   for (std::size_t e = 0; e < jac_cache_.size(); ++e) jac_cache_[e] *= row_scale_[jac_pattern_.rows[e]];
   for (int i = off_glob_; i < n_w_; ++i) {
-    if (track_w_[i] == 0.0) continue;
-    const double dv = w[i] - w_ref_[i];
-    f += track_w_[i] * dv * dv;
-    grad_cache_[i] += 2 * track_w_[i] * dv;
+    if (stage_.weights[i] == 0.0) continue;
+    const double dv = w[i] - stage_.w_ref[i];
+    f += stage_.weights[i] * dv * dv;
+    grad_cache_[i] += 2 * stage_.weights[i] * dv;
   }
   f_cache_ = f;
   cache_valid_ = true;
@@ -783,7 +813,7 @@ void PeriodicOcp::hessian(std::span<const double> w, bool, double sigma,
       values[b.ht_dst[e]] += b.ht_c[e] * b.hes[b.ht_src[e]];
   }
   for (int i = off_glob_; i < n_w_; ++i)
-    if (track_w_[i] != 0.0) values[grad_diag_[i]] += 2 * sigma * track_w_[i];
+    if (stage_.weights[i] != 0.0) values[grad_diag_[i]] += 2 * sigma * stage_.weights[i];
 }
 
 std::string PeriodicOcp::variable_name(int i) const {
@@ -794,7 +824,7 @@ std::string PeriodicOcp::variable_name(int i) const {
     const char* n[] = {"I_E", "I_F", "I_A"};
     return n[i - nth_ - 2];
   }
-  const int per = interval_size(nx_, nu_, nz_, opt_.degree);
+  const int per = index_.per_interval();
   const int k = (i - off_glob_) / per, r = (i - off_glob_) % per;
   if (r < nu_) return fmt::format("u[{}].{}", k, L.u.component_name(r));
   const int j = (r - nu_) / (nx_ + nz_) + 1, q = (r - nu_) % (nx_ + nz_);
@@ -809,8 +839,7 @@ std::string PeriodicOcp::constraint_name(int i) const {
 std::vector<double> PeriodicOcp::point(std::span<const double> w, int k, int j) const {
   const auto& L = model_.layout();
   std::vector<double> p(L.point_size(), 0.0);
-  const int N = opt_.n_intervals, d = opt_.degree;
-  (void)N;
+  const int d = opt_.degree;
   const int ph = k < n_ro_ ? 0 : 1;
   const double h = w[idx_t_phase(ph)] * scale_[idx_t_phase(ph)] /
                    (ph == 0 ? n_ro_ : opt_.n_intervals - n_ro_);
@@ -827,7 +856,7 @@ std::vector<double> PeriodicOcp::point(std::span<const double> w, int k, int j) 
   for (int i = 0; i < nu_; ++i) p[L.off_u() + i] = w[idx_u(k, i)] * scale_[idx_u(k, i)];
   for (int i = 0; i < nz_; ++i) p[L.off_z() + i] = w[idx_z(k, j, i)] * scale_[idx_z(k, j, i)];
   for (int i = 0; i < nth_; ++i) p[L.off_theta() + i] = w[idx_theta(i)] * scale_[idx_theta(i)];
-  p[L.off_p() + model_.offsets().gamma] = stage_.gamma;
+  p[L.off_p() + model_.offsets().gamma] = stage_.settings.gamma;
   return p;
 }
 

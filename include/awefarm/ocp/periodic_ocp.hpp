@@ -55,6 +55,33 @@ struct OcpOptions {
   void validate() const;
 };
 
+/// The index of the NLP variables w of one transcription: the globals (θ, T_ro, T_ri, I_E, I_F,
+/// I_A), then per interval k the controls u_k and at its collocation points j = 1..d the states
+/// X_kj followed by the algebraic variables Z_kj.
+class VariableIndex {
+ public:
+  /// The integrals among the globals.
+  enum Integral : int { kEnergy = 0, kTension = 1, kSweptArea = 2 };
+  VariableIndex() = default;
+  VariableIndex(int n_theta, int nx, int nu, int nz, int n_intervals, int degree)
+      : nth_(n_theta), nx_(nx), nu_(nu), nz_(nz), n_(n_intervals), d_(degree) {}
+  int theta(int i) const { return i; }
+  int t_phase(int phase) const { return nth_ + phase; }  ///< 0: T_ro, 1: T_ri
+  int integral(int q) const { return nth_ + 2 + q; }    ///< Integral q
+  /// The number of globals: the first interval variable.
+  int globals() const { return nth_ + 2 + 3; }
+  int per_interval() const { return nu_ + d_ * (nx_ + nz_); }
+  int u(int k, int i) const { return globals() + k * per_interval() + i; }
+  int x(int k, int j, int i) const { return u(k, 0) + nu_ + (j - 1) * (nx_ + nz_) + i; }
+  int z(int k, int j, int i) const { return x(k, j, 0) + nx_ + i; }
+  /// Node state x_k = X_{k−1,d} (x_0 = X_{N−1,d}: periodicity).
+  int node_x(int k, int i) const { return x((k + n_ - 1) % n_, d_, i); }
+  int size() const { return globals() + n_ * per_interval(); }
+
+ private:
+  int nth_ = 0, nx_ = 0, nu_ = 0, nz_ = 0, n_ = 0, d_ = 0;
+};
+
 /// What a homotopy stage changes without rebuilding the NLP.
 struct StageSettings {
   double gamma = 0.0;             ///< fictitious-input factor γ (model p)
@@ -91,22 +118,40 @@ class PeriodicOcp final : public Nlp {
   int n_reel_out() const { return n_ro_; }
 
   // ---- variable indices (into w) ----
-  int idx_x(int k, int j, int i) const;  ///< X_kj, j = 1..d
-  int idx_node_x(int k, int i) const;    ///< node state x_k = X_{k−1,d} (x_0 = X_{N−1,d})
-  int idx_z(int k, int j, int i) const;
-  int idx_u(int k, int i) const;
-  int idx_theta(int i) const;
+  const VariableIndex& index() const { return index_; }
+  int idx_x(int k, int j, int i) const { return index_.x(k, j, i); }  ///< X_kj, j = 1..d
+  /// Node state x_k = X_{k−1,d} (x_0 = X_{N−1,d}).
+  int idx_node_x(int k, int i) const { return index_.node_x(k, i); }
+  int idx_z(int k, int j, int i) const { return index_.z(k, j, i); }
+  int idx_u(int k, int i) const { return index_.u(k, i); }
+  int idx_theta(int i) const { return index_.theta(i); }
   int idx_theta(const std::string& name) const;
-  int idx_t_phase(int phase) const;      ///< 0: T_ro, 1: T_ri
-  int idx_integral(int q) const;         ///< 0: I_E [J], 1: I_F [N s], 2: I_A [N m]
+  int idx_t_phase(int phase) const { return index_.t_phase(phase); }  ///< 0: T_ro, 1: T_ri
+  /// 0: I_E [J], 1: I_F [N s], 2: I_A [N m] (VariableIndex::Integral).
+  int idx_integral(int q) const { return index_.integral(q); }
   const std::vector<double>& scales() const { return scale_; }
+
+  // ---- constraint sets ----
+  /// A named set of constraint rows (in the style of ifopt's constraint sets): the DAE
+  /// "collocation" rows, the model's "path" constraints, the "integrals" definitions and the
+  /// "averaged_induction" equality. Each set owns its rows (indices into g, in the order they
+  /// were built: per collocation point its DAE rows, then its path rows), with their names
+  /// (constraint_name) and bounds. The rows are evaluated by taped blocks, one per point
+  /// function and place, each owning its Jacobian and Hessian entries.
+  struct ConstraintSetInfo {
+    std::string name;
+    std::vector<int> rows;
+  };
+  const std::vector<ConstraintSetInfo>& constraint_sets() const { return sets_; }
+  /// The set named `name`. @throws std::out_of_range if there is none.
+  const ConstraintSetInfo& constraint_set(const std::string& name) const;
 
   /// Time of collocation point (k, j) (j = 0: interval start) for phase durations (SI).
   double time(int k, int j, double t_ro, double t_ri) const;
 
   // ---- stage control (no rebuild) ----
   void set_stage(const StageSettings& s);
-  const StageSettings& stage() const { return stage_; }
+  const StageSettings& stage() const { return stage_.settings; }
   /// Reference for the tracking term (scaled w).
   void set_reference(std::vector<double> w_ref);
   /// Fixes θ component `theta_index` (a model::SystemModel::Offsets θ entry) at `value` (SI)
@@ -160,9 +205,17 @@ class PeriodicOcp final : public Nlp {
   };
   Summary summary(std::span<const double> w) const;
 
-  struct Block;  // implementation detail (public for the .cpp's helpers)
-
  private:
+  struct Block;
+  /// The stage state: the settings, the tracking reference and the per-variable weights of the
+  /// quadratic terms (tracking, regularisation) they give.
+  struct StageState {
+    StageSettings settings;
+    std::vector<double> w_ref, weights;
+  };
+  /// Appends a row to set `set` (index into sets_); returns its index in g.
+  int add_row(int set, std::string name, double lb, double ub);
+
   void build_variables();
   void build_blocks();
   void build_patterns();
@@ -176,16 +229,19 @@ class PeriodicOcp final : public Nlp {
   Collocation coll_;
   int n_ro_ = 0;
   int nx_, nu_, nz_, nth_, np_;
+  VariableIndex index_;
   int n_w_ = 0, n_g_ = 0;
-  int off_glob_ = 0, off_int_ = 0;
-  std::vector<double> scale_, w_lb_, w_ub_, g_lb_, g_ub_, w0_, w_ref_, track_w_;
+  int off_glob_ = 0;
+  int induction_row_ = -1;  ///< the row of the averaged induction equality
+  std::vector<ConstraintSetInfo> sets_;
+  std::vector<double> scale_, w_lb_, w_ub_, g_lb_, g_ub_, w0_;
   std::vector<std::string> g_names_;
   std::vector<double> row_scale_;  ///< multiplies every constraint row
   std::vector<int> no_overlap_rows_, no_overlap_reel_in_, no_overlap_cons_;
   std::vector<int> dl_t_vars_;  ///< (variable, phase code) pairs flattened: phase code in dl_t_code_
   std::vector<int> dl_t_code_;  ///< 0 reel-out ≥ 0, 1 reel-in ≤ 0, 2 = 0
   std::vector<int> diag_fict_, diag_ctrl_;  ///< variable indices of regularised controls
-  StageSettings stage_;
+  StageState stage_;
   std::vector<std::unique_ptr<Block>> blocks_;
   std::vector<ad::Function> tapes_;  ///< owned derived tapes (collocation, quadrature, global)
   std::vector<std::vector<ad::Workspace>> workspaces_;  ///< [thread][tape]
