@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <numbers>
 #include <optional>
 
 #include "awefarm/io/orbit_io.hpp"
@@ -19,7 +20,7 @@ namespace {
 struct SolveOptions {
   std::string scenario;
   std::string out = "awefarm-out/solve";
-  std::optional<int> max_iter, intervals;
+  std::optional<int> max_iter, intervals, starts;
   std::optional<double> fixed_radius;
   std::string start;
 };
@@ -59,6 +60,7 @@ int run_solve(const SolveOptions& o, const GlobalOptions& g) {
   auto problem = io::load_orbit_scenario(o.scenario);
   if (o.max_iter) problem.max_iter = *o.max_iter;
   if (o.intervals) problem.ocp.n_intervals = *o.intervals;
+  if (o.starts) problem.starts = *o.starts;
   if (o.max_iter) require(*o.max_iter >= 1, "--max-iter", *o.max_iter, "must be >= 1");
   if (o.intervals)
     require(*o.intervals >= 4 && *o.intervals <= 2000, "--intervals", *o.intervals,
@@ -101,7 +103,27 @@ int solve_and_write(const study::OrbitProblem& problem, const std::string& out_d
                                                  st.worst_constraint, st.worst_violation));
   }
 
-  io::write_text(out.stage("solution.json"), io::to_json(sol, problem).dump(1) + "\n");
+  auto doc = io::to_json(sol, problem);
+  if (!sol.starts.empty()) {  // multi-start (docs/solve.md): every start, the best marked
+    auto& js = doc["starts"] = nlohmann::json::array();
+    for (const auto& s : sol.starts) {
+      js.push_back({{"index", s.index}, {"best", s.best}, {"succeeded", s.succeeded},
+                    {"ipopt_status", s.status}, {"iterations", s.iterations},
+                    {"solve_time_s", s.solve_time}, {"average_power_W", s.average_power},
+                    {"power_density_W_per_m2", s.power_density}, {"merit", s.merit},
+                    {"guess", {{"cone_deg", s.guess.cone * 180 / std::numbers::pi},
+                               {"groundspeed_m_per_s", s.guess.groundspeed},
+                               {"windings", s.guess.windings}}}});
+      if (!g.quiet)
+        fmt::print(stderr,
+                   "[solve] start {}: cone {:.1f} deg, groundspeed {:.1f} m/s, {} winding(s): {} "
+                   "after {} iterations, P {:.4g} W, PD {:.4g} W/m^2{}\n",
+                   s.index + 1, s.guess.cone * 180 / std::numbers::pi, s.guess.groundspeed,
+                   s.guess.windings, s.status, s.iterations, s.average_power, s.power_density,
+                   s.best ? " (best)" : "");
+    }
+  }
+  io::write_text(out.stage("solution.json"), doc.dump(1) + "\n");
   if (sol.succeeded) {
     io::write_text(out.stage("trajectory.csv"), io::trajectory_csv(sol));
     io::write_text(out.stage("nlp_point.json"), io::nlp_point_to_json(sol.final_point, problem).dump() + "\n");
@@ -146,6 +168,9 @@ Command* add_solve_command(CLI::App& app, const GlobalOptions& global) {
                   "output folder (solution.json, trajectory.csv, orbit.*, timeseries.*)");
   sub->add_option("--max-iter", opts->max_iter, "IPOPT iterations per homotopy stage");
   sub->add_option("--intervals", opts->intervals, "collocation intervals N");
+  sub->add_option("--starts", opts->starts,
+                  "multi-start: solve N initial guesses (cone, groundspeed, windings varied; "
+                  "docs/solve.md) and keep the best (overrides solver.starts)");
   sub->add_option("--fixed-radius", opts->fixed_radius,
                   "fix the flight-cylinder radius R [m] (overrides ocp.fixed_radius)");
   sub->add_option("--start", opts->start,

@@ -235,6 +235,7 @@ study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std
   auto sv = root.table("solver");
   p.max_iter = sv.get_int("max_iter", p.max_iter);
   p.coarse_intervals = sv.get_int("coarse_intervals", p.coarse_intervals);
+  p.starts = sv.get_int("starts", p.starts);
   sv.finish();
   root.finish();
 

@@ -7,54 +7,38 @@
 #include <numbers>
 #include <utility>
 
+#include "awefarm/core/enum_names.hpp"
 #include "awefarm/core/error.hpp"
 
 namespace awefarm::model {
 namespace {
 
-template <class E, std::size_t N>
-E from_names(const std::array<std::pair<E, std::string_view>, N>& names, std::string_view s,
-             std::string_view field) {
-  std::string all;
-  for (const auto& [e, n] : names) {
-    if (n == s) return e;
-    all += (all.empty() ? "\"" : ", \"") + std::string(n) + "\"";
-  }
-  throw InputError(std::string(field), "\"" + std::string(s) + "\"", "must be one of " + all);
-}
-template <class E, std::size_t N>
-std::string_view to_name(const std::array<std::pair<E, std::string_view>, N>& names, E e) {
-  for (const auto& [k, n] : names)
-    if (k == e) return n;
-  throw InternalError("enum value without a name");
-}
-
-constexpr std::array<std::pair<TetherEnergy, std::string_view>, 2> kTetherEnergy{
+constexpr EnumNames<TetherEnergy, 2> kTetherEnergy{
     {{TetherEnergy::head, "head"}, {TetherEnergy::p22, "p22"}}};
-constexpr std::array<std::pair<EllipseMargin, std::string_view>, 2> kEllipseMargin{
+constexpr EnumNames<EllipseMargin, 2> kEllipseMargin{
     {{EllipseMargin::paper, "paper"}, {EllipseMargin::awebox, "awebox"}}};
-constexpr std::array<std::pair<InductionForce, std::string_view>, 2> kInductionForce{
+constexpr EnumNames<InductionForce, 2> kInductionForce{
     {{InductionForce::main_tether, "main_tether"}, {InductionForce::kite_tethers, "kite_tethers"}}};
-constexpr std::array<std::pair<NoOverlapReelIn, std::string_view>, 2> kNoOverlap{
+constexpr EnumNames<NoOverlapReelIn, 2> kNoOverlap{
     {{NoOverlapReelIn::reversed, "reversed"}, {NoOverlapReelIn::dropped, "dropped"}}};
 
 }  // namespace
 
-std::string_view to_string(TetherEnergy e) { return to_name(kTetherEnergy, e); }
+std::string_view to_string(TetherEnergy e) { return enum_name(kTetherEnergy, e); }
 TetherEnergy tether_energy_from_string(std::string_view s, std::string_view f) {
-  return from_names(kTetherEnergy, s, f);
+  return enum_from_name(kTetherEnergy, s, f);
 }
-std::string_view to_string(EllipseMargin m) { return to_name(kEllipseMargin, m); }
+std::string_view to_string(EllipseMargin m) { return enum_name(kEllipseMargin, m); }
 EllipseMargin ellipse_margin_from_string(std::string_view s, std::string_view f) {
-  return from_names(kEllipseMargin, s, f);
+  return enum_from_name(kEllipseMargin, s, f);
 }
-std::string_view to_string(InductionForce x) { return to_name(kInductionForce, x); }
+std::string_view to_string(InductionForce x) { return enum_name(kInductionForce, x); }
 InductionForce induction_force_from_string(std::string_view s, std::string_view f) {
-  return from_names(kInductionForce, s, f);
+  return enum_from_name(kInductionForce, s, f);
 }
-std::string_view to_string(NoOverlapReelIn n) { return to_name(kNoOverlap, n); }
+std::string_view to_string(NoOverlapReelIn n) { return enum_name(kNoOverlap, n); }
 NoOverlapReelIn no_overlap_reel_in_from_string(std::string_view s, std::string_view f) {
-  return from_names(kNoOverlap, s, f);
+  return enum_from_name(kNoOverlap, s, f);
 }
 
 void EnvelopeBounds::validate() const {

@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "awefarm/ad/eigen.hpp"
+#include "awefarm/core/enum_names.hpp"
 #include "awefarm/core/error.hpp"
 
 namespace awefarm::ocp {
@@ -27,13 +28,14 @@ std::uint64_t key(int r, int c) {
 }
 }  // namespace
 
-std::string to_string(ObjectiveKind k) {
-  return k == ObjectiveKind::power_density ? "power_density" : "average_power";
-}
+namespace {
+constexpr EnumNames<ObjectiveKind, 2> kObjectiveKinds{
+    {{ObjectiveKind::power_density, "power_density"}, {ObjectiveKind::average_power, "average_power"}}};
+}  // namespace
+
+std::string to_string(ObjectiveKind k) { return std::string(enum_name(kObjectiveKinds, k)); }
 ObjectiveKind objective_kind_from_string(const std::string& s, const std::string& field) {
-  if (s == "power_density") return ObjectiveKind::power_density;
-  if (s == "average_power") return ObjectiveKind::average_power;
-  throw InputError(field, "\"" + s + "\"", "must be \"power_density\" or \"average_power\"");
+  return enum_from_name(kObjectiveKinds, s, field);
 }
 
 std::pair<double, double> path_constraint_bounds(const model::ConstraintInfo& c, bool reel_in,

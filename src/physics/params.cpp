@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "awefarm/core/enum_names.hpp"
 #include "awefarm/core/error.hpp"
 
 namespace awefarm::physics {
@@ -25,59 +26,35 @@ void require_finite(double v, std::string_view prefix, std::string_view key) {
   require(std::isfinite(v), join(prefix, key), v, "must be finite");
 }
 
-template <class E, std::size_t N>
-E from_string(std::string_view s, std::string_view field,
-              const std::array<std::pair<std::string_view, E>, N>& table) {
-  for (const auto& [name, value] : table)
-    if (s == name) return value;
-  std::string allowed;
-  for (const auto& [name, value] : table)
-    allowed += (allowed.empty() ? "" : ", ") + std::string(name);
-  throw InputError(std::string(field), fmt::format("\"{}\"", s), "must be one of " + allowed);
-}
+constexpr EnumNames<WindModel, 4> kWindModels{{{WindModel::power, "power"},
+                                               {WindModel::log, "log"},
+                                               {WindModel::log, "log_wind"},
+                                               {WindModel::uniform, "uniform"}}};
+constexpr EnumNames<SideSlipSign, 2> kSideSlipSigns{
+    {{SideSlipSign::head, "head"}, {SideSlipSign::p22, "p22"}}};
+constexpr EnumNames<DeflectionLimitSet, 2> kDeflectionLimitSets{
+    {{DeflectionLimitSet::data, "data"}, {DeflectionLimitSet::ap2_settings, "ap2_settings"}}};
 
 }  // namespace
 
 // --- enum <-> string -----------------------------------------------------------------------------
 
-std::string_view to_string(WindModel m) {
-  switch (m) {
-    case WindModel::power:
-      return "power";
-    case WindModel::log:
-      return "log";
-    case WindModel::uniform:
-      return "uniform";
-  }
-  AWEFARM_DEMAND(false);
-  return {};
-}
+std::string_view to_string(WindModel m) { return enum_name(kWindModels, m); }
 
 WindModel wind_model_from_string(std::string_view s, std::string_view field) {
-  static constexpr std::array<std::pair<std::string_view, WindModel>, 4> kTable = {
-      {{"power", WindModel::power},
-       {"log", WindModel::log},
-       {"log_wind", WindModel::log},
-       {"uniform", WindModel::uniform}}};
-  return from_string(s, field, kTable);
+  return enum_from_name(kWindModels, s, field, NameQuotes::none);
 }
 
-std::string_view to_string(SideSlipSign s) { return s == SideSlipSign::head ? "head" : "p22"; }
+std::string_view to_string(SideSlipSign s) { return enum_name(kSideSlipSigns, s); }
 
 SideSlipSign side_slip_sign_from_string(std::string_view s, std::string_view field) {
-  static constexpr std::array<std::pair<std::string_view, SideSlipSign>, 2> kTable = {
-      {{"head", SideSlipSign::head}, {"p22", SideSlipSign::p22}}};
-  return from_string(s, field, kTable);
+  return enum_from_name(kSideSlipSigns, s, field, NameQuotes::none);
 }
 
-std::string_view to_string(DeflectionLimitSet s) {
-  return s == DeflectionLimitSet::data ? "data" : "ap2_settings";
-}
+std::string_view to_string(DeflectionLimitSet s) { return enum_name(kDeflectionLimitSets, s); }
 
 DeflectionLimitSet deflection_limit_set_from_string(std::string_view s, std::string_view field) {
-  static constexpr std::array<std::pair<std::string_view, DeflectionLimitSet>, 2> kTable = {
-      {{"data", DeflectionLimitSet::data}, {"ap2_settings", DeflectionLimitSet::ap2_settings}}};
-  return from_string(s, field, kTable);
+  return enum_from_name(kDeflectionLimitSets, s, field, NameQuotes::none);
 }
 
 std::string_view to_string(AeroCoefficient c) {

@@ -19,6 +19,7 @@ void CircularOrbitParams::validate() const {
           "must be in (0, 90)");
   require(l_s > 0, "guess.l_s", l_s, "must be > 0 [m]");
   require(groundspeed > 0, "guess.groundspeed", groundspeed, "must be > 0 [m/s]");
+  require(windings >= 1 && windings <= 10, "guess.windings", windings, "must be in [1, 10]");
   require(radius >= 0, "guess.radius", radius, "must be >= 0 [m] (0: automatic)");
   require(induction >= 0 && induction < 1, "guess.induction", induction, "must be in [0, 1)");
   require(diam_t > 0, "guess.diam_t", diam_t, "must be > 0 [m]");
@@ -42,7 +43,8 @@ std::vector<double> circular_orbit_guess(const ocp::PeriodicOcp& ocp,
   const auto& sc = ocp.scales();
   const int N = ocp.options().n_intervals, d = ocp.options().degree;
   const auto geo = orbit_geometry(arch, p);
-  const double T0 = geo.period, omega = 2 * std::numbers::pi / T0;
+  // `windings` loops of period geo.period per cycle T0.
+  const double T0 = p.windings * geo.period, omega = 2 * std::numbers::pi * p.windings / T0;
   const double t_ro = T0 * ocp.n_reel_out() / N, t_ri = T0 - t_ro;
   const double s = p.clockwise ? 1.0 : -1.0;
   // Orbit frame (docs/formulation-ocp.md §4.2): axis n, ê_y, ê_z; ψ(t) = ω t; o(ψ) = ê_z cos ψ − s ê_y sin ψ.

@@ -1,5 +1,7 @@
 #include "awefarm/study/orbit.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -20,17 +22,24 @@ void OrbitProblem::validate() const {
   require(span > 0, "aircraft.span", span, "must be > 0 [m]");
   require(upscaling_exponent > 0 && upscaling_exponent < 10, "aircraft.upscaling_exponent",
           upscaling_exponent, "must be in (0, 10)");
-  if (reference_mass) require(*reference_mass > 0, "aircraft.reference_mass", *reference_mass, "must be > 0 [kg]");
+  if (reference_mass)
+    require(*reference_mass > 0, "aircraft.reference_mass", *reference_mass, "must be > 0 [kg]");
   system.validate();
   ocp.validate();
   guess.validate();
-  if (fixed_radius) require(*fixed_radius > 0, "ocp.fixed_radius", *fixed_radius, "must be > 0 [m]");
+  if (fixed_radius)
+    require(*fixed_radius > 0, "ocp.fixed_radius", *fixed_radius, "must be > 0 [m]");
   if (fixed_elevation)
-    require(*fixed_elevation > 0 && *fixed_elevation < std::numbers::pi / 2, "ocp.fixed_elevation_deg",
-            *fixed_elevation * 180 / std::numbers::pi, "must be in (0, 90)");
+    require(*fixed_elevation > 0 && *fixed_elevation < std::numbers::pi / 2,
+            "ocp.fixed_elevation_deg", *fixed_elevation * 180 / std::numbers::pi,
+            "must be in (0, 90)");
   require(max_iter >= 1, "solver.max_iter", max_iter, "must be >= 1");
   require(coarse_intervals == 0 || (coarse_intervals >= 4 && coarse_intervals <= 2000),
           "solver.coarse_intervals", coarse_intervals, "must be 0 (off) or in [4, 2000]");
+  require(starts >= 1 && starts <= 16, "solver.starts", starts, "must be in [1, 16]");
+  if (start && starts > 1)
+    throw InputError("solver.starts", std::to_string(starts),
+                     "must be 1 when the solve starts from a given solution point");
 }
 
 physics::AircraftParams problem_aircraft(const OrbitProblem& p) {
@@ -98,17 +107,16 @@ void sample_solution(const detail::OrbitBuild& build, const ocp::PeriodicOcp& on
       const double* x = pt.data() + L.off_x();
       sol.l_t_min = std::min(sol.l_t_min, x[o.l_t]);
       sol.l_t_max = std::max(sol.l_t_max, x[o.l_t]);
-      for (int n = 1; n < arch.num_nodes(); ++n) sol.max_tension = std::max(sol.max_tension, out[n - 1]);
+      for (int n = 1; n < arch.num_nodes(); ++n)
+        sol.max_tension = std::max(sol.max_tension, out[n - 1]);
       for (std::size_t kk = 0; kk < arch.kites().size(); ++kk)
         sol.max_airspeed = std::max(sol.max_airspeed, out[arch.num_nodes() - 1 + 6 * kk]);
     }
 }
 
-}  // namespace
-
-OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
+/// One start: the problem as given (validated).
+OrbitSolution solve_one(const OrbitProblem& problem, const OrbitProgress& progress) {
   using Clock = std::chrono::steady_clock;
-  problem.validate();
   const auto t0 = Clock::now();
   detail::OrbitBuild build(problem);
   OrbitSolution sol;
@@ -138,6 +146,84 @@ OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
   sample_solution(build, onlp, w, sol);
   detail::check_solution(build, onlp, w, sol);
   return sol;
+}
+
+}  // namespace
+
+CircularOrbitParams multistart_guess(const CircularOrbitParams& base, int i) {
+  if (i <= 0) return base;
+  // (cone, groundspeed, windings) of the six starts of one round: the sign of the cone and of the
+  // groundspeed change, and the loops per cycle.
+  struct Pattern {
+    int cone, speed, windings;
+  };
+  constexpr Pattern kRound[6] = {{-1, +1, 1}, {+1, -1, 1}, {0, 0, 2},
+                                 {-1, -1, 2}, {+1, +1, 2}, {+1, +1, 1}};
+  const auto& pat = kRound[(i - 1) % 6];
+  const double amplitude = 1 + (i - 1) / 6;  // round 1, 2, 3: wider steps
+  auto g = base;
+  constexpr double kDeg = std::numbers::pi / 180;
+  g.cone = std::clamp(base.cone * (1 + 0.25 * amplitude * pat.cone), 1 * kDeg, 80 * kDeg);
+  g.groundspeed = base.groundspeed * (1 + 0.2 * amplitude * pat.speed);
+  g.windings = base.windings * pat.windings;
+  return g;
+}
+
+double start_merit(const OrbitProblem& problem, const OrbitSolution& sol) {
+  return problem.ocp.objective == ocp::ObjectiveKind::power_density &&
+                 problem.system.options.flight_cylinder
+             ? sol.power_density
+             : sol.average_power;
+}
+
+OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
+  problem.validate();
+  if (problem.starts == 1) return solve_one(problem, progress);
+  OrbitSolution best;
+  std::vector<StartReport> reports;
+  int best_index = -1;
+  double best_merit = 0;
+  bool stopped = false;
+  for (int i = 0; i < problem.starts && !stopped; ++i) {
+    auto p = problem;
+    p.starts = 1;
+    p.guess = multistart_guess(problem.guess, i);
+    const std::string prefix = fmt::format("start {}/{}: ", i + 1, problem.starts);
+    OrbitProgress prog = [&](const std::string& st, const solver::IterationInfo& it) {
+      if (!progress) return true;
+      const bool go = progress(prefix + st, it);
+      stopped = stopped || !go;
+      return go;
+    };
+    auto sol = solve_one(p, prog);
+    StartReport r;
+    r.index = i;
+    r.guess = p.guess;
+    r.succeeded = sol.succeeded;
+    for (const auto& st : sol.homotopy.stages) {
+      r.iterations += st.iterations;
+      if (!st.succeeded && r.status.empty()) r.status = st.status_name;
+    }
+    if (r.status.empty() && !sol.homotopy.stages.empty())
+      r.status = sol.homotopy.stages.back().status_name;
+    r.solve_time = sol.solve_time;
+    r.build_time = sol.build_time;
+    r.average_power = sol.average_power;
+    r.power_density = sol.power_density;
+    r.merit = start_merit(problem, sol);
+    reports.push_back(r);
+    // Best: the largest merit among the succeeded starts (ties: the first); start 0's solution
+    // while none has succeeded.
+    const bool better = sol.succeeded && (!best.succeeded || r.merit > best_merit);
+    if (i == 0 || better) {
+      best_merit = r.merit;
+      best = std::move(sol);
+      best_index = i;
+    }
+  }
+  for (auto& r : reports) r.best = r.index == best_index;
+  best.starts = std::move(reports);
+  return best;
 }
 
 }  // namespace awefarm::study

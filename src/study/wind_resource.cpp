@@ -4,23 +4,23 @@
 
 #include <cmath>
 
+#include "awefarm/core/enum_names.hpp"
 #include "awefarm/core/error.hpp"
 
 namespace awefarm::study {
 
+namespace {
+constexpr EnumNames<WindResourceKind, 3> kWindResourceKinds{{{WindResourceKind::kCubicMean, "cubic_mean"},
+                                                             {WindResourceKind::kWeibull, "weibull"},
+                                                             {WindResourceKind::kTable, "table"}}};
+}  // namespace
+
 std::string to_string(WindResourceKind kind) {
-  switch (kind) {
-    case WindResourceKind::kCubicMean: return "cubic_mean";
-    case WindResourceKind::kWeibull: return "weibull";
-    case WindResourceKind::kTable: return "table";
-  }
-  throw InternalError("unknown WindResourceKind");
+  return std::string(enum_name(kWindResourceKinds, kind));
 }
 
 WindResourceKind wind_resource_kind_from_string(const std::string& name, const std::string& field) {
-  for (auto k : {WindResourceKind::kCubicMean, WindResourceKind::kWeibull, WindResourceKind::kTable})
-    if (to_string(k) == name) return k;
-  throw InputError(field, "\"" + name + "\"", "must be one of \"cubic_mean\", \"weibull\", \"table\"");
+  return enum_from_name(kWindResourceKinds, name, field);
 }
 
 void WindResource::validate() const {

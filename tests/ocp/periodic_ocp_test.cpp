@@ -129,5 +129,46 @@ TEST(PeriodicOcp, SizesAndPeriodicityByConstruction) {
   EXPECT_EQ(nlp.n_reel_out(), 20);
 }
 
+TEST(PeriodicOcp, ConstraintSetsPartitionTheRowsAndBoundTheInductionRow) {
+  model::SystemModel m(model::Architecture::dual(), model::SystemParams{});
+  const auto f = model::ModelFunctions::record(m);
+  OcpOptions o;
+  o.n_intervals = 4;
+  o.degree = 2;
+  PeriodicOcp nlp(m, f, o);
+  const int n_points = 4 * 2;
+  // Every row belongs to exactly one set, and its name says which.
+  std::vector<int> owner(nlp.num_constraints(), 0);
+  for (const auto& set : nlp.constraint_sets())
+    for (int r : set.rows) {
+      ++owner[r];
+      const auto name = nlp.constraint_name(r);
+      if (set.name == "collocation" || set.name == "path") {
+        EXPECT_EQ(name.rfind(set.name + "[", 0), 0u) << set.name << " owns " << name;
+      } else if (set.name == "integrals") {
+        EXPECT_EQ(name.rfind("integral.", 0), 0u) << name;
+      } else {
+        EXPECT_EQ(set.name, "averaged_induction");
+        EXPECT_EQ(name, "averaged_induction");
+      }
+    }
+  for (int c : owner) EXPECT_EQ(c, 1);
+  EXPECT_EQ(static_cast<int>(nlp.constraint_set("collocation").rows.size()),
+            n_points * m.num_residuals());
+  EXPECT_EQ(nlp.constraint_set("path").rows.size(), n_points * m.path_constraints().size());
+  EXPECT_EQ(nlp.constraint_set("integrals").rows.size(), 3u);
+  // The stage without the induction relation frees exactly that row.
+  const int row = nlp.constraint_set("averaged_induction").rows.at(0);
+  const int n = nlp.num_variables(), ng = nlp.num_constraints();
+  std::vector<double> wl(n), wu(n), gl(ng), gu(ng);
+  StageSettings st;
+  st.induction = false;
+  nlp.set_stage(st);
+  nlp.bounds(wl, wu, gl, gu);
+  EXPECT_TRUE(std::isinf(gl[row]) && gl[row] < 0);
+  EXPECT_TRUE(std::isinf(gu[row]) && gu[row] > 0);
+  EXPECT_THROW(nlp.constraint_set("nonexistent"), std::out_of_range);
+}
+
 }  // namespace
 }  // namespace awefarm::ocp

@@ -7,8 +7,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <string>
+#include <vector>
 
+#include "awefarm/core/error.hpp"
 #include "awefarm/model/model_functions.hpp"
 #include "awefarm/sim/simulator.hpp"
 
@@ -160,4 +164,80 @@ TEST(Orbit, Ap2SingleMatchesAweboxExampleWithinItsTolerance) {
 }
 
 }  // namespace
+// Multi-start (issue 10): the deterministic guesses, and a 2-start solve on a coarse grid that
+// reports both starts, returns the best, and whose first start is the plain single-start solve.
+TEST(OrbitMultiStart, GuessesFollowTheDocumentedRule) {
+  CircularOrbitParams base;
+  base.cone = 20 * kDeg;
+  base.groundspeed = 30;
+  const auto g0 = multistart_guess(base, 0);
+  EXPECT_EQ(g0.cone, base.cone);
+  EXPECT_EQ(g0.groundspeed, base.groundspeed);
+  EXPECT_EQ(g0.windings, 1);
+  const auto g1 = multistart_guess(base, 1);  // (−, +, 1), round 1
+  EXPECT_NEAR(g1.cone, 15 * kDeg, 1e-12);
+  EXPECT_NEAR(g1.groundspeed, 36, 1e-12);
+  EXPECT_EQ(g1.windings, 1);
+  const auto g3 = multistart_guess(base, 3);  // (0, 0, 2)
+  EXPECT_NEAR(g3.cone, 20 * kDeg, 1e-12);
+  EXPECT_NEAR(g3.groundspeed, 30, 1e-12);
+  EXPECT_EQ(g3.windings, 2);
+  const auto g7 = multistart_guess(base, 7);  // (−, +, 1), round 2: steps doubled
+  EXPECT_NEAR(g7.cone, 10 * kDeg, 1e-12);
+  EXPECT_NEAR(g7.groundspeed, 42, 1e-12);
+  base.cone = 70 * kDeg;  // (+) round 1 would give 87.5°: clamped to 80°
+  EXPECT_NEAR(multistart_guess(base, 2).cone, 80 * kDeg, 1e-12);
+  EXPECT_EQ(g1.l_t, base.l_t);  // everything else is the base's
+}
+
+TEST(OrbitMultiStart, StartsAreValidated) {
+  auto p = ap2_single(10);
+  p.starts = 0;
+  try {
+    solve_orbit(p);
+    FAIL() << "starts = 0 accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "solver.starts");
+  }
+  p.starts = 2;
+  p.start = NlpPoint{{1.0}, {1.0}, {}, {}, {}};
+  EXPECT_THROW(solve_orbit(p), InputError);
+}
+
+TEST(OrbitMultiStart, TwoStartsOnACoarseGridReportBothAndKeepTheBest) {
+  auto problem = ap2_single(10);
+  problem.starts = 2;
+  std::vector<std::string> stages;
+  const auto sol = solve_orbit(problem, [&](const std::string& st, const solver::IterationInfo&) {
+    if (stages.empty() || stages.back() != st) stages.push_back(st);
+    return true;
+  });
+  ASSERT_EQ(sol.starts.size(), 2u);
+  EXPECT_EQ(stages.front(), "start 1/2: tracking");
+  EXPECT_EQ(stages.back().rfind("start 2/2: ", 0), 0u);
+  int n_best = 0;
+  double best_ok = -std::numeric_limits<double>::infinity();
+  for (const auto& s : sol.starts) {
+    n_best += s.best;
+    if (s.succeeded) best_ok = std::max(best_ok, s.merit);
+  }
+  EXPECT_EQ(n_best, 1);
+  ASSERT_TRUE(sol.succeeded) << "neither start converged";
+  const auto& best = sol.starts[sol.starts[0].best ? 0 : 1];
+  EXPECT_TRUE(best.succeeded);
+  EXPECT_EQ(best.merit, best_ok);
+  // Without the flight cylinder the merit is the average power; the returned orbit is the best's.
+  EXPECT_EQ(best.merit, best.average_power);
+  EXPECT_EQ(sol.average_power, best.average_power);
+  EXPECT_EQ(sol.homotopy.total_iterations(), best.iterations);
+  EXPECT_EQ(sol.starts[1].guess.cone, multistart_guess(problem.guess, 1).cone);
+  // Start 1 is the single-start solve of the same problem, iterate for iterate.
+  problem.starts = 1;
+  const auto single = solve_orbit(problem);
+  EXPECT_TRUE(single.starts.empty());
+  EXPECT_EQ(single.succeeded, sol.starts[0].succeeded);
+  EXPECT_EQ(single.homotopy.total_iterations(), sol.starts[0].iterations);
+  EXPECT_EQ(single.average_power, sol.starts[0].average_power);
+}
+
 }  // namespace awefarm::study

@@ -24,21 +24,27 @@ std::string_view enum_name(const EnumNames<E, N>& names, E e) {
   throw InternalError("enum value without a name");
 }
 
-/// The accepted names, quoted and comma-separated: "a", "b", "c".
+/// How enum_name_list writes the names: "a", "b" (quoted) or a, b (none).
+enum class NameQuotes { quoted, none };
+
+/// The accepted names, comma-separated: "a", "b", "c" (or a, b, c).
 template <class E, std::size_t N>
-std::string enum_name_list(const EnumNames<E, N>& names) {
+std::string enum_name_list(const EnumNames<E, N>& names, NameQuotes quotes = NameQuotes::quoted) {
+  const std::string q = quotes == NameQuotes::quoted ? "\"" : "";
   std::string all;
-  for (const auto& [e, n] : names) all += (all.empty() ? "\"" : ", \"") + std::string(n) + "\"";
+  for (const auto& [e, n] : names) all += (all.empty() ? "" : ", ") + q + std::string(n) + q;
   return all;
 }
 
-/// The value named `s`. @throws InputError(field, "\"s\"", "must be one of …").
+/// The value named `s` (a table may give several names to one value: the first is the one
+/// enum_name returns). @throws InputError(field, "\"s\"", "must be one of …").
 template <class E, std::size_t N>
-E enum_from_name(const EnumNames<E, N>& names, std::string_view s, std::string_view field) {
+E enum_from_name(const EnumNames<E, N>& names, std::string_view s, std::string_view field,
+                 NameQuotes quotes = NameQuotes::quoted) {
   for (const auto& [e, n] : names)
     if (n == s) return e;
   throw InputError(std::string(field), "\"" + std::string(s) + "\"",
-                   "must be one of " + enum_name_list(names));
+                   "must be one of " + enum_name_list(names, quotes));
 }
 
 }  // namespace awefarm

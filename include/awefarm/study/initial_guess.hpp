@@ -17,6 +17,7 @@ struct CircularOrbitParams {
   double cone = 0.2617993877991494;       ///< half cone angle of the loop about its axis [rad]
   double l_s = 20.0;           ///< secondary-tether length (M-AWES) [m]
   double groundspeed = 25.0;   ///< v_g [m/s]
+  int windings = 1;            ///< loops per cycle (the cycle lasts `windings` loop periods)
   bool clockwise = true;       ///< loop sense seen from the ground station (docs/formulation-ocp.md §4)
   double radius = 0.0;         ///< initial ground-circle radius R [m] (0: fit the loop + margin)
   double induction = 0.1;      ///< initial a [-]
@@ -26,7 +27,7 @@ struct CircularOrbitParams {
   void validate() const;
 };
 
-/// Loop radius r0 and loop period of the orbit [m], [s].
+/// Loop radius r0, loop height h0 and the period of one loop [m], [m], [s].
 struct OrbitGeometry {
   double r0, h0, period;
 };

@@ -51,10 +51,26 @@ struct OrbitProblem {
   /// instead of the circular guess: only the homotopy's objective and final stages run, warm-
   /// started with its multipliers. Fixed R/θe of this problem override the point's values.
   std::optional<NlpPoint> start;
+  /// Multi-start: solve this many initial guesses (multistart_guess) and keep the best
+  /// (start_merit); 1: the guess alone. Not with `start`.
+  int starts = 1;
   /// Extra IPOPT options for every stage, by type.
   IpoptOverrides ipopt;
   /// @throws InputError naming the field.
   void validate() const;
+};
+
+/// One start of a multi-start solve.
+struct StartReport {
+  int index = 0;                ///< 0 .. starts − 1 (0: the problem's guess)
+  CircularOrbitParams guess;    ///< the guess it started from
+  bool succeeded = false;
+  std::string status;           ///< IPOPT status of the failing stage, else of the last stage
+  int iterations = 0;           ///< all stages
+  double build_time = 0, solve_time = 0;  ///< [s]
+  double average_power = 0, power_density = 0;  ///< P̄ [W], PD [W/m²] (0 without cylinder)
+  double merit = 0;             ///< start_merit: what the best start maximises
+  bool best = false;            ///< the start whose solution is returned
 };
 
 /// The solution on the collocation grid (SI units), plus summary and solver report.
@@ -94,6 +110,9 @@ struct OrbitSolution {
   double check_average_power = 0, check_power_density = 0, induction_residual = 0;
   /// The final NLP point (empty for a failed solve), to start other solves from.
   NlpPoint final_point;
+  /// Every start of a multi-start solve (OrbitProblem::starts > 1), in order; empty otherwise.
+  /// The fields above are those of the best start.
+  std::vector<StartReport> starts;
 };
 
 /// Called for every IPOPT iteration with the stage name; return false to stop the solve (the
@@ -102,8 +121,23 @@ using OrbitProgress = std::function<bool(const std::string& stage, const solver:
 
 /// Builds and solves the problem. A failed homotopy stage gives succeeded = false with the
 /// failing stage's report in `homotopy`; it never throws for a solver failure.
+/// With problem.starts > 1 every start is solved in turn (progress stage names prefixed
+/// "start i/N: ") and the best succeeded one is returned (start 0's if none succeeded), with
+/// all starts in OrbitSolution::starts.
 /// @throws InputError for an invalid problem.
 OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress = {});
+
+/// The guess of start i of a multi-start (deterministic): start 0 is `base`; starts 1, 2, …
+/// run through rounds of six patterns of (cone, groundspeed, windings):
+/// (−, +, 1), (+, −, 1), (0, 0, 2), (−, −, 2), (+, +, 2), (+, +, 1), where for round
+/// r = 1, 2, … (starts 1–6, 7–12, …) "−"/"+" scale the cone (and with it the loop radius
+/// r0 = L sin(cone)) by 1 ∓ 0.25 r and the groundspeed by 1 ∓ 0.2 r, the cone clamped to
+/// [1°, 80°], and windings multiplies base.windings. Everything else is base's.
+CircularOrbitParams multistart_guess(const CircularOrbitParams& base, int i);
+
+/// What the multi-start maximises: the power density when the problem's objective is the power
+/// density with the flight cylinder, else the average power.
+double start_merit(const OrbitProblem& problem, const OrbitSolution& solution);
 
 /// The aircraft of the problem (reference data upscaled to `span`).
 physics::AircraftParams problem_aircraft(const OrbitProblem& problem);
