@@ -172,11 +172,5 @@ SystemModel::SystemModel(Architecture arch, SystemParams params, ScalingHints hi
   output_units_.push_back("W");
 }
 
-std::pair<double, double> SystemModel::path_constraint_bounds(std::size_t c, bool reel_in) const {
-  const ConstraintInfo& info = constraints_.at(c);
-  if (!reel_in || info.phase != ConstraintPhase::no_overlap) return {info.lb, info.ub};
-  const bool reversed = params_.options.no_overlap_reel_in == NoOverlapReelIn::reversed;
-  return {-kInf, reversed ? 0.0 : kInf};
-}
 
 }  // namespace awefarm::model

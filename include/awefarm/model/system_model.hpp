@@ -73,11 +73,6 @@ class SystemModel {
   /// Residual row names ("dynamics_translation10[0]", "dynamics_constraint21", ...).
   const std::vector<std::string>& residual_names() const { return residual_names_; }
   const std::vector<ConstraintInfo>& path_constraints() const { return constraints_; }
-  /// Bounds [lb, ub] of path constraint `c` at a point of the reel-out (reel_in = false) or reel-in
-  /// phase: the constraint's own bounds, except that a no-overlap row is reversed (g ≤ 0) or
-  /// dropped during reel-in, as the options' `no_overlap_reel_in` says (paper eq. (17) and its OCP,
-  /// docs/formulation-model.md §9.2).
-  std::pair<double, double> path_constraint_bounds(std::size_t c, bool reel_in) const;
   const std::vector<std::string>& output_names() const { return output_names_; }
   /// Unit of each output, in the order of output_names() ("N", "m/s", "rad", "Pa", "W", "-").
   const std::vector<std::string>& output_units() const { return output_units_; }
