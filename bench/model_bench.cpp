@@ -28,9 +28,8 @@ double median_us(Fn fn, int reps, int inner) {
 }
 
 int main() {
-  for (auto [arch, name, points] :
-       {std::tuple{model::Architecture::single(), "S-AWES", 100 * 4},
-        std::tuple{model::Architecture::dual(), "M-AWES", 40 * 4}}) {
+  for (auto [arch, name, points] : {std::tuple{model::Architecture::single(), "S-AWES", 100 * 4},
+                                    std::tuple{model::Architecture::dual(), "M-AWES", 40 * 4}}) {
     const auto t_rec0 = Clock::now();
     model::SystemModel m(arch, model::SystemParams{});
     const auto f = model::ModelFunctions::record(m);
@@ -44,11 +43,11 @@ int main() {
     std::vector<double> w(F.n_out(), 0.3), out(F.n_out()), jac(F.jacobian_pattern().nnz()),
         hes(F.hessian_pattern().nnz());
     auto ws = F.make_workspace();
-    fmt::print("{}: {} inputs, {} residuals, {} ops, nnz J {}, nnz lower H {}, colours J {} H {} "
-               "all {}; recording all model functions {:.1f} ms\n",
-               name, F.n_in(), F.n_out(), F.n_ops(), F.jacobian_pattern().nnz(),
-               F.hessian_pattern().nnz(), F.jacobian_colours(), F.hessian_colours(),
-               F.combined_colours(), t_rec);
+    fmt::print(
+        "{}: {} inputs, {} residuals, {} ops, nnz J {}, nnz lower H {}, colours J {} H {} "
+        "all {}; recording all model functions {:.1f} ms\n",
+        name, F.n_in(), F.n_out(), F.n_ops(), F.jacobian_pattern().nnz(), F.hessian_pattern().nnz(),
+        F.jacobian_colours(), F.hessian_colours(), F.combined_colours(), t_rec);
     std::vector<double> in_d(pts[0]), out_d(F.n_out());
     const double t_d = median_us([&] { m.residual(in_d.data(), out_d.data()); }, 21, 200);
     const double t_f = median_us([&] { F.eval(pts[0], out, ws); }, 21, 500);

@@ -15,7 +15,8 @@ if (($#)); then
   files=("$@")
 else
   mapfile -t files < <(git ls-files -- 'apps/*.cpp' 'apps/*.hpp' 'bench/*.cpp' 'bench/*.hpp' \
-    'include/*.hpp' 'src/*.cpp' 'src/*.hpp' 'tests/*.cpp' 'tests/*.hpp')
+    'include/*.hpp' 'src/*.cpp' 'src/*.hpp' 'tests/*.cpp' 'tests/*.hpp' \
+    'python/*.cpp' 'python/*.hpp' 'fuzz/*.cpp')
 fi
 bad=()
 for f in "${files[@]}"; do

@@ -3,6 +3,8 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$here/scripts/setup.sh"
+# Formatting: every C++ file as the checked-in .clang-format says (scripts/check-format.sh).
+"$here/scripts/check-format.sh"
 cd "${AWEFARM_BUILD_DIR:-$here/build}"
 ctest --output-on-failure -j "$(nproc)" "$@"
 # Second stage (AWEFARM_SANITIZE_STAGE=0 skips it): the unit tests under ASan+UBSan and 60 s of

@@ -18,8 +18,8 @@ constexpr double kDeg = std::numbers::pi / 180;
 struct FarmOptions {
   std::string scenario;
   std::string out = "awefarm-out/farm";
-  std::optional<double> wind_speed, elevation_deg, wind_direction_deg, park_diameter,
-      unit_diameter, l_min, packing_density;
+  std::optional<double> wind_speed, elevation_deg, wind_direction_deg, park_diameter, unit_diameter,
+      l_min, packing_density;
   std::optional<int> unit_count;
 };
 
@@ -31,14 +31,15 @@ void add_farm_options(CLI::App* sub, FarmOptions& o) {
   sub->add_option("--wind-direction", o.wind_direction_deg, "direction the wind blows to [deg]");
   sub->add_option("--park-diameter", o.park_diameter, "park diameter D [m]");
   sub->add_option("--units", o.unit_count, "number of units N (0: sizing rule)");
-  sub->add_option("--unit-diameter", o.unit_diameter, "ground-circle diameter d [m] (0: sizing rule)");
+  sub->add_option("--unit-diameter", o.unit_diameter,
+                  "ground-circle diameter d [m] (0: sizing rule)");
   sub->add_option("--l-min", o.l_min, "tether length to the sky ellipse's lowest point [m]");
   sub->add_option("--packing-density", o.packing_density, "rho_circle of the sizing rule");
 }
 
 int run_farm(const FarmOptions& o, const GlobalOptions& g, const char* title) {
-  study::FarmStudyInput in = o.scenario.empty() ? study::FarmStudyInput{}
-                                                : io::load_farm_scenario(o.scenario);
+  study::FarmStudyInput in =
+      o.scenario.empty() ? study::FarmStudyInput{} : io::load_farm_scenario(o.scenario);
   if (o.wind_speed) {
     in.wind = study::WindResource{};
     in.wind.speed = *o.wind_speed;
@@ -52,8 +53,9 @@ int run_farm(const FarmOptions& o, const GlobalOptions& g, const char* title) {
   if (o.packing_density) in.layout.packing_density = *o.packing_density;
   in.validate();  // all input checked before anything is written
 
-  if (!g.quiet) fmt::print(stderr, "[farm] packing {} units and computing the layout\n",
-                           in.layout.resolved().unit_count);
+  if (!g.quiet)
+    fmt::print(stderr, "[farm] packing {} units and computing the layout\n",
+               in.layout.resolved().unit_count);
   io::OutputDir out(o.out);  // checked before the work starts
   const auto result = study::run_farm_study(in);
   // The summary reaches stdout even if writing the files fails afterwards (exit 1, OS error).
@@ -72,7 +74,8 @@ int run_farm(const FarmOptions& o, const GlobalOptions& g, const char* title) {
 }  // namespace
 
 Command* add_farm_command(CLI::App& app, const GlobalOptions& global) {
-  auto* sub = app.add_subcommand("farm", "farm-level power-density bound and layout (paper Sec. II)");
+  auto* sub =
+      app.add_subcommand("farm", "farm-level power-density bound and layout (paper Sec. II)");
   auto opts = std::make_shared<FarmOptions>();
   add_farm_options(sub, *opts);
   return register_command(sub, [opts, &global] { return run_farm(*opts, global, "awefarm farm"); });

@@ -17,14 +17,16 @@ Command* add_report_command(CLI::App& app, const GlobalOptions& global) {
   auto dir = std::make_shared<std::string>();
   auto farm = std::make_shared<std::string>();
   sub->add_option("dir", *dir, "folder with a finished table and/or Pareto sweeps")->required();
-  sub->add_option("--farm-case", *farm, "the case (A-E) whose unit d = 2R the farm figure uses (default B)");
+  sub->add_option("--farm-case", *farm,
+                  "the case (A-E) whose unit d = 2R the farm figure uses (default B)");
   return register_command(sub, [dir, farm, &global] {
     if (farm->size() > 1) throw InputError("--farm-case", *farm, "must be one letter A-E");
     if (!global.quiet) fmt::print(stderr, "[report] collecting results in {}\n", *dir);
     const auto r = io::write_report(*dir, farm->empty() ? 0 : (*farm)[0]);
-    fmt::print("awefarm report: {} table(s), {} case(s), {} sweep(s) -> {} ({} figure files in "
-               "report_figures/)\n",
-               r.tables, r.cases, r.sweeps, r.html.string(), r.figures.size());
+    fmt::print(
+        "awefarm report: {} table(s), {} case(s), {} sweep(s) -> {} ({} figure files in "
+        "report_figures/)\n",
+        r.tables, r.cases, r.sweeps, r.html.string(), r.figures.size());
     return 0;
   });
 }

@@ -50,8 +50,7 @@ Command* add_simulate_command(CLI::App& app, const GlobalOptions& global) {
   auto* sub = app.add_subcommand(
       "simulate", "integrate the DAE of one system from a scenario's initial state (IDAS)");
   auto opts = std::make_shared<SimulateOptions>();
-  sub->add_option("scenario", opts->scenario, "simulation scenario (TOML)")
-      ->required();
+  sub->add_option("scenario", opts->scenario, "simulation scenario (TOML)")->required();
   sub->add_option("-o,--out", opts->out, "output folder (trajectory.csv, trajectory.json)");
   return register_command(sub, [opts, &global] { return run_simulate(*opts, global); });
 }

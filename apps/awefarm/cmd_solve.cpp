@@ -11,8 +11,8 @@
 #include "awefarm/io/orbit_io.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
 #include "awefarm/io/output_dir.hpp"
-#include "awefarm/ocp/intervals.hpp"
 #include "awefarm/io/scenario_overrides.hpp"
+#include "awefarm/ocp/intervals.hpp"
 #include "awefarm/study/orbit.hpp"
 #include "awefarm/study/verification.hpp"
 #include "commands.hpp"
@@ -50,9 +50,11 @@ class ProgressPrinter {
 
  private:
   void print() {
-    fmt::print(stderr, "[solve]   {:<11} iter {:>5}  objective {:>13.6e}  inf_pr {:>9.2e}  inf_du {:>9.2e}{}\n",
-               stage_, last_.iter, last_.objective, last_.inf_pr, last_.inf_du,
-               last_.restoration ? "  (restoration)" : "");
+    fmt::print(
+        stderr,
+        "[solve]   {:<11} iter {:>5}  objective {:>13.6e}  inf_pr {:>9.2e}  inf_du {:>9.2e}{}\n",
+        stage_, last_.iter, last_.objective, last_.inf_pr, last_.inf_du,
+        last_.restoration ? "  (restoration)" : "");
     printed_ = true;
   }
   std::string stage_;
@@ -111,8 +113,9 @@ int solve_and_write(const study::OrbitProblem& problem, const std::string& out_d
     for (const auto& st : sol.homotopy.stages)
       fmt::print(stderr, "[solve] stage '{}': {} after {} iterations, {:.2f} s{}\n", st.name,
                  st.status_name, st.iterations, st.wall_time,
-                 st.succeeded ? "" : fmt::format(" (worst constraint {}, violation {:.3g})",
-                                                 st.worst_constraint, st.worst_violation));
+                 st.succeeded ? ""
+                              : fmt::format(" (worst constraint {}, violation {:.3g})",
+                                            st.worst_constraint, st.worst_violation));
   }
 
   // A-posteriori check of the optimum by simulation (study/verification.hpp; not run for a
@@ -124,13 +127,19 @@ int solve_and_write(const study::OrbitProblem& problem, const std::string& out_d
   if (!sol.starts.empty()) {  // multi-start (docs/solve.md): every start, the best marked
     auto& js = doc["starts"] = nlohmann::json::array();
     for (const auto& s : sol.starts) {
-      js.push_back({{"index", s.index}, {"best", s.best}, {"succeeded", s.succeeded},
-                    {"ipopt_status", s.status}, {"iterations", s.iterations},
-                    {"solve_time_s", s.solve_time}, {"average_power_W", s.average_power},
-                    {"power_density_W_per_m2", s.power_density}, {"merit", s.merit},
-                    {"guess", {{"cone_deg", s.guess.cone * 180 / std::numbers::pi},
-                               {"groundspeed_m_per_s", s.guess.groundspeed},
-                               {"windings", s.guess.windings}}}});
+      js.push_back({{"index", s.index},
+                    {"best", s.best},
+                    {"succeeded", s.succeeded},
+                    {"ipopt_status", s.status},
+                    {"iterations", s.iterations},
+                    {"solve_time_s", s.solve_time},
+                    {"average_power_W", s.average_power},
+                    {"power_density_W_per_m2", s.power_density},
+                    {"merit", s.merit},
+                    {"guess",
+                     {{"cone_deg", s.guess.cone * 180 / std::numbers::pi},
+                      {"groundspeed_m_per_s", s.guess.groundspeed},
+                      {"windings", s.guess.windings}}}});
       if (!g.quiet)
         fmt::print(stderr,
                    "[solve] start {}: cone {:.1f} deg, groundspeed {:.1f} m/s, {} winding(s): {} "
@@ -147,10 +156,13 @@ int solve_and_write(const study::OrbitProblem& problem, const std::string& out_d
   io::write_text(out.stage("solution.json"), doc.dump(1) + "\n");
   if (sol.succeeded) {
     io::write_text(out.stage("trajectory.csv"), io::trajectory_csv(sol));
-    io::write_text(out.stage("nlp_point.json"), io::nlp_point_to_json(sol.final_point, problem).dump() + "\n");
+    io::write_text(out.stage("nlp_point.json"),
+                   io::nlp_point_to_json(sol.final_point, problem).dump() + "\n");
     if (!g.quiet) fmt::print(stderr, "[solve] drawing the figures\n");
     for (const auto& f : io::orbit_figure(sol, problem).save(out.staging() / "orbit")) out.add(f);
-    for (const auto& f : io::timeseries_figure(sol, problem.ocp.degree).save(out.staging() / "timeseries")) out.add(f);
+    for (const auto& f :
+         io::timeseries_figure(sol, problem.ocp.degree).save(out.staging() / "timeseries"))
+      out.add(f);
   }
   const auto files = out.commit();
   fmt::print("  files                   ");
@@ -176,13 +188,11 @@ int solve_and_write(const study::OrbitProblem& problem, const std::string& out_d
   return 3;
 }
 
-
 Command* add_solve_command(CLI::App& app, const GlobalOptions& global) {
   auto* sub = app.add_subcommand(
       "solve", "power-optimal periodic orbit of one system (Radau collocation + IPOPT)");
   auto opts = std::make_shared<SolveOptions>();
-  sub->add_option("scenario", opts->scenario, "orbit scenario (TOML, docs/solve.md)")
-      ->required();
+  sub->add_option("scenario", opts->scenario, "orbit scenario (TOML, docs/solve.md)")->required();
   sub->add_option("-o,--out", opts->out,
                   "output folder (solution.json, trajectory.csv, orbit.*, timeseries.*)");
   sub->add_option("--max-iter", opts->max_iter, "IPOPT iterations per homotopy stage");
@@ -203,8 +213,9 @@ Command* add_solve_command(CLI::App& app, const GlobalOptions& global) {
 
 Command* add_check_command(CLI::App& app, const GlobalOptions& global) {
   auto* sub = app.add_subcommand(
-      "check", "validate a scenario (with --set overrides) and print the resolved problem; "
-               "solves and writes nothing (same as solve --dry-run)");
+      "check",
+      "validate a scenario (with --set overrides) and print the resolved problem; "
+      "solves and writes nothing (same as solve --dry-run)");
   auto opts = std::make_shared<SolveOptions>();
   sub->add_option("scenario", opts->scenario, "orbit scenario (TOML, docs/solve.md)")
       ->required()

@@ -1,15 +1,14 @@
 #pragma once
 // The CLI's commands: each registers its options and runs through dispatch().
-#include <CLI/CLI.hpp>
-
 #include <sys/types.h>
 
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "awefarm/study/orbit.hpp"
-#include <string>
 
 namespace awefarm::cli {
 

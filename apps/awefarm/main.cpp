@@ -1,9 +1,9 @@
 // awefarm command-line interface: a thin layer over the library (never calls IPOPT itself).
 // Exit codes: 0 success, 2 bad input (nothing written), 3 solver failure, 1 internal error or a
 // file that could not be written (with the OS error).
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -32,8 +32,9 @@ int report_parse_error(CLI::App& app, const CLI::ParseError& e) {
   if (dynamic_cast<const CLI::ExtrasError*>(&e)) {
     const std::string prefix = "The following argument";
     const auto colon = msg.find(':');
-    msg = "unexpected argument(s)" +
-          (msg.rfind(prefix, 0) == 0 && colon != std::string::npos ? msg.substr(colon) : ": " + msg);
+    msg =
+        "unexpected argument(s)" +
+        (msg.rfind(prefix, 0) == 0 && colon != std::string::npos ? msg.substr(colon) : ": " + msg);
   } else if (dynamic_cast<const CLI::RequiredError*>(&e)) {
     msg = "missing argument: " + msg;
   } else if (dynamic_cast<const CLI::ConversionError*>(&e)) {

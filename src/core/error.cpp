@@ -12,10 +12,14 @@ std::string printable(std::string_view text, std::size_t max_chars) {
       break;
     }
     const auto c = static_cast<unsigned char>(text[i]);
-    if (c == '\n') out += "\\n";
-    else if (c == '\t') out += "\\t";
-    else if (c < 0x20 || c == 0x7f) out += fmt::format("\\x{:02x}", c);
-    else out += static_cast<char>(c);
+    if (c == '\n')
+      out += "\\n";
+    else if (c == '\t')
+      out += "\\t";
+    else if (c < 0x20 || c == 0x7f)
+      out += fmt::format("\\x{:02x}", c);
+    else
+      out += static_cast<char>(c);
   }
   return out;
 }
@@ -27,8 +31,7 @@ InputError::InputError(std::string field, std::string value, std::string rule)
       value_(std::move(value)),
       rule_(std::move(rule)) {}
 
-InputError::InputError(const std::string& message)
-    : std::runtime_error(printable(message, 600)) {}
+InputError::InputError(const std::string& message) : std::runtime_error(printable(message, 600)) {}
 
 SolverError::SolverError(std::string status, const std::string& message)
     : std::runtime_error(message), status_(std::move(status)) {}

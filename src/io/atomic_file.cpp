@@ -1,14 +1,13 @@
 #include "awefarm/io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <random>
-
-#include <fmt/format.h>
 
 #include "awefarm/core/error.hpp"
 
@@ -56,9 +55,8 @@ WriteError::WriteError(std::error_code ec, const fs::path& path, const std::stri
 
 fs::path temporary_name(const fs::path& path) {
   static thread_local std::mt19937_64 rng{std::random_device{}()};
-  return path.parent_path() /
-         fmt::format(".{}.tmp-{}-{:08x}", path.filename().string(), ::getpid(),
-                     static_cast<unsigned>(rng()));
+  return path.parent_path() / fmt::format(".{}.tmp-{}-{:08x}", path.filename().string(), ::getpid(),
+                                          static_cast<unsigned>(rng()));
 }
 
 void sync_directory(const fs::path& dir) {
@@ -102,8 +100,9 @@ void produce_file_atomic(const fs::path& path, const std::function<void(const fs
                    produce_errno == EIO)
                       ? produce_errno
                       : EIO;
-    throw WriteError(errno_code(e), path,
-                     fmt::format("incomplete file of {} bytes", static_cast<long long>(st.st_size)));
+    throw WriteError(
+        errno_code(e), path,
+        fmt::format("incomplete file of {} bytes", static_cast<long long>(st.st_size)));
   }
   fsync_and_rename(t, path);
 }
@@ -121,7 +120,8 @@ std::string read_input_file(const fs::path& path, const std::string& field,
                      fmt::format("is {} bytes; input files are limited to {} bytes",
                                  static_cast<long long>(st.st_size), max_bytes));
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw InputError(field, path.string(), "cannot be read: " + errno_code(errno).message());
+  if (fd < 0)
+    throw InputError(field, path.string(), "cannot be read: " + errno_code(errno).message());
   std::string out;
   out.resize(static_cast<std::size_t>(st.st_size));
   std::size_t done = 0;

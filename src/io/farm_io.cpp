@@ -2,10 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
 
@@ -75,9 +74,12 @@ std::string farm_json(const study::FarmStudyResult& r) {
   using nlohmann::json;
   const auto& L = r.layout;
   auto bound = [](const study::PowerDensityBound& b, double elevation) {
-    return json{{"elevation_deg", elevation / kDeg}, {"eta_betz", b.betz},
-                {"eta_geometric", b.geometric}, {"rho_circle", b.packing},
-                {"eta_total", b.total}, {"wind_power_density_W_per_m2", b.wind_power_density},
+    return json{{"elevation_deg", elevation / kDeg},
+                {"eta_betz", b.betz},
+                {"eta_geometric", b.geometric},
+                {"rho_circle", b.packing},
+                {"eta_total", b.total},
+                {"wind_power_density_W_per_m2", b.wind_power_density},
                 {"pd_max_MW_per_km2", b.pd_max}};
   };
   json units = json::array();
@@ -89,40 +91,41 @@ std::string farm_json(const study::FarmStudyResult& r) {
             {"description", r.input.wind.describe()},
             {"cubic_mean_speed_m_per_s", r.cubic_mean_speed},
             {"mean_cube_m3_per_s3", r.input.wind.mean_cube()}};
-  return json{
-      {"schema", "awefarm.farm/1"},
-      {"source", "paper Sec. II (De Schutter, Harzer, Diehl): farm bound and layout"},
-      {"site", {{"air_density_kg_per_m3", r.input.air_density}, {"wind", wind}}},
-      {"bound_theta_45", bound(r.bound_optimal, std::numbers::pi / 4)},
-      {"bound_layout", bound(r.bound_layout, L.params.elevation)},
-      {"conventional",
-       {{"spacing_rotor_diameters", r.conventional.spacing},
-        {"eta_total", r.conventional.total},
-        {"pd_max_MW_per_km2", r.conventional.pd_max}}},
-      {"ratio_vertical_to_conventional", r.ratio_to_conventional},
-      {"layout",
-       {{"park_diameter_m", L.params.park_diameter},
-        {"unit_count", L.params.unit_count},
-        {"unit_diameter_m", L.params.unit_diameter},
-        {"sizing_rule_count", L.sizing_rule_count},
-        {"achieved_density", L.packing.density},
-        {"min_gap_m", L.packing.min_gap},
-        {"min_boundary_gap_m", L.packing.min_boundary_gap},
-        {"elevation_deg", L.params.elevation / kDeg},
-        {"wind_direction_deg", L.params.wind_direction / kDeg},
-        {"l_min_m", L.params.l_min},
-        {"tether_length_min_m", L.tether_min},
-        {"tether_length_max_m", L.tether_max},
-        {"aircraft_height_min_m", L.height_min},
-        {"aircraft_height_max_m", L.height_max},
-        {"sky_ellipse",
-         {{"major_axis_m", L.ellipse_major}, {"minor_axis_m", L.ellipse_minor},
-          {"height_m", L.ellipse_height}, {"lowest_point_m", L.ellipse_lowest},
-          {"highest_point_m", L.ellipse_highest}}},
-        {"footprint_diameter_m", L.footprint_diameter},
-        {"units", units}}},
-      {"park_area_km2", r.park_area * 1e-6},
-      {"park_power_bound_MW", r.park_power_bound * 1e-6}}
+  return json{{"schema", "awefarm.farm/1"},
+              {"source", "paper Sec. II (De Schutter, Harzer, Diehl): farm bound and layout"},
+              {"site", {{"air_density_kg_per_m3", r.input.air_density}, {"wind", wind}}},
+              {"bound_theta_45", bound(r.bound_optimal, std::numbers::pi / 4)},
+              {"bound_layout", bound(r.bound_layout, L.params.elevation)},
+              {"conventional",
+               {{"spacing_rotor_diameters", r.conventional.spacing},
+                {"eta_total", r.conventional.total},
+                {"pd_max_MW_per_km2", r.conventional.pd_max}}},
+              {"ratio_vertical_to_conventional", r.ratio_to_conventional},
+              {"layout",
+               {{"park_diameter_m", L.params.park_diameter},
+                {"unit_count", L.params.unit_count},
+                {"unit_diameter_m", L.params.unit_diameter},
+                {"sizing_rule_count", L.sizing_rule_count},
+                {"achieved_density", L.packing.density},
+                {"min_gap_m", L.packing.min_gap},
+                {"min_boundary_gap_m", L.packing.min_boundary_gap},
+                {"elevation_deg", L.params.elevation / kDeg},
+                {"wind_direction_deg", L.params.wind_direction / kDeg},
+                {"l_min_m", L.params.l_min},
+                {"tether_length_min_m", L.tether_min},
+                {"tether_length_max_m", L.tether_max},
+                {"aircraft_height_min_m", L.height_min},
+                {"aircraft_height_max_m", L.height_max},
+                {"sky_ellipse",
+                 {{"major_axis_m", L.ellipse_major},
+                  {"minor_axis_m", L.ellipse_minor},
+                  {"height_m", L.ellipse_height},
+                  {"lowest_point_m", L.ellipse_lowest},
+                  {"highest_point_m", L.ellipse_highest}}},
+                {"footprint_diameter_m", L.footprint_diameter},
+                {"units", units}}},
+              {"park_area_km2", r.park_area * 1e-6},
+              {"park_power_bound_MW", r.park_power_bound * 1e-6}}
       .dump(2);
 }
 
@@ -133,31 +136,37 @@ std::string farm_summary(const study::FarmStudyResult& r) {
   s += fmt::format("Vertical AWE farm, paper Sec. II\n");
   s += fmt::format("  wind resource            {} -> cubic mean {:.2f} m/s, rho_air {:g} kg/m^3\n",
                    r.input.wind.describe(), r.cubic_mean_speed, r.input.air_density);
-  s += fmt::format("  efficiency factors       Betz {:.3f} x geometric {:.3f} x packing {:.2f}"
-                   " = eta_tot {:.1f} %\n",
-                   bo.betz, bo.geometric, bo.packing, 100 * bo.total);
-  s += fmt::format("  PD_max (theta_e = 45)    {:.1f} MW/km^2   (paper: 21 %, 43 MW/km^2 at 7 m/s)\n",
-                   bo.pd_max);
+  s += fmt::format(
+      "  efficiency factors       Betz {:.3f} x geometric {:.3f} x packing {:.2f}"
+      " = eta_tot {:.1f} %\n",
+      bo.betz, bo.geometric, bo.packing, 100 * bo.total);
+  s += fmt::format(
+      "  PD_max (theta_e = 45)    {:.1f} MW/km^2   (paper: 21 %, 43 MW/km^2 at 7 m/s)\n",
+      bo.pd_max);
   s += fmt::format("  PD_max (theta_e = {:.0f})    {:.1f} MW/km^2\n", L.params.elevation / kDeg,
                    r.bound_layout.pd_max);
-  s += fmt::format("  conventional farm        eta_tot {:.2f} %, {:.2f} MW/km^2 ({:g} rotor "
-                   "diameters); ratio {:.1f}  (paper: 1.2 %, 2.4, 17)\n",
-                   100 * r.conventional.total, r.conventional.pd_max, r.conventional.spacing,
-                   r.ratio_to_conventional);
-  s += fmt::format("  layout                   N = {} units, d = {:.1f} m in D = {:.0f} m "
-                   "(sizing rule N = {:.1f}); achieved density {:.3f}, min gap {:.2f} m\n",
-                   L.params.unit_count, L.params.unit_diameter, L.params.park_diameter,
-                   L.sizing_rule_count, L.packing.density, L.packing.min_gap);
-  s += fmt::format("  tethers                  {:.1f} .. {:.1f} m at theta_e = {:.1f} deg, wind "
-                   "towards {:.0f} deg\n",
-                   L.tether_min, L.tether_max, L.params.elevation / kDeg,
-                   L.params.wind_direction / kDeg);
-  s += fmt::format("  flight heights           {:.1f} .. {:.1f} m; sky ellipse {:.0f} x {:.0f} m, "
-                   "{:.1f} .. {:.1f} m altitude\n",
-                   L.height_min, L.height_max, L.ellipse_major, L.ellipse_minor, L.ellipse_lowest,
-                   L.ellipse_highest);
-  s += fmt::format("  footprint                {:.0f} m diameter; park {:.3f} km^2, bound {:.1f} MW\n",
-                   L.footprint_diameter, r.park_area * 1e-6, r.park_power_bound * 1e-6);
+  s += fmt::format(
+      "  conventional farm        eta_tot {:.2f} %, {:.2f} MW/km^2 ({:g} rotor "
+      "diameters); ratio {:.1f}  (paper: 1.2 %, 2.4, 17)\n",
+      100 * r.conventional.total, r.conventional.pd_max, r.conventional.spacing,
+      r.ratio_to_conventional);
+  s += fmt::format(
+      "  layout                   N = {} units, d = {:.1f} m in D = {:.0f} m "
+      "(sizing rule N = {:.1f}); achieved density {:.3f}, min gap {:.2f} m\n",
+      L.params.unit_count, L.params.unit_diameter, L.params.park_diameter, L.sizing_rule_count,
+      L.packing.density, L.packing.min_gap);
+  s += fmt::format(
+      "  tethers                  {:.1f} .. {:.1f} m at theta_e = {:.1f} deg, wind "
+      "towards {:.0f} deg\n",
+      L.tether_min, L.tether_max, L.params.elevation / kDeg, L.params.wind_direction / kDeg);
+  s += fmt::format(
+      "  flight heights           {:.1f} .. {:.1f} m; sky ellipse {:.0f} x {:.0f} m, "
+      "{:.1f} .. {:.1f} m altitude\n",
+      L.height_min, L.height_max, L.ellipse_major, L.ellipse_minor, L.ellipse_lowest,
+      L.ellipse_highest);
+  s += fmt::format(
+      "  footprint                {:.0f} m diameter; park {:.3f} km^2, bound {:.1f} MW\n",
+      L.footprint_diameter, r.park_area * 1e-6, r.park_power_bound * 1e-6);
   return s;
 }
 
@@ -207,7 +216,10 @@ Figure farm_figure(const study::FarmStudyResult& r) {
     first = false;
   }
   std::vector<double> gx, gy;
-  for (const auto& u : L.units) { gx.push_back(u.ground.x()); gy.push_back(u.ground.y()); }
+  for (const auto& u : L.units) {
+    gx.push_back(u.ground.x());
+    gy.push_back(u.ground.y());
+  }
   top.markers(gx, gy, colors::kBlue, "ground stations");
   const Eigen::Vector2d a0(-0.8 * lim, 1.3 * lim), a1 = a0 + 0.3 * lim * w;  // top-left
   top.arrow(a0.x(), a0.y(), a1.x(), a1.y(), colors::kRed, 2.0);

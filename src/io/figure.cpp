@@ -339,7 +339,8 @@ bool complete_image(const std::filesystem::path& path, ImageFormat f) {
              tail.compare(tail.size() - 8, 4, "IEND") == 0;
     case ImageFormat::kPdf:
       return head.starts_with("%PDF") && tail.find("%%EOF") != std::string::npos;
-    case ImageFormat::kSvg: return tail.find("</svg>") != std::string::npos;
+    case ImageFormat::kSvg:
+      return tail.find("</svg>") != std::string::npos;
   }
   return false;
 }

@@ -283,26 +283,30 @@ std::string orbit_summary(const study::OrbitSolution& s, const study::OrbitProbl
     o += fmt::format("  max tether force         {:.2f} kN\n", s.max_tension / 1e3);
     o += fmt::format("  max airspeed             {:.1f} m/s\n", s.max_airspeed);
     if (p.system.options.flight_cylinder)
-      o += fmt::format("  flight cylinder          R = {:.1f} m, theta_e = {:.1f} deg, PD = {:.3f} "
-                       "W/m^2, a = {:.3f}\n",
-                       s.radius, s.elevation / kDeg, s.power_density, s.induction);
-    o += fmt::format("  checks                   max DAE residual {:.2e}, max path violation {:.2e}"
-                     "{}, max bound violation {:.2e}\n",
-                     s.max_dae_residual, s.max_path_violation,
-                     s.worst_path_constraint.empty() ? "" : " (" + s.worst_path_constraint + ")",
-                     s.max_bound_violation);
-    o += fmt::format("  re-evaluated from grid   P = {:.3f} kW ({:+.1e} relative){}\n",
-                     s.check_average_power / 1e3,
-                     s.average_power != 0 ? (s.check_average_power - s.average_power) / s.average_power : 0.0,
-                     p.system.options.averaged_induction
-                         ? fmt::format(", induction relation residual {:.1e}", s.induction_residual)
-                         : std::string());
+      o += fmt::format(
+          "  flight cylinder          R = {:.1f} m, theta_e = {:.1f} deg, PD = {:.3f} "
+          "W/m^2, a = {:.3f}\n",
+          s.radius, s.elevation / kDeg, s.power_density, s.induction);
+    o += fmt::format(
+        "  checks                   max DAE residual {:.2e}, max path violation {:.2e}"
+        "{}, max bound violation {:.2e}\n",
+        s.max_dae_residual, s.max_path_violation,
+        s.worst_path_constraint.empty() ? "" : " (" + s.worst_path_constraint + ")",
+        s.max_bound_violation);
+    o += fmt::format(
+        "  re-evaluated from grid   P = {:.3f} kW ({:+.1e} relative){}\n",
+        s.check_average_power / 1e3,
+        s.average_power != 0 ? (s.check_average_power - s.average_power) / s.average_power : 0.0,
+        p.system.options.averaged_induction
+            ? fmt::format(", induction relation residual {:.1e}", s.induction_residual)
+            : std::string());
     if (p.system.options.averaged_induction && !std::isfinite(s.swept_overlap_fraction))
       o += "  swept area (reel-out)    not computed (orbit too large for the bounded check)\n";
     else if (p.system.options.averaged_induction)
-      o += fmt::format("  swept area (reel-out)    {:.0f} m^2, {:.1f} % of it swept twice (the "
-                       "induction model assumes 0)\n",
-                       s.swept_area, 100 * s.swept_overlap_fraction);
+      o += fmt::format(
+          "  swept area (reel-out)    {:.0f} m^2, {:.1f} % of it swept twice (the "
+          "induction model assumes 0)\n",
+          s.swept_area, 100 * s.swept_overlap_fraction);
     if (verification)
       o += fmt::format("  IDAS verification        {}\n", study::verification_brief(*verification));
   }

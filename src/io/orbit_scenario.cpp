@@ -258,8 +258,9 @@ study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std
 namespace {
 /// `field = v` must be finite and in [lo, hi] (a physical range; bounds stated in the message).
 void in_range(const char* field, double v, double lo, double hi, const char* unit) {
-  require(std::isfinite(v) && v >= lo && v <= hi, field, v,
-          fmt::format("must be in [{:g}, {:g}]{}", lo, hi, *unit ? fmt::format(" [{}]", unit) : ""));
+  require(
+      std::isfinite(v) && v >= lo && v <= hi, field, v,
+      fmt::format("must be in [{:g}, {:g}]{}", lo, hi, *unit ? fmt::format(" [{}]", unit) : ""));
 }
 /// Every number of the problem finite and in a physical range, whichever way it was set
 /// (scenario file, CLI override, paper case): checked before any model or NLP is built.
@@ -331,17 +332,18 @@ void validate_orbit_problem(const study::OrbitProblem& p) {
                       B.l_t_max));
   if (dual)
     require(G.l_s >= B.l_s_min && G.l_s <= B.l_s_max, "guess.l_s", G.l_s,
-            fmt::format("must be in [bounds.l_s_min, bounds.l_s_max] = [{:g}, {:g}] [m]",
-                        B.l_s_min, B.l_s_max));
+            fmt::format("must be in [bounds.l_s_min, bounds.l_s_max] = [{:g}, {:g}] [m]", B.l_s_min,
+                        B.l_s_max));
   if (O.flight_cylinder && !p.fixed_elevation)
-    require(G.elevation >= B.elevation_min && G.elevation <= B.elevation_max,
-            "guess.elevation_deg", G.elevation / kDeg,
+    require(G.elevation >= B.elevation_min && G.elevation <= B.elevation_max, "guess.elevation_deg",
+            G.elevation / kDeg,
             fmt::format("must be in [bounds.elevation_min_deg, bounds.elevation_max_deg] = "
                         "[{:g}, {:g}]",
                         B.elevation_min / kDeg, B.elevation_max / kDeg));
   if (O.averaged_induction)
-    require(G.induction >= B.a_min && G.induction <= B.a_max, "guess.induction", G.induction,
-            fmt::format("must be in [bounds.a_min, bounds.a_max] = [{:g}, {:g}]", B.a_min, B.a_max));
+    require(
+        G.induction >= B.a_min && G.induction <= B.a_max, "guess.induction", G.induction,
+        fmt::format("must be in [bounds.a_min, bounds.a_max] = [{:g}, {:g}]", B.a_min, B.a_max));
   const auto in_diam = [&](double d, const char* key) {
     require(d >= T.diameter_min && d <= T.diameter_max, key, d,
             fmt::format("must be in [tether.diameter_min, tether.diameter_max] = [{:g}, {:g}] [m]",

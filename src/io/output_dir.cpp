@@ -5,10 +5,9 @@
 
 #include <cerrno>
 #include <cstdio>
-
 #include <fstream>
-#include <sstream>
 #include <random>
+#include <sstream>
 
 #include "awefarm/core/error.hpp"
 #include "awefarm/io/atomic_file.hpp"

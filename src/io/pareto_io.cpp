@@ -94,19 +94,20 @@ std::string pareto_csv(const std::vector<study::ParetoPoint>& points) {
       "R_m,seed,status,PD_MW_per_km2,P_S_kW_per_m2,P_kW,theta_e_deg,a,max_ellipse_ratio,"
       "iterations,solve_time_s\n";
   for (const auto& p : sorted(points))
-    csv += fmt::format("{:.4f},{},{},{:.5f},{:.5f},{:.4f},{:.3f},{:.5f},{:.5f},{},{:.2f}\n",
-                       p.radius, p.seed ? 1 : 0, p.converged ? "converged" : p.status,
-                       p.power_density, p.power_per_wing_area / 1e3, p.average_power / 1e3,
-                       p.elevation_deg, p.induction, p.max_ellipse_ratio, p.iterations,
-                       p.solve_time);
+    csv +=
+        fmt::format("{:.4f},{},{},{:.5f},{:.5f},{:.4f},{:.3f},{:.5f},{:.5f},{},{:.2f}\n", p.radius,
+                    p.seed ? 1 : 0, p.converged ? "converged" : p.status, p.power_density,
+                    p.power_per_wing_area / 1e3, p.average_power / 1e3, p.elevation_deg,
+                    p.induction, p.max_ellipse_ratio, p.iterations, p.solve_time);
   return csv;
 }
 
-Figure pareto_figure(const std::vector<ParetoFront>& fronts, const std::vector<MarkedPoint>& marks) {
+Figure pareto_figure(const std::vector<ParetoFront>& fronts,
+                     const std::vector<MarkedPoint>& marks) {
   Figure fig(900, 620);
   Panel& p = fig.panel(0, 0);
-  const Color palette[] = {colors::kBlue, colors::kOrange, colors::kGreen, colors::kPurple,
-                           colors::kRed, colors::kGrey};
+  const Color palette[] = {colors::kBlue,   colors::kOrange, colors::kGreen,
+                           colors::kPurple, colors::kRed,    colors::kGrey};
   double xmax = 0, ymax = 0;
   int ci = 0;
   for (const auto& f : fronts) {

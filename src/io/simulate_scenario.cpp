@@ -45,8 +45,9 @@ void SimulateScenario::validate() const {
   // Physical ranges of every number, checked before any model is built (field names as in the
   // scenario file).
   const auto in_range = [](const char* field, double v, double lo, double hi, const char* unit) {
-    require(std::isfinite(v) && v >= lo && v <= hi, field, v,
-            fmt::format("must be in [{:g}, {:g}]{}", lo, hi, *unit ? fmt::format(" [{}]", unit) : ""));
+    require(
+        std::isfinite(v) && v >= lo && v <= hi, field, v,
+        fmt::format("must be in [{:g}, {:g}]{}", lo, hi, *unit ? fmt::format(" [{}]", unit) : ""));
   };
   require(i.elevation > 0 && i.elevation < std::numbers::pi / 2, "initial.elevation_deg",
           i.elevation / kDeg, "must be in (0, 90) (the kite starts above the ground)");
@@ -99,7 +100,8 @@ void SimulateScenario::validate() const {
   const auto bd = model::ModelOptions{}.bounds;
   for (double a : c.ddl_t)
     require(std::abs(a) <= bd.ddl_t_max, "controls.ddl_t", a,
-            fmt::format("must be in [-{0:g}, {0:g}] [m/s^2] (docs/formulation-model.md §10)", bd.ddl_t_max));
+            fmt::format("must be in [-{0:g}, {0:g}] [m/s^2] (docs/formulation-model.md §10)",
+                        bd.ddl_t_max));
 }
 
 SimulateScenario parse_simulate_scenario(const std::string& toml_text, const std::string& source) {
@@ -187,7 +189,8 @@ SimulationSetup build_simulation(const SimulateScenario& s) {
   s.validate();
   model::SystemParams p;
   p.options = model::ModelOptions::from_profile(s.profile, "system.profile");
-  p.aircraft = physics::upscale(physics::ap2(), s.span);  // paper Sec. III-A, docs/formulation-model.md §6
+  p.aircraft =
+      physics::upscale(physics::ap2(), s.span);  // paper Sec. III-A, docs/formulation-model.md §6
   p.wind.u_ref = s.u_ref;
   p.tether.diameter = s.initial.diam_t;
   p.aerodynamics = s.aerodynamics;

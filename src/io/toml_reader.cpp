@@ -12,13 +12,20 @@ namespace awefarm::io::detail {
 namespace {
 std::string type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    default: return "a date/time";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date/time";
   }
 }
 std::string show(const toml::node& n) {
@@ -54,7 +61,8 @@ const toml::node* TomlReader::node(const std::string& key) {
 
 void TomlReader::type_error(const std::string& key, const toml::node& n,
                             const std::string& expected) const {
-  throw InputError(path_of(key), show(n), fmt::format("must be {} (got {})", expected, type_name(n)));
+  throw InputError(path_of(key), show(n),
+                   fmt::format("must be {} (got {})", expected, type_name(n)));
 }
 
 std::optional<double> TomlReader::get_double(const std::string& key) {
@@ -104,9 +112,12 @@ std::vector<double> TomlReader::get_double_array(const std::string& key) {
   std::vector<double> out;
   for (std::size_t i = 0; i < a->size(); ++i) {
     const auto& e = *a->get(i);
-    if (auto v = e.as_floating_point()) out.push_back(v->get());
-    else if (auto w = e.as_integer()) out.push_back(static_cast<double>(w->get()));
-    else type_error(fmt::format("{}[{}]", key, i), e, "a number");
+    if (auto v = e.as_floating_point())
+      out.push_back(v->get());
+    else if (auto w = e.as_integer())
+      out.push_back(static_cast<double>(w->get()));
+    else
+      type_error(fmt::format("{}[{}]", key, i), e, "a number");
   }
   return out;
 }
@@ -124,8 +135,9 @@ void TomlReader::finish() const {
     if (!used_.count(key)) {
       std::string known;
       for (const auto& u : used_) known += (known.empty() ? "" : ", ") + u;
-      throw InputError(path_of(key), show(v),
-                       "unknown key" + (known.empty() ? std::string() : " (known here: " + known + ")"));
+      throw InputError(
+          path_of(key), show(v),
+          "unknown key" + (known.empty() ? std::string() : " (known here: " + known + ")"));
     }
   }
 }
@@ -135,8 +147,8 @@ toml::table parse_toml(const std::string& text, const std::string& source) {
     return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
-    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", source, b.line, b.column,
-                                 e.description()));
+    throw InputError(
+        fmt::format("{}:{}:{}: TOML syntax error: {}", source, b.line, b.column, e.description()));
   }
 }
 

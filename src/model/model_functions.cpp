@@ -1,7 +1,8 @@
 #include "awefarm/model/model_functions.hpp"
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
+
+#include <Eigen/Dense>
 
 #include "awefarm/ad/eigen.hpp"
 #include "awefarm/core/error.hpp"
@@ -25,10 +26,9 @@ ModelFunctions ModelFunctions::record(const SystemModel& model) {
   ModelFunctions f;
   f.residual = record_one(model, model.num_residuals(),
                           [&](const ad::Var* in, ad::Var* out) { model.residual(in, out); });
-  f.constraints = record_one(model, static_cast<int>(model.path_constraints().size()),
-                             [&](const ad::Var* in, ad::Var* out) {
-                               model.path_constraint_values(in, out);
-                             });
+  f.constraints =
+      record_one(model, static_cast<int>(model.path_constraints().size()),
+                 [&](const ad::Var* in, ad::Var* out) { model.path_constraint_values(in, out); });
   f.integrands = record_one(model, kNumIntegrands,
                             [&](const ad::Var* in, ad::Var* out) { model.integrands(in, out); });
   f.invariants = record_one(model, model.num_invariants(),
@@ -65,7 +65,8 @@ void solve_derivatives(const SystemModel& model, const ad::Function& residual,
     Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
     if (!lu.isInvertible())
       throw SolverError("singular", fmt::format("DAE not index 1 at this point: d F/d(xdot, z) has "
-                                                "rank {} < {}", lu.rank(), n));
+                                                "rank {} < {}",
+                                                lu.rank(), n));
     const Eigen::VectorXd step = lu.solve(-fv);
     for (int i = 0; i < nx; ++i) point[L.off_xdot() + i] += step[i];
     for (int i = 0; i < nz; ++i) point[L.off_z() + i] += step[nx + i];
@@ -74,7 +75,8 @@ void solve_derivatives(const SystemModel& model, const ad::Function& residual,
   const double r = Eigen::Map<Eigen::VectorXd>(f.data(), n).lpNorm<Eigen::Infinity>();
   if (!(r <= tol))
     throw SolverError("not_converged", fmt::format("DAE residual {:.3g} after solving for "
-                                                   "(xdot, z), tolerance {:.3g}", r, tol));
+                                                   "(xdot, z), tolerance {:.3g}",
+                                                   r, tol));
 }
 
 }  // namespace awefarm::model

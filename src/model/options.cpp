@@ -53,16 +53,20 @@ void EnvelopeBounds::validate() const {
   require(omega_max > 0, "bounds.omega_max", omega_max, "must be > 0 [rad/s]");
   require(rotation_max_angle > 0 && rotation_max_angle <= std::numbers::pi,
           "bounds.rotation_max_angle", rotation_max_angle, "must be in (0, pi] [rad]");
-  require(l_s_min > 0 && l_s_max > l_s_min, "bounds.l_s_max", l_s_max, "must be > bounds.l_s_min > 0");
+  require(l_s_min > 0 && l_s_max > l_s_min, "bounds.l_s_max", l_s_max,
+          "must be > bounds.l_s_min > 0");
   require(a_min >= 0 && a_max > a_min && a_max < 1, "bounds.a_max", a_max,
           "must satisfy 0 <= a_min < a_max < 1");
   require(radius_min > 0, "bounds.radius_min", radius_min, "must be > 0 [m]");
-  require(elevation_min > 0 && elevation_max < std::numbers::pi / 2 && elevation_max > elevation_min,
-          "bounds.elevation_max", elevation_max, "must satisfy 0 < elevation_min < elevation_max < pi/2");
+  require(
+      elevation_min > 0 && elevation_max < std::numbers::pi / 2 && elevation_max > elevation_min,
+      "bounds.elevation_max", elevation_max,
+      "must satisfy 0 < elevation_min < elevation_max < pi/2");
   require(acceleration_max > 0, "bounds.acceleration_max", acceleration_max, "must be > 0 [m/s^2]");
   require(airspeed_min >= 0 && airspeed_max > airspeed_min, "bounds.airspeed_max", airspeed_max,
           "must be > bounds.airspeed_min >= 0 [m/s]");
-  require(anticollision_factor > 0, "bounds.anticollision_factor", anticollision_factor, "must be > 0");
+  require(anticollision_factor > 0, "bounds.anticollision_factor", anticollision_factor,
+          "must be > 0");
   require(tether_force_min >= 0 && tether_force_max > tether_force_min, "bounds.tether_force_max",
           tether_force_max, "must be > bounds.tether_force_min >= 0 [N]");
 }

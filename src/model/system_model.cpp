@@ -30,14 +30,20 @@ SystemModel::SystemModel(Architecture arch, SystemParams params, ScalingHints hi
   const auto& bd = params_.options.bounds;
   const int nn = arch_.num_nodes();
   auto& L = layout_;
-  off_.q.assign(nn, -1); off_.dq.assign(nn, -1); off_.omega.assign(nn, -1);
-  off_.r.assign(nn, -1); off_.delta.assign(nn, -1);
-  off_.f_fict.assign(nn, -1); off_.m_fict.assign(nn, -1); off_.ddelta.assign(nn, -1);
+  off_.q.assign(nn, -1);
+  off_.dq.assign(nn, -1);
+  off_.omega.assign(nn, -1);
+  off_.r.assign(nn, -1);
+  off_.delta.assign(nn, -1);
+  off_.f_fict.assign(nn, -1);
+  off_.m_fict.assign(nn, -1);
+  off_.ddelta.assign(nn, -1);
   off_.lambda.assign(nn, -1);
 
   const double w_scale = 2 * std::numbers::pi / hints_.loop_period;
   const auto dmax = ac.delta_max();
-  // ---- x and ẋ (docs/formulation-model.md §1.3 order: per node q, dq, [omega, r, delta]; then l_t, dl_t) ----
+  // ---- x and ẋ (docs/formulation-model.md §1.3 order: per node q, dq, [omega, r, delta]; then
+  // l_t, dl_t) ----
   auto add_state = [&](const std::string& name, int size, const std::string& unit, double scale,
                        double lb, double ub, const std::string& dunit, double dscale) {
     const int o = L.x.add(name, size, unit, scale, lb, ub);
@@ -65,8 +71,8 @@ SystemModel::SystemModel(Architecture arch, SystemParams params, ScalingHints hi
   }
   const double dl_scale = std::max(1.0, params_.wind.u_ref / 3);
   off_.l_t = add_state("l_t", 1, "m", hints_.l_t, bd.l_t_min, bd.l_t_max, "m/s", dl_scale);
-  off_.dl_t = add_state("dl_t", 1, "m/s", dl_scale, bd.dl_t_min, bd.dl_t_max, "m/s^2",
-                        dl_scale * w_scale);
+  off_.dl_t =
+      add_state("dl_t", 1, "m/s", dl_scale, bd.dl_t_min, bd.dl_t_max, "m/s^2", dl_scale * w_scale);
 
   // ---- u: per kite f_fict, m_fict, ddelta; then ddl_t ----
   const double f_scale = ac.m_k * params_.atmosphere.g;
@@ -123,7 +129,8 @@ SystemModel::SystemModel(Architecture arch, SystemParams params, ScalingHints hi
   rn.push_back("trivial_ddl_t");
   AWEFARM_DEMAND(static_cast<int>(rn.size()) == num_residuals());
 
-  // ---- path constraints (paper Sec. IV-A/B, docs/formulation-model.md §9–10), all g ≤ 0 unless stated ----
+  // ---- path constraints (paper Sec. IV-A/B, docs/formulation-model.md §9–10), all g ≤ 0 unless
+  // stated ----
   if (params_.options.tether_stress)
     for (int n = 1; n < nn; ++n) constraints_.push_back({"stress" + arch_.label(n), -kInf, 0.0});
   for (int k : arch_.kites()) {
@@ -134,14 +141,16 @@ SystemModel::SystemModel(Architecture arch, SystemParams params, ScalingHints hi
     for (int n = 1; n < nn; ++n) constraints_.push_back({"ellipse" + arch_.label(n), -kInf, 0.0});
   if (params_.options.no_overlap && arch_.num_kites() == 2)
     for (int k : arch_.kites())
-      constraints_.push_back({"no_overlap" + arch_.label(k), 0.0, kInf, ConstraintPhase::no_overlap});
+      constraints_.push_back(
+          {"no_overlap" + arch_.label(k), 0.0, kInf, ConstraintPhase::no_overlap});
   if (params_.options.tether_force_limits)
     for (int k : arch_.kites()) {
       constraints_.push_back({"tether_force_max" + arch_.label(k), -kInf, 0.0});
       constraints_.push_back({"tether_force_min" + arch_.label(k), -kInf, 0.0});
     }
   if (params_.options.acceleration_limit)
-    for (int n = 1; n < nn; ++n) constraints_.push_back({"acceleration" + arch_.label(n), -kInf, 0.0});
+    for (int n = 1; n < nn; ++n)
+      constraints_.push_back({"acceleration" + arch_.label(n), -kInf, 0.0});
   if (params_.options.airspeed_limits)
     for (int k : arch_.kites()) {
       constraints_.push_back({"airspeed_max" + arch_.label(k), -kInf, 0.0});
@@ -150,8 +159,9 @@ SystemModel::SystemModel(Architecture arch, SystemParams params, ScalingHints hi
   if (params_.options.anticollision)
     for (std::size_t a = 0; a < arch_.kites().size(); ++a)
       for (std::size_t b = a + 1; b < arch_.kites().size(); ++b)
-        constraints_.push_back({"anticollision" + arch_.label(arch_.kites()[a]) +
-                                    arch_.label(arch_.kites()[b]), -kInf, 0.0});
+        constraints_.push_back(
+            {"anticollision" + arch_.label(arch_.kites()[a]) + arch_.label(arch_.kites()[b]), -kInf,
+             0.0});
 
   // ---- outputs ----
   for (int n = 1; n < nn; ++n) {
@@ -162,15 +172,14 @@ SystemModel::SystemModel(Architecture arch, SystemParams params, ScalingHints hi
     const char *name, *unit;
   };
   for (int k : arch_.kites())
-    for (const KiteOutput o : {KiteOutput{"airspeed", "m/s"}, KiteOutput{"alpha", "rad"},
-                               KiteOutput{"beta", "rad"}, KiteOutput{"CL", "-"},
-                               KiteOutput{"CD", "-"}, KiteOutput{"q_dyn", "Pa"}}) {
+    for (const KiteOutput o :
+         {KiteOutput{"airspeed", "m/s"}, KiteOutput{"alpha", "rad"}, KiteOutput{"beta", "rad"},
+          KiteOutput{"CL", "-"}, KiteOutput{"CD", "-"}, KiteOutput{"q_dyn", "Pa"}}) {
       output_names_.push_back(o.name + arch_.label(k));
       output_units_.push_back(o.unit);
     }
   output_names_.push_back("power");
   output_units_.push_back("W");
 }
-
 
 }  // namespace awefarm::model

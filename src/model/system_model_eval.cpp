@@ -1,5 +1,6 @@
-// Templated point functions of SystemModel (docs/formulation-model.md §3–§10), instantiated for double and
-// ad::Var. Formulas carry their section of docs/formulation-model.md; docs/model.md explains the choices.
+// Templated point functions of SystemModel (docs/formulation-model.md §3–§10), instantiated for
+// double and ad::Var. Formulas carry their section of docs/formulation-model.md; docs/model.md
+// explains the choices.
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -27,9 +28,9 @@ S dot(const A3<S>& a, const A3<S>& b) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// Lagrangian energy terms (docs/formulation-model.md §5.1, §5.8). Each term involves an upper node n and its
-// parent p (p = 0: the ground, fixed at the origin) and is evaluated on nested dual numbers to
-// obtain d/dt(∂T/∂q̇) and ∂(T − V)/∂q exactly, as expressions of the recording scalar.
+// Lagrangian energy terms (docs/formulation-model.md §5.1, §5.8). Each term involves an upper node
+// n and its parent p (p = 0: the ground, fixed at the origin) and is evaluated on nested dual
+// numbers to obtain d/dt(∂T/∂q̇) and ∂(T − V)/∂q exactly, as expressions of the recording scalar.
 
 enum class TermKind { kite, main_tether, secondary, winch };
 
@@ -89,7 +90,8 @@ S term_potential(const Term& t, const TermArgs<S>& a, const SystemParams& P) {
   const double g = P.atmosphere.g;
   const bool head = P.options.tether_energy == TetherEnergy::head;
   switch (t.kind) {
-    case TermKind::kite: return (g * P.aircraft.m_k) * a.qn[2];
+    case TermKind::kite:
+      return (g * P.aircraft.m_k) * a.qn[2];
     case TermKind::main_tether: {  // g m (z_n + z_0)/2, z_0 = 0
       const S len = head ? segment_length(a) : a.lt;
       const S m = P.tether.rho * physics::tether_cross_section(a.diam) * len;
@@ -100,7 +102,8 @@ S term_potential(const Term& t, const TermArgs<S>& a, const SystemParams& P) {
       const S m = P.tether.rho * physics::tether_cross_section(a.diam) * len;
       return (0.5 * g) * m * (a.qn[2] + a.qp[2]);
     }
-    case TermKind::winch: return S(0.0);
+    case TermKind::winch:
+      return S(0.0);
   }
   return S(0.0);
 }
@@ -165,9 +168,7 @@ struct PointAccess {
   T ls() const { return o().l_s >= 0 ? th[o().l_s] : T(0.0); }
   T seg_len_var(int n) const { return n == 1 ? lt() : ls(); }  ///< ℓ_j (length variable)
   T gamma() const { return p[o().gamma]; }
-  T induction() const {
-    return m.params().options.averaged_induction ? th[o().a] : T(0.0);
-  }
+  T induction() const { return m.params().options.averaged_induction ? th[o().a] : T(0.0); }
   /// Tether length used for mass and tension: ‖q_n − q_p‖ (HEAD) or ℓ_j (P22) (§4.1).
   T seg_len(int n) const {
     using std::sqrt;
@@ -222,10 +223,11 @@ void SystemModel::residual(const T* in, T* out) const {
       if (node == 0) continue;
       for (int k = 0; k < 3; ++k) {
         // d/dt ∂T/∂v_{node,k}: outer tangent on the velocity, inner tangent along time.
-        const auto a2 = lift_args<D2>(P, t, [&](const T& v, const T& vdot, int nd, int kk, bool is_vel) {
-          const T seed = (is_vel && nd == node && kk == k) ? T(1.0) : T(0.0);
-          return D2(D1(v, vdot), D1(seed, T(0.0)));
-        });
+        const auto a2 =
+            lift_args<D2>(P, t, [&](const T& v, const T& vdot, int nd, int kk, bool is_vel) {
+              const T seed = (is_vel && nd == node && kk == k) ? T(1.0) : T(0.0);
+              return D2(D1(v, vdot), D1(seed, T(0.0)));
+            });
         const D2 kin = term_kinetic(t, a2, params_);
         // ∂(T − V)/∂q_{node,k}: one tangent on the position.
         const auto a1 = lift_args<D1>(P, t, [&](const T& v, const T&, int nd, int kk, bool is_vel) {
@@ -248,11 +250,11 @@ void SystemModel::residual(const T* in, T* out) const {
         omega(i) = P.x[off_.omega[k] + i];
         delta(i) = P.x[off_.delta[k] + i];
       }
-      const auto aero = physics::kite_aero(params_.aircraft, params_.atmosphere, params_.wind,
-                                           to_v3(P.q(k)), to_v3(P.dq(k)), P.R(k), omega, delta,
-                                           a_ind, opt.beta_sign);
-      force[k] += aero.f_earth;   // F_earth = R D F_control (§3.6)
-      moment[k] += aero.m_body;   // M_body = D M_control
+      const auto aero =
+          physics::kite_aero(params_.aircraft, params_.atmosphere, params_.wind, to_v3(P.q(k)),
+                             to_v3(P.dq(k)), P.R(k), omega, delta, a_ind, opt.beta_sign);
+      force[k] += aero.f_earth;  // F_earth = R D F_control (§3.6)
+      moment[k] += aero.m_body;  // M_body = D M_control
     }
     const T g = P.gamma();
     for (int i = 0; i < 3; ++i) {  // γ f_fict (earth), γ m_fict (body) (§11.2)
@@ -266,17 +268,16 @@ void SystemModel::residual(const T* in, T* out) const {
       const auto drag = physics::tether_drag_multi(params_.tether, params_.atmosphere, params_.wind,
                                                    to_v3(P.q(n)), to_v3(P.q(p)), to_v3(P.dq(n)),
                                                    to_v3(P.dq(p)), P.diam(n));
-      force[n] += drag.upper;              // §4.2: upper share to the upper node
-      if (p > 0) force[p] += drag.lower;   // the ground's share is discarded
+      force[n] += drag.upper;             // §4.2: upper share to the upper node
+      if (p > 0) force[p] += drag.lower;  // the ground's share is discarded
     }
   }
   {  // Open-system momentum correction of the reeled main tether M_1 = ṁ q̇1 (§5.3, §5.8.5).
     using std::sqrt;
     const auto q1 = P.q(1), v1 = P.dq(1);
     const T rho_a = params_.tether.rho * physics::tether_cross_section(P.diam(1));
-    const T mdot = opt.tether_energy == TetherEnergy::p22
-                       ? rho_a * P.dlt()
-                       : rho_a * dot(q1, v1) / sqrt(dot(q1, q1));
+    const T mdot = opt.tether_energy == TetherEnergy::p22 ? rho_a * P.dlt()
+                                                          : rho_a * dot(q1, v1) / sqrt(dot(q1, q1));
     for (int i = 0; i < 3; ++i) force[1](i) += mdot * v1[i];
   }
 
@@ -378,8 +379,8 @@ void SystemModel::path_constraint_values(const T* in, T* out) const {
     }
   for (int k : arch_.kites()) {
     // Aerodynamic validity: α and β bounds (§3.7).
-    const V3<T> u_air = physics::apparent_velocity(params_.wind, to_v3(P.q(k)), to_v3(P.dq(k)),
-                                                   P.induction());
+    const V3<T> u_air =
+        physics::apparent_velocity(params_.wind, to_v3(P.q(k)), to_v3(P.dq(k)), P.induction());
     const auto g = physics::aero_validity(ac, u_air, P.R(k), hints_.airspeed);
     for (int i = 0; i < 4; ++i) out[row++] = g(i);
     // Rotation ("yaw" type, §10): angle between the tether direction (parent → kite) and the kite's
@@ -393,7 +394,8 @@ void SystemModel::path_constraint_values(const T* in, T* out) const {
     out[row++] = -(proj - std::cos(opt.bounds.rotation_max_angle) * sqrt(dot(qh, qh))) / s_l;
   }
   if (opt.flight_cylinder) {
-    // Flight cylinder (paper Sec. IV-B, eqs. (11)–(15), docs/formulation-model.md §9.1) on every node.
+    // Flight cylinder (paper Sec. IV-B, eqs. (11)–(15), docs/formulation-model.md §9.1) on every
+    // node.
     const T R = P.th[off_.radius], te = P.th[off_.elevation];
     const auto axes = ellipse_axes(R, te, ac.b_ref, opt.ellipse_margin);
     for (int n = 1; n < arch_.num_nodes(); ++n) {
@@ -414,7 +416,8 @@ void SystemModel::path_constraint_values(const T* in, T* out) const {
     }
   }
   const auto& bd = opt.bounds;
-  if (opt.tether_force_limits) {  // F_min ≤ T_k ≤ F_max on kite segments (docs/formulation-model.md §4.4)
+  if (opt.tether_force_limits) {  // F_min ≤ T_k ≤ F_max on kite segments (docs/formulation-model.md
+                                  // §4.4)
     for (int k : arch_.kites()) {
       const T tension = P.z[off_.lambda[k]] * P.seg_len(k);
       out[row++] = (tension - bd.tether_force_max) / bd.tether_force_max;
@@ -427,11 +430,12 @@ void SystemModel::path_constraint_values(const T* in, T* out) const {
       out[row++] = dot(a, a) / (bd.acceleration_max * bd.acceleration_max) - 1.0;
     }
   }
-  if (opt.airspeed_limits) {  // (V − V_max)/V_ref ≤ 0, (V_min − V)/V_ref ≤ 0 (docs/formulation-model.md §10)
+  if (opt.airspeed_limits) {  // (V − V_max)/V_ref ≤ 0, (V_min − V)/V_ref ≤ 0
+                              // (docs/formulation-model.md §10)
     using std::sqrt;
     for (int k : arch_.kites()) {
-      const V3<T> u_air = physics::apparent_velocity(params_.wind, to_v3(P.q(k)), to_v3(P.dq(k)),
-                                                     P.induction());
+      const V3<T> u_air =
+          physics::apparent_velocity(params_.wind, to_v3(P.q(k)), to_v3(P.dq(k)), P.induction());
       const T v = sqrt(u_air.dot(u_air));
       out[row++] = (v - bd.airspeed_max) / hints_.airspeed;
       out[row++] = (bd.airspeed_min - v) / hints_.airspeed;
@@ -546,12 +550,12 @@ T SystemModel::mechanical_energy(const T* in) const {
   return e;
 }
 
-#define AWEFARM_SYSTEM_MODEL_INSTANTIATE(T)                                       \
-  template void SystemModel::residual<T>(const T*, T*) const;                    \
-  template void SystemModel::path_constraint_values<T>(const T*, T*) const;      \
-  template void SystemModel::integrands<T>(const T*, T*) const;                  \
-  template void SystemModel::outputs<T>(const T*, T*) const;                     \
-  template void SystemModel::invariants<T>(const T*, T*) const;                  \
+#define AWEFARM_SYSTEM_MODEL_INSTANTIATE(T)                                 \
+  template void SystemModel::residual<T>(const T*, T*) const;               \
+  template void SystemModel::path_constraint_values<T>(const T*, T*) const; \
+  template void SystemModel::integrands<T>(const T*, T*) const;             \
+  template void SystemModel::outputs<T>(const T*, T*) const;                \
+  template void SystemModel::invariants<T>(const T*, T*) const;             \
   template T SystemModel::mechanical_energy<T>(const T*) const;
 AWEFARM_SYSTEM_MODEL_INSTANTIATE(double)
 AWEFARM_SYSTEM_MODEL_INSTANTIATE(ad::Var)

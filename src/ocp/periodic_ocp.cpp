@@ -4,9 +4,9 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <stdexcept>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "awefarm/ad/eigen.hpp"
@@ -30,7 +30,8 @@ std::uint64_t key(int r, int c) {
 
 namespace {
 constexpr EnumNames<ObjectiveKind, 2> kObjectiveKinds{
-    {{ObjectiveKind::power_density, "power_density"}, {ObjectiveKind::average_power, "average_power"}}};
+    {{ObjectiveKind::power_density, "power_density"},
+     {ObjectiveKind::average_power, "average_power"}}};
 }  // namespace
 
 std::string to_string(ObjectiveKind k) { return std::string(enum_name(kObjectiveKinds, k)); }
@@ -65,19 +66,19 @@ void OcpOptions::validate() const {
 /// times out_c[o]. The transfer lists map tape derivative entries to global ones.
 struct PeriodicOcp::Block {
   const ad::Function* f = nullptr;
-  int tape = 0;                           ///< index of the tape (for per-thread workspaces)
-  std::vector<int> in_begin;              ///< n_in + 1 term ranges
+  int tape = 0;               ///< index of the tape (for per-thread workspaces)
+  std::vector<int> in_begin;  ///< n_in + 1 term ranges
   std::vector<int> term_w;
   std::vector<double> term_c;
-  std::vector<double> offset;             ///< per input
-  int gamma_input = -1;                   ///< input that carries γ (offset updated per stage)
+  std::vector<double> offset;  ///< per input
+  int gamma_input = -1;        ///< input that carries γ (offset updated per stage)
   std::vector<int> out_row, out_group;
   std::vector<double> out_c;
-  std::vector<int> jt_src, jt_dst;        ///< Jacobian nz → global Jacobian nz
+  std::vector<int> jt_src, jt_dst;  ///< Jacobian nz → global Jacobian nz
   std::vector<double> jt_c;
-  std::vector<int> gt_src, gt_dst;        ///< Jacobian nz of objective outputs → gradient index
+  std::vector<int> gt_src, gt_dst;  ///< Jacobian nz of objective outputs → gradient index
   std::vector<double> gt_c;
-  std::vector<int> ht_src, ht_dst;        ///< Hessian nz → global Hessian nz
+  std::vector<int> ht_src, ht_dst;  ///< Hessian nz → global Hessian nz
   std::vector<double> ht_c;
   std::vector<double> x_in, f_out, jac, hes, wts;
 
@@ -131,9 +132,7 @@ PeriodicOcp::PeriodicOcp(const model::SystemModel& model, const model::ModelFunc
   set_stage(StageSettings{});
 }
 
-ad::Workspace& PeriodicOcp::workspace(int tape) {
-  return workspaces_[omp_get_thread_num()][tape];
-}
+ad::Workspace& PeriodicOcp::workspace(int tape) { return workspaces_[omp_get_thread_num()][tape]; }
 
 // ------------------------------------------------------------------------------------------
 // Variables
@@ -178,11 +177,13 @@ std::vector<double> PeriodicOcp::resample_from(const PeriodicOcp& from,
                                                std::span<const double> w_from) const {
   if (from.nx_ != nx_ || from.nz_ != nz_ || from.nu_ != nu_ || from.nth_ != nth_ ||
       from.off_glob_ != off_glob_ || static_cast<int>(w_from.size()) != from.n_w_)
-    throw std::invalid_argument("PeriodicOcp::resample_from: the two transcriptions have different models");
+    throw std::invalid_argument(
+        "PeriodicOcp::resample_from: the two transcriptions have different models");
   std::vector<double> w(n_w_, 0.0);
   const auto si = [&](int i) { return w_from[i] * from.scale_[i]; };
   for (int i = 0; i < off_glob_; ++i) w[i] = si(i) / scale_[i];  // θ, phase times, integrals
-  const int N = opt_.n_intervals, Nf = from.opt_.n_intervals, d = opt_.degree, df = from.opt_.degree;
+  const int N = opt_.n_intervals, Nf = from.opt_.n_intervals, d = opt_.degree,
+            df = from.opt_.degree;
   std::vector<double> nodes_x(df + 1), nodes_z(df);
   for (int r = 0; r <= df; ++r) nodes_x[r] = from.coll_.nodes()(r);
   for (int r = 1; r <= df; ++r) nodes_z[r - 1] = from.coll_.nodes()(r);
@@ -241,10 +242,10 @@ void PeriodicOcp::build_variables() {
   const auto& P = model_.params();
   const double tension = 10 * P.aircraft.m_k * P.atmosphere.g * model_.architecture().num_kites();
   const double u_ref = std::max(1.0, P.wind.u_ref);
-  scale_[idx_integral(0)] = tension * u_ref / 3 * t_scale;                       // I_E [J]
-  scale_[idx_integral(1)] = tension * t_scale;                                   // I_F [N s]
-  scale_[idx_integral(2)] = 0.5 * 1.2 * u_ref * u_ref * P.aircraft.b_ref *
-                            model_.hints().airspeed * t_scale * model_.architecture().num_kites();
+  scale_[idx_integral(0)] = tension * u_ref / 3 * t_scale;  // I_E [J]
+  scale_[idx_integral(1)] = tension * t_scale;              // I_F [N s]
+  scale_[idx_integral(2)] = 0.5 * 1.2 * u_ref * u_ref * P.aircraft.b_ref * model_.hints().airspeed *
+                            t_scale * model_.architecture().num_kites();
   const auto xs = L.x.scales(), xl = L.x.lower(), xu = L.x.upper();
   const auto zs = L.z.scales(), zl = L.z.lower(), zu = L.z.upper();
   const auto us = L.u.scales(), ul = L.u.lower(), uu = L.u.upper();
@@ -266,8 +267,9 @@ void PeriodicOcp::build_variables() {
         w_lb_[idx_z(k, j, i)] = zl[i];
         w_ub_[idx_z(k, j, i)] = zu[i];
       }
-      // Phase fix on l̇_t (docs/formulation-ocp.md §1.7, paper h_no third row): the switch node X_{n_ro−1,d}
-      // and the cycle end X_{N−1,d} (= x_0) have l̇_t = 0; reel-out points ≥ 0, reel-in ≤ 0.
+      // Phase fix on l̇_t (docs/formulation-ocp.md §1.7, paper h_no third row): the switch node
+      // X_{n_ro−1,d} and the cycle end X_{N−1,d} (= x_0) have l̇_t = 0; reel-out points ≥ 0, reel-in
+      // ≤ 0.
       dl_t_vars_.push_back(idx_x(k, j, dl_t));
       const bool node_zero = j == d && (k == n_ro_ - 1 || k == N - 1);
       dl_t_code_.push_back(node_zero ? 2 : (k < n_ro_ ? 0 : 1));
@@ -291,8 +293,7 @@ void PeriodicOcp::build_variables() {
     w_ub_[i] /= scale_[i];
   }
   w0_.assign(n_w_, 0.0);
-  for (int i = 0; i < n_w_; ++i)
-    w0_[i] = std::clamp(0.0, w_lb_[i], w_ub_[i]);
+  for (int i = 0; i < n_w_; ++i) w0_[i] = std::clamp(0.0, w_lb_[i], w_ub_[i]);
   stage_.w_ref = w0_;
 }
 
@@ -322,8 +323,8 @@ ad::Function record_with_polynomial_xdot(const model::SystemModel& m, int n_out,
 
 /// Collocation residual tape: inputs [S (n_x), h, x, u, z, θ, p] → F(S/h, x, u, z, θ, p).
 ad::Function record_collocation(const model::SystemModel& m) {
-  return record_with_polynomial_xdot(
-      m, m.num_residuals(), [&](const ad::Var* in, ad::Var* out) { m.residual(in, out); });
+  return record_with_polynomial_xdot(m, m.num_residuals(),
+                                     [&](const ad::Var* in, ad::Var* out) { m.residual(in, out); });
 }
 
 /// Quadrature tape: inputs [h, x, u, z, θ, p] → h · integrands.
@@ -392,8 +393,8 @@ ad::Function record_global(double packing) {
 void PeriodicOcp::build_blocks() {
   const auto& o = model_.offsets();
   const int N = opt_.n_intervals, d = opt_.degree;
-  tapes_.push_back(record_collocation(model_));  // 0
-  tapes_.push_back(record_quadrature(model_));   // 1
+  tapes_.push_back(record_collocation(model_));           // 0
+  tapes_.push_back(record_quadrature(model_));            // 1
   tapes_.push_back(record_global(opt_.packing_density));  // 2
   tapes_.push_back(record_with_polynomial_xdot(
       model_, static_cast<int>(model_.path_constraints().size()),
@@ -463,8 +464,8 @@ void PeriodicOcp::build_blocks() {
         add_xdot_inputs(*b, k, j);
         add_point_inputs(*b, k, j);
         for (int c = 0; c < ng; ++c) {
-          const int row =
-              add_row(kPath, fmt::format("path[{},{}].{}", k, j, cons[c].name), cons[c].lb, cons[c].ub);
+          const int row = add_row(kPath, fmt::format("path[{},{}].{}", k, j, cons[c].name),
+                                  cons[c].lb, cons[c].ub);
           b->out_row.push_back(row);
           b->out_c.push_back(1.0);
           b->out_group.push_back(kGroupNone);
@@ -510,10 +511,13 @@ void PeriodicOcp::build_blocks() {
     b->tape = 2;
     // Inputs in GlobalInput order: SI values of the integrals, phase durations, a and R.
     const auto si = [&](int w) { return std::pair{w, scale_[w]}; };
-    const std::array<int, kNumGlobalInputs> inputs = {
-        idx_integral(VariableIndex::kEnergy), idx_integral(VariableIndex::kTension),
-        idx_integral(VariableIndex::kSweptArea), idx_t_phase(0), idx_t_phase(1),
-        idx_theta(o.a), idx_theta(o.radius)};
+    const std::array<int, kNumGlobalInputs> inputs = {idx_integral(VariableIndex::kEnergy),
+                                                      idx_integral(VariableIndex::kTension),
+                                                      idx_integral(VariableIndex::kSweptArea),
+                                                      idx_t_phase(0),
+                                                      idx_t_phase(1),
+                                                      idx_theta(o.a),
+                                                      idx_theta(o.radius)};
     for (int w : inputs) b->add_input({si(w)});
     // Outputs in GlobalOutput order. Induction row scaled by a tension scale; objective terms
     // normalised to O(1).
@@ -522,8 +526,8 @@ void PeriodicOcp::build_blocks() {
     const double pd_ref = p_ref / (std::numbers::pi * 50.0 * 50.0);
     b->out_row = {row_e, row_f, row_a, row_ind, kObjectiveRow, kObjectiveRow};
     b->out_c = {1.0 / s_e, 1.0 / s_f, 1.0 / s_a, 1.0 / f_ref, 1.0 / pd_ref, 1.0 / p_ref};
-    b->out_group = {kGroupNone, kGroupNone, kGroupNone, kGroupNone, kGroupPowerDensity,
-                    kGroupPower};
+    b->out_group = {kGroupNone, kGroupNone,         kGroupNone,
+                    kGroupNone, kGroupPowerDensity, kGroupPower};
     static_assert(kNumGlobalOutputs == 6);
     blocks_.push_back(std::move(b));
   }
@@ -623,8 +627,10 @@ void PeriodicOcp::set_stage(const StageSettings& s) {
   const double nn = static_cast<double>(N) * model_.architecture().num_nodes();
   for (int k = 0; k < N; ++k)
     for (int j = 1; j <= d; ++j) {
-      for (int i = 0; i < nx_; ++i) stage_.weights[idx_x(k, j, i)] = s.tracking_weight * bq(j - 1) / nn;
-      for (int i = 0; i < nz_; ++i) stage_.weights[idx_z(k, j, i)] = s.tracking_weight * bq(j - 1) / nn;
+      for (int i = 0; i < nx_; ++i)
+        stage_.weights[idx_x(k, j, i)] = s.tracking_weight * bq(j - 1) / nn;
+      for (int i = 0; i < nz_; ++i)
+        stage_.weights[idx_z(k, j, i)] = s.tracking_weight * bq(j - 1) / nn;
     }
   const double nk = static_cast<double>(N) * model_.architecture().num_kites();
   for (int i : diag_fict_) stage_.weights[i] = s.fictitious_weight / nk;
@@ -670,15 +676,19 @@ void PeriodicOcp::set_initial_point(std::vector<double> w0) {
 double PeriodicOcp::objective_weight(int group) const {
   switch (group) {
     case kGroupPowerDensity:
-      return opt_.objective == ObjectiveKind::power_density && !stage_.settings.power_instead_of_density
+      return opt_.objective == ObjectiveKind::power_density &&
+                     !stage_.settings.power_instead_of_density
                  ? stage_.settings.power_weight
                  : 0.0;
     case kGroupPower:
-      return opt_.objective == ObjectiveKind::average_power || stage_.settings.power_instead_of_density
+      return opt_.objective == ObjectiveKind::average_power ||
+                     stage_.settings.power_instead_of_density
                  ? stage_.settings.power_weight
                  : 0.0;
-    case kGroupBeta: return stage_.settings.beta_weight;
-    default: return 0.0;
+    case kGroupBeta:
+      return stage_.settings.beta_weight;
+    default:
+      return 0.0;
   }
 }
 
@@ -745,7 +755,8 @@ void PeriodicOcp::evaluate_first_order(std::span<const double> w) {
   for (auto& bp : blocks_) {
     const Block& b = *bp;
     for (std::size_t o = 0; o < b.out_row.size(); ++o) {
-      if (b.out_row[o] >= 0) g_cache_[b.out_row[o]] += b.out_c[o] * b.f_out[o];
+      if (b.out_row[o] >= 0)
+        g_cache_[b.out_row[o]] += b.out_c[o] * b.f_out[o];
       else if (b.out_row[o] == kObjectiveRow)
         f += objective_weight(b.out_group[o]) * b.out_c[o] * b.f_out[o];
     }
@@ -758,7 +769,8 @@ void PeriodicOcp::evaluate_first_order(std::span<const double> w) {
     }
   }
   for (int r = 0; r < n_g_; ++r) g_cache_[r] *= row_scale_[r];
-  for (std::size_t e = 0; e < jac_cache_.size(); ++e) jac_cache_[e] *= row_scale_[jac_pattern_.rows[e]];
+  for (std::size_t e = 0; e < jac_cache_.size(); ++e)
+    jac_cache_[e] *= row_scale_[jac_pattern_.rows[e]];
   for (int i = off_glob_; i < n_w_; ++i) {
     if (stage_.weights[i] == 0.0) continue;
     const double dv = w[i] - stage_.w_ref[i];
@@ -796,9 +808,9 @@ void PeriodicOcp::hessian(std::span<const double> w, bool, double sigma,
     bool any = false;
     for (std::size_t o = 0; o < b.out_row.size(); ++o) {
       const int r = b.out_row[o];
-      b.wts[o] = r >= 0 ? lambda[r] * row_scale_[r] * b.out_c[o]
-                        : r == kObjectiveRow ? sigma * objective_weight(b.out_group[o]) * b.out_c[o]
-                                             : 0.0;
+      b.wts[o] = r >= 0               ? lambda[r] * row_scale_[r] * b.out_c[o]
+                 : r == kObjectiveRow ? sigma * objective_weight(b.out_group[o]) * b.out_c[o]
+                                      : 0.0;
       any = any || b.wts[o] != 0.0;
     }
     if (!any) {
@@ -843,8 +855,8 @@ std::vector<double> PeriodicOcp::point(std::span<const double> w, int k, int j) 
   std::vector<double> p(L.point_size(), 0.0);
   const int d = opt_.degree;
   const int ph = k < n_ro_ ? 0 : 1;
-  const double h = w[idx_t_phase(ph)] * scale_[idx_t_phase(ph)] /
-                   (ph == 0 ? n_ro_ : opt_.n_intervals - n_ro_);
+  const double h =
+      w[idx_t_phase(ph)] * scale_[idx_t_phase(ph)] / (ph == 0 ? n_ro_ : opt_.n_intervals - n_ro_);
   const auto& C = coll_.differentiation();
   for (int i = 0; i < nx_; ++i) {
     double s = 0;
@@ -869,7 +881,8 @@ PeriodicOcp::Summary PeriodicOcp::summary(std::span<const double> w) const {
   s.period = s.t_ro + s.t_ri;
   const double e = w[idx_integral(0)] * scale_[idx_integral(0)];
   s.average_power = e / s.period;
-  const double R = w[idx_theta(model_.offsets().radius)] * scale_[idx_theta(model_.offsets().radius)];
+  const double R =
+      w[idx_theta(model_.offsets().radius)] * scale_[idx_theta(model_.offsets().radius)];
   s.power_density = opt_.packing_density * s.average_power / (std::numbers::pi * R * R);
   s.induction_force = w[idx_integral(1)] * scale_[idx_integral(1)] / s.period;
   s.swept_area = w[idx_integral(2)] * scale_[idx_integral(2)];

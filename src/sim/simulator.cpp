@@ -115,7 +115,8 @@ void check_invariants(const model::SystemModel& model, std::span<const double> p
   std::vector<double> c(model.num_invariants());
   model.invariants(pt.data(), c.data());
   const double v_ref = model.hints().airspeed;
-  // docs/formulation-model.md §5.6: c_j = ½(‖q_n − q_p‖² − ℓ_j²), ċ_j, then RᵀR − I per kite (column-major).
+  // docs/formulation-model.md §5.6: c_j = ½(‖q_n − q_p‖² − ℓ_j²), ċ_j, then RᵀR − I per kite
+  // (column-major).
   int row = 0;
   for (int n = 1; n < arch.num_nodes(); ++n) {
     const double len = n == 1 ? pt[L.off_x() + o.l_t] : pt[L.off_theta() + o.l_s];
@@ -317,7 +318,8 @@ void check_output_memory(const model::SystemModel& model, const SimulationOption
         fmt::format("with simulation.t_end = {:g} s gives {:.3g} samples, about {:.3g} GB of "
                     "output (at most {:g} GB): raise simulation.output_step or lower "
                     "simulation.t_end",
-                    options.t_end, std::floor((options.t_end - options.t_start) / options.output_step) + 1,
+                    options.t_end,
+                    std::floor((options.t_end - options.t_start) / options.output_step) + 1,
                     bytes / 1e9, kMaxOutputBytes / 1e9));
 }
 

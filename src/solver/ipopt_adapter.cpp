@@ -10,8 +10,8 @@
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
-#include <exception>
 #include <cstdlib>
+#include <exception>
 #include <mutex>
 #include <span>
 #include <string>

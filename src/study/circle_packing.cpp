@@ -105,7 +105,9 @@ double minimize_lbfgs(PackingEnergy& energy, VectorXd& x, int max_iter, double e
     }
     double slope = g.dot(d);
     if (slope >= 0) {  // not a descent direction: restart with steepest descent
-      s_hist.clear(); y_hist.clear(); rho_hist.clear();
+      s_hist.clear();
+      y_hist.clear();
+      rho_hist.clear();
       d = -g;
       slope = -g.squaredNorm();
     }
@@ -121,11 +123,17 @@ double minimize_lbfgs(PackingEnergy& energy, VectorXd& x, int max_iter, double e
     const double sy = s.dot(y);
     if (sy > 1e-300) {
       if (static_cast<int>(s_hist.size()) == m) {
-        s_hist.erase(s_hist.begin()); y_hist.erase(y_hist.begin()); rho_hist.erase(rho_hist.begin());
+        s_hist.erase(s_hist.begin());
+        y_hist.erase(y_hist.begin());
+        rho_hist.erase(rho_hist.begin());
       }
-      s_hist.push_back(s); y_hist.push_back(y); rho_hist.push_back(1.0 / sy);
+      s_hist.push_back(s);
+      y_hist.push_back(y);
+      rho_hist.push_back(1.0 / sy);
     }
-    x = x_new; g = g_new; e = e_new;
+    x = x_new;
+    g = g_new;
+    e = e_new;
   }
   return e;
 }
@@ -223,13 +231,16 @@ CirclePacking pack_circles(int count, double circle_diameter, double park_diamet
       VectorXd y = x;
       for (int i = 0; i < y.size(); ++i) y[i] += noise(rng);
       const double ey = minimize_lbfgs(energy, y, options.max_iterations, e_tol);
-      if (ey < e) { x = y; e = ey; }
+      if (ey < e) {
+        x = y;
+        e = ey;
+      }
     }
     if (e <= e_tol) best = x;
   }
   if (best.size() == 0)
-    throw InputError("farm.layout", fmt::format("N = {}, d/D = {:.4f} (density {:.3f})", count, r,
-                                                density),
+    throw InputError("farm.layout",
+                     fmt::format("N = {}, d/D = {:.4f} (density {:.3f})", count, r, density),
                      fmt::format("no overlap-free packing found in {} starts; reduce "
                                  "farm.layout.unit_count or farm.layout.unit_diameter",
                                  options.restarts));
@@ -241,7 +252,8 @@ CirclePacking pack_circles(int count, double circle_diameter, double park_diamet
   p.restarts_used = used;
   const double scale = park_diameter / 2;
   p.centers.resize(count);
-  for (int i = 0; i < count; ++i) p.centers[i] = scale * Eigen::Vector2d(best[2 * i], best[2 * i + 1]);
+  for (int i = 0; i < count; ++i)
+    p.centers[i] = scale * Eigen::Vector2d(best[2 * i], best[2 * i + 1]);
   p.min_gap = count > 1 ? std::numeric_limits<double>::infinity() : 0.0;
   p.min_boundary_gap = std::numeric_limits<double>::infinity();
   for (int i = 0; i < count; ++i) {

@@ -20,7 +20,8 @@ FarmLayoutParams FarmLayoutParams::resolved() const {
           elevation * 180 / std::numbers::pi, "must be in (0, 90)");
   require(std::isfinite(l_min) && l_min >= 0 && l_min <= kMaxTetherLength, "farm.layout.l_min",
           l_min, fmt::format("must be in [0, {:g}] [m]", kMaxTetherLength));
-  require(std::isfinite(wind_direction), "farm.wind_direction_deg", wind_direction, "must be finite");
+  require(std::isfinite(wind_direction), "farm.wind_direction_deg", wind_direction,
+          "must be finite");
   require(unit_count >= 0 && unit_count <= kMaxPackedCircles, "farm.layout.unit_count", unit_count,
           fmt::format("must be in [0, {}] (0: sizing rule)", kMaxPackedCircles));
   require(std::isfinite(unit_diameter) && unit_diameter >= 0, "farm.layout.unit_diameter",
@@ -30,13 +31,15 @@ FarmLayoutParams FarmLayoutParams::resolved() const {
     throw InputError("farm.layout.unit_count", "0",
                      "give farm.layout.unit_count or farm.layout.unit_diameter (or both)");
   if (p.unit_count == 0) {  // N = ρ_circle D²/d², rounded down so the density stays ≤ ρ_circle
-    const double n = std::floor(packing_density * std::pow(park_diameter / unit_diameter, 2) + 1e-9);
+    const double n =
+        std::floor(packing_density * std::pow(park_diameter / unit_diameter, 2) + 1e-9);
     // Checked before the conversion to int (and before any packing work is done).
     if (!(n <= kMaxPackedCircles))
-      throw InputError("farm.layout.unit_diameter", fmt::format("{:g}", unit_diameter),
-                       fmt::format("gives {:.3g} units by the sizing rule (ρ_circle D²/d²); at most "
-                                   "{} can be packed",
-                                   n, kMaxPackedCircles));
+      throw InputError(
+          "farm.layout.unit_diameter", fmt::format("{:g}", unit_diameter),
+          fmt::format("gives {:.3g} units by the sizing rule (ρ_circle D²/d²); at most "
+                      "{} can be packed",
+                      n, kMaxPackedCircles));
     p.unit_count = static_cast<int>(n);
     require(p.unit_count >= 1, "farm.layout.unit_diameter", unit_diameter,
             fmt::format("leaves no unit in the park by the sizing rule (ρ_circle D²/d² < 1)"));

@@ -23,8 +23,8 @@ FarmStudyResult run_farm_study(const FarmStudyInput& input) {
   r.input = input;
   r.cubic_mean_speed = input.wind.cubic_mean_speed();
   const double rho_c = input.layout.packing_density;
-  r.bound_optimal = vertical_farm_bound(input.air_density, r.cubic_mean_speed,
-                                        std::numbers::pi / 4, rho_c);
+  r.bound_optimal =
+      vertical_farm_bound(input.air_density, r.cubic_mean_speed, std::numbers::pi / 4, rho_c);
   r.bound_layout =
       vertical_farm_bound(input.air_density, r.cubic_mean_speed, input.layout.elevation, rho_c);
   r.conventional = conventional_farm_bound(input.air_density, r.cubic_mean_speed,

@@ -2,7 +2,6 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <numbers>
 
@@ -27,7 +26,8 @@ void CircularOrbitParams::validate() const {
 }
 
 OrbitGeometry orbit_geometry(const model::Architecture& arch, const CircularOrbitParams& p) {
-  // Hypotenuse l_t (S-AWES) or l_s (M-AWES); r0 = L sin(cone), h0 = L cos(cone) (docs/formulation-ocp.md §4.1).
+  // Hypotenuse l_t (S-AWES) or l_s (M-AWES); r0 = L sin(cone), h0 = L cos(cone)
+  // (docs/formulation-ocp.md §4.1).
   const double L = arch.has_secondary_tethers() ? p.l_s : p.l_t;
   const double r0 = L * std::sin(p.cone), h0 = L * std::cos(p.cone);
   return {r0, h0, 2 * std::numbers::pi * r0 / p.groundspeed};
@@ -47,10 +47,13 @@ std::vector<double> circular_orbit_guess(const ocp::PeriodicOcp& ocp,
   const double T0 = p.windings * geo.period, omega = 2 * std::numbers::pi * p.windings / T0;
   const double t_ro = T0 * ocp.n_reel_out() / N, t_ri = T0 - t_ro;
   const double s = p.clockwise ? 1.0 : -1.0;
-  // Orbit frame (docs/formulation-ocp.md §4.2): axis n, ê_y, ê_z; ψ(t) = ω t; o(ψ) = ê_z cos ψ − s ê_y sin ψ.
+  // Orbit frame (docs/formulation-ocp.md §4.2): axis n, ê_y, ê_z; ψ(t) = ω t; o(ψ) = ê_z cos ψ − s
+  // ê_y sin ψ.
   const double be = p.elevation;
-  const Eigen::Vector3d n(std::cos(be), 0, std::sin(be)), ey(0, 1, 0), ez(-std::sin(be), 0, std::cos(be));
-  const Eigen::Vector3d base = arch.has_secondary_tethers() ? Eigen::Vector3d(p.l_t * n) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d n(std::cos(be), 0, std::sin(be)), ey(0, 1, 0),
+      ez(-std::sin(be), 0, std::cos(be));
+  const Eigen::Vector3d base =
+      arch.has_secondary_tethers() ? Eigen::Vector3d(p.l_t * n) : Eigen::Vector3d::Zero();
 
   std::vector<double> w(ocp.num_variables(), 0.0);
   auto set = [&](int idx, double si) { w[idx] = si / sc[idx]; };
@@ -86,16 +89,18 @@ std::vector<double> circular_orbit_guess(const ocp::PeriodicOcp& ocp,
         const Eigen::Vector3d dov = -ez * std::sin(psi) - s * ey * std::cos(psi);
         const Eigen::Vector3d q = base + geo.r0 * ov + geo.h0 * n;
         const Eigen::Vector3d v = geo.r0 * omega * dov;
-        // Attitude (docs/formulation-ocp.md §4.5, 'aero_validity'): e1 along the apparent wind, e2 = e_n × e1 with
-        // e_n along the tether segment of the kite, e3 = e1 × e2.
+        // Attitude (docs/formulation-ocp.md §4.5, 'aero_validity'): e1 along the apparent wind, e2
+        // = e_n × e1 with e_n along the tether segment of the kite, e3 = e1 × e2.
         const double uinf = physics::wind_speed(m.params().wind, q.z());
         const Eigen::Vector3d e1 = (Eigen::Vector3d(uinf, 0, 0) - v).normalized();
-        const Eigen::Vector3d en = (q - (arch.parent(kite) == 0 ? Eigen::Vector3d::Zero() : base)).normalized();
+        const Eigen::Vector3d en =
+            (q - (arch.parent(kite) == 0 ? Eigen::Vector3d::Zero() : base)).normalized();
         const Eigen::Vector3d e2 = en.cross(e1).normalized();
         const Eigen::Vector3d e3 = e1.cross(e2);
         Eigen::Matrix3d R;
         R << e1, e2, e3;
-        const Eigen::Vector3d w_body = R.transpose() * (s * omega * n);  // frame turns with the loop
+        const Eigen::Vector3d w_body =
+            R.transpose() * (s * omega * n);  // frame turns with the loop
         for (int i = 0; i < 3; ++i) {
           set(ocp.idx_x(k, j, o.q[kite] + i), q[i]);
           set(ocp.idx_x(k, j, o.dq[kite] + i), v[i]);
@@ -140,13 +145,14 @@ std::vector<double> circular_orbit_guess(const ocp::PeriodicOcp& ocp,
         set(ocp.idx_z(k, j, i), v);
       }
       F.residual(pt.data(), r.data());
-      // Row order (docs/formulation-model.md §5.7): translation per node, constraints, rotation per kite.
+      // Row order (docs/formulation-model.md §5.7): translation per node, constraints, rotation per
+      // kite.
       const int row_rot = n_trans + (arch.num_nodes() - 1);
       for (std::size_t kk = 0; kk < kites.size(); ++kk) {
         const int kite = kites[kk];
         const int tr = 3 * (kite - 1);
         for (int i = 0; i < 3; ++i) {
-          f_sum[kite][i] += r[tr + i];                       // F = … − γ f_fict ⇒ f_fict = F|_0
+          f_sum[kite][i] += r[tr + i];  // F = … − γ f_fict ⇒ f_fict = F|_0
           m_sum[kite][i] += r[row_rot + 3 * static_cast<int>(kk) + i];
         }
       }

@@ -11,10 +11,8 @@ const std::vector<PaperRow>& paper_table() {
   // Paper Table I ("PD-optimal (A-D) and practically recommended (E) solution parameters and
   // outputs"), De Schutter, Harzer, Diehl, Sec. V-A; values as printed.
   static const std::vector<PaperRow> rows = {
-      {'A', "S-AWES", 5.5, 0.01, 46.5, 0.2, 2.0},
-      {'B', "M-AWES", 5.5, 0.21, 18.4, 7.3, 11.0},
-      {'C', "S-AWES", 26.0, 0.05, 116.8, 1.7, 107.0},
-      {'D', "M-AWES", 26.0, 0.09, 96.0, 8.4, 347.6},
+      {'A', "S-AWES", 5.5, 0.01, 46.5, 0.2, 2.0},     {'B', "M-AWES", 5.5, 0.21, 18.4, 7.3, 11.0},
+      {'C', "S-AWES", 26.0, 0.05, 116.8, 1.7, 107.0}, {'D', "M-AWES", 26.0, 0.09, 96.0, 8.4, 347.6},
       {'E', "M-AWES", 5.5, 0.13, 30.4, 5.9, 24.5},
   };
   return rows;
@@ -42,8 +40,8 @@ OrbitProblem paper_case(char label, const PaperSettings& st, int intervals) {
   auto& o = p.system.options;  // "paper" profile defaults: docs/model.md
   o.acceleration_limit = st.acceleration_limit;
   o.anticollision = st.anticollision;
-  o.induction_force =
-      st.kite_tether_force ? model::InductionForce::kite_tethers : model::InductionForce::main_tether;
+  o.induction_force = st.kite_tether_force ? model::InductionForce::kite_tethers
+                                           : model::InductionForce::main_tether;
   if (st.omega_max) o.bounds.omega_max = *st.omega_max;
   o.no_overlap = dual;  // S-AWES: the no-overlap rows are omitted (paper Sec. IV-C)
   p.ocp.n_intervals = intervals > 0 ? intervals : (dual ? 40 : 100);  // paper Sec. IV-C

@@ -37,12 +37,14 @@ RadiiSpec parse_radii(const std::string& text) {
       !parse_number(text.substr(0, c1), r.from) ||
       !parse_number(text.substr(c1 + 1, c2 - c1 - 1), r.to) ||
       !parse_number(text.substr(c2 + 1), r.step))
-    throw InputError("--radii", text, "must be FROM:TO:STEP with three numbers [m], a count, or auto");
+    throw InputError("--radii", text,
+                     "must be FROM:TO:STEP with three numbers [m], a count, or auto");
   r.kind = RadiiSpec::Kind::kList;
   if (!(r.from > 0)) throw InputError("--radii", text, "FROM must be > 0 [m]");
   if (!(r.to >= r.from)) throw InputError("--radii", text, "TO must be >= FROM");
   if (!(r.step > 0)) throw InputError("--radii", text, "STEP must be > 0 [m]");
-  if (!((r.to - r.from) / r.step <= 1000)) throw InputError("--radii", text, "must give at most 1000 radii");
+  if (!((r.to - r.from) / r.step <= 1000))
+    throw InputError("--radii", text, "must give at most 1000 radii");
   return r;
 }
 

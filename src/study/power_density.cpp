@@ -22,8 +22,8 @@ void check_site(double air_density, double cubic_mean_speed, double packing_dens
 }
 }  // namespace
 
-PowerDensityBound vertical_farm_bound(double air_density, double cubic_mean_speed,
-                                      double elevation, double packing_density) {
+PowerDensityBound vertical_farm_bound(double air_density, double cubic_mean_speed, double elevation,
+                                      double packing_density) {
   check_site(air_density, cubic_mean_speed, packing_density);
   require(elevation > 0 && elevation < std::numbers::pi / 2, "farm.elevation_deg",
           elevation * 180 / std::numbers::pi, "must be in (0, 90)");

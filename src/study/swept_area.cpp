@@ -17,8 +17,8 @@ SweptAreaOverlap not_computed() {
 
 }  // namespace
 
-SweptAreaOverlap swept_area_overlap(const std::vector<std::vector<PlanePoint>>& paths,
-                                    double span, int resolution) {
+SweptAreaOverlap swept_area_overlap(const std::vector<std::vector<PlanePoint>>& paths, double span,
+                                    int resolution) {
   SweptAreaOverlap out;
   if (!(span > 0) || !std::isfinite(span) || resolution < 1) return not_computed();
   // The work is bounded before anything is allocated: the path length in spans bounds the dense
@@ -30,7 +30,8 @@ SweptAreaOverlap swept_area_overlap(const std::vector<std::vector<PlanePoint>>& 
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (!std::isfinite(p[i][0]) || !std::isfinite(p[i][1])) return not_computed();
       if (i > 0)
-        samples += std::ceil(std::hypot(p[i][0] - p[i - 1][0], p[i][1] - p[i - 1][1]) / (0.1 * span));
+        samples +=
+            std::ceil(std::hypot(p[i][0] - p[i - 1][0], p[i][1] - p[i - 1][1]) / (0.1 * span));
       samples += 1;
       lo_y = std::min(lo_y, p[i][0]);
       hi_y = std::max(hi_y, p[i][0]);
@@ -78,8 +79,10 @@ SweptAreaOverlap swept_area_overlap(const std::vector<std::vector<PlanePoint>>& 
       const int cz = static_cast<int>(std::floor((path[s][1] - lo_z + 0.5 * span) / h));
       for (int iy = std::max(0, cy - reach); iy <= std::min(ny - 1, cy + reach); ++iy)
         for (int iz = std::max(0, cz - reach); iz <= std::min(nz - 1, cz + reach); ++iz) {
-          const double y = lo_y - 0.5 * span + (iy + 0.5) * h, z = lo_z - 0.5 * span + (iz + 0.5) * h;
-          const double d2 = (y - path[s][0]) * (y - path[s][0]) + (z - path[s][1]) * (z - path[s][1]);
+          const double y = lo_y - 0.5 * span + (iy + 0.5) * h,
+                       z = lo_z - 0.5 * span + (iz + 0.5) * h;
+          const double d2 =
+              (y - path[s][0]) * (y - path[s][0]) + (z - path[s][1]) * (z - path[s][1]);
           if (d2 > r2) continue;
           const std::size_t c = static_cast<std::size_t>(iy) * nz + iz;
           if (last[c] != s - 1) ++runs[c];  // a new pass over this cell

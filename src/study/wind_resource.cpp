@@ -10,9 +10,10 @@
 namespace awefarm::study {
 
 namespace {
-constexpr EnumNames<WindResourceKind, 3> kWindResourceKinds{{{WindResourceKind::kCubicMean, "cubic_mean"},
-                                                             {WindResourceKind::kWeibull, "weibull"},
-                                                             {WindResourceKind::kTable, "table"}}};
+constexpr EnumNames<WindResourceKind, 3> kWindResourceKinds{
+    {{WindResourceKind::kCubicMean, "cubic_mean"},
+     {WindResourceKind::kWeibull, "weibull"},
+     {WindResourceKind::kTable, "table"}}};
 }  // namespace
 
 std::string to_string(WindResourceKind kind) {
@@ -44,9 +45,9 @@ void WindResource::validate() const {
       if (speeds.empty())
         throw InputError("site.wind.speeds", "[]", "must list at least one speed");
       if (speeds.size() != frequencies.size())
-        throw InputError("site.wind.frequencies", fmt::format("{} entries", frequencies.size()),
-                         fmt::format("must have as many entries as site.wind.speeds ({})",
-                                     speeds.size()));
+        throw InputError(
+            "site.wind.frequencies", fmt::format("{} entries", frequencies.size()),
+            fmt::format("must have as many entries as site.wind.speeds ({})", speeds.size()));
       double total = 0;
       for (std::size_t i = 0; i < speeds.size(); ++i) {
         require(std::isfinite(speeds[i]) && speeds[i] >= 0 && speeds[i] <= kMaxWindSpeed,
@@ -58,7 +59,8 @@ void WindResource::validate() const {
         total += frequencies[i];
       }
       require(total > 0, "site.wind.frequencies", total, "must have a positive sum");
-      require(mean_cube() > 0, "site.wind.speeds", 0.0, "must contain a positive speed with positive frequency");
+      require(mean_cube() > 0, "site.wind.speeds", 0.0,
+              "must contain a positive speed with positive frequency");
       break;
     }
   }
@@ -66,7 +68,8 @@ void WindResource::validate() const {
 
 double WindResource::mean_cube() const {
   switch (kind) {
-    case WindResourceKind::kCubicMean: return speed * speed * speed;
+    case WindResourceKind::kCubicMean:
+      return speed * speed * speed;
     case WindResourceKind::kWeibull:  // E[v³] of Weibull(k, A) = A³ Γ(1 + 3/k)
       return std::pow(weibull_a, 3) * std::tgamma(1.0 + 3.0 / weibull_k);
     case WindResourceKind::kTable: {
@@ -85,10 +88,12 @@ double WindResource::cubic_mean_speed() const { return std::cbrt(mean_cube()); }
 
 std::string WindResource::describe() const {
   switch (kind) {
-    case WindResourceKind::kCubicMean: return fmt::format("cubic-mean speed {:g} m/s", speed);
+    case WindResourceKind::kCubicMean:
+      return fmt::format("cubic-mean speed {:g} m/s", speed);
     case WindResourceKind::kWeibull:
       return fmt::format("Weibull(k = {:g}, A = {:g} m/s)", weibull_k, weibull_a);
-    case WindResourceKind::kTable: return fmt::format("table of {} speed bins", speeds.size());
+    case WindResourceKind::kTable:
+      return fmt::format("table of {} speed bins", speeds.size());
   }
   throw InternalError("unknown WindResourceKind");
 }

@@ -1,14 +1,14 @@
 // End-to-end tests of `awefarm farm` / `awefarm run`: exit codes, messages, files written.
 #include <gtest/gtest.h>
 
-#include "cli_test_util.hpp"
-
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+
+#include "cli_test_util.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -31,7 +31,10 @@ TEST_F(CliFarm, DefaultScenarioWritesJsonAndFigures) {
   EXPECT_EQ(j["layout"]["units"].size(), 30u);
   // Nothing but the results: the staging folder is gone.
   int n = 0;
-  for (const auto& e : fs::directory_iterator(out)) { (void)e; ++n; }
+  for (const auto& e : fs::directory_iterator(out)) {
+    (void)e;
+    ++n;
+  }
   EXPECT_EQ(n, 4);
 }
 
@@ -75,18 +78,21 @@ TEST_F(CliFarm, MalformedScenariosFailWithExitTwoAndWriteNothing) {
        "farm.layout.park_diameter = \"big\": must be a number (got a string)"},
       {"negative_diameter", "[farm.layout]\npark_diameter = -5.0\n",
        "farm.layout.park_diameter = -5: must be in (0, 100000] [m]"},
-      {"elevation_range", "[farm]\nelevation_deg = 95\n", "farm.elevation_deg = 95: must be in (0, 90)"},
+      {"elevation_range", "[farm]\nelevation_deg = 95\n",
+       "farm.elevation_deg = 95: must be in (0, 90)"},
       {"packing_range", "[farm]\npacking_density = 1.5\n",
        "farm.packing_density = 1.5: must be in (0, 1]"},
       {"syntax", "[farm\nelevation_deg = 40\n", "TOML syntax error"},
       {"wind_kind", "[site.wind]\nkind = \"gauss\"\n",
        "site.wind.kind = \"gauss\": must be one of"},
-      {"key_of_other_kind", "[site.wind]\nkind = \"cubic_mean\"\nk = 2\n", "site.wind.k = 2: unknown key"},
+      {"key_of_other_kind", "[site.wind]\nkind = \"cubic_mean\"\nk = 2\n",
+       "site.wind.k = 2: unknown key"},
       {"table_mismatch", "[site.wind]\nkind = \"table\"\nspeeds = [4, 8]\nfrequencies = [1]\n",
        "site.wind.frequencies = 1 entries"},
       {"overfull_park", "[farm.layout]\nunit_count = 100\nunit_diameter = 100\n",
        "cannot exceed the hexagonal packing density"},
-      {"negative_speed", "[site.wind]\nspeed = -7\n", "site.wind.speed = -7: must be in (0, 100] [m/s]"},
+      {"negative_speed", "[site.wind]\nspeed = -7\n",
+       "site.wind.speed = -7: must be in (0, 100] [m/s]"},
   };
   for (const auto& c : cases) {
     const auto s = write(std::string(c.name) + ".toml", c.toml);

@@ -87,8 +87,9 @@ TEST_F(CliPareto, SmallSweepConvergesWithPhysicalTrendsAndResumesAfterAKill) {
 
   // 2. The same sweep, killed (with its children) once its first point is finished.
   const fs::path b = dir_ / "b";
-  std::vector<std::string> args = {AWEFARM_CLI, "--quiet", "pareto", kScenario, "--intervals", "8",
-                                   "--radii", "3", "--jobs", "1", "--out", b.string()};
+  std::vector<std::string> args = {AWEFARM_CLI,   "--quiet", "pareto",  kScenario,
+                                   "--intervals", "8",       "--radii", "3",
+                                   "--jobs",      "1",       "--out",   b.string()};
   std::vector<char*> argv;
   for (auto& s : args) argv.push_back(s.data());
   argv.push_back(nullptr);
@@ -121,8 +122,8 @@ TEST_F(CliPareto, SmallSweepConvergesWithPhysicalTrendsAndResumesAfterAKill) {
   EXPECT_EQ(refused.exit_code, 2) << refused.out;
   EXPECT_NE(refused.out.find("--resume"), std::string::npos) << refused.out;
   // Resuming with other settings is refused too.
-  const auto other = run_cli(fmt::format("pareto {} --intervals 9 --radii 3 --resume --out {}",
-                                         kScenario, b.string()));
+  const auto other = run_cli(
+      fmt::format("pareto {} --intervals 9 --radii 3 --resume --out {}", kScenario, b.string()));
   EXPECT_EQ(other.exit_code, 2) << other.out;
 
   // 3. Resume: the same set of points, the finished ones not solved again.
@@ -149,7 +150,8 @@ TEST_F(CliPareto, SmallSweepConvergesWithPhysicalTrendsAndResumesAfterAKill) {
 TEST_F(CliPareto, BadInputIsRefusedBeforeAnythingIsSolved) {
   const fs::path out = dir_ / "out";
   for (const char* radii : {"0:10:1", "20:10:1", "20:30:0", "x", "0", "a:b:c"}) {
-    const auto r = run_cli(fmt::format("pareto {} --radii {} --out {}", kScenario, radii, out.string()));
+    const auto r =
+        run_cli(fmt::format("pareto {} --radii {} --out {}", kScenario, radii, out.string()));
     EXPECT_EQ(r.exit_code, 2) << radii << "\n" << r.out;
     EXPECT_NE(r.out.find("--radii"), std::string::npos) << r.out;
   }

@@ -34,7 +34,10 @@ class CliReliability : public awefarm::testing::TempDirTest {
   int entries(const fs::path& d) {
     if (!fs::exists(d)) return 0;
     int n = 0;
-    for (const auto& e : fs::directory_iterator(d)) { (void)e; ++n; }
+    for (const auto& e : fs::directory_iterator(d)) {
+      (void)e;
+      ++n;
+    }
     return n;
   }
   void expect_input_error(const std::string& args, const std::string& message) {
@@ -84,7 +87,8 @@ TEST_F(CliReliability, FarmOnAFullDiskFailsWithTheOsErrorAndWritesNothing) {
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_NE(r.out.find("File too large"), std::string::npos) << r.out;  // strerror(EFBIG)
   EXPECT_NE(r.out.find("cannot write"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("eta_tot"), std::string::npos) << "the summary still reaches stdout\n" << r.out;
+  EXPECT_NE(r.out.find("eta_tot"), std::string::npos) << "the summary still reaches stdout\n"
+                                                      << r.out;
   EXPECT_EQ(entries(out), 0) << "no truncated farm.pdf, no staging folder";
 }
 
@@ -177,7 +181,8 @@ TEST_F(CliReliability, OutOfRangeNumbersAreInputErrors) {
   };
   const Case sim_cases[] = {
       {replace("elevation_deg = 40", "elevation_deg = -1"), "", "initial.elevation_deg = -1"},
-      {replace("tether_length = 400", "tether_length = 1e308"), "", "initial.tether_length = 1e+308"},
+      {replace("tether_length = 400", "tether_length = 1e308"), "",
+       "initial.tether_length = 1e+308"},
       {replace("t_end = 8.0", "t_end = 1e-300"), "", "simulation.t_end = 1e-300"},
   };
   for (const auto& c : sim_cases) {
@@ -187,7 +192,8 @@ TEST_F(CliReliability, OutOfRangeNumbersAreInputErrors) {
 
   const Case farm_cases[] = {
       {"[site.wind]\nspeed = 1e200\n", "", "site.wind.speed = 1e+200: must be in (0, 100] [m/s]"},
-      {"[site.wind]\nkind = \"weibull\"\nk = 1e-3\nA = 8\n", "", "site.wind.k = 0.001: must be in [0.3, 20]"},
+      {"[site.wind]\nkind = \"weibull\"\nk = 1e-3\nA = 8\n", "",
+       "site.wind.k = 0.001: must be in [0.3, 20]"},
       {"[farm.layout]\nunit_count = 0\nunit_diameter = 1e-6\n", "",
        "farm.layout.unit_diameter = 1e-06: gives 7e+17 units"},
   };
@@ -211,8 +217,8 @@ TEST_F(CliReliability, MessagesAreShortEscapedAndNameTheRealCause) {
   EXPECT_EQ(r.out.find("File does not exist"), std::string::npos) << r.out;
 
   // A 200 KB string value and a control character in a key: truncated and escaped.
-  const auto big = write("big.toml", "[system]\nname = \"x\"\narchitecture = \"" +
-                                         std::string(200000, 'a') + "\"\n");
+  const auto big = write(
+      "big.toml", "[system]\nname = \"x\"\narchitecture = \"" + std::string(200000, 'a') + "\"\n");
   r = run_cli("solve -q " + big.string() + " --out " + (dir_ / "o").string());
   EXPECT_EQ(r.exit_code, 2) << r.out.substr(0, 400);
   EXPECT_LT(r.out.size(), 1000u) << r.out.substr(0, 400);
@@ -235,19 +241,23 @@ TEST_F(CliReliability, VersionQuietAndOutDefaultsInEveryHelp) {
   auto r = run_cli("--version");
   EXPECT_EQ(r.exit_code, 0) << r.out;
   EXPECT_EQ(r.out.rfind("awefarm ", 0), 0u) << r.out;
-  for (const char* cmd : {"run", "farm", "simulate", "solve", "case", "table", "pareto", "report"}) {
+  for (const char* cmd :
+       {"run", "farm", "simulate", "solve", "case", "table", "pareto", "report"}) {
     r = run_cli(std::string(cmd) + " --help");
     EXPECT_EQ(r.exit_code, 0) << cmd << r.out;
     EXPECT_NE(r.out.find("--quiet"), std::string::npos) << cmd << "\n" << r.out;
     if (std::string(cmd) != "report")
-      EXPECT_NE(r.out.find("--out TEXT=awefarm-out/"), std::string::npos) << cmd << ": default of --out\n" << r.out;
+      EXPECT_NE(r.out.find("--out TEXT=awefarm-out/"), std::string::npos)
+          << cmd << ": default of --out\n"
+          << r.out;
   }
   r = run_cli("report --help");
   EXPECT_NE(r.out.find("report.html"), std::string::npos) << r.out;
 }
 
 TEST_F(CliReliability, EmptyOutMissingSystemAndNonRegularFilesAreRefused) {
-  auto r = run_cli("pareto " + (fs::path(AWEFARM_SOURCE_DIR) / "scenarios" / "paper_case_B.toml").string() +
+  auto r = run_cli("pareto " +
+                   (fs::path(AWEFARM_SOURCE_DIR) / "scenarios" / "paper_case_B.toml").string() +
                    " --out ''");
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_NE(r.out.find("--out = \"\": must name a folder"), std::string::npos) << r.out;

@@ -1,8 +1,6 @@
 // End-to-end tests of `awefarm simulate`: exit codes, messages, files written.
 #include <gtest/gtest.h>
 
-#include "cli_test_util.hpp"
-
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+
+#include "cli_test_util.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -115,7 +115,8 @@ TEST_F(CliSimulate, MalformedScenariosFailWithExitTwoAndWriteNothing) {
       {"wrong_type", "[system]\nspan = \"big\"\n",
        "system.span = \"big\": must be a number (got a string)"},
       {"negative_span", "[system]\nspan = -3\n", "system.span = -3: must be > 0 [m]"},
-      {"zero_diameter", "[tether]\ndiameter = 0\n", "tether.diameter = 0: must be in [1e-06, 1] [m]"},
+      {"zero_diameter", "[tether]\ndiameter = 0\n",
+       "tether.diameter = 0: must be in [1e-06, 1] [m]"},
       {"architecture", "[system]\narchitecture = \"triple\"\n",
        "system.architecture = \"triple\": must be one of"},
       {"profile", "[system]\nprofile = \"p99\"\n", "system.profile = "},
@@ -123,7 +124,8 @@ TEST_F(CliSimulate, MalformedScenariosFailWithExitTwoAndWriteNothing) {
        "tether.secondary_length = 20: unknown key"},
       {"elevation", "[initial]\nelevation_deg = 95\n",
        "initial.elevation_deg = 95: must be in (0, 90)"},
-      {"t_end", "[simulation]\nt_end = -1\n", "simulation.t_end = -1: must be in [1e-06, 1e+06] [s]"},
+      {"t_end", "[simulation]\nt_end = -1\n",
+       "simulation.t_end = -1: must be in [1e-06, 1e+06] [s]"},
       {"rtol", "[simulation]\nrtol = 0\n", "simulation.rtol = 0: must be in [1e-14, 0.1]"},
       {"controls_kind", "[controls]\nkind = \"ramp\"\n",
        "controls.kind = \"ramp\": must be one of"},

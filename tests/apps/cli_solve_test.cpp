@@ -1,14 +1,14 @@
 // End-to-end tests of `awefarm solve`: exit codes, messages, files written, one real solve.
 #include <gtest/gtest.h>
 
-#include "cli_test_util.hpp"
-
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+
+#include "cli_test_util.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -57,7 +57,10 @@ TEST_F(CliSolve, SmallRealSolveWritesEverything) {
                         "timeseries.svg", "timeseries.png", "timeseries.pdf", "nlp_point.json"})
     EXPECT_GT(fs::file_size(out / f), 100u) << f;
   int n = 0;
-  for (const auto& e : fs::directory_iterator(out)) { (void)e; ++n; }
+  for (const auto& e : fs::directory_iterator(out)) {
+    (void)e;
+    ++n;
+  }
   EXPECT_EQ(n, 9);  // nothing else (no staging folder left)
 
   std::ifstream in(out / "solution.json");
@@ -70,7 +73,7 @@ TEST_F(CliSolve, SmallRealSolveWritesEverything) {
   EXPECT_GT(sum["average_power_W"].get<double>(), 0);
   EXPECT_GT(sum["period_s"].get<double>(), 10);
   EXPECT_NEAR(sum["diam_t_m"].get<double>(), 0.002, 1e-12);  // fixed
-  EXPECT_TRUE(sum["radius_m"].is_null());                      // no cylinder: not a result
+  EXPECT_TRUE(sum["radius_m"].is_null());                    // no cylinder: not a result
   EXPECT_GE(j["stages"].size(), 4u);
   for (const auto& st : j["stages"]) {
     EXPECT_TRUE(st["succeeded"].get<bool>()) << st.dump();
@@ -100,8 +103,8 @@ TEST_F(CliSolve, SmallRealSolveWritesEverything) {
   // --start from the saved NLP point: only the objective and final stages, the same optimum in
   // a few iterations.
   const auto again = dir_ / "again";
-  const auto w = run_cli("solve " + s.string() + " --quiet --start " + (out / "nlp_point.json").string() +
-                         " --out " + again.string());
+  const auto w = run_cli("solve " + s.string() + " --quiet --start " +
+                         (out / "nlp_point.json").string() + " --out " + again.string());
   ASSERT_EQ(w.exit_code, 0) << w.out;
   std::ifstream in2(again / "solution.json");
   const auto j2 = nlohmann::json::parse(in2);
@@ -122,8 +125,8 @@ TEST_F(CliSolve, QuietAndOverridesFromTheCommandLine) {
   const auto s = write("small.toml", kSmall);
   const auto out = dir_ / "out";
   // --max-iter 3 cannot finish the tracking stage: exit 3, a failure report, no figures.
-  const auto r = run_cli("solve " + s.string() + " --quiet --max-iter 3 --intervals 8 --out " +
-                         out.string());
+  const auto r =
+      run_cli("solve " + s.string() + " --quiet --max-iter 3 --intervals 8 --out " + out.string());
   ASSERT_EQ(r.exit_code, 3) << r.out;
   EXPECT_EQ(r.out.find("[solve]"), std::string::npos) << r.out;  // no progress lines
   EXPECT_NE(r.out.find("solve failed in stage 'tracking'"), std::string::npos) << r.out;
@@ -160,7 +163,8 @@ TEST_F(CliSolve, BadInputExitsTwoAndWritesNothing) {
       {"bad_max_iter", "", "--max-iter 0", "--max-iter = 0: must be >= 1"},
   };
   for (const auto& c : cases) {
-    const auto s = write(std::string(c.name) + ".toml", std::string("[system]\nname = \"x\"\n") + c.toml);
+    const auto s =
+        write(std::string(c.name) + ".toml", std::string("[system]\nname = \"x\"\n") + c.toml);
     const auto out = dir_ / (std::string("out_") + c.name);
     const auto r = run_cli("solve " + s.string() + " " + c.args + " --out " + out.string());
     EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.out;

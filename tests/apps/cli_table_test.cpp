@@ -1,25 +1,22 @@
 // `awefarm case` / `awefarm table`: bad input is rejected before anything runs or is written.
+#include <fcntl.h>
 #include <gtest/gtest.h>
-
-#include "cli_test_util.hpp"
-
 #include <signal.h>
 #include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
-#include <thread>
-#include "png_size.hpp"
-
-#include <fcntl.h>
-#include <sys/wait.h>
-
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
+
+#include "cli_test_util.hpp"
+#include "png_size.hpp"
 
 extern char** environ;
 
@@ -47,8 +44,9 @@ pid_t find_process(const std::string& needle) {
 TEST(CliTable, EveryOutcomeIsKeptWhenACaseIsKilledOrFails) {
   const auto out = fs::temp_directory_path() / "awefarm_cli_table_kill";
   fs::remove_all(out);
-  std::vector<std::string> args = {AWEFARM_CLI, "--quiet", "table", "--cases", "B,E", "--intervals",
-                                   "8", "--max-iter", "3", "--jobs", "2", "--out", out.string()};
+  std::vector<std::string> args = {AWEFARM_CLI,   "--quiet", "table",      "--cases", "B,E",
+                                   "--intervals", "8",       "--max-iter", "3",       "--jobs",
+                                   "2",           "--out",   out.string()};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -86,8 +84,8 @@ TEST(CliTable, EveryOutcomeIsKeptWhenACaseIsKilledOrFails) {
   EXPECT_EQ(e["case"], "E");
   EXPECT_EQ(e["succeeded"].get<bool>(), e["outcome"] == "converged");
   EXPECT_FALSE(doc["all_converged"].get<bool>());
-  for (const char* f : {"case_B/solve.log", "case_B/run.json", "case_E/solve.log", "case_E/solution.json",
-                        "table.csv"})
+  for (const char* f : {"case_B/solve.log", "case_B/run.json", "case_E/solve.log",
+                        "case_E/solution.json", "table.csv"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   for (const auto& entry : fs::recursive_directory_iterator(out))
     EXPECT_FALSE(entry.path().filename().string().starts_with(".")) << entry.path();
@@ -109,7 +107,8 @@ TEST(CliTable, BadInputExitsTwoAndWritesNothing) {
       {"table --cases B,B", "--cases = B,B: lists case B twice"},
       {"table --cases B --u-ref inf", "wind.u_ref = inf"},
       {"table --cases B --set bounds.bogus=1", "bounds.bogus = 1: unknown key"},
-      {"table --cases B --set model.acceleration_limit=3", "model.acceleration_limit = 3: must be true or false"},
+      {"table --cases B --set model.acceleration_limit=3",
+       "model.acceleration_limit = 3: must be true or false"},
       {"case B --set wind.u_ref=-1", "wind.u_ref = -1: must be > 0"},
       {"case B --set nodot=1", "--set = nodot=1: KEY must name a table and a key"},
   };

@@ -1,14 +1,13 @@
 #pragma once
 // Shared helpers of the CLI end-to-end tests: run the awefarm binary, capture its output.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include <sys/wait.h>
 
 namespace awefarm::testing {
 
@@ -35,8 +34,9 @@ class TempDirTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() /
-           ("awefarm_" + std::string(::testing::UnitTest::GetInstance()->current_test_suite()->name()) +
-            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+           ("awefarm_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_suite()->name()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }

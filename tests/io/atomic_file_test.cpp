@@ -28,14 +28,18 @@ class AtomicFile : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("awefarm_atomic_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("awefarm_atomic_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
   int entries() const {
     int n = 0;
-    for (const auto& e : fs::directory_iterator(dir_)) { (void)e; ++n; }
+    for (const auto& e : fs::directory_iterator(dir_)) {
+      (void)e;
+      ++n;
+    }
     return n;
   }
   fs::path dir_;

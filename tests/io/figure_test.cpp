@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include "png_size.hpp"
-
 #include <cstdint>
 #include <fstream>
+
+#include "png_size.hpp"
 
 namespace awefarm::io {
 namespace {
@@ -26,7 +26,10 @@ TEST(Figure, WritesSvgPngPdfOfTheRequestedSize) {
   auto& b = fig.panel(0, 1);
   b.set_limits(0, 10, 0, 100);
   std::vector<double> x, y;
-  for (int i = 0; i <= 10; ++i) { x.push_back(i); y.push_back(i * i); }
+  for (int i = 0; i <= 10; ++i) {
+    x.push_back(i);
+    y.push_back(i * i);
+  }
   b.line(x, y, colors::kOrange, 2.0, LineStyle::kSolid, "x^2");
   b.markers(x, y, colors::kGreen, "samples");
   const auto files = fig.save(dir / "test");

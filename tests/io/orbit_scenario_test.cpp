@@ -204,7 +204,8 @@ TEST(OrbitScenario, ProfileDefaultsApplyWithoutOverrides) {
 }
 
 TEST(OrbitScenario, TetherDiameterIsAlsoTheDiameterGuess) {
-  auto p = parse_orbit_scenario("[tether]\ndiameter = 0.002\n[ocp]\nfixed_tether_diameter = true\n");
+  auto p =
+      parse_orbit_scenario("[tether]\ndiameter = 0.002\n[ocp]\nfixed_tether_diameter = true\n");
   EXPECT_DOUBLE_EQ(p.guess.diam_t, 0.002);
   p = parse_orbit_scenario("[tether]\ndiameter = 0.002\n[guess]\ndiam_t = 0.003\n");
   EXPECT_DOUBLE_EQ(p.guess.diam_t, 0.003);
@@ -231,7 +232,8 @@ TEST(OrbitScenario, AircraftDataFileResolvesAgainstTheScenarioFolder) {
 }
 
 TEST(OrbitScenario, EchoUsesTheScenarioKeys) {
-  const auto p = parse_orbit_scenario("[guess]\nelevation_deg = 35\n[bounds]\nomega_max_deg = 50\n");
+  const auto p =
+      parse_orbit_scenario("[guess]\nelevation_deg = 35\n[bounds]\nomega_max_deg = 50\n");
   const auto j = awefarm::io::problem_to_json(p);
   EXPECT_NEAR(j["guess"]["elevation_deg"].get<double>(), 35, 1e-12);
   EXPECT_NEAR(j["bounds"]["omega_max_deg"].get<double>(), 50, 1e-12);
@@ -249,7 +251,8 @@ TEST(OrbitScenario, BadInputNamesFieldValueAndRule) {
   const BadCase cases[] = {
       {"[ocp]\nn_interval = 40\n", "ocp.n_interval = 40: unknown key"},
       {"[solverr]\nmax_iter = 3\n", "solverr = "},
-      {"[ocp]\nn_intervals = \"forty\"\n", "ocp.n_intervals = \"forty\": must be an integer (got a string)"},
+      {"[ocp]\nn_intervals = \"forty\"\n",
+       "ocp.n_intervals = \"forty\": must be an integer (got a string)"},
       {"[ocp]\nn_intervals = 40.5\n", "ocp.n_intervals = 40.5: must be an integer"},
       {"[ocp]\nn_intervals = 2\n", "ocp.n_intervals = 2: must be in [4, 2000]"},
       {"[ocp]\nobjective = \"energy\"\n", "ocp.objective = \"energy\": must be"},
@@ -265,12 +268,14 @@ TEST(OrbitScenario, BadInputNamesFieldValueAndRule) {
       {"[bounds]\nl_t_max = 5\n", "bounds.l_t_max = 5: must be > bounds.l_t_min"},
       {"[bounds]\ndl_t_min = 3\n", "bounds.dl_t_min = 3: must be <= 0"},
       {"[bounds]\nelevation_max_deg = 95\n", "bounds.elevation_max_deg = 95: must be in (0, 90)"},
-      {"[bounds]\nrotation_max_angle_deg = 0\n", "bounds.rotation_max_angle_deg = 0: must be in (0, 180]"},
+      {"[bounds]\nrotation_max_angle_deg = 0\n",
+       "bounds.rotation_max_angle_deg = 0: must be in (0, 180]"},
       {"[guess]\nelevation_deg = 90\n", "guess.elevation_deg = 90: must be in (0, 90)"},
       {"[guess]\nl_t = 900\n", "guess.l_t = 900: must be in [bounds.l_t_min, bounds.l_t_max]"},
       {"[guess]\ngroundspeed = 0\n", "guess.groundspeed = 0: must be > 0 [m/s]"},
       {"[ocp]\nfixed_radius = 2\n", "ocp.fixed_radius = 2: must be >= bounds.radius_min"},
-      {"[ocp]\nreel_out_fraction = 0.01\n", "ocp.reel_out_fraction = 0.01: must leave at least one"},
+      {"[ocp]\nreel_out_fraction = 0.01\n",
+       "ocp.reel_out_fraction = 0.01: must leave at least one"},
       {"[solver]\nmax_iter = 0\n", "solver.max_iter = 0: must be >= 1"},
       {"[ocp\nn_intervals = 4\n", "TOML syntax error"},
       {"ocp = 3\n", "ocp = 3: must be a table"},
@@ -278,10 +283,10 @@ TEST(OrbitScenario, BadInputNamesFieldValueAndRule) {
   for (const auto& c : cases) {
     const auto msg = error_of(c.toml);
     EXPECT_NE(msg.find(c.message), std::string::npos)
-        << "input:\n" << c.toml << "message: " << msg << "\nexpected: " << c.message;
+        << "input:\n"
+        << c.toml << "message: " << msg << "\nexpected: " << c.message;
   }
 }
-
 
 // ---- results (orbit_io) on a synthetic solution: a circle at θe on a fixed tether ----
 
@@ -383,8 +388,12 @@ TEST(OrbitIo, FiguresShowPathsPhasesAndTheEllipseBoundary) {
   int blue = 0, orange = 0;
   for (const auto& prim : fig.panel(0, 0).prims()) {
     if (prim.kind != awefarm::io::Panel::Prim::kLine) continue;
-    if (prim.color.b == awefarm::io::colors::kBlue.b && prim.color.r == awefarm::io::colors::kBlue.r) ++blue;
-    if (prim.color.r == awefarm::io::colors::kOrange.r && prim.color.g == awefarm::io::colors::kOrange.g) ++orange;
+    if (prim.color.b == awefarm::io::colors::kBlue.b &&
+        prim.color.r == awefarm::io::colors::kBlue.r)
+      ++blue;
+    if (prim.color.r == awefarm::io::colors::kOrange.r &&
+        prim.color.g == awefarm::io::colors::kOrange.g)
+      ++orange;
   }
   EXPECT_GE(blue, 1);
   EXPECT_GE(orange, 1);
@@ -398,7 +407,8 @@ TEST(OrbitIo, FiguresShowPathsPhasesAndTheEllipseBoundary) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   p.system.options.flight_cylinder = true;
-  for (const auto& f : awefarm::io::orbit_figure(s, p).save(dir / "orbit")) EXPECT_GT(fs::file_size(f), 1000u);
+  for (const auto& f : awefarm::io::orbit_figure(s, p).save(dir / "orbit"))
+    EXPECT_GT(fs::file_size(f), 1000u);
   for (const auto& f : ts.save(dir / "timeseries", {awefarm::io::ImageFormat::kPng}))
     EXPECT_GT(fs::file_size(f), 1000u);
 }

@@ -42,8 +42,9 @@ TEST(ScenarioCheck, EveryShippedScenarioIsValidForItsKind) {
 }
 
 TEST(ScenarioCheck, DataFilesAreNotReadUnlessAllowed) {
-  EXPECT_THROW(check_scenario("[system]\n[aircraft]\ndata = \"/etc/passwd\"\n", ScenarioKind::kOrbit),
-               InputError);
+  EXPECT_THROW(
+      check_scenario("[system]\n[aircraft]\ndata = \"/etc/passwd\"\n", ScenarioKind::kOrbit),
+      InputError);
 }
 
 TEST(ScenarioCheck, MutatedScenariosOnlyEverRaiseInputError) {
@@ -60,9 +61,15 @@ TEST(ScenarioCheck, MutatedScenariosOnlyEverRaiseInputError) {
     for (int k = 0; k < edits && !t.empty(); ++k) {
       const std::size_t at = rng() % t.size();
       switch (rng() % 3) {
-        case 0: t[at] = alphabet[rng() % alphabet.size()]; break;
-        case 1: t.erase(at, 1 + rng() % 8); break;
-        default: t.insert(at, t.substr(at, std::min<std::size_t>(40, t.size() - at))); break;
+        case 0:
+          t[at] = alphabet[rng() % alphabet.size()];
+          break;
+        case 1:
+          t.erase(at, 1 + rng() % 8);
+          break;
+        default:
+          t.insert(at, t.substr(at, std::min<std::size_t>(40, t.size() - at)));
+          break;
       }
     }
     for (auto kind : {ScenarioKind::kOrbit, ScenarioKind::kFarm, ScenarioKind::kSimulate}) {

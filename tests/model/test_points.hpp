@@ -13,8 +13,7 @@ namespace awefarm::model::testing {
 struct PointBuilder {
   const SystemModel& m;
   std::vector<double> v;
-  explicit PointBuilder(const SystemModel& model)
-      : m(model), v(model.layout().point_size(), 0.0) {}
+  explicit PointBuilder(const SystemModel& model) : m(model), v(model.layout().point_size(), 0.0) {}
   double* x() { return v.data() + m.layout().off_x(); }
   double* u() { return v.data() + m.layout().off_u(); }
   double* z() { return v.data() + m.layout().off_z(); }
@@ -56,8 +55,8 @@ inline SystemParams no_forces(TetherEnergy energy) {
 }
 
 /// Random consistent point (seeded): circular-orbit-like positions and velocities.
-inline std::vector<double> random_point(const SystemModel& m, std::uint64_t seed,
-                                        bool solve = true, const ModelFunctions* fns = nullptr) {
+inline std::vector<double> random_point(const SystemModel& m, std::uint64_t seed, bool solve = true,
+                                        const ModelFunctions* fns = nullptr) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> U(0, 1);
   PointBuilder b(m);
@@ -86,7 +85,8 @@ inline std::vector<double> random_point(const SystemModel& m, std::uint64_t seed
       r -= 0.8 * r.dot(e) * e;
       r = r.normalized();
       qk = q1 + ls * r;
-      Eigen::Vector3d w = e * (20 + 10 * U(rng)) / ls + 0.2 * Eigen::Vector3d(U(rng), U(rng), U(rng));
+      Eigen::Vector3d w =
+          e * (20 + 10 * U(rng)) / ls + 0.2 * Eigen::Vector3d(U(rng), U(rng), U(rng));
       vk = v1 + w.cross(ls * r);  // (q_k − q1)·(v_k − v1) = 0
       dir = r;
     }

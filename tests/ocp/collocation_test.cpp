@@ -1,5 +1,5 @@
-// Collocation tables: the d = 4 Radau numbers of docs/formulation-ocp.md §1.4 (CasADi), and for every
-// degree the defining properties (polynomial exactness of quadrature, differentiation and
+// Collocation tables: the d = 4 Radau numbers of docs/formulation-ocp.md §1.4 (CasADi), and for
+// every degree the defining properties (polynomial exactness of quadrature, differentiation and
 // integration matrices) plus convergence of collocated linear ODEs.
 
 #include "awefarm/ocp/collocation.hpp"
@@ -167,8 +167,8 @@ TEST(Collocation, IntegrationMatrixIsButcherMatrixAndInverseOfC) {
           for (int i = 0; i < d; ++i) s += A(j, i) * std::pow(t[i], p);
           EXPECT_NEAR(s, std::pow(t[j], p + 1) / (p + 1), 1e-13) << d << p << j;
         }
-      // docs/formulation-ocp.md §1.4: A = inverse of (C restricted to rows/columns 1..d), transposed for our
-      // A(j, i) indexing.
+      // docs/formulation-ocp.md §1.4: A = inverse of (C restricted to rows/columns 1..d),
+      // transposed for our A(j, i) indexing.
       const Eigen::MatrixXd Csub = c.differentiation().bottomRightCorner(d, d);
       EXPECT_LT((A * Csub.transpose() - Eigen::MatrixXd::Identity(d, d)).cwiseAbs().maxCoeff(),
                 1e-11);
@@ -248,7 +248,8 @@ TEST(Collocation, PolynomialSolutionIsReproducedExactly) {
 }
 
 TEST(Collocation, IntegratingOneOverAPeriodGivesThePeriod) {
-  // Integral outputs (docs/formulation-ocp.md §1.4): I_kj = I_k + h Σ_i A(j, i) f_i, I_{k+1} = I_k + h Σ_j b_j f_j.
+  // Integral outputs (docs/formulation-ocp.md §1.4): I_kj = I_k + h Σ_i A(j, i) f_i, I_{k+1} = I_k
+  // + h Σ_j b_j f_j.
   const double T = 7.3;
   for (auto scheme : kSchemes) {
     for (int d = 1; d <= Collocation::kMaxDegree; ++d) {

@@ -1,5 +1,6 @@
 // The transcription's exact derivatives against central differences of its own objective and
-// constraints (ocp::check_nlp_derivatives), on small S-AWES and M-AWES instances (issue 4: "NLP derivative checks").
+// constraints (ocp::check_nlp_derivatives), on small S-AWES and M-AWES instances (issue 4: "NLP
+// derivative checks").
 #include "awefarm/ocp/periodic_ocp.hpp"
 
 #include <gtest/gtest.h>

@@ -64,9 +64,11 @@ TEST_F(Resample, LinearTrajectoryIsCarriedExactlyToAFinerGrid) {
     for (int j = 1; j <= 4; ++j) {
       const auto [p, s] = phase_time(fine, k, fine.collocation().nodes()(j));
       for (int i = 0; i < nx; ++i)
-        worst_x = std::max(worst_x, std::abs(wf[fine.idx_x(k, j, i)] * sc[fine.idx_x(k, j, i)] - f(i, p, s)));
+        worst_x = std::max(
+            worst_x, std::abs(wf[fine.idx_x(k, j, i)] * sc[fine.idx_x(k, j, i)] - f(i, p, s)));
       for (int i = 0; i < nz; ++i)
-        worst_z = std::max(worst_z, std::abs(wf[fine.idx_z(k, j, i)] * sc[fine.idx_z(k, j, i)] - f(100 + i, p, s)));
+        worst_z = std::max(worst_z, std::abs(wf[fine.idx_z(k, j, i)] * sc[fine.idx_z(k, j, i)] -
+                                             f(100 + i, p, s)));
     }
   EXPECT_LT(worst_x, 1e-12);
   EXPECT_LT(worst_z, 1e-12);

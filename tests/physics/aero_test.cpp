@@ -8,7 +8,8 @@
 namespace awefarm::physics {
 namespace {
 
-// Reference values of docs/formulation-model.md §3.6 (hand-computed from its formulas, not from awebox).
+// Reference values of docs/formulation-model.md §3.6 (hand-computed from its formulas, not from
+// awebox).
 const Eigen::Vector3d kU(30.0, 0.6, 1.5);
 const Eigen::Vector3d kOmega(0.1, -0.2, 0.3);
 const Eigen::Vector3d kDelta(0.01, -0.02, 0.03);
@@ -70,7 +71,8 @@ TEST(KiteAero, UnitVectorP22SideSlip) {  // β_in = +β
   EXPECT_NEAR(r.m_body(2), -21.782205, 6e-7);
 }
 
-TEST(KiteAero, ControlFrameAndForceLaw) {  // docs/formulation-model.md §3.6: F_control = q S C, F = R D F_control
+TEST(KiteAero, ControlFrameAndForceLaw) {  // docs/formulation-model.md §3.6: F_control = q S C, F =
+                                           // R D F_control
   const auto r = unit_case(SideSlipSign::p22);
   const double qs = r.q_dyn * 3.0;
   EXPECT_NEAR(r.f_control(2), qs * r.c_force(2), 1e-12);
@@ -128,8 +130,9 @@ TEST(KiteAero, FullStateMatchesUnitVector) {
   EXPECT_DOUBLE_EQ(r.rho, 1.225);
 }
 
-TEST(KiteAero, ApparentVelocityWithInduction) {  // docs/formulation-model.md §3.2: (1 − a) u∞(z) e_x − q̇
-  WindParams wind;                               // power law, u_ref 10, z_ref 100
+TEST(KiteAero,
+     ApparentVelocityWithInduction) {  // docs/formulation-model.md §3.2: (1 − a) u∞(z) e_x − q̇
+  WindParams wind;                     // power law, u_ref 10, z_ref 100
   const Eigen::Vector3d q(50.0, 20.0, 200.0), dq(-3.0, 25.0, 4.0);
   const Eigen::Vector3d u = apparent_velocity<double>(wind, q, dq, 0.2);
   EXPECT_NEAR(u(0), 0.8 * wind_speed(wind, 200.0) + 3.0, 1e-12);

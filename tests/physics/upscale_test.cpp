@@ -7,7 +7,8 @@
 namespace awefarm::physics {
 namespace {
 
-TEST(Upscale, Span26AgainstSpecValues) {            // docs/formulation-model.md §6, ap2_aircraft.json b26_derived
+TEST(Upscale,
+     Span26AgainstSpecValues) {  // docs/formulation-model.md §6, ap2_aircraft.json b26_derived
   const AircraftParams big = upscale(ap2(), 26.0);  // default m_ref = 36.5 (paper text)
   EXPECT_DOUBLE_EQ(big.b_ref, 26.0);
   EXPECT_NEAR(big.s_ref, 67.04132231404958, 1e-11);

@@ -33,7 +33,8 @@ TEST(CirclePacking, SizingRuleLayoutsAreValid) {
   // The farm sizing rule N = ρ_circle D²/d² with ρ_circle = 0.7: the packer finds a layout of
   // N non-overlapping circles inside the park (checked geometrically by expect_valid) for small
   // and large N.
-  for (int n : {7, 19, 50, 200, 1000}) expect_valid(pack_circles(n, 1000.0 * std::sqrt(0.7 / n), 1000.0), n);
+  for (int n : {7, 19, 50, 200, 1000})
+    expect_valid(pack_circles(n, 1000.0 * std::sqrt(0.7 / n), 1000.0), n);
 }
 
 TEST(CirclePacking, KnownOptimalPackingsBoundWhatFits) {

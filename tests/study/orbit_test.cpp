@@ -80,7 +80,8 @@ TEST(Orbit, Ap2SinglePowerOptimalConvergesAndPassesIndependentChecks) {
     std::copy(sol.theta.begin(), sol.theta.end(), pt.begin() + L.off_theta());
     return pt;
   };
-  // Periodic start state x(0) = x(T) (the last grid point): invariants vanish (docs/formulation-model.md §5.6).
+  // Periodic start state x(0) = x(T) (the last grid point): invariants vanish
+  // (docs/formulation-model.md §5.6).
   {
     auto pt = point_at(static_cast<int>(sol.x.size()) - 1);
     std::vector<double> c(m.num_invariants());
@@ -111,7 +112,10 @@ TEST(Orbit, Ap2SinglePowerOptimalConvergesAndPassesIndependentChecks) {
     int wi = 0;
     for (int i = 0; i < L.x.size(); ++i) {
       const double e = std::abs(traj.x(traj.x.rows() - 1, i) - xe[i]) / sc[i];
-      if (e > worst) { worst = e; wi = i; }
+      if (e > worst) {
+        worst = e;
+        wi = i;
+      }
     }
     double worst_q = 0;
     for (int i = 0; i < 6; ++i)  // q10, dq10
@@ -136,7 +140,8 @@ TEST(Orbit, Ap2SinglePowerOptimalConvergesAndPassesIndependentChecks) {
 TEST(Orbit, Ap2SingleMatchesAweboxExampleWithinItsTolerance) {
   // awebox's examples/ampyx_ap2_trajectory.py with its AP2 settings (airspeed limits [10, 32] m/s,
   // tether-force limits [50, 1800] N, stress row off, 40 intervals): its regression test accepts
-  // 4.4 kW and 39.6 s (Licitra et al. 2019) within 20 % relative error (docs/formulation-ocp.md §8 item 2).
+  // 4.4 kW and 39.6 s (Licitra et al. 2019) within 20 % relative error (docs/formulation-ocp.md §8
+  // item 2).
   auto problem = ap2_single(40);
   auto& o = problem.system.options;
   o.airspeed_limits = true;

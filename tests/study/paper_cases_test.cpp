@@ -33,14 +33,14 @@ TEST(PaperCases, CaseBCoarseConvergesToItsRegressionValues) {
   ASSERT_TRUE(sol.succeeded) << sol.homotopy.stages.back().name << ": "
                              << sol.homotopy.stages.back().status_name;
   const auto& p = paper_row('B');
-  std::printf("case B (10 intervals): PD %.2f MW/km2 (paper %.1f, %+.0f %%), P %.2f kW (paper %.1f, "
-              "%+.0f %%), R %.1f m (paper %.1f, %+.0f %%), a %.3f (paper %.2f), theta_e %.1f deg; "
-              "%d iterations, %.0f s\n",
-              sol.power_density, p.power_density, 100 * (sol.power_density / p.power_density - 1),
-              sol.average_power / 1e3, p.power_kw, 100 * (sol.average_power / 1e3 / p.power_kw - 1),
-              sol.radius, p.radius, 100 * (sol.radius / p.radius - 1), sol.induction, p.induction,
-              sol.elevation * 180 / std::numbers::pi, sol.homotopy.total_iterations(),
-              sol.solve_time);
+  std::printf(
+      "case B (10 intervals): PD %.2f MW/km2 (paper %.1f, %+.0f %%), P %.2f kW (paper %.1f, "
+      "%+.0f %%), R %.1f m (paper %.1f, %+.0f %%), a %.3f (paper %.2f), theta_e %.1f deg; "
+      "%d iterations, %.0f s\n",
+      sol.power_density, p.power_density, 100 * (sol.power_density / p.power_density - 1),
+      sol.average_power / 1e3, p.power_kw, 100 * (sol.average_power / 1e3 / p.power_kw - 1),
+      sol.radius, p.radius, 100 * (sol.radius / p.radius - 1), sol.induction, p.induction,
+      sol.elevation * 180 / std::numbers::pi, sol.homotopy.total_iterations(), sol.solve_time);
   // Independent checks on the solution (re-evaluated, not from the solver).
   EXPECT_LT(sol.max_path_violation, 1e-6) << sol.worst_path_constraint;
   EXPECT_LT(sol.max_bound_violation, 1e-6);
@@ -50,8 +50,8 @@ TEST(PaperCases, CaseBCoarseConvergesToItsRegressionValues) {
   EXPECT_NEAR(sol.check_power_density, sol.power_density, 1e-6 * sol.power_density);
   EXPECT_LT(sol.induction_residual, 1e-6);
   // The reel-out bands of the two wings (width b) overlap only near the no-overlap plane
-  // (measured 0.9 % on 10 intervals with the anticollision distance of 5 b; the no-overlap rows keep the aircraft centres apart, not
-  // their wing tips).
+  // (measured 0.9 % on 10 intervals with the anticollision distance of 5 b; the no-overlap rows
+  // keep the aircraft centres apart, not their wing tips).
   std::printf("swept area %.0f m2, %.1f %% swept twice\n", sol.swept_area,
               100 * sol.swept_overlap_fraction);
   EXPECT_GT(sol.swept_area, 100.0);

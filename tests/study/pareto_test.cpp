@@ -50,7 +50,8 @@ TEST(Pareto, TrendCheckFindsAViolation) {
     return x;
   };
   EXPECT_EQ(check_front_trends({pt(30, 5, 20), pt(20, 7, 11), pt(40, 3, 25)}), "");
-  EXPECT_NE(check_front_trends({pt(20, 7, 11), pt(30, 7.5, 20)}).find("PD rises"), std::string::npos);
+  EXPECT_NE(check_front_trends({pt(20, 7, 11), pt(30, 7.5, 20)}).find("PD rises"),
+            std::string::npos);
   EXPECT_NE(check_front_trends({pt(20, 7, 11), pt(30, 5, 10)}).find("P falls"), std::string::npos);
   // A failed point does not count.
   EXPECT_EQ(check_front_trends({pt(20, 7, 11), pt(25, 9, 1, false), pt(30, 5, 20)}), "");

@@ -68,7 +68,8 @@ TEST(WindResource, WeibullCubicMeanClosedForm) {
       double integral = 0;
       const double dv = 1e-3;
       for (double v = dv / 2; v < 12 * a; v += dv)
-        integral += v * v * v * (k / a) * std::pow(v / a, k - 1) * std::exp(-std::pow(v / a, k)) * dv;
+        integral +=
+            v * v * v * (k / a) * std::pow(v / a, k - 1) * std::exp(-std::pow(v / a, k)) * dv;
       EXPECT_NEAR(w.mean_cube() / integral, 1.0, 1e-6);
     }
   }

@@ -45,7 +45,8 @@ TEST(SweptArea, OnePathSweepingTwiceIsASelfOverlap) {
   const auto r = swept_area_overlap({loop(1.5)}, 5.0);
   // The annulus 17.5..22.5 m: half of it swept twice, plus the wing-tip half discs (2.5 m)
   // where the second pass runs over the start and the first pass under the end.
-  const double twice = 0.5 * std::numbers::pi * (22.5 * 22.5 - 17.5 * 17.5) + std::numbers::pi * 6.25;
+  const double twice =
+      0.5 * std::numbers::pi * (22.5 * 22.5 - 17.5 * 17.5) + std::numbers::pi * 6.25;
   EXPECT_NEAR(r.overlap_area, twice, 0.01 * twice);
 }
 

@@ -49,11 +49,11 @@ class SolverError : public std::runtime_error {
 };
 
 /// Throws InternalError with file/line when `cond` is false (never for user input).
-#define AWEFARM_DEMAND(cond)                                                                 \
-  do {                                                                                       \
-    if (!(cond))                                                                             \
+#define AWEFARM_DEMAND(cond)                                                                  \
+  do {                                                                                        \
+    if (!(cond))                                                                              \
       throw ::awefarm::InternalError(std::string(__FILE__) + ":" + std::to_string(__LINE__) + \
-                                     ": invariant violated: " #cond);                       \
+                                     ": invariant violated: " #cond);                         \
   } while (0)
 
 /// Throws InputError("field", value, rule) unless `cond` holds.

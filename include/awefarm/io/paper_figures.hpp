@@ -20,8 +20,8 @@ struct EllipseView {
   double radius = 0, elevation = 0;  ///< R [m], θe [rad]
   double ry = 0, rz = 0;             ///< the boundary's semi-axes (margin applied) [m]
   bool no_overlap = false;
-  double phi0 = 0;                   ///< no-overlap half-plane angle φ0 [rad]
-  std::vector<std::string> nodes;    ///< node labels ("10", "21", "31")
+  double phi0 = 0;                 ///< no-overlap half-plane angle φ0 [rad]
+  std::vector<std::string> nodes;  ///< node labels ("10", "21", "31")
   std::vector<bool> is_kite;
   std::vector<std::vector<double>> yh, zh;  ///< [node][grid point]
   std::vector<int> phase;

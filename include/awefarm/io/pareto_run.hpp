@@ -6,11 +6,11 @@
 
 #include <filesystem>
 #include <memory>
-
-#include "awefarm/io/runs.hpp"
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "awefarm/io/runs.hpp"
 
 namespace awefarm::io {
 

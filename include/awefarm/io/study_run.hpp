@@ -8,12 +8,11 @@
 
 #include <filesystem>
 #include <memory>
-
-#include "awefarm/io/runs.hpp"
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "awefarm/io/runs.hpp"
 #include "awefarm/study/study_design.hpp"
 
 namespace awefarm::io {

@@ -6,12 +6,11 @@
 
 #include <filesystem>
 #include <memory>
-
-#include "awefarm/io/runs.hpp"
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "awefarm/io/runs.hpp"
 #include "awefarm/study/orbit.hpp"
 
 namespace awefarm::io {

@@ -1,8 +1,8 @@
 #pragma once
 /// @file system_model.hpp
-/// The multi-aircraft 6-DOF DAE of paper Sec. III (docs/formulation-model.md §1–§10): implicit residual
-/// F(ẋ, x, u, z, θ, p) = 0 in non-minimal coordinates (Lagrangian translational dynamics with
-/// Baumgarte-stabilised tether constraints, Euler equations, rotation-matrix kinematics with
+/// The multi-aircraft 6-DOF DAE of paper Sec. III (docs/formulation-model.md §1–§10): implicit
+/// residual F(ẋ, x, u, z, θ, p) = 0 in non-minimal coordinates (Lagrangian translational dynamics
+/// with Baumgarte-stabilised tether constraints, Euler equations, rotation-matrix kinematics with
 /// orthonormality stabilisation), path constraints, quadrature integrands and outputs.
 /// Every point function takes the concatenated vector [ẋ, x, u, z, θ, p] of layout() and is
 /// templated on the scalar (instantiated for double and ad::Var).
@@ -33,10 +33,10 @@ struct SystemParams {
 
 /// Characteristic magnitudes used for default scales and constraint normalisation only.
 struct ScalingHints {
-  double l_t = 400.0;       ///< main-tether length [m]
-  double l_s = 20.0;        ///< secondary-tether length [m]
-  double airspeed = 30.0;   ///< [m/s]
-  double loop_period = 3.0; ///< [s]
+  double l_t = 400.0;        ///< main-tether length [m]
+  double l_s = 20.0;         ///< secondary-tether length [m]
+  double airspeed = 30.0;    ///< [m/s]
+  double loop_period = 3.0;  ///< [s]
 };
 
 /// How a path-constraint row depends on the phase (paper Sec. IV-C, eq. (17)).
@@ -46,17 +46,17 @@ enum class ConstraintPhase {
 };
 
 struct ConstraintInfo {
-  std::string name;   ///< e.g. "stress10", "alpha_max21", "ellipse1", "no_overlap21"
+  std::string name;  ///< e.g. "stress10", "alpha_max21", "ellipse1", "no_overlap21"
   double lb, ub;
   ConstraintPhase phase = ConstraintPhase::always;
 };
 
 /// Named integrands for quadratures (docs/formulation-model.md §7, §8, §11.4).
 enum Integrand : int {
-  kPower = 0,         ///< P = λ10 l_t l̇_t [W]
-  kInductionForce,    ///< F_t for the averaged induction model [N]
-  kSweptArea,         ///< Σ_k ½ ρ(z_k) u∞(z_k)² b ‖q̇_k‖ [W/m = N/s]
-  kBetaSquared,       ///< mean over kites of β² [rad²]
+  kPower = 0,       ///< P = λ10 l_t l̇_t [W]
+  kInductionForce,  ///< F_t for the averaged induction model [N]
+  kSweptArea,       ///< Σ_k ½ ρ(z_k) u∞(z_k)² b ‖q̇_k‖ [W/m = N/s]
+  kBetaSquared,     ///< mean over kites of β² [rad²]
   kNumIntegrands
 };
 
@@ -81,25 +81,32 @@ class SystemModel {
   double tension_scale() const { return tension_scale_; }
   int num_invariants() const;
 
-  template <class T> void residual(const T* in, T* out) const;
-  template <class T> void path_constraint_values(const T* in, T* out) const;
-  template <class T> void integrands(const T* in, T* out) const;
+  template <class T>
+  void residual(const T* in, T* out) const;
+  template <class T>
+  void path_constraint_values(const T* in, T* out) const;
+  template <class T>
+  void integrands(const T* in, T* out) const;
   /// Diagnostics (airspeed, α, β, tensions, ...), in the order of output_names().
-  template <class T> void outputs(const T* in, T* out) const;
-  /// C(x) (docs/formulation-model.md §5.6): per segment c_j and ċ_j, per kite the 9 entries of RᵀR − I.
-  template <class T> void invariants(const T* in, T* out) const;
+  template <class T>
+  void outputs(const T* in, T* out) const;
+  /// C(x) (docs/formulation-model.md §5.6): per segment c_j and ċ_j, per kite the 9 entries of RᵀR
+  /// − I.
+  template <class T>
+  void invariants(const T* in, T* out) const;
   /// Total mechanical energy T + V [J] (rods, kites incl. rotation, winch) for energy checks.
-  template <class T> T mechanical_energy(const T* in) const;
+  template <class T>
+  T mechanical_energy(const T* in) const;
 
   // Offsets (within x, u, z, θ, p) for direct access by the OCP and tests.
   struct Offsets {
-    std::vector<int> q, dq, omega, r, delta;     ///< x, per node (−1 where absent)
-    int l_t = -1, dl_t = -1;                     ///< x
-    std::vector<int> f_fict, m_fict, ddelta;     ///< u, per node (−1 for non-kites)
-    int ddl_t = -1;                              ///< u
-    std::vector<int> lambda;                     ///< z, per node (segment above the ground)
+    std::vector<int> q, dq, omega, r, delta;  ///< x, per node (−1 where absent)
+    int l_t = -1, dl_t = -1;                  ///< x
+    std::vector<int> f_fict, m_fict, ddelta;  ///< u, per node (−1 for non-kites)
+    int ddl_t = -1;                           ///< u
+    std::vector<int> lambda;                  ///< z, per node (segment above the ground)
     int diam_t = -1, l_s = -1, diam_s = -1, a = -1, radius = -1, elevation = -1, phi0 = -1;  ///< θ
-    int gamma = -1;                              ///< p (fictitious-force homotopy factor)
+    int gamma = -1;  ///< p (fictitious-force homotopy factor)
   };
   const Offsets& offsets() const { return off_; }
 
@@ -114,12 +121,12 @@ class SystemModel {
   double tension_scale_ = 1;
 };
 
-#define AWEFARM_SYSTEM_MODEL_EXTERN(T)                                                   \
-  extern template void SystemModel::residual<T>(const T*, T*) const;                     \
-  extern template void SystemModel::path_constraint_values<T>(const T*, T*) const;       \
-  extern template void SystemModel::integrands<T>(const T*, T*) const;                   \
-  extern template void SystemModel::outputs<T>(const T*, T*) const;                      \
-  extern template void SystemModel::invariants<T>(const T*, T*) const;                   \
+#define AWEFARM_SYSTEM_MODEL_EXTERN(T)                                             \
+  extern template void SystemModel::residual<T>(const T*, T*) const;               \
+  extern template void SystemModel::path_constraint_values<T>(const T*, T*) const; \
+  extern template void SystemModel::integrands<T>(const T*, T*) const;             \
+  extern template void SystemModel::outputs<T>(const T*, T*) const;                \
+  extern template void SystemModel::invariants<T>(const T*, T*) const;             \
   extern template T SystemModel::mechanical_energy<T>(const T*) const;
 AWEFARM_SYSTEM_MODEL_EXTERN(double)
 AWEFARM_SYSTEM_MODEL_EXTERN(ad::Var)

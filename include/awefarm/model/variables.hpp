@@ -1,7 +1,7 @@
 #pragma once
 /// @file variables.hpp
-/// Named variable layout of a system (docs/formulation-model.md §1.2–1.3, awebox names and order): states x,
-/// their derivatives ẋ, controls u, algebraic variables z, free parameters θ and fixed
+/// Named variable layout of a system (docs/formulation-model.md §1.2–1.3, awebox names and order):
+/// states x, their derivatives ẋ, controls u, algebraic variables z, free parameters θ and fixed
 /// (homotopy) parameters p. Every block has a unit, a default scale and bounds.
 
 #include <limits>
@@ -13,11 +13,11 @@ namespace awefarm::model {
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct VarBlock {
-  std::string name;   ///< awebox name, e.g. "q21", "lambda10", "l_t"
-  int offset = 0;     ///< index of the first component within its set
+  std::string name;  ///< awebox name, e.g. "q21", "lambda10", "l_t"
+  int offset = 0;    ///< index of the first component within its set
   int size = 1;
-  std::string unit;   ///< e.g. "m", "m/s", "rad", "N/m", "-"
-  double scale = 1;   ///< default scale (v_SI = scale · v_scaled)
+  std::string unit;            ///< e.g. "m", "m/s", "rad", "N/m", "-"
+  double scale = 1;            ///< default scale (v_SI = scale · v_scaled)
   std::vector<double> lb, ub;  ///< default bounds per component (±inf: none)
 };
 

@@ -1,7 +1,7 @@
 #pragma once
 /// @file collocation.hpp
-/// Collocation tables of one interval in normalised time τ ∈ [0, 1] (docs/formulation-ocp.md §1.4; awebox
-/// awebox/ocp/collocation.py, CasADi collocation_points): nodes τ_0 = 0 < τ_1 < … < τ_d, the
+/// Collocation tables of one interval in normalised time τ ∈ [0, 1] (docs/formulation-ocp.md §1.4;
+/// awebox awebox/ocp/collocation.py, CasADi collocation_points): nodes τ_0 = 0 < τ_1 < … < τ_d, the
 /// Lagrange basis ℓ_0..ℓ_d through them, its derivative matrix, continuity coefficients,
 /// quadrature weights and the integration (Butcher) matrix.
 ///
@@ -59,12 +59,13 @@ class Collocation {
   /// Legendre B(0) = 0 and B(1..d) = quadrature_weights().
   const Eigen::VectorXd& basis_integrals() const { return B_; }
   /// b(j−1) = ∫₀¹ ℓ̃_j(τ) dτ, j = 1..d, ℓ̃ the Lagrange basis on τ_1..τ_d only (size d): the
-  /// Radau (exact to degree 2d−2) or Gauss (2d−1) quadrature; sums to 1 (docs/formulation-ocp.md §1.4, b).
+  /// Radau (exact to degree 2d−2) or Gauss (2d−1) quadrature; sums to 1 (docs/formulation-ocp.md
+  /// §1.4, b).
   const Eigen::VectorXd& quadrature_weights() const { return b_; }
   /// A(j−1, i−1) = ∫₀^{τ_j} ℓ̃_i(τ) dτ, i, j = 1..d (d×d, the Butcher matrix): the integral of f
-  /// from the interval start to τ_j is h Σ_i A(j−1, i−1) f_i (docs/formulation-ocp.md §1.4, integral outputs).
-  /// Equals the inverse of the transpose of C restricted to rows and columns 1..d; for Radau the
-  /// last row is b.
+  /// from the interval start to τ_j is h Σ_i A(j−1, i−1) f_i (docs/formulation-ocp.md §1.4,
+  /// integral outputs). Equals the inverse of the transpose of C restricted to rows and
+  /// columns 1..d; for Radau the last row is b.
   const Eigen::MatrixXd& integration() const { return A_; }
 
   /// ℓ_r(τ), r = 0..d, for any τ (extrapolation allowed).

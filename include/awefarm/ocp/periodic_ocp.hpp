@@ -1,7 +1,7 @@
 #pragma once
 /// @file periodic_ocp.hpp
-/// The periodic two-phase lift-mode OCP of paper Sec. IV-C (docs/formulation-ocp.md §1–§2), transcribed by
-/// Radau collocation into a sparse NLP (ocp::Nlp).
+/// The periodic two-phase lift-mode OCP of paper Sec. IV-C (docs/formulation-ocp.md §1–§2),
+/// transcribed by Radau collocation into a sparse NLP (ocp::Nlp).
 ///
 /// Decision variables (scaled, v_SI = s ⊙ w):
 ///   globals: model θ, the phase durations T_ro and T_ri, and the three integrals I_E (energy),
@@ -10,14 +10,14 @@
 ///            j = 1..d, states X_kj and algebraic variables Z_kj.
 /// Radau's last point is the interval end, so the node state x_{k+1} is X_{k,d} itself and the
 /// periodicity x(0) = x(T) is built in by x_0 ≡ X_{N−1,d} (no continuity or periodicity rows;
-/// the Baumgarte-stabilised invariants then vanish on the periodic orbit, docs/formulation-model.md §5.6).
-/// Constraints: the DAE at every collocation point with ẋ = (1/h_k) Σ_r C_rj X_kr; the model's
-/// path constraints at every collocation point (the no-overlap rows with the phase rule of paper
-/// eq. (14)); the integral definitions I = Σ_k h_k Σ_j b_j f_kj; the averaged induction equality
-/// I_F/T − 4a(1 − a) I_A = 0 (paper Sec. III-B). Phase fixing: l̇_t ≥ 0 on reel-out, ≤ 0 on
-/// reel-in, = 0 at the switch and at the cycle start (docs/formulation-ocp.md §1.7), at all collocation
-/// points. Objective: −ρ_circle P̄/(π R²) (paper eq. (15)) or −P̄, plus regularisation and,
-/// during the homotopy, tracking of a reference and fictitious inputs.
+/// the Baumgarte-stabilised invariants then vanish on the periodic orbit, docs/formulation-model.md
+/// §5.6). Constraints: the DAE at every collocation point with ẋ = (1/h_k) Σ_r C_rj X_kr; the
+/// model's path constraints at every collocation point (the no-overlap rows with the phase rule of
+/// paper eq. (14)); the integral definitions I = Σ_k h_k Σ_j b_j f_kj; the averaged induction
+/// equality I_F/T − 4a(1 − a) I_A = 0 (paper Sec. III-B). Phase fixing: l̇_t ≥ 0 on reel-out, ≤ 0 on
+/// reel-in, = 0 at the switch and at the cycle start (docs/formulation-ocp.md §1.7), at all
+/// collocation points. Objective: −ρ_circle P̄/(π R²) (paper eq. (15)) or −P̄, plus regularisation
+/// and, during the homotopy, tracking of a reference and fictitious inputs.
 ///
 /// Every block of rows is one taped function evaluated at its points; the input of a tape is a
 /// fixed sparse linear map of w (plus offsets), so Jacobian and Hessian follow exactly by the
@@ -41,13 +41,13 @@ std::string to_string(ObjectiveKind k);
 ObjectiveKind objective_kind_from_string(const std::string& s, const std::string& field);
 
 struct OcpOptions {
-  int n_intervals = 40;              ///< N (paper: 40 M-AWES, 100 S-AWES)
-  int degree = 4;                    ///< Radau degree d (paper: 4)
-  double reel_out_fraction = 0.5;    ///< n_ro = round(N f): "half a loop" (paper Sec. IV-B)
+  int n_intervals = 40;            ///< N (paper: 40 M-AWES, 100 S-AWES)
+  int degree = 4;                  ///< Radau degree d (paper: 4)
+  double reel_out_fraction = 0.5;  ///< n_ro = round(N f): "half a loop" (paper Sec. IV-B)
   ObjectiveKind objective = ObjectiveKind::power_density;
-  double packing_density = 0.7;      ///< ρ_circle (paper eq. (1), (15))
-  double phase_time_min = 0.05;      ///< lower bound of T_ro and T_ri [s]
-  double phase_time_max = 200.0;     ///< upper bound of T_ro and T_ri [s]
+  double packing_density = 0.7;   ///< ρ_circle (paper eq. (1), (15))
+  double phase_time_min = 0.05;   ///< lower bound of T_ro and T_ri [s]
+  double phase_time_max = 200.0;  ///< upper bound of T_ro and T_ri [s]
   /// OpenMP threads for the point evaluations (0: all cores). Default 1: the evaluations take
   /// ~5 % of a solve, and idle OpenMP workers spin against MUMPS; parallel solves (table cases,
   /// sweep points) use the cores better.
@@ -67,7 +67,7 @@ class VariableIndex {
       : nth_(n_theta), nx_(nx), nu_(nu), nz_(nz), n_(n_intervals), d_(degree) {}
   int theta(int i) const { return i; }
   int t_phase(int phase) const { return nth_ + phase; }  ///< 0: T_ro, 1: T_ri
-  int integral(int q) const { return nth_ + 2 + q; }    ///< Integral q
+  int integral(int q) const { return nth_ + 2 + q; }     ///< Integral q
   /// The number of globals: the first interval variable.
   int globals() const { return nth_ + 2 + 3; }
   int per_interval() const { return nu_ + d_ * (nx_ + nz_); }
@@ -84,14 +84,14 @@ class VariableIndex {
 
 /// What a homotopy stage changes without rebuilding the NLP.
 struct StageSettings {
-  double gamma = 0.0;             ///< fictitious-input factor γ (model p)
-  double power_weight = 1.0;      ///< weight of the power (density) term
-  double tracking_weight = 0.0;   ///< weight of Σ (w − w_ref)² over states and algebraics
-  double fictitious_weight = 1.0; ///< weight of Σ b_j f_fict², m_fict² (scaled)
-  double control_weight = 1e-2;   ///< weight of Σ deflection-rate² and reel-acceleration² (scaled)
-  double beta_weight = 1.0;       ///< weight of the side-slip integral Σ b_j β²
-  bool phase_fix = true;          ///< enforce the sign of l̇_t per phase
-  bool induction = true;          ///< impose the averaged induction equality (else a is fixed)
+  double gamma = 0.0;              ///< fictitious-input factor γ (model p)
+  double power_weight = 1.0;       ///< weight of the power (density) term
+  double tracking_weight = 0.0;    ///< weight of Σ (w − w_ref)² over states and algebraics
+  double fictitious_weight = 1.0;  ///< weight of Σ b_j f_fict², m_fict² (scaled)
+  double control_weight = 1e-2;  ///< weight of Σ deflection-rate² and reel-acceleration² (scaled)
+  double beta_weight = 1.0;      ///< weight of the side-slip integral Σ b_j β²
+  bool phase_fix = true;         ///< enforce the sign of l̇_t per phase
+  bool induction = true;         ///< impose the averaged induction equality (else a is fixed)
   /// Average power instead of the problem's power density for this stage: with P̄ < 0 early in
   /// the homotopy, −ρP̄/(πR²) would reward R → ∞.
   bool power_instead_of_density = false;
@@ -238,8 +238,9 @@ class PeriodicOcp final : public Nlp {
   std::vector<std::string> g_names_;
   std::vector<double> row_scale_;  ///< multiplies every constraint row
   std::vector<int> no_overlap_rows_, no_overlap_reel_in_, no_overlap_cons_;
-  std::vector<int> dl_t_vars_;  ///< (variable, phase code) pairs flattened: phase code in dl_t_code_
-  std::vector<int> dl_t_code_;  ///< 0 reel-out ≥ 0, 1 reel-in ≤ 0, 2 = 0
+  std::vector<int>
+      dl_t_vars_;  ///< (variable, phase code) pairs flattened: phase code in dl_t_code_
+  std::vector<int> dl_t_code_;              ///< 0 reel-out ≥ 0, 1 reel-in ≤ 0, 2 = 0
   std::vector<int> diag_fict_, diag_ctrl_;  ///< variable indices of regularised controls
   StageState stage_;
   std::vector<std::unique_ptr<Block>> blocks_;

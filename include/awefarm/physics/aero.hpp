@@ -1,11 +1,11 @@
 #pragma once
 /// @file aero.hpp
-/// Kite aerodynamics of the 6-DOF stability-derivative model (docs/formulation-model.md §3.1–§3.7; paper Sec. III,
-/// De Schutter et al. 2019 / Malz et al. 2019 for the model). Templated on the scalar type T
-/// (double or an AD scalar): smooth formulas only, no branches on T values.
+/// Kite aerodynamics of the 6-DOF stability-derivative model (docs/formulation-model.md §3.1–§3.7;
+/// paper Sec. III, De Schutter et al. 2019 / Malz et al. 2019 for the model). Templated on the
+/// scalar type T (double or an AD scalar): smooth formulas only, no branches on T values.
 ///
-/// Frames (docs/formulation-model.md §3.1): earth E (x downwind, z up); body B with R_EB = [e1 e2 e3]
-/// (e1 aft, e2 right wing, e3 up), v_E = R_EB v_B; control frame C = D·B, D = diag(−1, 1, −1).
+/// Frames (docs/formulation-model.md §3.1): earth E (x downwind, z up); body B with R_EB = [e1 e2
+/// e3] (e1 aft, e2 right wing, e3 up), v_E = R_EB v_B; control frame C = D·B, D = diag(−1, 1, −1).
 
 #include <Eigen/Core>
 #include <cmath>
@@ -22,10 +22,12 @@ using Vec3 = Eigen::Matrix<T, 3, 1>;
 template <class T>
 using Mat3 = Eigen::Matrix<T, 3, 3>;
 
-/// Smoothing of the α/β denominator sqrt((u·e1)² + ε) [m^2/s^2] (docs/formulation-model.md §3.3, §11.1).
+/// Smoothing of the α/β denominator sqrt((u·e1)² + ε) [m^2/s^2] (docs/formulation-model.md §3.3,
+/// §11.1).
 inline constexpr double kAlphaBetaEps = 1e-16;
 
-/// Smoothing of the wind-frame unit vectors v/sqrt(v·v + ε) (docs/formulation-model.md §3.1, §11.1).
+/// Smoothing of the wind-frame unit vectors v/sqrt(v·v + ε) (docs/formulation-model.md §3.1,
+/// §11.1).
 inline constexpr double kWindFrameEps = 1e-16;
 
 namespace detail {
@@ -73,7 +75,8 @@ T alpha_polynomial(const std::vector<double>& c, const T& alpha) {
 
 }  // namespace detail
 
-/// Everything the aerodynamic model computes for one kite at one instant (docs/formulation-model.md §3.2–§3.6).
+/// Everything the aerodynamic model computes for one kite at one instant (docs/formulation-model.md
+/// §3.2–§3.6).
 template <class T>
 struct KiteAero {
   Vec3<T> u_air_E;  ///< apparent (effective) air velocity u_k, earth frame [m/s]
@@ -91,13 +94,13 @@ struct KiteAero {
   Vec3<T> m_control;  ///< aerodynamic moment about the CoM, control frame [N m]
   Vec3<T> m_body;     ///< aerodynamic moment M_body = D M_control [N m]
   /// Wind-frame coefficients (CL, CD, CS) = F_earth·(L̂, D̂, Ŝ)/(q_dyn S) [-] (outputs only,
-  /// docs/formulation-model.md §3.1): D̂ = u/|u|, L̂ = (u × e2)/|u × e2|, Ŝ = (L̂ × D̂)/|L̂ × D̂|, each |v|
-  /// smoothed as sqrt(v·v + 1e-16).
+  /// docs/formulation-model.md §3.1): D̂ = u/|u|, L̂ = (u × e2)/|u × e2|, Ŝ = (L̂ × D̂)/|L̂ × D̂|, each
+  /// |v| smoothed as sqrt(v·v + 1e-16).
   Vec3<T> c_wind;
 };
 
-/// Apparent air velocity u_k = (1 − a) u∞(z_k) e_x − q̇_k [m/s] (docs/formulation-model.md §3.2; paper eq. for
-/// u_a,k). Pass a = 0 without an induction model.
+/// Apparent air velocity u_k = (1 − a) u∞(z_k) e_x − q̇_k [m/s] (docs/formulation-model.md §3.2;
+/// paper eq. for u_a,k). Pass a = 0 without an induction model.
 /// @param q_E  kite position, earth frame [m] (only the altitude q_E(2) is used)
 /// @param dq_E kite velocity, earth frame [m/s]
 /// @param a    average induction factor [-]
@@ -162,7 +165,8 @@ KiteAero<T> kite_aero_from_air_velocity(const AircraftParams& ac, const Vec3<T>&
   const T denom = sqrt(u1 * u1 + kAlphaBetaEps);
   out.alpha = u3 / denom;
   out.beta = u2 / denom;
-  out.beta_in = sign == SideSlipSign::head ? T(-out.beta) : out.beta;  // docs/formulation-model.md §3.5
+  out.beta_in =
+      sign == SideSlipSign::head ? T(-out.beta) : out.beta;  // docs/formulation-model.md §3.5
 
   // docs/formulation-model.md §3.4: ω_c = D ω, p̂ = ω_c1 b/(2V), q̂ = ω_c2 c/(2V), r̂ = ω_c3 b/(2V)
   const Vec3<T> omega_c = detail::flip_d(omega_B);
@@ -211,8 +215,8 @@ KiteAero<T> kite_aero_from_air_velocity(const AircraftParams& ac, const Vec3<T>&
   return out;
 }
 
-/// Full kite aerodynamics at a state (docs/formulation-model.md §3.2–§3.6): u_k from the wind at the kite altitude
-/// and the induction factor a, ρ from the ISA at the kite altitude.
+/// Full kite aerodynamics at a state (docs/formulation-model.md §3.2–§3.6): u_k from the wind at
+/// the kite altitude and the induction factor a, ρ from the ISA at the kite altitude.
 /// @param q_E     kite position, earth frame [m]
 /// @param dq_E    kite velocity, earth frame [m/s]
 /// @param R_EB    body→earth rotation [-]

@@ -1,7 +1,7 @@
 #pragma once
 /// @file atmosphere.hpp
-/// International standard atmosphere (troposphere), docs/formulation-model.md §2.1, paper eq. for ρ(z).
-/// Templated on the scalar type T (double or an AD scalar); no branches on T values.
+/// International standard atmosphere (troposphere), docs/formulation-model.md §2.1, paper eq. for
+/// ρ(z). Templated on the scalar type T (double or an AD scalar); no branches on T values.
 
 #include <cmath>
 
@@ -16,7 +16,8 @@ T isa_temperature(const AtmosphereParams& atm, const T& z) {
   return atm.t_ref - atm.lapse_rate * z;
 }
 
-/// ISA density ρ(z) = ρ_0 (T(z)/T_0)^(g/(T_L R) − 1) [kg/m^3] (docs/formulation-model.md §2.1; paper Sec. III-A).
+/// ISA density ρ(z) = ρ_0 (T(z)/T_0)^(g/(T_L R) − 1) [kg/m^3] (docs/formulation-model.md §2.1;
+/// paper Sec. III-A).
 /// @param z altitude [m] (valid below ≈ 44 km, where T(z) > 0)
 template <class T>
 T isa_density(const AtmosphereParams& atm, const T& z) {

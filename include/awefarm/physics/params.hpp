@@ -1,8 +1,8 @@
 #pragma once
 /// @file params.hpp
 /// Immutable physical parameters of the environment, the aircraft and the tethers
-/// (docs/physics.md; docs/formulation-model.md §2, §3, §4, §6). Plain aggregates (Ceres `Options` style): build
-/// one, call `validate()`, then hand it around by `const&`. Every `validate()` throws
+/// (docs/physics.md; docs/formulation-model.md §2, §3, §4, §6). Plain aggregates (Ceres `Options`
+/// style): build one, call `validate()`, then hand it around by `const&`. Every `validate()` throws
 /// awefarm::InputError "field = value: rule" naming the offending field.
 
 #include <Eigen/Core>
@@ -29,7 +29,8 @@ std::string_view to_string(WindModel m);
 /// Accepts "power", "log" (alias "log_wind"), "uniform"; throws InputError(field, ...) otherwise.
 WindModel wind_model_from_string(std::string_view s, std::string_view field = "wind.model");
 
-/// Sign of the side-slip input of the stability-derivative model (docs/formulation-model.md §3.5, OPEN §12.8).
+/// Sign of the side-slip input of the stability-derivative model (docs/formulation-model.md §3.5,
+/// OPEN §12.8).
 enum class SideSlipSign {
   head,  ///< β_in = −β (awebox HEAD, consistent with the control-frame derivatives)
   p22,   ///< β_in = +β (awebox 2022 code that produced the paper; the default)
@@ -50,7 +51,8 @@ DeflectionLimitSet deflection_limit_set_from_string(
 // ------------------------------------------------------------------------------------------------
 // Atmosphere and wind
 
-/// International standard atmosphere, troposphere (docs/formulation-model.md §2.1; paper eq. for ρ(z)).
+/// International standard atmosphere, troposphere (docs/formulation-model.md §2.1; paper eq. for
+/// ρ(z)).
 struct AtmosphereParams {
   double g = 9.81;              ///< gravitational acceleration [m/s^2]
   double t_ref = 288.15;        ///< sea-level temperature T_0 [K]
@@ -75,7 +77,8 @@ struct WindParams {
   double z_ref = 100.0;   ///< reference altitude [m] (paper: 100 m)
   double exp_ref = 0.15;  ///< power-law exponent c_f [-] (paper: 0.15)
   double z0 = 0.1;        ///< roughness length of the log law [m]
-  /// Smoothing of |z|: z̃ = sqrt(z² + eps_z) [m^2] (docs/formulation-model.md §11.1; P22 1.0, HEAD 1e-8).
+  /// Smoothing of |z|: z̃ = sqrt(z² + eps_z) [m^2] (docs/formulation-model.md §11.1; P22 1.0, HEAD
+  /// 1e-8).
   double eps_z = 1.0;
 
   static constexpr double kEpsZHead = 1e-8;  ///< awebox HEAD smoothing [m^2]
@@ -101,7 +104,8 @@ std::string_view to_string(AeroCoefficient c);
 std::string_view to_string(AeroInput i);
 
 /// Polynomial-in-α stability derivatives: coefficient C receives
-/// input_i · Σ_k poly(C, i)[k] α^k for every input i with a non-empty list (docs/formulation-model.md §3.5).
+/// input_i · Σ_k poly(C, i)[k] α^k for every input i with a non-empty list
+/// (docs/formulation-model.md §3.5).
 struct StabilityDerivatives {
   /// poly[C][i], indexed by AeroCoefficient and AeroInput; empty = input not listed.
   std::array<std::array<std::vector<double>, kNumAeroInputs>, kNumAeroCoefficients> poly;
@@ -115,8 +119,8 @@ struct StabilityDerivatives {
   bool operator==(const StabilityDerivatives&) const = default;
 };
 
-/// A rigid aircraft with a 6-DOF stability-derivative aerodynamic model (docs/formulation-model.md §3, §6).
-/// Schema and defaults: data/aircraft/ap2.toml, docs/physics.md.
+/// A rigid aircraft with a 6-DOF stability-derivative aerodynamic model (docs/formulation-model.md
+/// §3, §6). Schema and defaults: data/aircraft/ap2.toml, docs/physics.md.
 struct AircraftParams {
   std::string name;
   double b_ref = 0.0;  ///< wing span [m]
@@ -137,8 +141,9 @@ struct AircraftParams {
   double beta_min = 0.0;   ///< lower bound of β [rad]
   double beta_max = 0.0;   ///< upper bound of β [rad]
 
-  StabilityDerivatives stab;   ///< control-frame stability derivatives
-  double moment_factor = 1.0;  ///< weight of the δ terms of Cl, Cm, Cn [-] (docs/formulation-model.md §3.5)
+  StabilityDerivatives stab;  ///< control-frame stability derivatives
+  double moment_factor =
+      1.0;  ///< weight of the δ terms of Cl, Cm, Cn [-] (docs/formulation-model.md §3.5)
 
   /// Active deflection limits [aileron, elevator, rudder] [rad] (docs/formulation-model.md §3.8).
   std::array<double, 3> delta_max() const {
@@ -173,8 +178,8 @@ AircraftParams upscale(const AircraftParams& ref, double b, double kappa = kUpsc
 // ------------------------------------------------------------------------------------------------
 // Tether
 
-/// Tether material, drag and stress parameters (docs/formulation-model.md §4). Defaults: awebox AP2 settings /
-/// the author's 2022 scripts for ρ_t and C_D, the paper for the safety factor.
+/// Tether material, drag and stress parameters (docs/formulation-model.md §4). Defaults: awebox AP2
+/// settings / the author's 2022 scripts for ρ_t and C_D, the paper for the safety factor.
 struct TetherParams {
   double rho = 1464.2254764454372;    ///< material density ρ_t [kg/m^3] (4.6 g/m at 2 mm)
   double cd = 1.2;                    ///< drag coefficient C_D,t [-]

@@ -1,7 +1,8 @@
 #pragma once
 /// @file tether.hpp
 /// Straight-tether segment properties, 'multi' tether drag and the stress constraint
-/// (docs/formulation-model.md §4.1, §4.2, §4.4). Templated on the scalar type T; no branches on T values.
+/// (docs/formulation-model.md §4.1, §4.2, §4.4). Templated on the scalar type T; no branches on T
+/// values.
 
 #include <Eigen/Core>
 #include <cmath>
@@ -14,9 +15,11 @@
 
 namespace awefarm::physics {
 
-/// Smoothing of the element air speed sqrt(w·w + ε) [m^2/s^2] (docs/formulation-model.md §4.2, §11.1).
+/// Smoothing of the element air speed sqrt(w·w + ε) [m^2/s^2] (docs/formulation-model.md §4.2,
+/// §11.1).
 inline constexpr double kTetherSpeedEps = 1e-12;
-/// Smoothing of the perpendicular element length sqrt(Δ·Δ − ℓ_par² + ε) [m^2] (docs/formulation-model.md §11.1).
+/// Smoothing of the perpendicular element length sqrt(Δ·Δ − ℓ_par² + ε) [m^2]
+/// (docs/formulation-model.md §11.1).
 inline constexpr double kTetherPerpLengthEps = 1e-12;
 
 /// Cross-section A = π d²/4 [m^2] (docs/formulation-model.md §4.1). @param diameter [m]
@@ -32,8 +35,8 @@ T tether_segment_mass(const TetherParams& tether, const T& diameter, const T& le
   return tether.rho * tether_cross_section(diameter) * length;
 }
 
-/// Tension T_j = λ_j L_j [N] (docs/formulation-model.md §4.1, §5.2). @param lambda multiplier [N/m] @param length
-/// [m]
+/// Tension T_j = λ_j L_j [N] (docs/formulation-model.md §4.1, §5.2). @param lambda multiplier [N/m]
+/// @param length [m]
 template <class T>
 T tether_tension(const T& lambda, const T& length) {
   return lambda * length;
@@ -45,7 +48,8 @@ T tether_stress(const T& tension, const T& diameter) {
   return tension / tether_cross_section(diameter);
 }
 
-/// Stress constraint g = (T_j − A_j σ_max/SF)/T_char ≤ 0 (docs/formulation-model.md §4.4, awebox HEAD form).
+/// Stress constraint g = (T_j − A_j σ_max/SF)/T_char ≤ 0 (docs/formulation-model.md §4.4, awebox
+/// HEAD form).
 /// @param tension [N] @param diameter [m] @param t_char positive scaling [N]
 /// @throws InputError if t_char <= 0
 template <class T>
@@ -56,7 +60,8 @@ T tether_stress_constraint(const TetherParams& tether, const T& tension, const T
 }
 
 /// Stress constraint in the P22 form T_j/(A_max σ_max/SF) − A_j/A_max ≤ 0 with
-/// A_max = π d_max²/4 (docs/formulation-model.md §4.4; same feasible set as tether_stress_constraint).
+/// A_max = π d_max²/4 (docs/formulation-model.md §4.4; same feasible set as
+/// tether_stress_constraint).
 template <class T>
 T tether_stress_constraint_p22(const TetherParams& tether, const T& tension, const T& diameter) {
   const double a_max = tether_cross_section(tether.diameter_max);

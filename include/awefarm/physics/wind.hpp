@@ -1,6 +1,7 @@
 #pragma once
 /// @file wind.hpp
-/// Free-stream wind profiles u∞(z), docs/formulation-model.md §2.2, paper eq. for u∞(z). Templated on T.
+/// Free-stream wind profiles u∞(z), docs/formulation-model.md §2.2, paper eq. for u∞(z). Templated
+/// on T.
 
 #include <Eigen/Core>
 #include <cmath>

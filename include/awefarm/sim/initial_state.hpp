@@ -13,7 +13,8 @@
 
 namespace awefarm::sim {
 
-/// Initial flight state (SI units, angles in rad). Earth frame: x downwind, z up (docs/formulation-model.md §2.2).
+/// Initial flight state (SI units, angles in rad). Earth frame: x downwind, z up
+/// (docs/formulation-model.md §2.2).
 struct InitialState {
   double tether_length = 400.0;  ///< main-tether length l_t = ‖q1‖ [m]
   double elevation = 0.5;        ///< elevation of node 1 above the ground plane [rad]

@@ -1,9 +1,10 @@
 #pragma once
 /// @file simulator.hpp
-/// Time integration of the model's index-1 DAE F(ẋ, x, u, z, θ, p) = 0 (docs/formulation-model.md §5.7) with the
-/// variable-order BDF method of SUNDIALS IDAS. Independent of the OCP: it is the reference that
-/// checks the model's physics (energy, invariants, pendulum) and turns an initial state and a
-/// control history into a trajectory. Design, tolerances and measurements: docs/simulation.md.
+/// Time integration of the model's index-1 DAE F(ẋ, x, u, z, θ, p) = 0 (docs/formulation-model.md
+/// §5.7) with the variable-order BDF method of SUNDIALS IDAS. Independent of the OCP: it is the
+/// reference that checks the model's physics (energy, invariants, pendulum) and turns an initial
+/// state and a control history into a trajectory. Design, tolerances and measurements:
+/// docs/simulation.md.
 ///
 /// IDAS sees y = [x, z] and y' = [ẋ, ż]; F does not depend on ż, so the z components are
 /// marked algebraic (IDASetId). The Newton matrix ∂F/∂y + c_j ∂F/∂y' is assembled from the

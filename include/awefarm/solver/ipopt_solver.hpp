@@ -14,8 +14,8 @@
 namespace awefarm::solver {
 
 /// IPOPT options used by solve(). Defaults are IPOPT's, except print_level (0: silent),
-/// nlp_scaling_method ("gradient-based", as awebox with autoscale, docs/formulation-ocp.md §5.4) and the
-/// warm-start pushes (small, so that a warm start stays at the given point).
+/// nlp_scaling_method ("gradient-based", as awebox with autoscale, docs/formulation-ocp.md §5.4)
+/// and the warm-start pushes (small, so that a warm start stays at the given point).
 struct IpoptSettings {
   int max_iter = 3000;                       ///< max_iter
   double max_cpu_time = 1e6;                 ///< max_cpu_time [s]
@@ -175,8 +175,7 @@ struct StageReport {
 };
 
 /// The report of `result` under `name`; succeeded as SolveResult::succeeded(allow_acceptable).
-StageReport stage_report(const std::string& name, const SolveResult& result,
-                         bool allow_acceptable);
+StageReport stage_report(const std::string& name, const SolveResult& result, bool allow_acceptable);
 
 /// Solves `nlp` with IPOPT. Each call creates its own IpoptApplication: calls from several
 /// threads on different Nlp objects may run concurrently; MUMPS is not thread-safe, so either its

@@ -4,10 +4,9 @@
 /// (paper Sec. II: "The optimal circle packing density of N circles in a large circle of
 /// diameter D depends on N").
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace awefarm::study {
 
@@ -17,10 +16,10 @@ inline constexpr int kMaxPackedCircles = 20000;
 inline constexpr double kMinCircleRatio = 1e-6;
 
 struct CirclePackingOptions {
-  int restarts = 400;              ///< multi-start budget before giving up
-  int max_iterations = 4000;       ///< L-BFGS iterations per relaxation
-  double margin = 1e-4;            ///< relative radius inflation used while relaxing [-]
-  std::uint64_t seed = 12345;      ///< seed of the random starts (results are reproducible)
+  int restarts = 400;          ///< multi-start budget before giving up
+  int max_iterations = 4000;   ///< L-BFGS iterations per relaxation
+  double margin = 1e-4;        ///< relative radius inflation used while relaxing [-]
+  std::uint64_t seed = 12345;  ///< seed of the random starts (results are reproducible)
 };
 
 struct CirclePacking {

@@ -22,8 +22,8 @@ namespace awefarm::study {
 /// the primal variables in SI units with the scales they were solved at, and the multipliers.
 /// Valid for a problem with the same architecture, grid and constraint set.
 struct NlpPoint {
-  std::vector<double> w_si;            ///< primal variables × their scales (SI units)
-  std::vector<double> scales;          ///< the variable scales of the solve that produced it
+  std::vector<double> w_si;              ///< primal variables × their scales (SI units)
+  std::vector<double> scales;            ///< the variable scales of the solve that produced it
   std::vector<double> lambda, z_l, z_u;  ///< IPOPT multipliers (used if the scales agree)
   bool empty() const { return w_si.empty(); }
 };
@@ -35,7 +35,7 @@ struct OrbitProblem {
   double span = 5.5;                     ///< wing span b [m]; mass/inertia upscaled (paper eq. (6))
   double upscaling_exponent = 2.4;       ///< κ
   std::optional<double> reference_mass;  ///< m_ref [kg]; default the aircraft file's (36.5)
-  model::SystemParams system;            ///< aircraft (reference), tether, atmosphere, wind, options
+  model::SystemParams system;  ///< aircraft (reference), tether, atmosphere, wind, options
   model::ScalingHints hints;
   ocp::OcpOptions ocp;
   CircularOrbitParams guess;
@@ -62,15 +62,15 @@ struct OrbitProblem {
 
 /// One start of a multi-start solve.
 struct StartReport {
-  int index = 0;                ///< 0 .. starts − 1 (0: the problem's guess)
-  CircularOrbitParams guess;    ///< the guess it started from
+  int index = 0;              ///< 0 .. starts − 1 (0: the problem's guess)
+  CircularOrbitParams guess;  ///< the guess it started from
   bool succeeded = false;
-  std::string status;           ///< IPOPT status of the failing stage, else of the last stage
-  int iterations = 0;           ///< all stages
-  double build_time = 0, solve_time = 0;  ///< [s]
+  std::string status;  ///< IPOPT status of the failing stage, else of the last stage
+  int iterations = 0;  ///< all stages
+  double build_time = 0, solve_time = 0;        ///< [s]
   double average_power = 0, power_density = 0;  ///< P̄ [W], PD [W/m²] (0 without cylinder)
-  double merit = 0;             ///< start_merit: what the best start maximises
-  bool best = false;            ///< the start whose solution is returned
+  double merit = 0;                             ///< start_merit: what the best start maximises
+  bool best = false;                            ///< the start whose solution is returned
 };
 
 /// The solution on the collocation grid (SI units), plus summary and solver report.
@@ -78,8 +78,8 @@ struct OrbitSolution {
   std::string name;
   bool succeeded = false;
   HomotopyResult homotopy;
-  double build_time = 0;   ///< model + tape recording + transcription [s]
-  double solve_time = 0;   ///< all homotopy stages [s]
+  double build_time = 0;  ///< model + tape recording + transcription [s]
+  double solve_time = 0;  ///< all homotopy stages [s]
   // Summary.
   double average_power = 0, period = 0, t_ro = 0, t_ri = 0, power_density = 0;
   double radius = 0, elevation = 0, phi0 = 0, induction = 0, l_s = 0, diam_t = 0, diam_s = 0;

@@ -15,12 +15,12 @@ namespace awefarm::study {
 /// A row of the paper's Table I (published values, rounded as printed).
 struct PaperRow {
   char label;
-  const char* system;   ///< "S-AWES" / "M-AWES"
-  double span;          ///< b [m]
-  double induction;     ///< a [-]
-  double radius;        ///< R [m]
-  double power_density; ///< PD [MW/km²]
-  double power_kw;      ///< P̄ [kW]
+  const char* system;    ///< "S-AWES" / "M-AWES"
+  double span;           ///< b [m]
+  double induction;      ///< a [-]
+  double radius;         ///< R [m]
+  double power_density;  ///< PD [MW/km²]
+  double power_kw;       ///< P̄ [kW]
 };
 
 /// Table I of the paper (its Sec. V-A): A–D PD-optimal, E the recommended point at fixed R.
@@ -36,8 +36,8 @@ OrbitProblem paper_case(char label, int intervals = 0);
 /// The configuration shared by all cases: the settings the paper does not state, as chosen by
 /// the reading study of docs/paper.md ("The reading study"; one reading for all five cases).
 struct PaperSettings {
-  double u_ref = 7.0;                ///< reference wind speed at 100 m [m/s] (the paper's Sec. II speed)
-  bool acceleration_limit = false;   ///< 12 g node-acceleration limit (not in the paper's list)
+  double u_ref = 7.0;  ///< reference wind speed at 100 m [m/s] (the paper's Sec. II speed)
+  bool acceleration_limit = false;  ///< 12 g node-acceleration limit (not in the paper's list)
   /// Kite distance ≥ 5 b between the two aircraft of an M-AWES (the paper-era awebox default;
   /// no rows for an S-AWES).
   bool anticollision = true;

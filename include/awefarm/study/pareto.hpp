@@ -27,17 +27,17 @@ std::vector<double> sweep_radii(const RadiiSpec& spec, double r_star);
 
 /// One point of the front (SI units except where named).
 struct ParetoPoint {
-  double radius = 0;                ///< R [m]
-  bool seed = false;                ///< the PD-optimal solution (R free)
+  double radius = 0;  ///< R [m]
+  bool seed = false;  ///< the PD-optimal solution (R free)
   bool converged = false;
-  std::string status;               ///< "converged" or the failure (IPOPT status and stage)
-  double power_density = 0;         ///< PD [W/m² = MW/km²]
-  double power_per_wing_area = 0;   ///< P̄_S [W/m²]
-  double average_power = 0;         ///< P̄ [W]
-  double elevation_deg = 0;         ///< θe [deg]
-  double induction = 0;             ///< a
-  double max_ellipse_ratio = 0;     ///< < 1: the cylinder is inactive
-  double solve_time = 0;            ///< [s]
+  std::string status;              ///< "converged" or the failure (IPOPT status and stage)
+  double power_density = 0;        ///< PD [W/m² = MW/km²]
+  double power_per_wing_area = 0;  ///< P̄_S [W/m²]
+  double average_power = 0;        ///< P̄ [W]
+  double elevation_deg = 0;        ///< θe [deg]
+  double induction = 0;            ///< a
+  double max_ellipse_ratio = 0;    ///< < 1: the cylinder is inactive
+  double solve_time = 0;           ///< [s]
   int iterations = 0;
   bool cylinder_inactive(double tol = 1e-3) const { return max_ellipse_ratio < 1.0 - tol; }
 };

@@ -36,7 +36,7 @@ struct SweptAreaOverlap {
 /// resampled to span/10 between their points. The work and memory are bounded
 /// (kSweptAreaMaxCells, kSweptAreaMaxSamples): a grid too fine for the extent is coarsened to
 /// at most span/2 per cell, beyond that the result is "not computed"; it never throws.
-SweptAreaOverlap swept_area_overlap(const std::vector<std::vector<PlanePoint>>& paths,
-                                    double span, int resolution = 20);
+SweptAreaOverlap swept_area_overlap(const std::vector<std::vector<PlanePoint>>& paths, double span,
+                                    int resolution = 20);
 
 }  // namespace awefarm::study

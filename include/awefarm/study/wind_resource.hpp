@@ -20,11 +20,11 @@ inline constexpr double kMaxWindSpeed = 100.0;
 
 struct WindResource {
   WindResourceKind kind = WindResourceKind::kCubicMean;
-  double speed = 7.0;                ///< cubic-mean speed [m/s] (kCubicMean)
-  double weibull_k = 2.0;            ///< Weibull shape k [-] (kWeibull)
-  double weibull_a = 8.0;            ///< Weibull scale A [m/s] (kWeibull)
-  std::vector<double> speeds;        ///< bin speeds [m/s] (kTable)
-  std::vector<double> frequencies;   ///< bin frequencies, any positive normalisation (kTable)
+  double speed = 7.0;               ///< cubic-mean speed [m/s] (kCubicMean)
+  double weibull_k = 2.0;           ///< Weibull shape k [-] (kWeibull)
+  double weibull_a = 8.0;           ///< Weibull scale A [m/s] (kWeibull)
+  std::vector<double> speeds;       ///< bin speeds [m/s] (kTable)
+  std::vector<double> frequencies;  ///< bin frequencies, any positive normalisation (kTable)
 
   /// @throws InputError naming the field, the value and the rule.
   void validate() const;
