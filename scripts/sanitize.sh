@@ -16,7 +16,7 @@ jobs="$(nproc)"
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DAWEFARM_SANITIZE=ON -DAWEFARM_FUZZ=ON -DBUILD_BENCHMARKS=OFF -DBUILD_EXAMPLES=OFF \
+  -DAWEFARM_SANITIZE=ON -DAWEFARM_FUZZ=ON -DBUILD_BENCHMARKS=OFF -DBUILD_EXAMPLES=OFF -DAWEFARM_PYTHON=OFF \
   "${launcher[@]}" >&2
 cmake --build "$build" -j "$jobs" >&2
 
