@@ -14,6 +14,7 @@
 #include "awefarm/io/output_dir.hpp"
 #include "awefarm/io/runs.hpp"
 #include "awefarm/io/scenario_overrides.hpp"
+#include "awefarm/model/flight_cylinder.hpp"
 #include "awefarm/study/paper_cases.hpp"
 #include "run_tables.hpp"
 
@@ -190,9 +191,10 @@ int run_table(const TableRequest& o) {
       const double a = s["induction_factor"], R = s["radius_m"], pd = s["power_density_W_per_m2"],
                    p = s["average_power_W"].get<double>() / 1e3, th = s["elevation_deg"],
                    T = s["period_s"];
-      // Independent check: PD = ρ_circle P̄/(π R²) from the reported numbers (paper eq. (15)).
+      // Independent check: PD = ρ_circle P̄/(π R²) from the reported numbers (the objective of the
+      // paper's OCP, Sec. IV-C).
       const double rho = sol["problem"]["ocp"].value("packing_density", 0.7);
-      const double pd_check = rho * p * 1e3 / (std::numbers::pi * R * R);
+      const double pd_check = model::power_density(p * 1e3, R, rho);
       row["ours"] = {{"a", a},
                      {"R_m", R},
                      {"PD_MW_per_km2", pd},

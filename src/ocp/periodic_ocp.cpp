@@ -12,6 +12,7 @@
 #include "awefarm/ad/eigen.hpp"
 #include "awefarm/core/enum_names.hpp"
 #include "awefarm/core/error.hpp"
+#include "awefarm/model/flight_cylinder.hpp"
 
 namespace awefarm::ocp {
 
@@ -355,12 +356,12 @@ enum GlobalInput : int {
 };
 /// Outputs of the global tape.
 enum GlobalOutput : int {
-  kOutEnergy,        ///< I_E (the integral-definition rows subtract the quadrature)
-  kOutTension,       ///< I_F
-  kOutSweptArea,     ///< I_A
-  kOutInduction,     ///< F̄ − 4a(1 − a) I_A with F̄ = I_F/T (paper Sec. III-B) [N]
-  kOutPowerDensity,  ///< −ρ_c P̄/(πR²) with P̄ = I_E/T (paper eq. (15)) [W/m²]
-  kOutPower,         ///< −P̄ [W]
+  kOutEnergy,     ///< I_E (the integral-definition rows subtract the quadrature)
+  kOutTension,    ///< I_F
+  kOutSweptArea,  ///< I_A
+  kOutInduction,  ///< F̄ − 4a(1 − a) I_A with F̄ = I_F/T (paper Sec. III-B) [N]
+  kOutPowerDensity,  ///< −ρ_c P̄/(πR²) with P̄ = I_E/T (the paper's OCP objective, Sec. IV-C) [W/m²]
+  kOutPower,  ///< −P̄ [W]
   kNumGlobalOutputs
 };
 
@@ -883,7 +884,7 @@ PeriodicOcp::Summary PeriodicOcp::summary(std::span<const double> w) const {
   s.average_power = e / s.period;
   const double R =
       w[idx_theta(model_.offsets().radius)] * scale_[idx_theta(model_.offsets().radius)];
-  s.power_density = opt_.packing_density * s.average_power / (std::numbers::pi * R * R);
+  s.power_density = model::power_density(s.average_power, R, opt_.packing_density);
   s.induction_force = w[idx_integral(1)] * scale_[idx_integral(1)] / s.period;
   s.swept_area = w[idx_integral(2)] * scale_[idx_integral(2)];
   return s;

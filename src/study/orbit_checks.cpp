@@ -4,6 +4,7 @@
 #include <limits>
 #include <numbers>
 
+#include "awefarm/model/flight_cylinder.hpp"
 #include "awefarm/study/swept_area.hpp"
 #include "orbit_build.hpp"
 
@@ -61,11 +62,12 @@ void check_solution(const OrbitBuild& build, const ocp::PeriodicOcp& onlp,
         sol.max_bound_violation = std::max(sol.max_bound_violation, zl[i] - z[i]);
     }
   // Independent re-evaluation of the objective and the induction relation from the grid
-  // (paper eq. (15) and Sec. III-B): P̄ = (1/T)∫P, PD = ρ_c P̄/(πR²), F̄ − 4a(1 − a)ΣA_s.
+  // (the paper's OCP objective, Sec. IV-C, and Sec. III-B): P̄ = (1/T)∫P, PD = ρ_c P̄/(πR²), F̄ − 4a(1
+  // − a)ΣA_s.
   sol.check_average_power = q_energy / sm.period;
   if (params.options.flight_cylinder && sol.radius > 0)
-    sol.check_power_density = problem.ocp.packing_density * sol.check_average_power /
-                              (std::numbers::pi * sol.radius * sol.radius);
+    sol.check_power_density =
+        model::power_density(sol.check_average_power, sol.radius, problem.ocp.packing_density);
   if (params.options.averaged_induction) {
     const double fbar = q_force / sm.period;
     const double rhs = 4 * sol.induction * (1 - sol.induction) * q_area;

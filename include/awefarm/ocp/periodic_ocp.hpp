@@ -16,8 +16,8 @@
 /// paper eq. (14)); the integral definitions I = Σ_k h_k Σ_j b_j f_kj; the averaged induction
 /// equality I_F/T − 4a(1 − a) I_A = 0 (paper Sec. III-B). Phase fixing: l̇_t ≥ 0 on reel-out, ≤ 0 on
 /// reel-in, = 0 at the switch and at the cycle start (docs/formulation-ocp.md §1.7), at all
-/// collocation points. Objective: −ρ_circle P̄/(π R²) (paper eq. (15)) or −P̄, plus regularisation
-/// and, during the homotopy, tracking of a reference and fictitious inputs.
+/// collocation points. Objective: −ρ_circle P̄/(π R²) (the paper's OCP objective, Sec. IV-C) or −P̄,
+/// plus regularisation and, during the homotopy, tracking of a reference and fictitious inputs.
 ///
 /// Every block of rows is one taped function evaluated at its points; the input of a tape is a
 /// fixed sparse linear map of w (plus offsets), so Jacobian and Hessian follow exactly by the
