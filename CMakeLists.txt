@@ -87,8 +87,8 @@ awefarm_add_layer(sim DEPS model PRIVATE_LIBS SUNDIALS::idas SUNDIALS::sunlinsol
                   SUNDIALS::sunmatrixdense SUNDIALS::nvecserial)
 awefarm_add_layer(ocp DEPS model)
 awefarm_add_layer(solver DEPS ocp PRIVATE_LIBS PkgConfig::IPOPT)
-awefarm_add_layer(study DEPS solver)
-awefarm_add_layer(io DEPS study sim PUBLIC_LIBS nlohmann_json::nlohmann_json
+awefarm_add_layer(study DEPS solver sim)  # sim: the IDAS verification of an optimum
+awefarm_add_layer(io DEPS study PUBLIC_LIBS nlohmann_json::nlohmann_json
                   PRIVATE_LIBS PkgConfig::TOMLPLUSPLUS PkgConfig::PLPLOT)
 
 # Opt-in for executables that run IPOPT solves on several threads: awefarm::mumps_serialised

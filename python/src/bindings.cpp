@@ -240,10 +240,11 @@ py::object farm(const std::string& toml_text, const std::string& source, const p
   if (auto v = num("packing_density")) in.layout.packing_density = *v;
   in.validate();
   const auto result = study::run_farm_study(in);
-  const json doc = io::to_json(result);
+  const std::string text = io::farm_json(result);
+  const json doc = json::parse(text);
   if (!out_dir.empty()) {
     io::OutputDir out(out_dir);
-    io::write_text(out.stage("farm.json"), doc.dump(2) + "\n");
+    io::write_text(out.stage("farm.json"), text + "\n");
     if (figures)
       for (const auto& f : io::farm_figure(result).save(out.staging() / "farm")) out.add(f);
     out.commit();

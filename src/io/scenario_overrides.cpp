@@ -136,7 +136,7 @@ std::string scenario_toml(const study::OrbitProblem& p) {
   if (p.system.aircraft.name != study::OrbitProblem{}.system.aircraft.name)
     throw InternalError("scenario_toml: only problems with the built-in aircraft (got '" +
                         p.system.aircraft.name + "')");
-  if (!p.ipopt_options.empty() || p.start)
+  if (!p.ipopt.empty() || p.start)
     throw InternalError("scenario_toml: IPOPT options and start points have no scenario keys");
   std::string out;
   for (const char* table :
@@ -180,7 +180,7 @@ std::string resolved_scenario_text(const study::OrbitProblem& problem, const std
   // A problem with an aircraft file: its keys in JSON layout (scenario_toml needs the built-in
   // aircraft); otherwise the TOML that solves the same problem.
   if (problem.system.aircraft.name != study::OrbitProblem{}.system.aircraft.name || problem.start ||
-      !problem.ipopt_options.empty())
+      !problem.ipopt.empty())
     return head + problem_to_json(problem).dump(2) + "\n";
   return head + scenario_toml(problem);
 }

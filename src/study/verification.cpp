@@ -11,7 +11,7 @@
 #include "awefarm/model/model_functions.hpp"
 #include "awefarm/ocp/collocation.hpp"
 #include "awefarm/sim/simulator.hpp"
-#include "awefarm/solver/initial_guess.hpp"
+#include "awefarm/study/initial_guess.hpp"
 
 namespace awefarm::study {
 
@@ -92,7 +92,7 @@ OrbitVerification verify_orbit(const OrbitProblem& problem, const OrbitSolution&
   model::ScalingHints hints = problem.hints;
   hints.l_t = problem.guess.l_t;
   hints.l_s = problem.guess.l_s;
-  hints.loop_period = solver::orbit_geometry(arch, problem.guess).period;
+  hints.loop_period = study::orbit_geometry(arch, problem.guess).period;
   hints.airspeed = std::hypot(problem.guess.groundspeed, params.wind.u_ref);
   const model::SystemModel m(arch, params, hints);
   const auto fns = model::ModelFunctions::record(m);
