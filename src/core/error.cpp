@@ -25,7 +25,7 @@ std::string printable(std::string_view text, std::size_t max_chars) {
 }
 
 InputError::InputError(std::string field, std::string value, std::string rule)
-    : std::runtime_error(fmt::format("{} = {}: {}", printable(field, 80), printable(value, 80),
+    : std::runtime_error(fmt::format("{} = {}: {}", printable(field, 240), printable(value, 240),
                                      printable(rule, 400))),
       field_(std::move(field)),
       value_(std::move(value)),

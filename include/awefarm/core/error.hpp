@@ -14,8 +14,8 @@ namespace awefarm {
 std::string printable(std::string_view text, std::size_t max_chars = 80);
 
 /// Bad user input (scenario file, CLI option, parameter): "field = value: rule"; the message
-/// shows the field and the value escaped and truncated to 80 characters (printable()).
-/// The CLI maps it to exit code 2 and writes no output files.
+/// shows the field and the value escaped and truncated to 240 characters (file paths fit)
+/// (printable()). The CLI maps it to exit code 2 and writes no output files.
 class InputError : public std::runtime_error {
  public:
   InputError(std::string field, std::string value, std::string rule);
