@@ -15,11 +15,13 @@ namespace {
 void add_case_settings(CLI::App* sub, io::CaseSettings& s) {
   sub->add_option("--intervals", s.intervals, "collocation intervals (default: paper's 40 / 100)");
   sub->add_option("--max-iter", s.max_iter, "IPOPT iterations per homotopy stage");
-  sub->add_option("--u-ref", s.u_ref, "reference wind speed at 100 m [m/s] (default 10)");
+  sub->add_option("--u-ref", s.u_ref,
+                  "reference wind speed at 100 m [m/s] (default 7, docs/paper.md)");
   sub->add_option("--omega-max", s.omega_max_deg,
                   "body angular-rate bound per axis [deg/s] (default 360; awebox's default 50)");
   sub->add_flag("--no-acceleration-limit", s.no_acceleration_limit,
-                "drop the 12 g node-acceleration limit (docs/paper.md)");
+                "no 12 g node-acceleration limit (already the default reading, docs/paper.md; "
+                "--set model.acceleration_limit=true turns it on)");
   add_set_option(sub, s.overrides);
 }
 

@@ -56,7 +56,7 @@ study::OrbitProblem base_case(char label, const CaseSettings& s) {
     require(*s.u_ref > 0, "--u-ref", *s.u_ref, "must be > 0 [m/s]");
     ps.u_ref = *s.u_ref;
   }
-  ps.acceleration_limit = !s.no_acceleration_limit;
+  if (s.no_acceleration_limit) ps.acceleration_limit = false;  // the reading's default is off
   if (s.omega_max_deg) {
     require(*s.omega_max_deg > 0 && *s.omega_max_deg <= 36000, "--omega-max", *s.omega_max_deg,
             "must be in (0, 36000] [deg/s]");
@@ -281,8 +281,9 @@ int run_table(const TableRequest& o) {
   json doc{{"schema", "awefarm.table/1"},
            {"source", "paper Table I (De Schutter, Harzer, Diehl, Sec. V-A) recomputed"},
            {"settings",
-            {{"u_ref_m_per_s", st.u_ref.value_or(10.0)},
-             {"acceleration_limit_12g", !st.no_acceleration_limit},
+            {{"u_ref_m_per_s", st.u_ref.value_or(study::PaperSettings{}.u_ref)},
+             {"acceleration_limit_12g",
+              study::PaperSettings{}.acceleration_limit && !st.no_acceleration_limit},
              {"omega_max_deg_per_s", st.omega_max_deg.value_or(360.0)},
              {"intervals", st.intervals ? json(*st.intervals) : json("paper (40 / 100)")},
              {"max_iter", st.max_iter ? json(*st.max_iter) : json(nullptr)},
