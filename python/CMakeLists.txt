@@ -6,8 +6,10 @@
 pybind11_add_module(awefarm_python MODULE src/bindings.cpp src/convert.cpp)
 set_target_properties(awefarm_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/awefarm)
-target_link_libraries(awefarm_python PRIVATE awefarm::awefarm PkgConfig::TOMLPLUSPLUS
-                      Python3::NumPy)
+# Python threads run solves concurrently: the module opts in to the serialised MUMPS calls
+# (awefarm::mumps_serialised, docs/solver.md "Threads").
+target_link_libraries(awefarm_python PRIVATE awefarm::awefarm awefarm::mumps_serialised
+                      PkgConfig::TOMLPLUSPLUS Python3::NumPy)
 target_compile_options(awefarm_python PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(awefarm_python PRIVATE AWEFARM_VERSION="${PROJECT_VERSION}")
 

@@ -133,7 +133,7 @@ def test_syntax_error_names_file_and_line(tmp_path):
 def test_aircraft_data_paths_resolve_against_the_file(tmp_path, source_dir):
     ap2 = source_dir / "data" / "aircraft" / "ap2.toml"
     (tmp_path / "ap2.toml").write_text(ap2.read_text())
-    (tmp_path / "s.toml").write_text('[aircraft]\ndata = "ap2.toml"\n')
+    (tmp_path / "s.toml").write_text('[system]\nname = "s"\n[aircraft]\ndata = "ap2.toml"\n')
     sc = awefarm.Scenario.load(tmp_path / "s.toml")
     assert sc.to_dict()["aircraft"]["data"] == str(tmp_path / "ap2.toml")
     sc.set("wind.u_ref", 9.0)  # re-read from the absolute path
