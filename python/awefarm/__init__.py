@@ -336,12 +336,12 @@ def _sparse(full: dict[str, Any], defaults: dict[str, Any]) -> dict[str, Any]:
 
 
 def paper_case(label: str, *, intervals: int | None = None, u_ref: float | None = None,
-               omega_max_deg: float | None = None, acceleration_limit: bool = True) -> Scenario:
+               omega_max_deg: float | None = None, acceleration_limit: bool = False) -> Scenario:
     """The problem of case ``label`` (A-E) of the paper's Table I (``awefarm case L``).
 
     ``intervals`` overrides the paper's grid (40 intervals for M-AWES, 100 for S-AWES),
-    ``u_ref`` the reference wind speed at 100 m (10 m/s), ``omega_max_deg`` the angular-rate
-    bound (360 deg/s); ``acceleration_limit=False`` drops the 12 g limit (docs/paper.md).
+    ``u_ref`` the reference wind speed at 100 m (7 m/s, the reading of docs/paper.md), ``omega_max_deg`` the angular-rate
+    bound (360 deg/s); ``acceleration_limit=True`` adds the 12 g node-acceleration limit (off in the reading of docs/paper.md).
     """
     if not isinstance(label, str):
         raise InputError(f"case = {label!r}: must be one of A, B, C, D, E (paper Table I)",
@@ -862,7 +862,7 @@ def _table_row(label: str, paper: Mapping[str, Any], sol: Solution) -> dict[str,
 
 def table(cases: str | Sequence[str] = "ABCDE", *, jobs: int | None = None,
           intervals: int | None = None, max_iter: int | None = None, u_ref: float | None = None,
-          omega_max_deg: float | None = None, acceleration_limit: bool = True,
+          omega_max_deg: float | None = None, acceleration_limit: bool = False,
           verbose: bool = False) -> dict[str, Any]:
     """The paper's Table I recomputed (``awefarm table``): the cases solved in ``jobs`` threads
     (default: one per core), returned as table.json's document (schema awefarm.table/1: rows

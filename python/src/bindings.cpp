@@ -374,7 +374,7 @@ PYBIND11_MODULE(_core, m) {
       "A dict in scenario layout as TOML text.");
   m.def("paper_case", &paper_case, py::arg("label"), py::arg("intervals") = 0,
         py::arg("u_ref") = py::none(), py::arg("omega_max_deg") = py::none(),
-        py::arg("acceleration_limit") = true);
+        py::arg("acceleration_limit") = false);
   m.def("paper_table", [] {
     py::list rows;
     for (const auto& r : study::paper_table()) {
