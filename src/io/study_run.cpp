@@ -227,8 +227,10 @@ StudyPlan load_study(const fs::path& file, bool force) {
           "must be empty for study.design = \"points\" (each [[points]] sets its keys)");
     for (const auto& p : plan.points)  // the keys the points set are the study's factors
       for (const auto& [k, v] : p.settings) {
+        const std::string& key =
+            k;  // (a structured binding cannot be captured before C++20 in clang 14)
         auto it = std::find_if(plan.factors.begin(), plan.factors.end(),
-                               [&](const auto& f) { return f.key == k; });
+                               [&](const auto& f) { return f.key == key; });
         if (it == plan.factors.end()) plan.factors.push_back({k, {}}), it = plan.factors.end() - 1;
         if (std::find(it->levels.begin(), it->levels.end(), v) == it->levels.end())
           it->levels.push_back(v);
