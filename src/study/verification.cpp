@@ -153,7 +153,16 @@ OrbitVerification verify_orbit(const OrbitProblem& problem, const OrbitSolution&
         so.output_step = (so.t_end - so.t_start) / std::max(2, opt.samples_per_interval / d);
         so.rtol = opt.rtol;
         so.atol = opt.atol;
-        so.max_steps = 1000000;
+        // Bounded work: at most 20000 IDAS steps per piece and 200000 for the whole orbit (a
+        // converged case B takes ~4000 in all); beyond that the interval counts as not
+        // integrated (a failed check), never a run of minutes.
+        constexpr long kStepsPerPiece = 20000, kStepsPerOrbit = 200000;
+        const long left = kStepsPerOrbit - static_cast<long>(v.steps);
+        if (left <= 0)
+          throw SolverError(
+              "verification",
+              fmt::format("IDAS step budget of {} steps for the orbit exhausted", kStepsPerOrbit));
+        so.max_steps = std::min(kStepsPerPiece, left);
         // The collocation orbit satisfies the invariants to discretisation accuracy only;
         // their drift along the interval is measured below instead.
         so.invariant_tol = 1.0;
