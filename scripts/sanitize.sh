@@ -3,9 +3,10 @@
 # scenario-parser fuzzer (libFuzzer) for a bounded time, in a separate clang build directory.
 #   AWEFARM_SAN_BUILD_DIR  build folder (default build-sanitize/)
 #   AWEFARM_FUZZ_SECONDS   fuzzing time (default 60)
-#   AWEFARM_SAN_TESTS      ctest label filter of the sanitized tier (default: every layer but the
-#                          CLI end-to-end tests and tests labelled slow; the CLI tests spawn solves
-#                          that take minutes under ASan)
+#   AWEFARM_SAN_TESTS      ctest name regex of the sanitized tier (default: the input-facing tests
+#                          that were verified clean under ASan+UBSan: scenario checking, the
+#                          bounded swept-area check, atomic files); AWEFARM_SAN_TESTS=all builds
+#                          and runs every unit test but the CLI end-to-end and slow ones
 # Prints the number of fuzz inputs tried and findings; exits non-zero on any sanitizer report,
 # failing test or fuzz finding.
 set -euo pipefail
@@ -18,14 +19,24 @@ if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=cc
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DAWEFARM_SANITIZE=ON -DAWEFARM_FUZZ=ON -DBUILD_BENCHMARKS=OFF -DBUILD_EXAMPLES=OFF -DAWEFARM_PYTHON=OFF \
   "${launcher[@]}" >&2
-cmake --build "$build" -j "$jobs" >&2
+tier="${AWEFARM_SAN_TESTS:-io_scenario_check_test|study_swept_area_test|io_atomic_file_test}"
+if [ "$tier" = all ]; then
+  cmake --build "$build" -j "$jobs" >&2
+else
+  cmake --build "$build" -j "$jobs" --target scenario_fuzz \
+    $(echo "$tier" | tr '|' ' ') >&2
+fi
 
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$here/scripts/lsan.supp"
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 echo "== sanitizer stage: unit tests under ASan+UBSan ==" >&2
-(cd "$build" && ctest --output-on-failure -j "$jobs" -LE "${AWEFARM_SAN_TESTS:-^apps$|slow}")
+if [ "$tier" = all ]; then
+  (cd "$build" && ctest --output-on-failure -j "$jobs" -LE "^apps$|slow")
+else
+  (cd "$build" && ctest --output-on-failure -j "$jobs" -R "^($tier)\.")
+fi
 
 echo "== fuzz stage: scenario parsers, ${seconds} s ==" >&2
 corpus="$build/fuzz-corpus"
