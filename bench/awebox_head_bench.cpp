@@ -1,6 +1,6 @@
 // The awebox-HEAD dual-aircraft problem on its paper grid (issue 10): solves
 // scenarios/awebox_head_dual.toml (40 intervals, mesh continuation from 10) and compares the
-// optimum with awebox's own optimum of the same problem (docs/formulation-ocp.md §11: 2.8 kW,
+// optimum with awebox's own optimum of the same problem (docs/ocp-formulation.md §11: 2.8 kW,
 // R 19.4 m, a 0.218, T 0.93 s). Prints iterations and times per stage; exit code 1 if any of the
 // four differs by more than 10 %.
 //   awebox_head_bench [scenario.toml]

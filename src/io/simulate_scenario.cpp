@@ -100,7 +100,7 @@ void SimulateScenario::validate() const {
   const auto bd = model::ModelOptions{}.bounds;
   for (double a : c.ddl_t)
     require(std::abs(a) <= bd.ddl_t_max, "controls.ddl_t", a,
-            fmt::format("must be in [-{0:g}, {0:g}] [m/s^2] (docs/formulation-model.md §10)",
+            fmt::format("must be in [-{0:g}, {0:g}] [m/s^2] (docs/model-formulation.md §10)",
                         bd.ddl_t_max));
 }
 
@@ -190,7 +190,7 @@ SimulationSetup build_simulation(const SimulateScenario& s) {
   model::SystemParams p;
   p.options = model::ModelOptions::from_profile(s.profile, "system.profile");
   p.aircraft =
-      physics::upscale(physics::ap2(), s.span);  // paper Sec. III-A, docs/formulation-model.md §6
+      physics::upscale(physics::ap2(), s.span);  // paper Sec. III-A, docs/model-formulation.md §6
   p.wind.u_ref = s.u_ref;
   p.tether.diameter = s.initial.diam_t;
   p.aerodynamics = s.aerodynamics;
@@ -310,7 +310,7 @@ nlohmann::json trajectory_json(const SimulateScenario& s, const model::SystemMod
                                     {"max", e.max},
                                     {"mean", e.mean}};
   }
-  // Worst invariants over the run (docs/formulation-model.md §5.6).
+  // Worst invariants over the run (docs/model-formulation.md §5.6).
   double c_max = 0, dc_max = 0, r_max = 0;
   const int n_seg = m.architecture().num_nodes() - 1;
   for (int i = 0; i < t.size(); ++i) {
@@ -329,7 +329,7 @@ nlohmann::json trajectory_json(const SimulateScenario& s, const model::SystemMod
   return json{
       {"schema", "awefarm.simulate/1"},
       {"source",
-       "IDAS (SUNDIALS) BDF integration of the model DAE (docs/formulation-model.md §5.7); "
+       "IDAS (SUNDIALS) BDF integration of the model DAE (docs/model-formulation.md §5.7); "
        "docs/simulation.md"},
       {"system",
        {{"architecture", m.architecture().name()},

@@ -42,7 +42,7 @@ SystemModel::SystemModel(Architecture arch, SystemParams params, ScalingHints hi
 
   const double w_scale = 2 * std::numbers::pi / hints_.loop_period;
   const auto dmax = ac.delta_max();
-  // ---- x and ẋ (docs/formulation-model.md §1.3 order: per node q, dq, [omega, r, delta]; then
+  // ---- x and ẋ (docs/model-formulation.md §1.3 order: per node q, dq, [omega, r, delta]; then
   // l_t, dl_t) ----
   auto add_state = [&](const std::string& name, int size, const std::string& unit, double scale,
                        double lb, double ub, const std::string& dunit, double dscale) {
@@ -110,7 +110,7 @@ SystemModel::SystemModel(Architecture arch, SystemParams params, ScalingHints hi
   // ---- p ----
   off_.gamma = L.p.add("gamma", 1, "-", 1.0, 0.0, 1.0);
 
-  // ---- residual names (docs/formulation-model.md §5.7) ----
+  // ---- residual names (docs/model-formulation.md §5.7) ----
   auto& rn = residual_names_;
   const char* xyz[] = {"[0]", "[1]", "[2]"};
   for (int n = 1; n < nn; ++n)
@@ -129,7 +129,7 @@ SystemModel::SystemModel(Architecture arch, SystemParams params, ScalingHints hi
   rn.push_back("trivial_ddl_t");
   AWEFARM_DEMAND(static_cast<int>(rn.size()) == num_residuals());
 
-  // ---- path constraints (paper Sec. IV-A/B, docs/formulation-model.md §9–10), all g ≤ 0 unless
+  // ---- path constraints (paper Sec. IV-A/B, docs/model-formulation.md §9–10), all g ≤ 0 unless
   // stated ----
   if (params_.options.tether_stress)
     for (int n = 1; n < nn; ++n) constraints_.push_back({"stress" + arch_.label(n), -kInf, 0.0});

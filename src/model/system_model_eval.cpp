@@ -1,5 +1,5 @@
-// Templated point functions of SystemModel (docs/formulation-model.md §3–§10), instantiated for
-// double and ad::Var. Formulas carry their section of docs/formulation-model.md; docs/model.md
+// Templated point functions of SystemModel (docs/model-formulation.md §3–§10), instantiated for
+// double and ad::Var. Formulas carry their section of docs/model-formulation.md; docs/model.md
 // explains the choices.
 #include <array>
 #include <cmath>
@@ -28,7 +28,7 @@ S dot(const A3<S>& a, const A3<S>& b) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// Lagrangian energy terms (docs/formulation-model.md §5.1, §5.8). Each term involves an upper node
+// Lagrangian energy terms (docs/model-formulation.md §5.1, §5.8). Each term involves an upper node
 // n and its parent p (p = 0: the ground, fixed at the origin) and is evaluated on nested dual
 // numbers to obtain d/dt(∂T/∂q̇) and ∂(T − V)/∂q exactly, as expressions of the recording scalar.
 
@@ -108,7 +108,7 @@ S term_potential(const Term& t, const TermArgs<S>& a, const SystemParams& P) {
   return S(0.0);
 }
 
-/// Energy terms of the system (docs/formulation-model.md §5.1; P22 rules §5.8.3–4).
+/// Energy terms of the system (docs/model-formulation.md §5.1; P22 rules §5.8.3–4).
 std::vector<Term> energy_terms(const Architecture& arch, const SystemParams& P) {
   std::vector<Term> terms;
   const bool p22 = P.options.tether_energy == TetherEnergy::p22;
@@ -394,7 +394,7 @@ void SystemModel::path_constraint_values(const T* in, T* out) const {
     out[row++] = -(proj - std::cos(opt.bounds.rotation_max_angle) * sqrt(dot(qh, qh))) / s_l;
   }
   if (opt.flight_cylinder) {
-    // Flight cylinder (paper Sec. IV-B, eqs. (11)–(15), docs/formulation-model.md §9.1) on every
+    // Flight cylinder (paper Sec. IV-B, eqs. (11)–(15), docs/model-formulation.md §9.1) on every
     // node.
     const T R = P.th[off_.radius], te = P.th[off_.elevation];
     const auto axes = ellipse_axes(R, te, ac.b_ref, opt.ellipse_margin);
@@ -416,7 +416,7 @@ void SystemModel::path_constraint_values(const T* in, T* out) const {
     }
   }
   const auto& bd = opt.bounds;
-  if (opt.tether_force_limits) {  // F_min ≤ T_k ≤ F_max on kite segments (docs/formulation-model.md
+  if (opt.tether_force_limits) {  // F_min ≤ T_k ≤ F_max on kite segments (docs/model-formulation.md
                                   // §4.4)
     for (int k : arch_.kites()) {
       const T tension = P.z[off_.lambda[k]] * P.seg_len(k);
@@ -424,14 +424,14 @@ void SystemModel::path_constraint_values(const T* in, T* out) const {
       out[row++] = (bd.tether_force_min - tension) / bd.tether_force_max;
     }
   }
-  if (opt.acceleration_limit) {  // ‖q̈‖²/a_max² − 1 ≤ 0 (docs/formulation-model.md §10)
+  if (opt.acceleration_limit) {  // ‖q̈‖²/a_max² − 1 ≤ 0 (docs/model-formulation.md §10)
     for (int n = 1; n < arch_.num_nodes(); ++n) {
       const auto a = P.ddq(n);
       out[row++] = dot(a, a) / (bd.acceleration_max * bd.acceleration_max) - 1.0;
     }
   }
   if (opt.airspeed_limits) {  // (V − V_max)/V_ref ≤ 0, (V_min − V)/V_ref ≤ 0
-                              // (docs/formulation-model.md §10)
+                              // (docs/model-formulation.md §10)
     using std::sqrt;
     for (int k : arch_.kites()) {
       const V3<T> u_air =
@@ -441,7 +441,7 @@ void SystemModel::path_constraint_values(const T* in, T* out) const {
       out[row++] = (bd.airspeed_min - v) / hints_.airspeed;
     }
   }
-  if (opt.anticollision) {  // 1 − ‖q_a − q_b‖²/(f b)² ≤ 0 (docs/formulation-model.md §10)
+  if (opt.anticollision) {  // 1 − ‖q_a − q_b‖²/(f b)² ≤ 0 (docs/model-formulation.md §10)
     const double dmin = bd.anticollision_factor * ac.b_ref;
     const auto& ks = arch_.kites();
     for (std::size_t a = 0; a < ks.size(); ++a)

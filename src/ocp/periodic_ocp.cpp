@@ -268,7 +268,7 @@ void PeriodicOcp::build_variables() {
         w_lb_[idx_z(k, j, i)] = zl[i];
         w_ub_[idx_z(k, j, i)] = zu[i];
       }
-      // Phase fix on l̇_t (docs/formulation-ocp.md §1.7, paper h_no third row): the switch node
+      // Phase fix on l̇_t (docs/ocp-formulation.md §1.7, paper h_no third row): the switch node
       // X_{n_ro−1,d} and the cycle end X_{N−1,d} (= x_0) have l̇_t = 0; reel-out points ≥ 0, reel-in
       // ≤ 0.
       dl_t_vars_.push_back(idx_x(k, j, dl_t));

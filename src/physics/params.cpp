@@ -166,7 +166,7 @@ TetherParams TetherParams::awebox_defaults() {
   return t;
 }
 
-// --- upscaling (paper Sec. III-A, docs/formulation-model.md §6)
+// --- upscaling (paper Sec. III-A, docs/model-formulation.md §6)
 // ----------------------------------------------------
 
 AircraftParams upscale(const AircraftParams& ref, double b, double kappa,

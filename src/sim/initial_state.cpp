@@ -60,7 +60,7 @@ std::vector<double> initial_point(const model::SystemModel& m, const model::Mode
   const Vector3d e_r(ce * ca, ce * sa, se), e_az(-sa, ca, 0), e_el(-se * ca, -se * sa, ce);
   const double lt = s.tether_length;
   const Vector3d q1 = lt * e_r;
-  // ċ_main = q1·q̇1 − l_t l̇_t = 0 (docs/formulation-model.md §5.2): the radial speed equals the reel
+  // ċ_main = q1·q̇1 − l_t l̇_t = 0 (docs/model-formulation.md §5.2): the radial speed equals the reel
   // speed.
   const Vector3d v1 = s.ground_speed * (std::cos(s.heading) * e_az + std::sin(s.heading) * e_el) +
                       s.reel_speed * e_r;
@@ -85,7 +85,7 @@ std::vector<double> initial_point(const model::SystemModel& m, const model::Mode
       AWEFARM_DEMAND(arch.parent(k) == 1);  // the CLI's architectures: kites on node 1
       // Cone about e_r: Δ = l_s (cos ψ e_r + sin ψ (cos φ e_az + sin φ e_el)); rigid rotation
       // about e_r with the loop rate keeps ‖Δ‖ = l_s, so Δ·Δ̇ = 0 (ċ_j = 0,
-      // docs/formulation-model.md §5.2).
+      // docs/model-formulation.md §5.2).
       const double phi = s.phase + 2 * std::numbers::pi * kite_index / nk;
       const double psi = s.cone_angle;
       const Vector3d d =
@@ -99,7 +99,7 @@ std::vector<double> initial_point(const model::SystemModel& m, const model::Mode
     ++kite_index;
     set3(x, o.q[k], qk);
     set3(x, o.dq[k], vk);
-    // Attitude (docs/formulation-model.md §3.1: e1 aft, e2 right wing, e3 up): e1 along the
+    // Attitude (docs/model-formulation.md §3.1: e1 aft, e2 right wing, e3 up): e1 along the
     // apparent wind (§3.2), e3 towards `dir` orthogonal to e1, then rotated by α about e2 (§3.3).
     const Vector3d u_air = physics::apparent_velocity<double>(m.params().wind, qk, vk, s.induction);
     Vector3d e1 = u_air.norm() > 1e-6 ? u_air.normalized() : -e_az;

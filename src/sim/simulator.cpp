@@ -115,7 +115,7 @@ void check_invariants(const model::SystemModel& model, std::span<const double> p
   std::vector<double> c(model.num_invariants());
   model.invariants(pt.data(), c.data());
   const double v_ref = model.hints().airspeed;
-  // docs/formulation-model.md §5.6: c_j = ½(‖q_n − q_p‖² − ℓ_j²), ċ_j, then RᵀR − I per kite
+  // docs/model-formulation.md §5.6: c_j = ½(‖q_n − q_p‖² − ℓ_j²), ċ_j, then RᵀR − I per kite
   // (column-major).
   int row = 0;
   for (int n = 1; n < arch.num_nodes(); ++n) {
@@ -126,14 +126,14 @@ void check_invariants(const model::SystemModel& model, std::span<const double> p
       throw InputError(
           "initial_state.c" + lbl, fmt::format("{:.3g}", c[row]),
           fmt::format("tether constraint c = ½(‖q_n − q_p‖² − ℓ²) [m²] must be ≈ 0: |c|/ℓ² = "
-                      "{:.3g} > {:.3g} (ℓ = {:g} m; docs/formulation-model.md §5.6)",
+                      "{:.3g} > {:.3g} (ℓ = {:g} m; docs/model-formulation.md §5.6)",
                       std::abs(c_rel), tol, len));
     if (!(std::abs(dc_rel) <= tol))
       throw InputError(
           "initial_state.dc" + lbl, fmt::format("{:.3g}", c[row + 1]),
           fmt::format("tether constraint rate ċ [m²/s] must be ≈ 0 (relative velocity along the "
                       "tether): |ċ|/(ℓ v_ref) = {:.3g} > {:.3g} (ℓ = {:g} m, v_ref = {:g} m/s; "
-                      "docs/formulation-model.md §5.6)",
+                      "docs/model-formulation.md §5.6)",
                       std::abs(dc_rel), tol, len, v_ref));
     row += 2;
   }
@@ -150,7 +150,7 @@ void check_invariants(const model::SystemModel& model, std::span<const double> p
           fmt::format("initial_state.RtR_minus_I{}[{},{}]", arch.label(k), wi % 3, wi / 3),
           fmt::format("{:.3g}", c[row + wi]),
           fmt::format("rotation matrix r{} must be orthonormal: max |RᵀR − I| = {:.3g} > {:.3g} "
-                      "(docs/formulation-model.md §5.6)",
+                      "(docs/model-formulation.md §5.6)",
                       arch.label(k), worst, tol));
     row += 9;
   }

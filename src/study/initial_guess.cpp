@@ -27,7 +27,7 @@ void CircularOrbitParams::validate() const {
 
 OrbitGeometry orbit_geometry(const model::Architecture& arch, const CircularOrbitParams& p) {
   // Hypotenuse l_t (S-AWES) or l_s (M-AWES); r0 = L sin(cone), h0 = L cos(cone)
-  // (docs/formulation-ocp.md §4.1).
+  // (docs/ocp-formulation.md §4.1).
   const double L = arch.has_secondary_tethers() ? p.l_s : p.l_t;
   const double r0 = L * std::sin(p.cone), h0 = L * std::cos(p.cone);
   return {r0, h0, 2 * std::numbers::pi * r0 / p.groundspeed};
@@ -47,7 +47,7 @@ std::vector<double> circular_orbit_guess(const ocp::PeriodicOcp& ocp,
   const double T0 = p.windings * geo.period, omega = 2 * std::numbers::pi * p.windings / T0;
   const double t_ro = T0 * ocp.n_reel_out() / N, t_ri = T0 - t_ro;
   const double s = p.clockwise ? 1.0 : -1.0;
-  // Orbit frame (docs/formulation-ocp.md §4.2): axis n, ê_y, ê_z; ψ(t) = ω t; o(ψ) = ê_z cos ψ − s
+  // Orbit frame (docs/ocp-formulation.md §4.2): axis n, ê_y, ê_z; ψ(t) = ω t; o(ψ) = ê_z cos ψ − s
   // ê_y sin ψ.
   const double be = p.elevation;
   const Eigen::Vector3d n(std::cos(be), 0, std::sin(be)), ey(0, 1, 0),
@@ -89,7 +89,7 @@ std::vector<double> circular_orbit_guess(const ocp::PeriodicOcp& ocp,
         const Eigen::Vector3d dov = -ez * std::sin(psi) - s * ey * std::cos(psi);
         const Eigen::Vector3d q = base + geo.r0 * ov + geo.h0 * n;
         const Eigen::Vector3d v = geo.r0 * omega * dov;
-        // Attitude (docs/formulation-ocp.md §4.5, 'aero_validity'): e1 along the apparent wind, e2
+        // Attitude (docs/ocp-formulation.md §4.5, 'aero_validity'): e1 along the apparent wind, e2
         // = e_n × e1 with e_n along the tether segment of the kite, e3 = e1 × e2.
         const double uinf = physics::wind_speed(m.params().wind, q.z());
         const Eigen::Vector3d e1 = (Eigen::Vector3d(uinf, 0, 0) - v).normalized();
@@ -145,7 +145,7 @@ std::vector<double> circular_orbit_guess(const ocp::PeriodicOcp& ocp,
         set(ocp.idx_z(k, j, i), v);
       }
       F.residual(pt.data(), r.data());
-      // Row order (docs/formulation-model.md §5.7): translation per node, constraints, rotation per
+      // Row order (docs/model-formulation.md §5.7): translation per node, constraints, rotation per
       // kite.
       const int row_rot = n_trans + (arch.num_nodes() - 1);
       for (std::size_t kk = 0; kk < kites.size(); ++kk) {

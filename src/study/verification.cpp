@@ -175,7 +175,7 @@ OrbitVerification verify_orbit(const OrbitProblem& problem, const OrbitSolution&
           for (int i = 0; i < nx; ++i) xr[i] = traj.x(r, i);  // (Eigen matrices: column-major)
           normalise_invariants(m, xr.data(), pt.data() + L.off_theta(), c);
           for (int q = 0; q < n_inv; ++q) {
-            // Growth only: the Baumgarte-stabilised DAE (docs/formulation-model.md §5.6) lets
+            // Growth only: the Baumgarte-stabilised DAE (docs/model-formulation.md §5.6) lets
             // an initial violation decay, which is not a drift.
             const double drift = std::abs(c[q]) - std::abs(c0[q]);
             if (!(drift <= v.max_invariant_drift)) {

@@ -60,7 +60,7 @@ TEST_F(CliSimulate, ExampleScenariosWriteCsvAndJson) {
     EXPECT_EQ(j["rows"].size(), static_cast<std::size_t>(c.n_rows));
     EXPECT_EQ(j["columns"].size(), static_cast<std::size_t>(c.n_cols));
     EXPECT_GT(j["stats"]["steps"].get<int>(), 10);
-    // Invariants stay small over the run (docs/formulation-model.md §5.6).
+    // Invariants stay small over the run (docs/model-formulation.md §5.6).
     EXPECT_LT(j["summary"]["invariants_max"]["RtR_minus_I"].get<double>(), 1e-4);
     int n = 0;
     for (const auto& e : fs::directory_iterator(out)) {
@@ -72,7 +72,7 @@ TEST_F(CliSimulate, ExampleScenariosWriteCsvAndJson) {
 }
 
 TEST_F(CliSimulate, TabulatedControlsSwitchTheReelAcceleration) {
-  // l̈_t = u_ddl_t (docs/formulation-model.md §5.5): 0 for 1 s, then 2 m/s² → l_t(2 s) = 300 + 1 m.
+  // l̈_t = u_ddl_t (docs/model-formulation.md §5.5): 0 for 1 s, then 2 m/s² → l_t(2 s) = 300 + 1 m.
   const auto s = write("t.toml", R"(
 [system]
 architecture = "single"

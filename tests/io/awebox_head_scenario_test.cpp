@@ -1,6 +1,6 @@
 // scenarios/awebox_head_dual.toml: the dual-aircraft PD problem with public awebox's own option
 // set (docs/paper.md, "Same problem, same answer"). awebox's optimum of this problem, from its own
-// run on 40 intervals (docs/formulation-ocp.md §11): average power 2.8 kW, R 19.4 m, a 0.218,
+// run on 40 intervals (docs/ocp-formulation.md §11): average power 2.8 kW, R 19.4 m, a 0.218,
 // period 0.93 s. On a 10-interval grid awefarm must land within 10 % of each (measured at commit
 // time: 2.871 kW, 19.1 m, 0.223, 0.92 s); the paper grid is checked by bench/awebox_head_bench.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // The paper's flight-cylinder, no-overlap, power-density and induction formulas against hand
-// calculations (paper eqs. (11)–(17), Sec. III-B; docs/formulation-model.md §8, §9).
+// calculations (paper eqs. (11)–(17), Sec. III-B; docs/model-formulation.md §8, §9).
 #include "awefarm/model/flight_cylinder.hpp"
 
 #include <gtest/gtest.h>

@@ -34,7 +34,7 @@ SystemParams all_rows(const std::string& profile) {
 }
 
 TEST(SystemModel, LayoutMatchesTheSpec) {
-  // docs/formulation-model.md §1.3: S-AWES n_x 23, n_u 10, n_z 1; M-AWES n_x 50, n_u 19, n_z 3;
+  // docs/model-formulation.md §1.3: S-AWES n_x 23, n_u 10, n_z 1; M-AWES n_x 50, n_u 19, n_z 3;
   // rows n_x + n_z.
   SystemModel s(Architecture::single(), base_params());
   EXPECT_EQ(s.layout().x.size(), 23);

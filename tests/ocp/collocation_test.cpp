@@ -1,4 +1,4 @@
-// Collocation tables: the d = 4 Radau numbers of docs/formulation-ocp.md §1.4 (CasADi), and for
+// Collocation tables: the d = 4 Radau numbers of docs/ocp-formulation.md §1.4 (CasADi), and for
 // every degree the defining properties (polynomial exactness of quadrature, differentiation and
 // integration matrices) plus convergence of collocated linear ODEs.
 
@@ -22,7 +22,7 @@ TEST(Collocation, RadauDegree4MatchesSpecTable) {
   const Collocation c(4);
   const double tau[] = {0.0, 0.0885879595127039, 0.409466864440735, 0.787659461760847, 1.0};
   for (int j = 0; j <= 4; ++j) EXPECT_NEAR(c.nodes()[j], tau[j], 1e-14) << j;
-  // docs/formulation-ocp.md §1.4 rows C0..C4, columns j = 0..4 (10 significant digits given).
+  // docs/ocp-formulation.md §1.4 rows C0..C4, columns j = 0..4 (10 significant digits given).
   const double C[5][5] = {{-16, -7.1555920235, 2.5082250819, -1.9648779564, 4},
                           {17.8075852345, 5.644107876, -5.0492146384, 3.4924661586, -6.9234882564},
                           {-2.3779130371, 1.9235072771, 1.2211000289, -3.9845178958, 6.5952376696},
@@ -167,7 +167,7 @@ TEST(Collocation, IntegrationMatrixIsButcherMatrixAndInverseOfC) {
           for (int i = 0; i < d; ++i) s += A(j, i) * std::pow(t[i], p);
           EXPECT_NEAR(s, std::pow(t[j], p + 1) / (p + 1), 1e-13) << d << p << j;
         }
-      // docs/formulation-ocp.md §1.4: A = inverse of (C restricted to rows/columns 1..d),
+      // docs/ocp-formulation.md §1.4: A = inverse of (C restricted to rows/columns 1..d),
       // transposed for our A(j, i) indexing.
       const Eigen::MatrixXd Csub = c.differentiation().bottomRightCorner(d, d);
       EXPECT_LT((A * Csub.transpose() - Eigen::MatrixXd::Identity(d, d)).cwiseAbs().maxCoeff(),
@@ -248,7 +248,7 @@ TEST(Collocation, PolynomialSolutionIsReproducedExactly) {
 }
 
 TEST(Collocation, IntegratingOneOverAPeriodGivesThePeriod) {
-  // Integral outputs (docs/formulation-ocp.md §1.4): I_kj = I_k + h Σ_i A(j, i) f_i, I_{k+1} = I_k
+  // Integral outputs (docs/ocp-formulation.md §1.4): I_kj = I_k + h Σ_i A(j, i) f_i, I_{k+1} = I_k
   // + h Σ_j b_j f_j.
   const double T = 7.3;
   for (auto scheme : kSchemes) {

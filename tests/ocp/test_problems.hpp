@@ -145,7 +145,7 @@ class InfeasibleNlp : public ocp::Nlp {
 };
 
 /// Periodic optimal control of a forced harmonic oscillator, transcribed by Radau collocation
-/// (docs/formulation-ocp.md §1.4: states at the interval start and at the collocation points,
+/// (docs/ocp-formulation.md §1.4: states at the interval start and at the collocation points,
 /// continuity and full-state periodicity; controls at the collocation points, u_param 'poly'):
 ///   ẋ0 = x1,  ẋ1 = −ω² x0 + u,  x(0) = x(T),
 ///   fixed T:  min ∫₀ᵀ ½(x0 − cos(2πt/T))² + ½ρu² dt,
@@ -264,7 +264,7 @@ class OscillatorOcp : public ocp::Nlp {
           s0 += C(r, j) * w[x_index(k, r, 0)];
           s1 += C(r, j) * w[x_index(k, r, 1)];
         }
-        // Σ_r C(r,j) X_kr − h f(X_kj, U_kj) = 0, h = T/N (docs/formulation-ocp.md §1.4, multiplied
+        // Σ_r C(r,j) X_kr − h f(X_kj, U_kj) = 0, h = T/N (docs/ocp-formulation.md §1.4, multiplied
         // by h).
         g[row_collocation(k, j, 0)] = s0 - a * w[x_index(k, j, 1)];
         g[row_collocation(k, j, 1)] = s1 - a * (-w2 * w[x_index(k, j, 0)] + w[u_index(k, j)]);

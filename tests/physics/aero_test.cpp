@@ -8,7 +8,7 @@
 namespace awefarm::physics {
 namespace {
 
-// Reference values of docs/formulation-model.md §3.6 (hand-computed from its formulas, not from
+// Reference values of docs/model-formulation.md §3.6 (hand-computed from its formulas, not from
 // awebox).
 const Eigen::Vector3d kU(30.0, 0.6, 1.5);
 const Eigen::Vector3d kOmega(0.1, -0.2, 0.3);
@@ -38,7 +38,7 @@ TEST(KiteAero, UnitVectorCommonQuantities) {
 
 TEST(KiteAero, UnitVectorHeadSideSlip) {  // β_in = −β
   const auto r = unit_case(SideSlipSign::head);
-  // coefficients given to 10 decimals in docs/formulation-model.md §3.6
+  // coefficients given to 10 decimals in docs/model-formulation.md §3.6
   EXPECT_NEAR(r.c_force(0), 0.0018017989, 6e-11);
   EXPECT_NEAR(r.c_force(1), 0.0024525601, 6e-11);
   EXPECT_NEAR(r.c_force(2), -0.7715802743, 6e-11);
@@ -71,7 +71,7 @@ TEST(KiteAero, UnitVectorP22SideSlip) {  // β_in = +β
   EXPECT_NEAR(r.m_body(2), -21.782205, 6e-7);
 }
 
-TEST(KiteAero, ControlFrameAndForceLaw) {  // docs/formulation-model.md §3.6: F_control = q S C, F =
+TEST(KiteAero, ControlFrameAndForceLaw) {  // docs/model-formulation.md §3.6: F_control = q S C, F =
                                            // R D F_control
   const auto r = unit_case(SideSlipSign::p22);
   const double qs = r.q_dyn * 3.0;
@@ -82,7 +82,7 @@ TEST(KiteAero, ControlFrameAndForceLaw) {  // docs/formulation-model.md §3.6: F
   EXPECT_NEAR(r.m_body(0), -qs * 5.5 * r.c_moment(0), 1e-12);
 }
 
-TEST(KiteAero, WindFrameCoefficients) {  // docs/formulation-model.md §3.1 outputs
+TEST(KiteAero, WindFrameCoefficients) {  // docs/model-formulation.md §3.1 outputs
   const auto r = unit_case(SideSlipSign::head);
   // orthonormal frame: |(CL, CD, CS)| = |(CX, CY, CZ)|
   EXPECT_NEAR(r.c_wind.norm(), r.c_force.norm(), 1e-12);
@@ -131,7 +131,7 @@ TEST(KiteAero, FullStateMatchesUnitVector) {
 }
 
 TEST(KiteAero,
-     ApparentVelocityWithInduction) {  // docs/formulation-model.md §3.2: (1 − a) u∞(z) e_x − q̇
+     ApparentVelocityWithInduction) {  // docs/model-formulation.md §3.2: (1 − a) u∞(z) e_x − q̇
   WindParams wind;                     // power law, u_ref 10, z_ref 100
   const Eigen::Vector3d q(50.0, 20.0, 200.0), dq(-3.0, 25.0, 4.0);
   const Eigen::Vector3d u = apparent_velocity<double>(wind, q, dq, 0.2);
@@ -153,7 +153,7 @@ TEST(KiteAero, RotatedKiteRotatesForceKeepsCoefficients) {
   EXPECT_NEAR((r1.m_body - r0.m_body).norm(), 0.0, 1e-10);
 }
 
-TEST(AeroValidity, InequalitiesByHand) {  // docs/formulation-model.md §3.7
+TEST(AeroValidity, InequalitiesByHand) {  // docs/model-formulation.md §3.7
   const double v_ref = 20.0;
   const auto g = aero_validity<double>(ap2(), kU, Eigen::Matrix3d::Identity(), v_ref);
   const double a_max = 9.0 * M_PI / 180, a_min = -6.0 * M_PI / 180, b_max = 20.0 * M_PI / 180;

@@ -8,7 +8,7 @@ namespace awefarm::physics {
 namespace {
 
 TEST(IsaAtmosphere,
-     DensityCheckValues) {  // docs/formulation-model.md §2.1, ap2_aircraft.json check_values
+     DensityCheckValues) {  // docs/model-formulation.md §2.1, ap2_aircraft.json check_values
   const AtmosphereParams atm;
   EXPECT_NEAR(isa_density(atm, 0.0), 1.225, 1e-15);
   EXPECT_NEAR(isa_density(atm, 100.0), 1.2132778528177162, 1e-12);

@@ -8,7 +8,7 @@
 namespace awefarm::physics {
 namespace {
 
-TEST(TetherDrag, MultiUnitVector) {  // docs/formulation-model.md §4.2 unit-test vector
+TEST(TetherDrag, MultiUnitVector) {  // docs/model-formulation.md §4.2 unit-test vector
   TetherParams tether;
   tether.cd = 1.2;
   tether.n_elements = 5;
@@ -76,7 +76,7 @@ TEST(TetherDrag, SharesSumToTotalAndParallelWindGivesNoDrag) {
   EXPECT_NEAR((d7.upper - d7.lower).norm(), 0.0, 1e-10);  // symmetric load: equal shares
 }
 
-TEST(TetherSegment, MassTensionStress) {  // docs/formulation-model.md §4.1, §4.4
+TEST(TetherSegment, MassTensionStress) {  // docs/model-formulation.md §4.1, §4.4
   const TetherParams tether;              // ρ_t = 4.6 g/m at 2 mm
   EXPECT_NEAR(tether_cross_section(0.002), std::numbers::pi * 1e-6, 1e-20);
   EXPECT_NEAR(tether_segment_mass(tether, 0.002, 1000.0), 4.6, 1e-12);

@@ -8,7 +8,7 @@ namespace awefarm::physics {
 namespace {
 
 TEST(Upscale,
-     Span26AgainstSpecValues) {  // docs/formulation-model.md §6, ap2_aircraft.json b26_derived
+     Span26AgainstSpecValues) {  // docs/model-formulation.md §6, ap2_aircraft.json b26_derived
   const AircraftParams big = upscale(ap2(), 26.0);  // default m_ref = 36.5 (paper text)
   EXPECT_DOUBLE_EQ(big.b_ref, 26.0);
   EXPECT_NEAR(big.s_ref, 67.04132231404958, 1e-11);
@@ -92,7 +92,7 @@ TEST(AircraftParams, ValidateNegativeSpanZeroMassBadInertia) {
   EXPECT_THROW(ac.validate(), InputError);
 }
 
-TEST(AircraftParams, DeflectionLimitSets) {  // docs/formulation-model.md §3.8
+TEST(AircraftParams, DeflectionLimitSets) {  // docs/model-formulation.md §3.8
   AircraftParams ac = ap2();
   EXPECT_EQ(ac.delta_limits, DeflectionLimitSet::ap2_settings);
   EXPECT_NEAR(ac.delta_max()[0], 0.3490658503988659, 1e-15);

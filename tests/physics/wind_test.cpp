@@ -17,7 +17,7 @@ WindParams power_wind(double eps_z) {
   return w;
 }
 
-TEST(Wind, PowerLawRatios) {  // docs/formulation-model.md §2.2 check values (HEAD smoothing)
+TEST(Wind, PowerLawRatios) {  // docs/model-formulation.md §2.2 check values (HEAD smoothing)
   const WindParams w = power_wind(WindParams::kEpsZHead);
   EXPECT_NEAR(wind_speed(w, 50.0), 0.901250, 5e-7);
   EXPECT_NEAR(wind_speed(w, 100.0), 1.0, 1e-12);
@@ -27,7 +27,7 @@ TEST(Wind, PowerLawRatios) {  // docs/formulation-model.md §2.2 check values (H
   EXPECT_NEAR(wind_speed(w, 400.0), std::pow(4.0, 0.15), 1e-12);
 }
 
-TEST(Wind, SmoothedAltitude) {  // docs/formulation-model.md §11.1: z̃ = sqrt(z² + ε_z)
+TEST(Wind, SmoothedAltitude) {  // docs/model-formulation.md §11.1: z̃ = sqrt(z² + ε_z)
   const WindParams p22 = power_wind(WindParams::kEpsZP22);
   EXPECT_DOUBLE_EQ(smoothed_altitude(p22, 0.0), 1.0);
   EXPECT_DOUBLE_EQ(smoothed_altitude(p22, -3.0), std::sqrt(10.0));

@@ -1,4 +1,4 @@
-// The compact initial state → a consistent DAE point (docs/formulation-model.md §5.6) with the
+// The compact initial state → a consistent DAE point (docs/model-formulation.md §5.6) with the
 // requested geometry.
 #include "awefarm/sim/initial_state.hpp"
 
@@ -42,7 +42,7 @@ TEST(InitialState, DualPointIsConsistentWithTheRequestedGeometry) {
   for (int k : {2, 3}) {
     const Eigen::Vector3d d(x[o.q[k]] - q1.x(), x[o.q[k] + 1] - q1.y(), x[o.q[k] + 2] - q1.z());
     EXPECT_NEAR(std::acos(d.dot(q1) / (d.norm() * q1.norm())), 1.1, 1e-9);  // cone half-angle
-    // α of the output (docs/formulation-model.md §3.3: tan of the geometric angle) equals the
+    // α of the output (docs/model-formulation.md §3.3: tan of the geometric angle) equals the
     // requested one.
     const int ia = 3 + 6 * (k - 2) + 1;
     EXPECT_EQ(m.output_names()[ia], "alpha" + m.architecture().label(k));

@@ -46,7 +46,7 @@ class IdasPendulum : public ::testing::TestWithParam<TetherEnergy> {};
 TEST_P(IdasPendulum, SmallAnglePeriodMatchesTheCompoundPendulum) {
   // S-AWES hanging from the ground station in still air, fixed tether length: a spherical
   // pendulum. Rod m_t (linear velocity profile) + kite m_K:
-  // ω² = g (m_K + m_t/2)/(L (m_K + m_t/3)) with tether gravity (HEAD, docs/formulation-model.md
+  // ω² = g (m_K + m_t/2)/(L (m_K + m_t/3)) with tether gravity (HEAD, docs/model-formulation.md
   // §5.1) and ω² = g m_K/(L (m_K + m_t/3)) in the 2022 code, which drops the segment's potential
   // (§5.8.3).
   const TetherEnergy energy = GetParam();
@@ -103,8 +103,8 @@ INSTANTIATE_TEST_SUITE_P(Profiles, IdasPendulum,
 
 TEST(IdasDualKite, ConservesEnergyAndConstraintsOver20Seconds) {
   // M-AWES with aerodynamics, drag and gravity off and a fixed tether length is conservative
-  // (docs/formulation-model.md §5.1: no non-conservative force, no reeling work): E = T + V is
-  // constant and the invariants stay 0 (docs/formulation-model.md §5.6) up to the integration
+  // (docs/model-formulation.md §5.1: no non-conservative force, no reeling work): E = T + V is
+  // constant and the invariants stay 0 (docs/model-formulation.md §5.6) up to the integration
   // error.
   for (auto energy : {TetherEnergy::head, TetherEnergy::p22}) {
     auto params = no_forces(energy);
@@ -218,7 +218,7 @@ TEST(IdasVersusRk4, FullModelAgreesOverAShortHorizon) {
 }
 
 TEST(IdasControls, PiecewiseConstantReelAccelerationGivesExactKinematics) {
-  // l̈_t = u_ddl_t (docs/formulation-model.md §5.5) is integrated exactly by BDF for
+  // l̈_t = u_ddl_t (docs/model-formulation.md §5.5) is integrated exactly by BDF for
   // piecewise-constant u only if the integrator restarts at every switch: l_t(t) is piecewise
   // quadratic in closed form.
   SystemModel m(Architecture::single(), SystemParams{});

@@ -212,7 +212,7 @@ TEST(IpoptSolver, ExtraOptionsArePassedAndUnknownOnesRejected) {
   test::Hs071 nlp;
   IpoptSettings s;
   s.string_options["linear_system_scaling"] =
-      "none";  // awebox's MUMPS setting (docs/formulation-ocp.md §5.4)
+      "none";  // awebox's MUMPS setting (docs/ocp-formulation.md §5.4)
   s.int_options["mumps_mem_percent"] = 2000;
   s.double_options["mu_min"] = 1e-12;
   const SolveResult r = solve(nlp, s);

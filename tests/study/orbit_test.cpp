@@ -81,7 +81,7 @@ TEST(Orbit, Ap2SinglePowerOptimalConvergesAndPassesIndependentChecks) {
     return pt;
   };
   // Periodic start state x(0) = x(T) (the last grid point): invariants vanish
-  // (docs/formulation-model.md §5.6).
+  // (docs/model-formulation.md §5.6).
   {
     auto pt = point_at(static_cast<int>(sol.x.size()) - 1);
     std::vector<double> c(m.num_invariants());
@@ -140,7 +140,7 @@ TEST(Orbit, Ap2SinglePowerOptimalConvergesAndPassesIndependentChecks) {
 TEST(Orbit, Ap2SingleMatchesAweboxExampleWithinItsTolerance) {
   // awebox's examples/ampyx_ap2_trajectory.py with its AP2 settings (airspeed limits [10, 32] m/s,
   // tether-force limits [50, 1800] N, stress row off, 40 intervals): its regression test accepts
-  // 4.4 kW and 39.6 s (Licitra et al. 2019) within 20 % relative error (docs/formulation-ocp.md §8
+  // 4.4 kW and 39.6 s (Licitra et al. 2019) within 20 % relative error (docs/ocp-formulation.md §8
   // item 2).
   auto problem = ap2_single(40);
   auto& o = problem.system.options;

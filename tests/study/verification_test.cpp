@@ -1,7 +1,7 @@
 // IDAS verification of an optimum (study/verification.hpp): a converged coarse solve passes;
 // the same solution with one interval's control or one node's state disturbed fails, with the
 // defect the disturbance predicts in closed form (l̇_t and l_t are pure integrators of the reel
-// acceleration, docs/formulation-model.md §5.2, so their change does not depend on the rest of
+// acceleration, docs/model-formulation.md §5.2, so their change does not depend on the rest of
 // the model).
 #include "awefarm/study/verification.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file architecture.hpp
-/// System architecture: a tree of nodes given by a parent map (docs/formulation-model.md §1.1).
+/// System architecture: a tree of nodes given by a parent map (docs/model-formulation.md §1.1).
 /// Node 0 is the ground station; every node n ≥ 1 is the upper end of the straight tether segment
 /// (n, parent(n)); kites are the leaves. The main tether is the segment (1, 0); all other
 /// segments are secondary tethers with a common length l_s and diameter d_s.

@@ -2,7 +2,7 @@
 /// @file flight_cylinder.hpp
 /// The paper's flight-cylinder formulas, one implementation each, for the model's constraint
 /// rows (T = ad::Var) and for everything that re-evaluates them after a solve (T = double):
-/// reports, figures, tables (paper Sec. IV-B, docs/formulation-model.md §9; docs/equations.md).
+/// reports, figures, tables (paper Sec. IV-B, docs/model-formulation.md §9; docs/equations.md).
 
 #include <cmath>
 #include <numbers>
@@ -30,7 +30,7 @@ CylinderPoint<T> cylinder_point(const Q& q_x, const Q& q_y, const Q& q_z, const 
 
 /// Semi-axes R̂_y, R̂_z of the constraining ellipse for ground radius R, elevation θe and wing span
 /// b: the paper's R − b/2, R sin θe − b/2 (eqs. (13)–(14)) or awebox's (R − b), (R − b) sin θe
-/// (docs/formulation-model.md §9.1).
+/// (docs/model-formulation.md §9.1).
 template <class T>
 struct EllipseAxes {
   T y, z;

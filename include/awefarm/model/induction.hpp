@@ -1,7 +1,7 @@
 #pragma once
 /// @file induction.hpp
 /// The averaged induction relation of paper Sec. III-B, one implementation for the OCP's row
-/// (T = ad::Var) and for the check after a solve (T = double); docs/formulation-model.md §8.
+/// (T = ad::Var) and for the check after a solve (T = double); docs/model-formulation.md §8.
 
 namespace awefarm::model {
 

@@ -23,7 +23,7 @@ struct ModelFunctions {
 };
 
 /// Solves F(ẋ, x, u, z, θ, p) = 0 for ẋ and z in place in `point` (layout().point_size()), the
-/// other entries fixed. F is affine in (ẋ, z) (docs/formulation-model.md §5: index-1 in q̈, λ), so
+/// other entries fixed. F is affine in (ẋ, z) (docs/model-formulation.md §5: index-1 in q̈, λ), so
 /// Newton converges in one step; two are taken and the residual is checked.
 /// @throws SolverError if the system is singular or the residual stays above `tol`.
 void solve_derivatives(const SystemModel& model, const ad::Function& residual,

@@ -1,6 +1,6 @@
 #pragma once
 /// @file options.hpp
-/// Model options: the OPEN choices of docs/formulation-model.md §12 as named fields, grouped into
+/// Model options: the OPEN choices of docs/model-formulation.md §12 as named fields, grouped into
 /// named profiles
 /// (`paper`: the paper's wording where it says something, the 2022 awebox code otherwise;
 /// `awebox2022`: the 2022 awebox code throughout). docs/model.md gives the argument for each.
@@ -12,7 +12,7 @@
 
 namespace awefarm::model {
 
-/// Tether mass/energy bookkeeping (docs/formulation-model.md §5.1 vs §5.8).
+/// Tether mass/energy bookkeeping (docs/model-formulation.md §5.1 vs §5.8).
 enum class TetherEnergy {
   head,  ///< awebox HEAD: m_j = ρAL with L = ‖q_n − q_p‖, gravity on every segment
   p22,   ///< awebox 2022: m_j = ρAℓ (length variable), no gravity on kite segments, winch mass
@@ -20,7 +20,7 @@ enum class TetherEnergy {
 std::string_view to_string(TetherEnergy e);
 TetherEnergy tether_energy_from_string(std::string_view s, std::string_view field);
 
-/// Wing-span margin of the flight-cylinder ellipse (paper Sec. IV-B vs docs/formulation-model.md
+/// Wing-span margin of the flight-cylinder ellipse (paper Sec. IV-B vs docs/model-formulation.md
 /// §9.1).
 enum class EllipseMargin {
   paper,   ///< R̂_y = R − b/2, R̂_z = R sin θe − b/2
@@ -29,7 +29,7 @@ enum class EllipseMargin {
 std::string_view to_string(EllipseMargin m);
 EllipseMargin ellipse_margin_from_string(std::string_view s, std::string_view field);
 
-/// Which force the averaged induction model balances (paper Sec. III-B vs docs/formulation-model.md
+/// Which force the averaged induction model balances (paper Sec. III-B vs docs/model-formulation.md
 /// §8).
 enum class InductionForce {
   main_tether,   ///< the paper: F_t = main-tether tension
@@ -38,7 +38,7 @@ enum class InductionForce {
 std::string_view to_string(InductionForce f);
 InductionForce induction_force_from_string(std::string_view s, std::string_view field);
 
-/// No-overlap half planes during reel-in (paper eq. (14) and OCP vs docs/formulation-model.md
+/// No-overlap half planes during reel-in (paper eq. (14) and OCP vs docs/model-formulation.md
 /// §9.2).
 enum class NoOverlapReelIn {
   reversed,  ///< the paper: −h_no ≥ 0 on (T_ro, T]
@@ -47,7 +47,7 @@ enum class NoOverlapReelIn {
 std::string_view to_string(NoOverlapReelIn n);
 NoOverlapReelIn no_overlap_reel_in_from_string(std::string_view s, std::string_view field);
 
-/// Bounds of the flight envelope and of the variables (paper Sec. IV-A, docs/formulation-model.md
+/// Bounds of the flight envelope and of the variables (paper Sec. IV-A, docs/model-formulation.md
 /// §10).
 struct EnvelopeBounds {
   double z_min = 100.0;                            ///< altitude of every node [m] (paper)
@@ -76,7 +76,7 @@ struct ModelOptions {
   physics::SideSlipSign beta_sign = physics::SideSlipSign::p22;
   TetherEnergy tether_energy = TetherEnergy::p22;
   double winch_mass =
-      50.0;              ///< P22 ground-station mass m_gs [kg] (docs/formulation-model.md §5.8.4)
+      50.0;              ///< P22 ground-station mass m_gs [kg] (docs/model-formulation.md §5.8.4)
   double kappa = 1.0;    ///< Baumgarte constant κ of the tether constraints [1/s]
   double kappa_r = 1.0;  ///< orthonormality stabilisation κ_r of R [1/s]
   bool averaged_induction = true;  ///< a enters u_k = (1 − a) u∞ e_x − q̇ (paper Sec. III-B)
@@ -85,7 +85,7 @@ struct ModelOptions {
   EllipseMargin ellipse_margin = EllipseMargin::paper;
   bool no_overlap = true;  ///< half-plane rows (M-AWES only)
   NoOverlapReelIn no_overlap_reel_in = NoOverlapReelIn::reversed;
-  /// Optional envelope rows of awebox that the paper does not list (docs/formulation-model.md §10,
+  /// Optional envelope rows of awebox that the paper does not list (docs/model-formulation.md §10,
   /// §12.13).
   bool acceleration_limit = false;  ///< ‖q̈_i‖ ≤ acceleration_max on every node
   bool airspeed_limits = false;     ///< airspeed_min ≤ V_k ≤ airspeed_max

@@ -1,6 +1,6 @@
 #pragma once
 /// @file system_model.hpp
-/// The multi-aircraft 6-DOF DAE of paper Sec. III (docs/formulation-model.md §1–§10): implicit
+/// The multi-aircraft 6-DOF DAE of paper Sec. III (docs/model-formulation.md §1–§10): implicit
 /// residual F(ẋ, x, u, z, θ, p) = 0 in non-minimal coordinates (Lagrangian translational dynamics
 /// with Baumgarte-stabilised tether constraints, Euler equations, rotation-matrix kinematics with
 /// orthonormality stabilisation), path constraints, quadrature integrands and outputs.
@@ -51,7 +51,7 @@ struct ConstraintInfo {
   ConstraintPhase phase = ConstraintPhase::always;
 };
 
-/// Named integrands for quadratures (docs/formulation-model.md §7, §8, §11.4).
+/// Named integrands for quadratures (docs/model-formulation.md §7, §8, §11.4).
 enum Integrand : int {
   kPower = 0,       ///< P = λ10 l_t l̇_t [W]
   kInductionForce,  ///< F_t for the averaged induction model [N]
@@ -90,7 +90,7 @@ class SystemModel {
   /// Diagnostics (airspeed, α, β, tensions, ...), in the order of output_names().
   template <class T>
   void outputs(const T* in, T* out) const;
-  /// C(x) (docs/formulation-model.md §5.6): per segment c_j and ċ_j, per kite the 9 entries of RᵀR
+  /// C(x) (docs/model-formulation.md §5.6): per segment c_j and ċ_j, per kite the 9 entries of RᵀR
   /// − I.
   template <class T>
   void invariants(const T* in, T* out) const;

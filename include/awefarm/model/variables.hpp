@@ -1,6 +1,6 @@
 #pragma once
 /// @file variables.hpp
-/// Named variable layout of a system (docs/formulation-model.md §1.2–1.3, awebox names and order):
+/// Named variable layout of a system (docs/model-formulation.md §1.2–1.3, awebox names and order):
 /// states x, their derivatives ẋ, controls u, algebraic variables z, free parameters θ and fixed
 /// (homotopy) parameters p. Every block has a unit, a default scale and bounds.
 

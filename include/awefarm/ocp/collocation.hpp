@@ -1,6 +1,6 @@
 #pragma once
 /// @file collocation.hpp
-/// Collocation tables of one interval in normalised time τ ∈ [0, 1] (docs/formulation-ocp.md §1.4;
+/// Collocation tables of one interval in normalised time τ ∈ [0, 1] (docs/ocp-formulation.md §1.4;
 /// awebox awebox/ocp/collocation.py, CasADi collocation_points): nodes τ_0 = 0 < τ_1 < … < τ_d, the
 /// Lagrange basis ℓ_0..ℓ_d through them, its derivative matrix, continuity coefficients,
 /// quadrature weights and the integration (Butcher) matrix.
@@ -51,7 +51,7 @@ class Collocation {
   Eigen::VectorXd collocation_points() const { return tau_.tail(degree_); }
 
   /// C(r, j) = ℓ_r'(τ_j), r, j = 0..d ((d+1)×(d+1)); columns j = 1..d enter the collocation
-  /// equations Σ_r C(r, j) X_r = h f(X_j) (docs/formulation-ocp.md §1.4 rows C0..C4 for d = 4).
+  /// equations Σ_r C(r, j) X_r = h f(X_j) (docs/ocp-formulation.md §1.4 rows C0..C4 for d = 4).
   const Eigen::MatrixXd& differentiation() const { return C_; }
   /// D(r) = ℓ_r(1) (size d+1): x_{k+1} = Σ_r D(r) X_r. Radau: D = e_d.
   const Eigen::VectorXd& continuity() const { return D_; }
@@ -59,11 +59,11 @@ class Collocation {
   /// Legendre B(0) = 0 and B(1..d) = quadrature_weights().
   const Eigen::VectorXd& basis_integrals() const { return B_; }
   /// b(j−1) = ∫₀¹ ℓ̃_j(τ) dτ, j = 1..d, ℓ̃ the Lagrange basis on τ_1..τ_d only (size d): the
-  /// Radau (exact to degree 2d−2) or Gauss (2d−1) quadrature; sums to 1 (docs/formulation-ocp.md
+  /// Radau (exact to degree 2d−2) or Gauss (2d−1) quadrature; sums to 1 (docs/ocp-formulation.md
   /// §1.4, b).
   const Eigen::VectorXd& quadrature_weights() const { return b_; }
   /// A(j−1, i−1) = ∫₀^{τ_j} ℓ̃_i(τ) dτ, i, j = 1..d (d×d, the Butcher matrix): the integral of f
-  /// from the interval start to τ_j is h Σ_i A(j−1, i−1) f_i (docs/formulation-ocp.md §1.4,
+  /// from the interval start to τ_j is h Σ_i A(j−1, i−1) f_i (docs/ocp-formulation.md §1.4,
   /// integral outputs). Equals the inverse of the transpose of C restricted to rows and
   /// columns 1..d; for Radau the last row is b.
   const Eigen::MatrixXd& integration() const { return A_; }

@@ -1,6 +1,6 @@
 #pragma once
 /// @file periodic_ocp.hpp
-/// The periodic two-phase lift-mode OCP of paper Sec. IV-C (docs/formulation-ocp.md §1–§2),
+/// The periodic two-phase lift-mode OCP of paper Sec. IV-C (docs/ocp-formulation.md §1–§2),
 /// transcribed by Radau collocation into a sparse NLP (ocp::Nlp).
 ///
 /// Decision variables (scaled, v_SI = s ⊙ w):
@@ -10,12 +10,12 @@
 ///            j = 1..d, states X_kj and algebraic variables Z_kj.
 /// Radau's last point is the interval end, so the node state x_{k+1} is X_{k,d} itself and the
 /// periodicity x(0) = x(T) is built in by x_0 ≡ X_{N−1,d} (no continuity or periodicity rows;
-/// the Baumgarte-stabilised invariants then vanish on the periodic orbit, docs/formulation-model.md
+/// the Baumgarte-stabilised invariants then vanish on the periodic orbit, docs/model-formulation.md
 /// §5.6). Constraints: the DAE at every collocation point with ẋ = (1/h_k) Σ_r C_rj X_kr; the
 /// model's path constraints at every collocation point (the no-overlap rows with the phase rule of
 /// paper eq. (14)); the integral definitions I = Σ_k h_k Σ_j b_j f_kj; the averaged induction
 /// equality I_F/T − 4a(1 − a) I_A = 0 (paper Sec. III-B). Phase fixing: l̇_t ≥ 0 on reel-out, ≤ 0 on
-/// reel-in, = 0 at the switch and at the cycle start (docs/formulation-ocp.md §1.7), at all
+/// reel-in, = 0 at the switch and at the cycle start (docs/ocp-formulation.md §1.7), at all
 /// collocation points. Objective: −ρ_circle P̄/(π R²) (the paper's OCP objective, Sec. IV-C) or −P̄,
 /// plus regularisation and, during the homotopy, tracking of a reference and fictitious inputs.
 ///

@@ -1,10 +1,10 @@
 #pragma once
 /// @file aero.hpp
-/// Kite aerodynamics of the 6-DOF stability-derivative model (docs/formulation-model.md §3.1–§3.7;
+/// Kite aerodynamics of the 6-DOF stability-derivative model (docs/model-formulation.md §3.1–§3.7;
 /// paper Sec. III, De Schutter et al. 2019 / Malz et al. 2019 for the model). Templated on the
 /// scalar type T (double or an AD scalar): smooth formulas only, no branches on T values.
 ///
-/// Frames (docs/formulation-model.md §3.1): earth E (x downwind, z up); body B with R_EB = [e1 e2
+/// Frames (docs/model-formulation.md §3.1): earth E (x downwind, z up); body B with R_EB = [e1 e2
 /// e3] (e1 aft, e2 right wing, e3 up), v_E = R_EB v_B; control frame C = D·B, D = diag(−1, 1, −1).
 
 #include <Eigen/Core>
@@ -22,11 +22,11 @@ using Vec3 = Eigen::Matrix<T, 3, 1>;
 template <class T>
 using Mat3 = Eigen::Matrix<T, 3, 3>;
 
-/// Smoothing of the α/β denominator sqrt((u·e1)² + ε) [m^2/s^2] (docs/formulation-model.md §3.3,
+/// Smoothing of the α/β denominator sqrt((u·e1)² + ε) [m^2/s^2] (docs/model-formulation.md §3.3,
 /// §11.1).
 inline constexpr double kAlphaBetaEps = 1e-16;
 
-/// Smoothing of the wind-frame unit vectors v/sqrt(v·v + ε) (docs/formulation-model.md §3.1,
+/// Smoothing of the wind-frame unit vectors v/sqrt(v·v + ε) (docs/model-formulation.md §3.1,
 /// §11.1).
 inline constexpr double kWindFrameEps = 1e-16;
 
@@ -55,7 +55,7 @@ Vec3<T> column(const Mat3<T>& m, int k) {
   return c;
 }
 
-/// D v with D = diag(−1, 1, −1) (body <-> control, docs/formulation-model.md §3.1).
+/// D v with D = diag(−1, 1, −1) (body <-> control, docs/model-formulation.md §3.1).
 template <class T>
 Vec3<T> flip_d(const Vec3<T>& v) {
   Vec3<T> w;
@@ -75,7 +75,7 @@ T alpha_polynomial(const std::vector<double>& c, const T& alpha) {
 
 }  // namespace detail
 
-/// Everything the aerodynamic model computes for one kite at one instant (docs/formulation-model.md
+/// Everything the aerodynamic model computes for one kite at one instant (docs/model-formulation.md
 /// §3.2–§3.6).
 template <class T>
 struct KiteAero {
@@ -94,12 +94,12 @@ struct KiteAero {
   Vec3<T> m_control;  ///< aerodynamic moment about the CoM, control frame [N m]
   Vec3<T> m_body;     ///< aerodynamic moment M_body = D M_control [N m]
   /// Wind-frame coefficients (CL, CD, CS) = F_earth·(L̂, D̂, Ŝ)/(q_dyn S) [-] (outputs only,
-  /// docs/formulation-model.md §3.1): D̂ = u/|u|, L̂ = (u × e2)/|u × e2|, Ŝ = (L̂ × D̂)/|L̂ × D̂|, each
+  /// docs/model-formulation.md §3.1): D̂ = u/|u|, L̂ = (u × e2)/|u × e2|, Ŝ = (L̂ × D̂)/|L̂ × D̂|, each
   /// |v| smoothed as sqrt(v·v + 1e-16).
   Vec3<T> c_wind;
 };
 
-/// Apparent air velocity u_k = (1 − a) u∞(z_k) e_x − q̇_k [m/s] (docs/formulation-model.md §3.2;
+/// Apparent air velocity u_k = (1 − a) u∞(z_k) e_x − q̇_k [m/s] (docs/model-formulation.md §3.2;
 /// paper eq. for u_a,k). Pass a = 0 without an induction model.
 /// @param q_E  kite position, earth frame [m] (only the altitude q_E(2) is used)
 /// @param dq_E kite velocity, earth frame [m/s]
@@ -114,7 +114,7 @@ Vec3<T> apparent_velocity(const WindParams& wind, const Vec3<T>& q_E, const Vec3
   return u_air_E;
 }
 
-/// Stability-derivative coefficients (docs/formulation-model.md §3.5):
+/// Stability-derivative coefficients (docs/model-formulation.md §3.5):
 /// C = Σ_i w_{C,i} input_i Σ_k c_k α^k, with w = moment_factor for C ∈ {Cl, Cm, Cn} and
 /// i ∈ {δa, δe, δr}, else 1.
 /// @param inputs values of the nine AeroInput inputs in enum order (inputs[0] is ignored, = 1)
@@ -138,7 +138,7 @@ T stability_coefficient(const AircraftParams& ac, AeroCoefficient coeff,
   return sum;
 }
 
-/// Aerodynamics from a given apparent velocity and density (docs/formulation-model.md §3.3–§3.6).
+/// Aerodynamics from a given apparent velocity and density (docs/model-formulation.md §3.3–§3.6).
 /// @param u_air_E apparent air velocity u_k, earth frame [m/s]
 /// @param rho     air density at the kite [kg/m^3]
 /// @param R_EB    body→earth rotation (columns e1, e2, e3) [-]
@@ -153,12 +153,12 @@ KiteAero<T> kite_aero_from_air_velocity(const AircraftParams& ac, const Vec3<T>&
   KiteAero<T> out;
   out.u_air_E = u_air_E;
   out.rho = rho;
-  // docs/formulation-model.md §3.2: exact norm, q_dyn = ½ ρ ‖u‖²
+  // docs/model-formulation.md §3.2: exact norm, q_dyn = ½ ρ ‖u‖²
   const T v_sq = detail::dot3(u_air_E, u_air_E);
   out.airspeed = sqrt(v_sq);
   out.q_dyn = 0.5 * rho * v_sq;
 
-  // docs/formulation-model.md §3.3: small-angle ratios with the smooth |u·e1|
+  // docs/model-formulation.md §3.3: small-angle ratios with the smooth |u·e1|
   const T u1 = detail::dot3(u_air_E, detail::column(R_EB, 0));
   const T u2 = detail::dot3(u_air_E, detail::column(R_EB, 1));
   const T u3 = detail::dot3(u_air_E, detail::column(R_EB, 2));
@@ -166,16 +166,16 @@ KiteAero<T> kite_aero_from_air_velocity(const AircraftParams& ac, const Vec3<T>&
   out.alpha = u3 / denom;
   out.beta = u2 / denom;
   out.beta_in =
-      sign == SideSlipSign::head ? T(-out.beta) : out.beta;  // docs/formulation-model.md §3.5
+      sign == SideSlipSign::head ? T(-out.beta) : out.beta;  // docs/model-formulation.md §3.5
 
-  // docs/formulation-model.md §3.4: ω_c = D ω, p̂ = ω_c1 b/(2V), q̂ = ω_c2 c/(2V), r̂ = ω_c3 b/(2V)
+  // docs/model-formulation.md §3.4: ω_c = D ω, p̂ = ω_c1 b/(2V), q̂ = ω_c2 c/(2V), r̂ = ω_c3 b/(2V)
   const Vec3<T> omega_c = detail::flip_d(omega_B);
   const T half_inv_v = 0.5 / out.airspeed;
   out.rates_hat(0) = omega_c(0) * ac.b_ref * half_inv_v;
   out.rates_hat(1) = omega_c(1) * ac.c_ref * half_inv_v;
   out.rates_hat(2) = omega_c(2) * ac.b_ref * half_inv_v;
 
-  // docs/formulation-model.md §3.5: coefficient model
+  // docs/model-formulation.md §3.5: coefficient model
   const std::array<T, kNumAeroInputs> inputs = {
       T(1.0),           out.alpha, out.beta_in, out.rates_hat(0), out.rates_hat(1),
       out.rates_hat(2), delta(0),  delta(1),    delta(2)};
@@ -186,7 +186,7 @@ KiteAero<T> kite_aero_from_air_velocity(const AircraftParams& ac, const Vec3<T>&
   out.c_moment(1) = stability_coefficient(ac, AeroCoefficient::cm, inputs, out.alpha);
   out.c_moment(2) = stability_coefficient(ac, AeroCoefficient::cn, inputs, out.alpha);
 
-  // docs/formulation-model.md §3.6: F_control = q S C_F, F_earth = R D F_control;
+  // docs/model-formulation.md §3.6: F_control = q S C_F, F_earth = R D F_control;
   //                M_control = q S [b Cl, c Cm, b Cn], M_body = D M_control
   const T qs = out.q_dyn * ac.s_ref;
   for (int k = 0; k < 3; ++k) out.f_control(k) = qs * out.c_force(k);
@@ -198,7 +198,7 @@ KiteAero<T> kite_aero_from_air_velocity(const AircraftParams& ac, const Vec3<T>&
     out.f_earth(r) = R_EB(r, 0) * f_body(0) + R_EB(r, 1) * f_body(1) + R_EB(r, 2) * f_body(2);
   out.m_body = detail::flip_d(out.m_control);
 
-  // docs/formulation-model.md §3.1: wind-frame outputs, each normalization smoothed
+  // docs/model-formulation.md §3.1: wind-frame outputs, each normalization smoothed
   const auto unit = [](const Vec3<T>& v) -> Vec3<T> {
     const T inv = 1.0 / sqrt(detail::dot3(v, v) + kWindFrameEps);
     Vec3<T> w;
@@ -215,7 +215,7 @@ KiteAero<T> kite_aero_from_air_velocity(const AircraftParams& ac, const Vec3<T>&
   return out;
 }
 
-/// Full kite aerodynamics at a state (docs/formulation-model.md §3.2–§3.6): u_k from the wind at
+/// Full kite aerodynamics at a state (docs/model-formulation.md §3.2–§3.6): u_k from the wind at
 /// the kite altitude and the induction factor a, ρ from the ISA at the kite altitude.
 /// @param q_E     kite position, earth frame [m]
 /// @param dq_E    kite velocity, earth frame [m/s]
@@ -233,7 +233,7 @@ KiteAero<T> kite_aero(const AircraftParams& ac, const AtmosphereParams& atm, con
   return kite_aero_from_air_velocity(ac, u_air_E, rho, R_EB, omega_B, delta, sign);
 }
 
-/// Aerodynamic validity (flight-envelope) inequalities g ≤ 0 (docs/formulation-model.md §3.7):
+/// Aerodynamic validity (flight-envelope) inequalities g ≤ 0 (docs/model-formulation.md §3.7):
 ///   [ (u·e3 − α_max u·e1)/(V_ref|α_max|),  (−u·e3 + α_min u·e1)/(V_ref|α_min|),
 ///     (u·e2 − β_max u·e1)/(V_ref|β_max|),  (−u·e2 + β_min u·e1)/(V_ref|β_min|) ]
 /// i.e. α_min ≤ α ≤ α_max, β_min ≤ β ≤ β_max for the ratios of §3.3 (awebox β, no sign option).

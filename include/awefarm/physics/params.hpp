@@ -1,7 +1,7 @@
 #pragma once
 /// @file params.hpp
 /// Immutable physical parameters of the environment, the aircraft and the tethers
-/// (docs/physics.md; docs/formulation-model.md §2, §3, §4, §6). Plain aggregates (Ceres `Options`
+/// (docs/physics.md; docs/model-formulation.md §2, §3, §4, §6). Plain aggregates (Ceres `Options`
 /// style): build one, call `validate()`, then hand it around by `const&`. Every `validate()` throws
 /// awefarm::InputError "field = value: rule" naming the offending field.
 
@@ -19,7 +19,7 @@ namespace awefarm::physics {
 // ------------------------------------------------------------------------------------------------
 // Options that appear in data files (enum <-> string, STYLE.md "Names")
 
-/// Wind-shear profile (docs/formulation-model.md §2.2).
+/// Wind-shear profile (docs/model-formulation.md §2.2).
 enum class WindModel {
   power,    ///< u_ref (z̃/z_ref)^c_f (paper eq. for u∞, used by the paper)
   log,      ///< u_ref log(z̃/z0)/log(z_ref/z0) (awebox 'log_wind')
@@ -29,7 +29,7 @@ std::string_view to_string(WindModel m);
 /// Accepts "power", "log" (alias "log_wind"), "uniform"; throws InputError(field, ...) otherwise.
 WindModel wind_model_from_string(std::string_view s, std::string_view field = "wind.model");
 
-/// Sign of the side-slip input of the stability-derivative model (docs/formulation-model.md §3.5,
+/// Sign of the side-slip input of the stability-derivative model (docs/model-formulation.md §3.5,
 /// OPEN §12.8).
 enum class SideSlipSign {
   head,  ///< β_in = −β (awebox HEAD, consistent with the control-frame derivatives)
@@ -39,7 +39,7 @@ std::string_view to_string(SideSlipSign s);
 SideSlipSign side_slip_sign_from_string(std::string_view s,
                                         std::string_view field = "aero.beta_sign");
 
-/// Which control-surface deflection limits bound δ (docs/formulation-model.md §3.8, OPEN §12.11).
+/// Which control-surface deflection limits bound δ (docs/model-formulation.md §3.8, OPEN §12.11).
 enum class DeflectionLimitSet {
   data,          ///< aircraft data, [5, 10, 5]° for the AP2
   ap2_settings,  ///< awebox AP2 settings / author's scripts, [20, 30, 30]° (the default)
@@ -51,7 +51,7 @@ DeflectionLimitSet deflection_limit_set_from_string(
 // ------------------------------------------------------------------------------------------------
 // Atmosphere and wind
 
-/// International standard atmosphere, troposphere (docs/formulation-model.md §2.1; paper eq. for
+/// International standard atmosphere, troposphere (docs/model-formulation.md §2.1; paper eq. for
 /// ρ(z)).
 struct AtmosphereParams {
   double g = 9.81;              ///< gravitational acceleration [m/s^2]
@@ -70,14 +70,14 @@ struct AtmosphereParams {
   bool operator==(const AtmosphereParams&) const = default;
 };
 
-/// Free-stream wind u_w(z) = u∞(z) e_x (docs/formulation-model.md §2.2).
+/// Free-stream wind u_w(z) = u∞(z) e_x (docs/model-formulation.md §2.2).
 struct WindParams {
   WindModel model = WindModel::power;  ///< paper: power law
   double u_ref = 10.0;    ///< reference wind speed at z_ref [m/s] (paper: OPEN, §12.1)
   double z_ref = 100.0;   ///< reference altitude [m] (paper: 100 m)
   double exp_ref = 0.15;  ///< power-law exponent c_f [-] (paper: 0.15)
   double z0 = 0.1;        ///< roughness length of the log law [m]
-  /// Smoothing of |z|: z̃ = sqrt(z² + eps_z) [m^2] (docs/formulation-model.md §11.1; P22 1.0, HEAD
+  /// Smoothing of |z|: z̃ = sqrt(z² + eps_z) [m^2] (docs/model-formulation.md §11.1; P22 1.0, HEAD
   /// 1e-8).
   double eps_z = 1.0;
 
@@ -95,7 +95,7 @@ struct WindParams {
 /// Outputs of the stability-derivative model, in the order of the force/moment vectors.
 enum class AeroCoefficient { cx, cy, cz, cl, cm, cn };
 inline constexpr int kNumAeroCoefficients = 6;
-/// Inputs of the stability-derivative model (docs/formulation-model.md §3.5).
+/// Inputs of the stability-derivative model (docs/model-formulation.md §3.5).
 enum class AeroInput { one, alpha, beta, p, q, r, delta_a, delta_e, delta_r };
 inline constexpr int kNumAeroInputs = 9;
 /// "CX", "CY", "CZ", "Cl", "Cm", "Cn" (data-file names).
@@ -105,7 +105,7 @@ std::string_view to_string(AeroInput i);
 
 /// Polynomial-in-α stability derivatives: coefficient C receives
 /// input_i · Σ_k poly(C, i)[k] α^k for every input i with a non-empty list
-/// (docs/formulation-model.md §3.5).
+/// (docs/model-formulation.md §3.5).
 struct StabilityDerivatives {
   /// poly[C][i], indexed by AeroCoefficient and AeroInput; empty = input not listed.
   std::array<std::array<std::vector<double>, kNumAeroInputs>, kNumAeroCoefficients> poly;
@@ -119,7 +119,7 @@ struct StabilityDerivatives {
   bool operator==(const StabilityDerivatives&) const = default;
 };
 
-/// A rigid aircraft with a 6-DOF stability-derivative aerodynamic model (docs/formulation-model.md
+/// A rigid aircraft with a 6-DOF stability-derivative aerodynamic model (docs/model-formulation.md
 /// §3, §6). Schema and defaults: data/aircraft/ap2.toml, docs/physics.md.
 struct AircraftParams {
   std::string name;
@@ -143,9 +143,9 @@ struct AircraftParams {
 
   StabilityDerivatives stab;  ///< control-frame stability derivatives
   double moment_factor =
-      1.0;  ///< weight of the δ terms of Cl, Cm, Cn [-] (docs/formulation-model.md §3.5)
+      1.0;  ///< weight of the δ terms of Cl, Cm, Cn [-] (docs/model-formulation.md §3.5)
 
-  /// Active deflection limits [aileron, elevator, rudder] [rad] (docs/formulation-model.md §3.8).
+  /// Active deflection limits [aileron, elevator, rudder] [rad] (docs/model-formulation.md §3.8).
   std::array<double, 3> delta_max() const {
     return delta_limits == DeflectionLimitSet::data ? delta_max_data : delta_max_settings;
   }
@@ -163,7 +163,7 @@ struct AircraftParams {
 inline constexpr double kUpscalingExponent = 2.4;
 
 /// Aircraft of span `b` built from `ref` by the paper's mass upscaling (paper Sec. III-A,
-/// docs/formulation-model.md §6): constant aspect ratio AR = b_ref²/s_ref, c = b/AR, S = b²/AR,
+/// docs/model-formulation.md §6): constant aspect ratio AR = b_ref²/s_ref, c = b/AR, S = b²/AR,
 /// m = m_ref (b/b_ref)^κ, J = J_ref (b/b_ref)^(κ+2). Aerodynamic coefficients and all limits are
 /// unchanged. The result's m_ref_upscaling is its own mass.
 /// @param ref   reference aircraft (validated here)
@@ -178,7 +178,7 @@ AircraftParams upscale(const AircraftParams& ref, double b, double kappa = kUpsc
 // ------------------------------------------------------------------------------------------------
 // Tether
 
-/// Tether material, drag and stress parameters (docs/formulation-model.md §4). Defaults: awebox AP2
+/// Tether material, drag and stress parameters (docs/model-formulation.md §4). Defaults: awebox AP2
 /// settings / the author's 2022 scripts for ρ_t and C_D, the paper for the safety factor.
 struct TetherParams {
   double rho = 1464.2254764454372;    ///< material density ρ_t [kg/m^3] (4.6 g/m at 2 mm)
@@ -192,7 +192,7 @@ struct TetherParams {
 
   /// Admissible stress σ_max/SF [Pa].
   double allowed_stress() const { return max_stress / stress_safety_factor; }
-  /// awebox's own defaults (ρ_t 970 kg/m³, C_D 1.0, SF 1.5; docs/formulation-model.md §4).
+  /// awebox's own defaults (ρ_t 970 kg/m³, C_D 1.0, SF 1.5; docs/model-formulation.md §4).
   static TetherParams awebox_defaults();
   /// @throws InputError ("tether.<field>") for non-positive density, diameter, stress, ...
   void validate() const;

@@ -1,7 +1,7 @@
 #pragma once
 /// @file tether.hpp
 /// Straight-tether segment properties, 'multi' tether drag and the stress constraint
-/// (docs/formulation-model.md §4.1, §4.2, §4.4). Templated on the scalar type T; no branches on T
+/// (docs/model-formulation.md §4.1, §4.2, §4.4). Templated on the scalar type T; no branches on T
 /// values.
 
 #include <Eigen/Core>
@@ -15,40 +15,40 @@
 
 namespace awefarm::physics {
 
-/// Smoothing of the element air speed sqrt(w·w + ε) [m^2/s^2] (docs/formulation-model.md §4.2,
+/// Smoothing of the element air speed sqrt(w·w + ε) [m^2/s^2] (docs/model-formulation.md §4.2,
 /// §11.1).
 inline constexpr double kTetherSpeedEps = 1e-12;
 /// Smoothing of the perpendicular element length sqrt(Δ·Δ − ℓ_par² + ε) [m^2]
-/// (docs/formulation-model.md §11.1).
+/// (docs/model-formulation.md §11.1).
 inline constexpr double kTetherPerpLengthEps = 1e-12;
 
-/// Cross-section A = π d²/4 [m^2] (docs/formulation-model.md §4.1). @param diameter [m]
+/// Cross-section A = π d²/4 [m^2] (docs/model-formulation.md §4.1). @param diameter [m]
 template <class T>
 T tether_cross_section(const T& diameter) {
   return (std::numbers::pi / 4.0) * diameter * diameter;
 }
 
-/// Segment mass m_j = ρ_t A_j L_j [kg] (docs/formulation-model.md §4.1).
+/// Segment mass m_j = ρ_t A_j L_j [kg] (docs/model-formulation.md §4.1).
 /// @param diameter [m] @param length [m] (HEAD: ‖q_n − q_p‖, P22: the length variable)
 template <class T>
 T tether_segment_mass(const TetherParams& tether, const T& diameter, const T& length) {
   return tether.rho * tether_cross_section(diameter) * length;
 }
 
-/// Tension T_j = λ_j L_j [N] (docs/formulation-model.md §4.1, §5.2). @param lambda multiplier [N/m]
+/// Tension T_j = λ_j L_j [N] (docs/model-formulation.md §4.1, §5.2). @param lambda multiplier [N/m]
 /// @param length [m]
 template <class T>
 T tether_tension(const T& lambda, const T& length) {
   return lambda * length;
 }
 
-/// Stress σ_j = T_j / A_j [Pa] (docs/formulation-model.md §4.1).
+/// Stress σ_j = T_j / A_j [Pa] (docs/model-formulation.md §4.1).
 template <class T>
 T tether_stress(const T& tension, const T& diameter) {
   return tension / tether_cross_section(diameter);
 }
 
-/// Stress constraint g = (T_j − A_j σ_max/SF)/T_char ≤ 0 (docs/formulation-model.md §4.4, awebox
+/// Stress constraint g = (T_j − A_j σ_max/SF)/T_char ≤ 0 (docs/model-formulation.md §4.4, awebox
 /// HEAD form).
 /// @param tension [N] @param diameter [m] @param t_char positive scaling [N]
 /// @throws InputError if t_char <= 0
@@ -60,7 +60,7 @@ T tether_stress_constraint(const TetherParams& tether, const T& tension, const T
 }
 
 /// Stress constraint in the P22 form T_j/(A_max σ_max/SF) − A_j/A_max ≤ 0 with
-/// A_max = π d_max²/4 (docs/formulation-model.md §4.4; same feasible set as
+/// A_max = π d_max²/4 (docs/model-formulation.md §4.4; same feasible set as
 /// tether_stress_constraint).
 template <class T>
 T tether_stress_constraint_p22(const TetherParams& tether, const T& tension, const T& diameter) {
@@ -75,7 +75,7 @@ struct TetherDrag {
   Eigen::Matrix<T, 3, 1> lower;  ///< D_lower, lower node (discarded when it is the ground)
 };
 
-/// 'multi' tether drag with N_e = tether.n_elements elements (docs/formulation-model.md §4.2):
+/// 'multi' tether drag with N_e = tether.n_elements elements (docs/model-formulation.md §4.2):
 /// element e spans s ∈ [e/N_e, (e+1)/N_e] of the straight segment; with its midpoint q̄, mean
 /// velocity v̄, relative wind w = u_w(q̄_z) − v̄ (no induction), |w|_ε = sqrt(w·w + 1e-12),
 /// ℓ_perp = sqrt(Δ·Δ − (Δ·w/|w|_ε)² + 1e-12), D_e = ½ ρ(q̄_z) C_D d |w|_ε ℓ_perp w, and

@@ -1,6 +1,6 @@
 #pragma once
 /// @file wind.hpp
-/// Free-stream wind profiles u∞(z), docs/formulation-model.md §2.2, paper eq. for u∞(z). Templated
+/// Free-stream wind profiles u∞(z), docs/model-formulation.md §2.2, paper eq. for u∞(z). Templated
 /// on T.
 
 #include <Eigen/Core>
@@ -11,14 +11,14 @@
 
 namespace awefarm::physics {
 
-/// Smoothed altitude z̃ = sqrt(z² + ε_z) [m], a smooth |z| (docs/formulation-model.md §2.2, §11.1).
+/// Smoothed altitude z̃ = sqrt(z² + ε_z) [m], a smooth |z| (docs/model-formulation.md §2.2, §11.1).
 template <class T>
 T smoothed_altitude(const WindParams& wind, const T& z) {
   using std::sqrt;
   return sqrt(z * z + wind.eps_z);
 }
 
-/// Free-stream wind speed u∞(z) [m/s] along +x (docs/formulation-model.md §2.2):
+/// Free-stream wind speed u∞(z) [m/s] along +x (docs/model-formulation.md §2.2):
 /// power: u_ref (z̃/z_ref)^c_f (paper); log: u_ref log(z̃/z0)/log(z_ref/z0) (the base of the
 /// logarithm cancels, awebox writes log10); uniform: u_ref.
 /// @param z altitude [m]
@@ -39,7 +39,7 @@ T wind_speed(const WindParams& wind, const T& z) {
   return T(0.0);
 }
 
-/// Wind vector u_w(z) = u∞(z) e_x [m/s] in the earth frame (docs/formulation-model.md §2.2).
+/// Wind vector u_w(z) = u∞(z) e_x [m/s] in the earth frame (docs/model-formulation.md §2.2).
 template <class T>
 Eigen::Matrix<T, 3, 1> wind_velocity(const WindParams& wind, const T& z) {
   Eigen::Matrix<T, 3, 1> u_w_E;

@@ -3,7 +3,7 @@
 /// A consistent initial point of the DAE from a compact physical description (tether length,
 /// elevation, azimuth, ground speed; for M-AWES the secondary-tether cone and loop rate): the
 /// positions lie on the tether spheres (c_j = 0), the velocities satisfy ċ_j = 0, the rotation
-/// matrices are orthonormal (docs/formulation-model.md §5.6), and (ẋ, z) are solved from F = 0.
+/// matrices are orthonormal (docs/model-formulation.md §5.6), and (ẋ, z) are solved from F = 0.
 
 #include <span>
 #include <vector>
@@ -14,7 +14,7 @@
 namespace awefarm::sim {
 
 /// Initial flight state (SI units, angles in rad). Earth frame: x downwind, z up
-/// (docs/formulation-model.md §2.2).
+/// (docs/model-formulation.md §2.2).
 struct InitialState {
   double tether_length = 400.0;  ///< main-tether length l_t = ‖q1‖ [m]
   double elevation = 0.5;        ///< elevation of node 1 above the ground plane [rad]

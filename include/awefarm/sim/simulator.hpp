@@ -1,6 +1,6 @@
 #pragma once
 /// @file simulator.hpp
-/// Time integration of the model's index-1 DAE F(ẋ, x, u, z, θ, p) = 0 (docs/formulation-model.md
+/// Time integration of the model's index-1 DAE F(ẋ, x, u, z, θ, p) = 0 (docs/model-formulation.md
 /// §5.7) with the variable-order BDF method of SUNDIALS IDAS. Independent of the OCP: it is the
 /// reference that checks the model's physics (energy, invariants, pendulum) and turns an initial
 /// state and a control history into a trajectory. Design, tolerances and measurements:
@@ -76,7 +76,7 @@ struct SimulationOptions {
   long max_steps = 200000;  ///< total IDAS steps over the whole horizon
   double max_step = 0.0;    ///< largest step [s] (0: no limit)
   InitialConditions initial_conditions = InitialConditions::correct;
-  /// Admissible invariants of the initial state (docs/formulation-model.md §5.6): per segment
+  /// Admissible invariants of the initial state (docs/model-formulation.md §5.6): per segment
   /// |c_j|/ℓ_j² ≤ tol and |ċ_j|/(ℓ_j v_ref) ≤ tol (v_ref = ScalingHints::airspeed), per kite
   /// |(RᵀR − I)_ik| ≤ tol.
   double invariant_tol = 1e-6;
@@ -111,7 +111,7 @@ struct Trajectory {
   std::vector<double> point(const model::SystemModel& model, int i) const;
 };
 
-/// Checks the invariants C(x) of docs/formulation-model.md §5.6 at `point` against `tol` (see
+/// Checks the invariants C(x) of docs/model-formulation.md §5.6 at `point` against `tol` (see
 /// SimulationOptions::invariant_tol).
 /// @throws InputError naming the worst invariant, e.g.
 ///   "initial_state.c10 = 0.031: tether constraint ½(‖q_n − q_p‖² − ℓ²)/ℓ² must be ≈ 0 ...".

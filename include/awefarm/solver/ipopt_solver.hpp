@@ -14,7 +14,7 @@
 namespace awefarm::solver {
 
 /// IPOPT options used by solve(). Defaults are IPOPT's, except print_level (0: silent),
-/// nlp_scaling_method ("gradient-based", as awebox with autoscale, docs/formulation-ocp.md §5.4)
+/// nlp_scaling_method ("gradient-based", as awebox with autoscale, docs/ocp-formulation.md §5.4)
 /// and the warm-start pushes (small, so that a warm start stays at the given point).
 struct IpoptSettings {
   int max_iter = 3000;                       ///< max_iter
@@ -101,7 +101,7 @@ using ProgressCallback = std::function<bool(const IterationInfo&)>;
 
 /// A primal-dual starting point. lambda, z_l, z_u may be empty (primal warm start only);
 /// otherwise sizes must match the Nlp. For CasADi-style bound multipliers lam_x:
-/// z_l = max(0, −lam_x), z_u = max(0, lam_x) (docs/formulation-ocp.md §5.4).
+/// z_l = max(0, −lam_x), z_u = max(0, lam_x) (docs/ocp-formulation.md §5.4).
 struct WarmStart {
   std::vector<double> w;       ///< primal variables (num_variables)
   std::vector<double> lambda;  ///< constraint multipliers (num_constraints)

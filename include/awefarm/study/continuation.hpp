@@ -1,6 +1,6 @@
 #pragma once
 /// @file continuation.hpp
-/// The continuation strategy of an orbit solve: the homotopy (docs/formulation-ocp.md §5) and
+/// The continuation strategy of an orbit solve: the homotopy (docs/ocp-formulation.md §5) and
 /// the mesh continuation (docs/solver.md).
 ///
 /// Homotopy: tracking of the initial guess with fictitious inputs (γ = 1) → fictitious inputs

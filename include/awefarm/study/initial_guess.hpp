@@ -1,7 +1,7 @@
 #pragma once
 /// @file initial_guess.hpp
 /// Cold-start initial guess: a uniform circular orbit with constant tether length built from a
-/// few physical parameters (docs/formulation-ocp.md §4), consistent with the tether constraints and
+/// few physical parameters (docs/ocp-formulation.md §4), consistent with the tether constraints and
 /// with orthonormal rotation matrices, and made consistent with the DAE by the multipliers λ and
 /// the fictitious force and moment it would need (γ = 1 homotopy start).
 
@@ -18,7 +18,7 @@ struct CircularOrbitParams {
   double l_s = 20.0;                      ///< secondary-tether length (M-AWES) [m]
   double groundspeed = 25.0;              ///< v_g [m/s]
   int windings = 1;       ///< loops per cycle (the cycle lasts `windings` loop periods)
-  bool clockwise = true;  ///< loop sense seen from the ground station (docs/formulation-ocp.md §4)
+  bool clockwise = true;  ///< loop sense seen from the ground station (docs/ocp-formulation.md §4)
   double radius = 0.0;    ///< initial ground-circle radius R [m] (0: fit the loop + margin)
   double induction = 0.1;  ///< initial a [-]
   double diam_t = 0.004;   ///< [m]

@@ -4,7 +4,7 @@
 /// optimum"): every collocation interval is integrated with the SUNDIALS IDAS simulator (sim/)
 /// from the solution's state at the interval start with the interval's control held constant
 /// (the transcription's zero-order hold, include/awefarm/ocp/periodic_ocp.hpp), and compared
-/// with the solution: the state at the interval end, the invariants of docs/formulation-model.md
+/// with the solution: the state at the interval end, the invariants of docs/model-formulation.md
 /// §5.6 along the way, the cycle-average power and the peak tether force. Independent of the
 /// collocation equations: a wrong transcription, control or scaling shows as a defect.
 
