@@ -13,42 +13,14 @@
 #include <numbers>
 
 #include "awefarm/core/error.hpp"
+#include "study/ap2_problems.hpp"
 
 namespace awefarm::study {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180;
-
-/// The AP2 S-AWES power-optimal orbit of tests/study/orbit_test.cpp on 10 intervals.
+/// The AP2 S-AWES power-optimal orbit of tests/study/orbit_test.cpp (study/ap2_problems.hpp).
 OrbitProblem ap2_single(int intervals) {
-  OrbitProblem p;
-  p.name = "ap2_single_power_coarse";
-  p.architecture = "single";
-  p.system.aircraft.delta_limits = physics::DeflectionLimitSet::ap2_settings;
-  p.system.wind.u_ref = 10;
-  p.system.tether.diameter = 0.002;
-  auto& o = p.system.options;
-  o.averaged_induction = false;
-  o.flight_cylinder = false;
-  o.no_overlap = false;
-  o.beta_sign = physics::SideSlipSign::head;
-  o.tether_energy = model::TetherEnergy::head;
-  o.bounds.dl_t_min = -15;
-  o.bounds.dl_t_max = 20;
-  o.bounds.ddl_t_max = 2.4;
-  o.bounds.omega_max = 50 * kDeg;
-  o.bounds.rotation_max_angle = 40 * kDeg;
-  p.ocp.n_intervals = intervals;
-  p.ocp.objective = ocp::ObjectiveKind::average_power;
-  p.ocp.phase_time_min = 5;
-  p.ocp.phase_time_max = 50;
-  p.fixed_tether_diameter = true;
-  p.guess.l_t = 200;
-  p.guess.elevation = 45 * kDeg;
-  p.guess.cone = 15 * kDeg;
-  p.guess.groundspeed = 15;
-  p.guess.diam_t = 0.002;
-  return p;
+  return testing::ap2_single_problem(intervals, "ap2_single_power_coarse");
 }
 
 int index_of(const std::vector<std::string>& names, const std::string& n) {
