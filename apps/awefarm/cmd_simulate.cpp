@@ -23,7 +23,7 @@ int run_simulate(const SimulateOptions& o, const GlobalOptions& g) {
   const auto scenario = io::load_simulate_scenario(o.scenario);
   if (!g.quiet)
     fmt::print(stderr, "[simulate] recording the {} model and building the initial state\n",
-               scenario.architecture == "dual" ? "M-AWES" : "S-AWES");
+               model::Architecture::of(scenario.architecture).name());
   const auto setup = io::build_simulation(scenario);
   if (!g.quiet)
     fmt::print(stderr, "[simulate] integrating {:g} .. {:g} s with IDAS (rtol {:g})\n",

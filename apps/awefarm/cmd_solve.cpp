@@ -98,7 +98,7 @@ int solve_and_write(const study::OrbitProblem& problem, const std::string& out_d
     fmt::print(stderr,
                "[solve] '{}': {} with {} intervals (Radau degree {}), objective {}; building the "
                "model and the transcription\n",
-               problem.name, problem.architecture == "dual" ? "M-AWES" : "S-AWES",
+               problem.name, model::Architecture::of(problem.architecture).name(),
                problem.ocp.n_intervals, problem.ocp.degree, ocp::to_string(problem.ocp.objective));
   ProgressPrinter printer;
   study::OrbitProgress progress;

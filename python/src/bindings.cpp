@@ -93,15 +93,13 @@ py::dict block(const std::vector<std::string>& names, const std::vector<std::str
 py::object grid_arrays(const Result& r) {
   const auto& s = r.solution;
   if (s.time.empty()) return py::none();
-  std::vector<std::string> out_units;
-  for (const auto& n : s.output_names) out_units.push_back(io::output_unit(n));
   py::dict g;
   g["time"] = py::array_t<double>(s.time.size(), s.time.data());
   g["phase"] = py::array_t<int>(s.phase.size(), s.phase.data());
   g["x"] = block(s.x_names, s.x_units, s.x);
   g["z"] = block(s.z_names, s.z_units, s.z);
   g["u"] = block(s.u_names, s.u_units, s.u);
-  g["outputs"] = block(s.output_names, out_units, s.outputs);
+  g["outputs"] = block(s.output_names, s.output_units, s.outputs);
   return g;
 }
 

@@ -12,7 +12,7 @@
 #include "awefarm/core/error.hpp"
 #include "awefarm/io/atomic_file.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
-#include "awefarm/io/simulate_scenario.hpp"  // output_unit
+#include "awefarm/model/flight_cylinder.hpp"
 #include "plot_util.hpp"
 
 namespace awefarm::io {
@@ -30,15 +30,6 @@ bool starts_with(const std::string& s, const std::string& p) { return s.rfind(p,
 int find_index(const std::vector<std::string>& names, const std::string& n) {
   const auto it = std::find(names.begin(), names.end(), n);
   return it == names.end() ? -1 : static_cast<int>(it - names.begin());
-}
-
-/// Node labels ("10", "21", "31") in the order of the position blocks q<label> of x.
-std::vector<std::string> node_labels(const study::OrbitSolution& s) {
-  std::vector<std::string> out;
-  for (const auto& n : s.x_names)
-    if (n.size() > 4 && n[0] == 'q' && n.substr(n.size() - 3) == "[0]")
-      out.push_back(n.substr(1, n.size() - 4));
-  return out;
 }
 
 /// Column of x component `name` over the grid.
@@ -130,7 +121,7 @@ json verification_to_json(const study::OrbitVerification& v) {
 json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
              const study::OrbitVerification* verification) {
   const bool cylinder = problem.system.options.flight_cylinder;
-  const bool dual = problem.architecture == "dual";
+  const bool dual = problem.architecture == model::ArchitectureKind::dual;
   json doc{{"schema", "awefarm.solution/1"},
            {"source", "awefarm solve: power-optimal periodic orbit (paper Sec. III-IV)"},
            {"name", s.name},
@@ -214,8 +205,6 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
       doc["checks"]["verification"] = verification_to_json(*verification);
       doc["checks"]["verified"] = verification->ran ? json(verification->passed) : json(nullptr);
     }
-    std::vector<std::string> out_units;
-    for (const auto& n : s.output_names) out_units.push_back(output_unit(n));
     json theta = json::object();
     for (std::size_t i = 0; i < s.theta_names.size(); ++i)
       theta[s.theta_names[i]] = {{"unit", s.theta_units[i]}, {"value", num(s.theta[i])}};
@@ -228,7 +217,7 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
                    {"x", named_columns(s.x_names, s.x_units, s.x)},
                    {"z", named_columns(s.z_names, s.z_units, s.z)},
                    {"u", named_columns(s.u_names, s.u_units, s.u)},
-                   {"outputs", named_columns(s.output_names, out_units, s.outputs)},
+                   {"outputs", named_columns(s.output_names, s.output_units, s.outputs)},
                    {"theta", theta}};
   } else {
     doc["checks"] = nullptr;
@@ -246,9 +235,7 @@ std::string trajectory_csv(const study::OrbitSolution& s) {
   header(s.x_names, s.x_units);
   header(s.z_names, s.z_units);
   header(s.u_names, s.u_units);
-  std::vector<std::string> ou;
-  for (const auto& n : s.output_names) ou.push_back(output_unit(n));
-  header(s.output_names, ou);
+  header(s.output_names, s.output_units);
   out += "\n";
   for (std::size_t k = 0; k < s.time.size(); ++k) {
     out += fmt::format("{:.10g},{}", s.time[k], s.phase[k]);
@@ -264,7 +251,7 @@ std::string orbit_summary(const study::OrbitSolution& s, const study::OrbitProbl
   std::string o;
   const auto* f = failed_stage(s);
   o += fmt::format("Periodic orbit '{}' ({}, {} intervals, Radau degree {}, objective {})\n",
-                   s.name, p.architecture == "dual" ? "M-AWES" : "S-AWES", p.ocp.n_intervals,
+                   s.name, model::Architecture::of(p.architecture).name(), p.ocp.n_intervals,
                    p.ocp.degree, ocp::to_string(p.ocp.objective));
   if (s.succeeded)
     o += "  status                   converged (every homotopy stage succeeded)\n";
@@ -321,7 +308,7 @@ std::string orbit_summary(const study::OrbitSolution& s, const study::OrbitProbl
 Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p) {
   AWEFARM_DEMAND(!s.time.empty());
   const bool cylinder = p.system.options.flight_cylinder;
-  const auto labels = node_labels(s);
+  const auto labels = model::Architecture::of(p.architecture).node_labels();
   AWEFARM_DEMAND(!labels.empty());
   std::map<std::string, std::array<std::vector<double>, 3>> q;
   for (const auto& l : labels)
@@ -401,14 +388,7 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
   if (cylinder) {
     auto& ell = fig.panel(0, 2);
     const double te = s.elevation, R = s.radius, b = study::problem_aircraft(p).b_ref;
-    double ry, rz;
-    if (p.system.options.ellipse_margin == model::EllipseMargin::paper) {
-      ry = R - 0.5 * b;
-      rz = R * std::sin(te) - 0.5 * b;
-    } else {
-      ry = R - b;
-      rz = (R - b) * std::sin(te);
-    }
+    const auto [ry, rz] = model::ellipse_axes(R, te, b, p.system.options.ellipse_margin);
     const double lim = 1.25 * std::max({R, std::abs(ry), std::abs(rz)});
     ell.set_limits(-lim, lim, -lim, lim, true);
     ell.set_labels("y^ [m]", "z^ [m]",
@@ -424,9 +404,12 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
     }
     bool legend = false;
     for (const auto& l : labels) {
-      std::vector<double> yh = q[l][1], zh(s.time.size());
-      for (std::size_t k = 0; k < zh.size(); ++k)
-        zh[k] = q[l][2][k] * std::cos(te) - q[l][0][k] * std::sin(te);
+      std::vector<double> yh(s.time.size()), zh(s.time.size());
+      for (std::size_t k = 0; k < zh.size(); ++k) {
+        const auto c = model::cylinder_point(q[l][0][k], q[l][1][k], q[l][2][k], te);
+        yh[k] = c.y;
+        zh[k] = c.z;
+      }
       phase_paths(ell, s.phase, yh, zh, legend);
     }
   }
@@ -510,7 +493,7 @@ Figure timeseries_figure(const study::OrbitSolution& s, int degree) {
 json nlp_point_to_json(const study::NlpPoint& p, const study::OrbitProblem& problem) {
   return json{{"schema", "awefarm.nlp_point/1"},
               {"name", problem.name},
-              {"architecture", problem.architecture},
+              {"architecture", to_string(problem.architecture)},
               {"n_intervals", problem.ocp.n_intervals},
               {"degree", problem.ocp.degree},
               {"w_si", p.w_si},

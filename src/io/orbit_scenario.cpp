@@ -46,10 +46,9 @@ study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std
   auto sys = root.table("system");
   p.name = sys.get_string("name", p.name);
   if (p.name.empty()) throw InputError(sys.path_of("name"), "\"\"", "must not be empty");
-  p.architecture = sys.get_string("architecture", p.architecture);
-  if (p.architecture != "single" && p.architecture != "dual")
-    throw InputError(sys.path_of("architecture"), "\"" + p.architecture + "\"",
-                     "must be one of \"single\" (S-AWES), \"dual\" (M-AWES)");
+  p.architecture = model::architecture_kind_from_string(
+      sys.get_string("architecture", std::string(to_string(p.architecture))),
+      sys.path_of("architecture"));
   const std::string profile = sys.get_string("profile", "paper");
   p.system.options = model::ModelOptions::from_profile(profile, sys.path_of("profile"));
   sys.finish();
@@ -326,7 +325,7 @@ void validate_orbit_problem(const study::OrbitProblem& p) {
   const auto& G = p.guess;
   const auto& T = p.system.tether;
   const auto& O = p.system.options;
-  const bool dual = p.architecture == "dual";
+  const bool dual = p.architecture == model::ArchitectureKind::dual;
   require(G.l_t >= B.l_t_min && G.l_t <= B.l_t_max, "guess.l_t", G.l_t,
           fmt::format("must be in [bounds.l_t_min, bounds.l_t_max] = [{:g}, {:g}] [m]", B.l_t_min,
                       B.l_t_max));
@@ -413,7 +412,8 @@ nlohmann::json problem_to_json(const study::OrbitProblem& p) {
   ocp["fixed_radius"] = p.fixed_radius ? json(*p.fixed_radius) : json(nullptr);
   ocp["fixed_elevation_deg"] = p.fixed_elevation ? json(*p.fixed_elevation / kDeg) : json(nullptr);
   return json{
-      {"system", {{"name", p.name}, {"architecture", p.architecture}, {"profile", O.profile}}},
+      {"system",
+       {{"name", p.name}, {"architecture", to_string(p.architecture)}, {"profile", O.profile}}},
       {"aircraft", aircraft},
       {"wind",
        {{"model", std::string(to_string(W.model))},

@@ -7,6 +7,8 @@
 #include <numbers>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/model/architecture.hpp"
+#include "awefarm/model/flight_cylinder.hpp"
 #include "plot_util.hpp"
 
 namespace awefarm::io {
@@ -23,8 +25,8 @@ std::vector<double> column(const json& block, const std::string& name) {
 EllipseView ellipse_view(const json& sol, const std::string& label) {
   if (!sol.is_object() || !sol.value("succeeded", false) || !sol["grid"].is_object())
     throw InputError("solution", label, "must be a converged solve (succeeded: true, with a grid)");
-  const auto& model = sol["problem"]["model"];
-  if (!model.value("flight_cylinder", false))
+  const auto& mopt = sol["problem"]["model"];
+  if (!mopt.value("flight_cylinder", false))
     throw InputError("solution", label, "must have the flight cylinder (model.flight_cylinder)");
   EllipseView v;
   v.label = label;
@@ -32,26 +34,28 @@ EllipseView ellipse_view(const json& sol, const std::string& label) {
   v.radius = th["ell_radius"]["value"];
   v.elevation = th["ell_elevation"]["value"];
   v.phi0 = th["ell_theta"]["value"];
-  const bool dual = sol["problem"]["system"]["architecture"] == "dual";
-  v.no_overlap = dual && model.value("no_overlap", false);
+  const auto arch = model::Architecture::of(model::architecture_kind_from_string(
+      sol["problem"]["system"].value("architecture", ""), "solution.problem.system.architecture"));
+  v.no_overlap = arch.num_kites() > 1 && mopt.value("no_overlap", false);
   const double b = sol["problem"]["aircraft"]["span"];
-  if (model.value("ellipse_margin", "paper") == "paper") {
-    v.ry = v.radius - 0.5 * b;  // paper eqs. (10)–(11)
-    v.rz = v.radius * std::sin(v.elevation) - 0.5 * b;
-  } else {
-    v.ry = v.radius - b;
-    v.rz = (v.radius - b) * std::sin(v.elevation);
-  }
-  v.nodes = dual ? std::vector<std::string>{"10", "21", "31"} : std::vector<std::string>{"10"};
-  v.is_kite = dual ? std::vector<bool>{false, true, true} : std::vector<bool>{true};
+  const auto margin = model::ellipse_margin_from_string(mopt.value("ellipse_margin", "paper"),
+                                                        "solution.problem.model.ellipse_margin");
+  const auto axes = model::ellipse_axes(v.radius, v.elevation, b, margin);
+  v.ry = axes.y;
+  v.rz = axes.z;
+  v.nodes = arch.node_labels();
+  for (int n = 1; n < arch.num_nodes(); ++n) v.is_kite.push_back(arch.is_kite(n));
   const auto& x = sol["grid"]["x"];
   for (const auto& n : v.nodes) {
     const auto qx = column(x, "q" + n + "[0]"), qy = column(x, "q" + n + "[1]"),
                qz = column(x, "q" + n + "[2]");
-    std::vector<double> zh(qx.size());
-    for (std::size_t i = 0; i < qx.size(); ++i)
-      zh[i] = qz[i] * std::cos(v.elevation) - qx[i] * std::sin(v.elevation);  // paper eq. (9)
-    v.yh.push_back(qy);
+    std::vector<double> yh(qx.size()), zh(qx.size());
+    for (std::size_t i = 0; i < qx.size(); ++i) {
+      const auto c = model::cylinder_point(qx[i], qy[i], qz[i], v.elevation);
+      yh[i] = c.y;
+      zh[i] = c.z;
+    }
+    v.yh.push_back(yh);
     v.zh.push_back(zh);
   }
   v.phase = sol["grid"]["phase"]["values"].get<std::vector<int>>();

@@ -18,8 +18,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180;
 
-bool is_dual(const std::string& arch) { return arch == "dual"; }
-
 }  // namespace
 
 SimulateScenario::SimulateScenario() {
@@ -33,9 +31,6 @@ SimulateScenario::SimulateScenario() {
 }
 
 void SimulateScenario::validate() const {
-  if (architecture != "single" && architecture != "dual")
-    throw InputError("system.architecture", "\"" + architecture + "\"",
-                     "must be one of \"single\" (S-AWES), \"dual\" (M-AWES)");
   (void)model::ModelOptions::from_profile(profile, "system.profile");
   require(std::isfinite(span) && span > 0, "system.span", span, "must be > 0 [m]");
   require(span <= 100, "system.span", span, "must be <= 100 [m]");
@@ -110,15 +105,16 @@ SimulateScenario parse_simulate_scenario(const std::string& toml_text, const std
   SimulateScenario s;
 
   auto sys = root.table("system");
-  s.architecture = sys.get_string("architecture", s.architecture);
+  s.architecture = model::architecture_kind_from_string(
+      sys.get_string("architecture", std::string(to_string(s.architecture))),
+      "system.architecture");
   s.profile = sys.get_string("profile", s.profile);
   s.span = sys.get_double("span", s.span);
   s.aerodynamics = sys.get_bool("aerodynamics", s.aerodynamics);
   s.tether_drag = sys.get_bool("tether_drag", s.tether_drag);
   s.gravity = sys.get_bool("gravity", s.gravity);
   sys.finish();
-  if (s.architecture != "single" && s.architecture != "dual") s.validate();  // names the field
-  const bool dual = is_dual(s.architecture);
+  const bool dual = s.architecture == model::ArchitectureKind::dual;
 
   auto wind = root.table("wind");
   s.u_ref = wind.get_double("u_ref", s.u_ref);
@@ -200,9 +196,7 @@ SimulationSetup build_simulation(const SimulateScenario& s) {
   model::ScalingHints hints;
   hints.l_t = s.initial.tether_length;
   hints.l_s = s.initial.secondary_length;
-  model::SystemModel m(
-      s.architecture == "dual" ? model::Architecture::dual() : model::Architecture::single(), p,
-      hints);
+  model::SystemModel m(model::Architecture::of(s.architecture), p, hints);
   sim::check_output_memory(m, s.options);  // refused before the model is recorded
   auto fns = model::ModelFunctions::record(m);
   const auto& L = m.layout();
@@ -225,16 +219,6 @@ SimulationSetup build_simulation(const SimulateScenario& s) {
   return SimulationSetup{std::move(m), std::move(fns), std::move(pt), std::move(ctl)};
 }
 
-std::string output_unit(const std::string& name) {
-  auto starts = [&](const char* p) { return name.rfind(p, 0) == 0; };
-  if (starts("tension")) return "N";
-  if (starts("airspeed")) return "m/s";
-  if (starts("alpha") || starts("beta")) return "rad";
-  if (starts("q_dyn")) return "Pa";
-  if (starts("power")) return "W";
-  return "-";  // CL, CD
-}
-
 namespace {
 
 std::vector<std::string> csv_columns(const model::SystemModel& m) {
@@ -246,7 +230,8 @@ std::vector<std::string> csv_columns(const model::SystemModel& m) {
   for (const auto& b : L.z.blocks())
     for (int i = 0; i < b.size; ++i)
       cols.push_back(L.z.component_name(b.offset + i) + " [" + b.unit + "]");
-  for (const auto& o : m.output_names()) cols.push_back(o + " [" + output_unit(o) + "]");
+  for (std::size_t k = 0; k < m.output_names().size(); ++k)
+    cols.push_back(m.output_names()[k] + " [" + m.output_units()[k] + "]");
   cols.push_back("energy [J]");
   return cols;
 }
@@ -305,10 +290,8 @@ nlohmann::json trajectory_json(const SimulateScenario& s, const model::SystemMod
   json outputs = json::object();
   for (std::size_t k = 0; k < m.output_names().size(); ++k) {
     const auto e = extremes(t.outputs, static_cast<int>(k), t.times);
-    outputs[m.output_names()[k]] = {{"unit", output_unit(m.output_names()[k])},
-                                    {"min", e.min},
-                                    {"max", e.max},
-                                    {"mean", e.mean}};
+    outputs[m.output_names()[k]] = {
+        {"unit", m.output_units()[k]}, {"min", e.min}, {"max", e.max}, {"mean", e.mean}};
   }
   // Worst invariants over the run (docs/model-formulation.md §5.6).
   double c_max = 0, dc_max = 0, r_max = 0;
@@ -379,7 +362,7 @@ std::string simulation_summary(const SimulateScenario& s, const model::SystemMod
     if (n.rfind("tension", 0) != 0 && n.rfind("airspeed", 0) != 0 && n != "power") continue;
     const auto e = extremes(t.outputs, static_cast<int>(k), t.times);
     out += fmt::format("  {:<24} {:.4g} .. {:.4g} {} (mean {:.4g})\n", n, e.min, e.max,
-                       output_unit(n), e.mean);
+                       m.output_units()[k], e.mean);
   }
   out += fmt::format("  energy                   {:.6g} -> {:.6g} J\n", t.energy.front(),
                      t.energy.back());

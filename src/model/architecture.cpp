@@ -2,9 +2,20 @@
 
 #include <fmt/format.h>
 
+#include "awefarm/core/enum_names.hpp"
 #include "awefarm/core/error.hpp"
 
 namespace awefarm::model {
+
+namespace {
+constexpr EnumNames<ArchitectureKind, 2> kArchitectureKind{
+    {{ArchitectureKind::single, "single"}, {ArchitectureKind::dual, "dual"}}};
+}  // namespace
+
+std::string_view to_string(ArchitectureKind k) { return enum_name(kArchitectureKind, k); }
+ArchitectureKind architecture_kind_from_string(std::string_view s, std::string_view field) {
+  return enum_from_name(kArchitectureKind, s, field);
+}
 
 Architecture::Architecture(std::vector<int> parent) : parent_(std::move(parent)) {
   if (parent_.size() < 2)
@@ -36,6 +47,9 @@ Architecture::Architecture(std::vector<int> parent) : parent_(std::move(parent))
 
 Architecture Architecture::single() { return Architecture({-1, 0}); }
 Architecture Architecture::dual() { return Architecture({-1, 0, 1, 1}); }
+Architecture Architecture::of(ArchitectureKind kind) {
+  return kind == ArchitectureKind::dual ? dual() : single();
+}
 
 std::string Architecture::name() const {
   if (num_nodes() == 2) return "S-AWES";

@@ -16,9 +16,6 @@
 namespace awefarm::study {
 
 void OrbitProblem::validate() const {
-  if (architecture != "single" && architecture != "dual")
-    throw InputError("system.architecture", "\"" + architecture + "\"",
-                     "must be \"single\" (S-AWES) or \"dual\" (M-AWES)");
   require(span > 0, "aircraft.span", span, "must be > 0 [m]");
   require(upscaling_exponent > 0 && upscaling_exponent < 10, "aircraft.upscaling_exponent",
           upscaling_exponent, "must be in (0, 10)");
@@ -89,6 +86,7 @@ void sample_solution(const detail::OrbitBuild& build, const ocp::PeriodicOcp& on
   sol.u_units = units(L.u);
   sol.theta_units = units(L.theta);
   sol.output_names = model.output_names();
+  sol.output_units = model.output_units();
   for (int i = 0; i < L.theta.size(); ++i) sol.theta.push_back(onlp.theta_si(w, i));
   const int N = onlp.options().n_intervals, d = onlp.options().degree;
   std::vector<double> out(model.output_names().size());

@@ -12,8 +12,7 @@ namespace awefarm::study::detail {
 
 OrbitBuild::OrbitBuild(const OrbitProblem& problem) : problem_(problem), params_(problem.system) {
   params_.aircraft = problem_aircraft(problem);
-  const auto arch =
-      problem.architecture == "dual" ? model::Architecture::dual() : model::Architecture::single();
+  const auto arch = model::Architecture::of(problem.architecture);
   // Scaling hints from the guess: tether lengths, loop period and airspeed of the circular orbit.
   model::ScalingHints hints = problem.hints;
   const auto geo = orbit_geometry(arch, problem.guess);

@@ -34,7 +34,7 @@ OrbitProblem paper_case(char label, const PaperSettings& st, int intervals) {
   const bool dual = std::string(row.system) == "M-AWES";
   OrbitProblem p;
   p.name = std::string("case_") + label;
-  p.architecture = dual ? "dual" : "single";
+  p.architecture = dual ? model::ArchitectureKind::dual : model::ArchitectureKind::single;
   p.span = row.span;  // mass and inertia upscaled with κ = 2.4 (paper eq. (7))
   p.system.wind.u_ref = st.u_ref;
   auto& o = p.system.options;  // "paper" profile defaults: docs/model.md

@@ -94,6 +94,7 @@ study::OrbitSolution stepped_solution() {
   s.average_power = 1000;
   s.x_names = {"l_t", "dl_t"};
   s.output_names = {"tension10", "power"};
+  s.output_units = {"N", "W"};
   const double tau[] = {1.0 / 3, 1.0};  // Radau, d = 2
   for (int k = 0; k < 3; ++k)
     for (double t : tau) {

@@ -34,7 +34,7 @@ TEST(OrbitScenario, EmptyFileGivesTheLibraryDefaults) {
   const auto p = parse_orbit_scenario("", "empty.toml");
   const awefarm::study::OrbitProblem d;
   EXPECT_EQ(p.name, d.name);
-  EXPECT_EQ(p.architecture, "single");
+  EXPECT_EQ(p.architecture, awefarm::model::ArchitectureKind::single);
   EXPECT_EQ(p.system.options.profile, "paper");
   EXPECT_DOUBLE_EQ(p.span, d.span);
   EXPECT_DOUBLE_EQ(p.upscaling_exponent, d.upscaling_exponent);
@@ -132,7 +132,7 @@ diam_s = 0.004
 max_iter = 77
 )");
   EXPECT_EQ(p.name, "case_b");
-  EXPECT_EQ(p.architecture, "dual");
+  EXPECT_EQ(p.architecture, awefarm::model::ArchitectureKind::dual);
   EXPECT_EQ(p.system.options.profile, "awebox2022");
   EXPECT_DOUBLE_EQ(p.span, 26.0);
   EXPECT_DOUBLE_EQ(p.upscaling_exponent, 2.2);
@@ -312,6 +312,7 @@ awefarm::study::OrbitSolution synthetic_solution(bool succeeded) {
   s.theta_units = {"m"};
   s.theta = {0.004};
   s.output_names = {"tension10", "power"};
+  s.output_units = {"N", "W"};
   const int n = 20;
   for (int k = 1; k <= n; ++k) {
     const double t = s.period * k / n, psi = 2 * std::numbers::pi * k / n;

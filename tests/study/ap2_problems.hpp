@@ -13,7 +13,7 @@ inline OrbitProblem ap2_single_problem(int intervals, const std::string& name) {
   constexpr double kDeg = std::numbers::pi / 180;
   OrbitProblem p;
   p.name = name;
-  p.architecture = "single";
+  p.architecture = model::ArchitectureKind::single;
   p.system.aircraft.delta_limits = physics::DeflectionLimitSet::ap2_settings;
   p.system.wind.u_ref = 10;
   p.system.tether.diameter = 0.002;

@@ -40,7 +40,7 @@ struct ScenarioControls {
 ///   [simulation] t_end [10 s], output_step [0.1 s], rtol [1e-6], atol [1e-6], max_steps
 ///     [20000], max_step [0 = none].
 struct SimulateScenario {
-  std::string architecture = "single";
+  model::ArchitectureKind architecture = model::ArchitectureKind::single;
   std::string profile = "paper";
   double span = 5.5;
   bool aerodynamics = true, tether_drag = true, gravity = true;
@@ -70,8 +70,6 @@ struct SimulationSetup {
 /// @throws InputError for invalid input, SolverError if (ẋ, z) cannot be solved at the start.
 SimulationSetup build_simulation(const SimulateScenario& s);
 
-/// Unit of a model output ("tension10" → "N", "airspeed21" → "m/s", "power" → "W").
-std::string output_unit(const std::string& output_name);
 /// CSV with a header "time [s],q10[0] [m],...,lambda10 [N/m],tension10 [N],...,power [W],
 /// energy [J]" and one row per sample.
 std::string trajectory_csv(const model::SystemModel& model, const sim::Trajectory& traj);

@@ -6,9 +6,20 @@
 /// segments are secondary tethers with a common length l_s and diameter d_s.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace awefarm::model {
+
+/// The two architectures of the paper, as a scenario names them (`system.architecture`).
+enum class ArchitectureKind {
+  single,  ///< S-AWES: one aircraft on the main tether
+  dual,    ///< M-AWES: two aircraft on secondary tethers from one juncture node
+};
+/// "single" / "dual".
+std::string_view to_string(ArchitectureKind k);
+/// @throws InputError(field, "\"s\"", "must be one of \"single\", \"dual\"").
+ArchitectureKind architecture_kind_from_string(std::string_view s, std::string_view field);
 
 class Architecture {
  public:
@@ -20,6 +31,8 @@ class Architecture {
   static Architecture single();
   /// M-AWES {1:0, 2:1, 3:1}.
   static Architecture dual();
+  /// single() or dual().
+  static Architecture of(ArchitectureKind kind);
 
   int num_nodes() const { return static_cast<int>(parent_.size()); }  ///< including the ground
   int parent(int n) const { return parent_[n]; }

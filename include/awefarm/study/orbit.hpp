@@ -31,7 +31,7 @@ struct NlpPoint {
 /// Everything that defines one orbit problem.
 struct OrbitProblem {
   std::string name = "orbit";
-  std::string architecture = "single";   ///< "single" (S-AWES) or "dual" (M-AWES)
+  model::ArchitectureKind architecture = model::ArchitectureKind::single;  ///< S- or M-AWES
   double span = 5.5;                     ///< wing span b [m]; mass/inertia upscaled (paper eq. (6))
   double upscaling_exponent = 2.4;       ///< κ
   std::optional<double> reference_mass;  ///< m_ref [kg]; default the aircraft file's (36.5)
@@ -89,7 +89,7 @@ struct OrbitSolution {
   // Grid: one entry per collocation point in time order (k, j = 1..d), plus the start node.
   std::vector<double> time;
   std::vector<std::string> x_names, z_names, u_names, theta_names, output_names;
-  std::vector<std::string> x_units, z_units, u_units, theta_units;
+  std::vector<std::string> x_units, z_units, u_units, theta_units, output_units;
   std::vector<std::vector<double>> x, z, u, outputs;  ///< [point][component]
   std::vector<double> theta;
   std::vector<int> phase;  ///< 0 reel-out, 1 reel-in
