@@ -1,4 +1,5 @@
-// `awefarm report DIR`: one HTML page (figures inlined) from a finished table and Pareto sweeps.
+// `awefarm report DIR`: one HTML page (figures inlined) from a finished table, Pareto sweeps and
+// studies.
 #include <fmt/format.h>
 
 #include <memory>
@@ -10,13 +11,15 @@
 namespace awefarm::cli {
 
 Command* add_report_command(CLI::App& app, const GlobalOptions& global) {
-  auto* sub = app.add_subcommand(
-      "report",
-      "one HTML page from the results in DIR (table.json, pareto.json; paper Figs. 1-4), written "
-      "to DIR/report.html with its figures in DIR/report_figures/");
+  auto* sub = app.add_subcommand("report",
+                                 "one HTML page from the results in DIR (table.json, pareto.json, "
+                                 "study.json; paper Figs. 1-4), "
+                                 "written "
+                                 "to DIR/report.html with its figures in DIR/report_figures/");
   auto dir = std::make_shared<std::string>();
   auto farm = std::make_shared<std::string>();
-  sub->add_option("dir", *dir, "folder with a finished table and/or Pareto sweeps")->required();
+  sub->add_option("dir", *dir, "folder with a finished table, Pareto sweeps and/or studies")
+      ->required();
   sub->add_option("--farm-case", *farm,
                   "the case (A-E) whose unit d = 2R the farm figure uses (default B)");
   return register_command(sub, [dir, farm, &global] {
@@ -24,9 +27,9 @@ Command* add_report_command(CLI::App& app, const GlobalOptions& global) {
     if (!global.quiet) fmt::print(stderr, "[report] collecting results in {}\n", *dir);
     const auto r = io::write_report(*dir, farm->empty() ? 0 : (*farm)[0]);
     fmt::print(
-        "awefarm report: {} table(s), {} case(s), {} sweep(s) -> {} ({} figure files in "
-        "report_figures/)\n",
-        r.tables, r.cases, r.sweeps, r.html.string(), r.figures.size());
+        "awefarm report: {} table(s), {} case(s), {} sweep(s), {} study(ies) -> {} ({} figure "
+        "files in report_figures/)\n",
+        r.tables, r.cases, r.sweeps, r.studies, r.html.string(), r.figures.size());
     return 0;
   });
 }

@@ -14,6 +14,7 @@
 #include "awefarm/io/output_dir.hpp"
 #include "awefarm/io/paper_figures.hpp"
 #include "awefarm/io/pareto_io.hpp"
+#include "awefarm/io/study_run.hpp"
 #include "awefarm/study/paper_cases.hpp"
 
 namespace awefarm::io {
@@ -130,19 +131,80 @@ std::string text(const json& v) { return v.is_string() ? v.get<std::string>() : 
 std::string num(const json& v, const char* fmt_spec) {
   return v.is_number() ? fmt::format(fmt::runtime(fmt_spec), v.get<double>()) : "–";
 }
+/// A study's section: its points (best first for a paper-case study) and its figures (the SVGs
+/// `awefarm study` wrote beside study.json are added to `figures`).
+std::string study_html(const fs::path& file, const json& doc, const fs::path& dir,
+                       std::vector<std::pair<std::string, fs::path>>& figures) {
+  const auto rows = study_summary_rows(doc);
+  const bool paper = !rows.empty() && rows.front().paper_cases;
+  const std::string name = doc.value("name", file.parent_path().filename().string());
+  std::string h = fmt::format(
+      "<h2>Study {} (<code>{}</code>)</h2>\n<p>{} design, {} point(s), {} run(s){}.</p>\n",
+      html_escape(name), html_escape(fs::relative(file, dir).string()),
+      html_escape(doc.value("design", "?")), doc["points"].size(), doc["runs"].size(),
+      paper ? "; points ordered by their distance to Table I (docs/paper.md)" : "");
+  const auto cell = [](double v, const char* spec) {
+    return std::isnan(v) ? std::string("–") : fmt::format(fmt::runtime(spec), v);
+  };
+  if (paper) {
+    h += "<table><tr><th>point</th><th>distance to Table I</th><th>converged</th>"
+         "<th>settings</th></tr>\n";
+    for (const auto& r : rows)
+      h += fmt::format(
+          "<tr><td>p{:04d}</td><td>{}</td><td>{}/{}</td><td style=\"text-align:left\">{}</td>"
+          "</tr>\n",
+          r.point, cell(r.distance, "{:.3f}"), r.converged, r.runs,
+          html_escape(r.settings.empty() ? "(base)" : r.settings));
+  } else {
+    h += "<table><tr><th>point</th><th>outcome</th><th>PD [MW/km²]</th><th>P̄ [kW]</th>"
+         "<th>R [m]</th><th>a</th><th>θe [°]</th><th>settings</th></tr>\n";
+    for (const auto& r : rows)
+      h += fmt::format(
+          "<tr><td>p{:04d}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+          "<td style=\"text-align:left\">{}</td></tr>\n",
+          r.point, html_escape(r.outcome), cell(r.pd, "{:.3f}"), cell(r.p_kw, "{:.3f}"),
+          cell(r.r, "{:.2f}"), cell(r.a, "{:.3f}"), cell(r.theta_e_deg, "{:.1f}"),
+          html_escape(r.settings.empty() ? "(base)" : r.settings));
+  }
+  h += "</table>\n";
+  const fs::path fig_dir = file.parent_path() / "figures";
+  if (fs::is_directory(fig_dir)) {
+    std::vector<fs::path> svgs;
+    for (const auto& e : fs::directory_iterator(fig_dir))
+      if (e.is_regular_file() && e.path().extension() == ".svg") svgs.push_back(e.path());
+    std::sort(svgs.begin(), svgs.end());
+    for (const auto& s : svgs)
+      figures.emplace_back(fmt::format("Study {}: {}", name, s.stem().string()), s);
+  }
+  return h;
+}
 }  // namespace
 
 ReportResult write_report(const fs::path& dir, char farm_label) {
   if (!fs::is_directory(dir)) throw InputError("DIR", dir.string(), "must be a folder of results");
   const auto tables = find(dir, "table.json");
   const auto sweeps = find(dir, "pareto.json");
-  if (tables.empty() && sweeps.empty())
-    throw InputError(
-        "DIR", dir.string(),
-        "holds neither a table.json (awefarm table/run) nor a pareto.json (awefarm pareto)");
+  const auto studies = find(dir, "study.json");
+  if (tables.empty() && sweeps.empty() && studies.empty())
+    throw InputError("DIR", dir.string(),
+                     "holds no table.json (awefarm table/run), pareto.json (awefarm pareto) or "
+                     "study.json (awefarm study)");
   ReportResult res;
   res.tables = static_cast<int>(tables.size());
   res.sweeps = static_cast<int>(sweeps.size());
+  res.studies = static_cast<int>(studies.size());
+  // Studies are read (and a damaged one refused) before anything is written.
+  std::vector<std::pair<fs::path, json>> study_docs;
+  for (const auto& f : studies) {
+    json doc = load_result(f, "a study.json written by awefarm study");
+    try {
+      (void)study_summary_rows(doc);
+    } catch (const json::exception& e) {
+      throw InputError(f.string(), "malformed",
+                       std::string("must be a study.json written by awefarm study: ") + e.what());
+    }
+    study_docs.emplace_back(f, std::move(doc));
+  }
 
   // Cases of the (first) table: label → solution.json. A result that cannot be read is an
   // error naming the file, never skipped: the page must not silently show less than DIR holds.
@@ -354,6 +416,7 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
       "in italics.</p>\n" +
       body + farm_html;
   if (!sweep_html.empty()) html += "<h2>Pareto sweeps (paper Sec. V-B)</h2>\n" + sweep_html;
+  for (const auto& [f, doc] : study_docs) html += study_html(f, doc, dir, figures);
   // Every figure's ids get their own prefix: cairo numbers its glyphs and clip paths from 1 in
   // every file, and inlined SVGs share the page's id space (a later figure would otherwise
   // draw its text with the first figure's glyphs).

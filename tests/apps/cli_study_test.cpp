@@ -138,6 +138,37 @@ TEST_F(CliStudy, TwoByTwoStudyResumesAfterSigkillWithNoRunLostOrDuplicated) {
   EXPECT_EQ(rows, 4);
   EXPECT_GT(fs::file_size(out / "figures" / "main_effect_P_kW.png"), 1000u);
   EXPECT_TRUE(hidden(out).empty()) << hidden(out).front();
+
+  // 3. `awefarm report` shows the study: one row per point with the run's numbers, and every
+  // figure the study drew, inlined.
+  const auto rep = run_cli("report " + out.string());
+  ASSERT_EQ(rep.exit_code, 0) << rep.out;
+  EXPECT_NE(rep.out.find("1 study(ies)"), std::string::npos) << rep.out;
+  std::ifstream html_in(out / "report.html");
+  const std::string html((std::istreambuf_iterator<char>(html_in)), {});
+  EXPECT_NE(html.find("Study two_by_two"), std::string::npos);
+  for (const auto& run : doc["runs"])
+    EXPECT_NE(html.find(fmt::format("<td>{:.3f}</td>", run["quantities"]["P_kW"].get<double>())),
+              std::string::npos)
+        << "the power of " << run["settings"].dump() << " is on the page";
+  std::size_t svgs = 0;
+  for (const auto& e : fs::directory_iterator(out / "figures"))
+    svgs += e.path().extension() == ".svg";
+  std::size_t inlined = 0;
+  for (auto at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1))
+    ++inlined;
+  EXPECT_GE(svgs, 1u);
+  EXPECT_EQ(inlined, svgs) << "each of the study's figures once";
+  // A damaged study.json is an error naming the file, and the page is not rewritten.
+  const auto page_time = fs::last_write_time(out / "report.html");
+  {
+    std::ofstream bad(out / "study.json");
+    bad << R"({"name": "two_by_two", "points": [{"point": "one"}], "runs": []})";
+  }
+  const auto damaged = run_cli("report " + out.string());
+  EXPECT_EQ(damaged.exit_code, 2) << damaged.out;
+  EXPECT_NE(damaged.out.find((out / "study.json").string()), std::string::npos) << damaged.out;
+  EXPECT_EQ(fs::last_write_time(out / "report.html"), page_time);
 }
 
 TEST_F(CliStudy, BadStudyFilesExitTwoAndWriteNothing) {

@@ -171,7 +171,7 @@ TEST(CliTable, ReportNeedsResults) {
   fs::create_directories(dir);
   const auto r = run_cli("report " + dir.string());
   EXPECT_EQ(r.exit_code, 2) << r.out;
-  EXPECT_NE(r.out.find("holds neither a table.json"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("holds no table.json"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::is_empty(dir)) << "nothing written";
   fs::remove_all(dir);
 }

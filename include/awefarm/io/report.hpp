@@ -1,8 +1,8 @@
 #pragma once
 /// @file report.hpp
 /// `awefarm report DIR`: one self-contained HTML page (figures inlined as SVG) from the results
-/// found in DIR: a finished table (table.json with its case_*/solution.json) and Pareto sweeps
-/// (pareto.json), searched up to two folder levels deep.
+/// found in DIR: a finished table (table.json with its case_*/solution.json), Pareto sweeps
+/// (pareto.json) and design studies (study.json), searched up to two folder levels deep.
 
 #include <filesystem>
 #include <string>
@@ -11,17 +11,18 @@
 namespace awefarm::io {
 
 struct ReportResult {
-  std::filesystem::path html;                  ///< DIR/report.html
-  std::vector<std::filesystem::path> figures;  ///< DIR/report_figures/*
-  int tables = 0, sweeps = 0, cases = 0;       ///< what was found
+  std::filesystem::path html;                          ///< DIR/report.html
+  std::vector<std::filesystem::path> figures;          ///< DIR/report_figures/*
+  int tables = 0, sweeps = 0, studies = 0, cases = 0;  ///< what was found
 };
 
 /// Writes DIR/report.html and DIR/report_figures/ (all-or-nothing): Table I as computed beside
 /// the paper, paper Figs. 2–3 (ellipse-frame trajectories of the b = 5.5 m and b = 26 m cases
 /// found), Fig. 4 (every sweep's front with the table's cases marked), the Fig. 1 farm with the
-/// unit size d = 2R of case B (or the first converged case), and each sweep's points.
-/// @throws InputError("DIR", dir, rule) if DIR is not a folder or holds neither a table.json
-///   nor a pareto.json.
+/// unit size d = 2R of case B (or the first converged case), each sweep's points, and each
+/// study's points (best first for a paper-case study) with the figures `awefarm study` drew.
+/// @throws InputError("DIR", dir, rule) if DIR is not a folder or holds no table.json,
+///   pareto.json or study.json; InputError naming the file for a result it cannot read.
 /// `farm_case` (A–E, 0: B or the first converged case) chooses the unit of the farm figure.
 /// @throws InputError("--farm-case", …) if that case is not among the converged cases found.
 ReportResult write_report(const std::filesystem::path& dir, char farm_case = 0);
