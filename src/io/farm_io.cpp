@@ -223,7 +223,8 @@ Figure farm_figure(const study::FarmStudyResult& r) {
   top.markers(gx, gy, colors::kBlue, "ground stations");
   const Eigen::Vector2d a0(-0.8 * lim, 1.3 * lim), a1 = a0 + 0.3 * lim * w;  // top-left
   top.arrow(a0.x(), a0.y(), a1.x(), a1.y(), colors::kRed, 2.0);
-  top.text(a0.x(), a0.y() - 0.07 * lim, "wind", colors::kRed, 0.0);
+  // Labels beside the arrow head (text is centred vertically on its point): never across it.
+  top.text(a1.x() + 0.06 * lim, a1.y(), "wind", colors::kRed, 0.0);
 
   // Side view along the wind: s = w·x, altitude z.
   auto& side = fig.panel(0, 1);
@@ -251,7 +252,7 @@ Figure farm_figure(const study::FarmStudyResult& r) {
   side.markers(sx, sz, colors::kOrange, "flight centres");
   side.arrow(smin + 0.05 * (smax - smin), 1.2 * zmax, smin + 0.25 * (smax - smin), 1.2 * zmax,
              colors::kRed, 2.0);
-  side.text(smin + 0.05 * (smax - smin), 1.12 * zmax, "wind", colors::kRed, 0.0);
+  side.text(smin + 0.29 * (smax - smin), 1.2 * zmax, "wind", colors::kRed, 0.0);
   return fig;
 }
 
