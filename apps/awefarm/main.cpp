@@ -46,6 +46,24 @@ int report_parse_error(CLI::App& app, const CLI::ParseError& e) {
   return 2;
 }
 
+/// The library names an option by its key (`out`, `max_iter`, `farm_case`): the message of the
+/// command that was run names it by its flag (`--out`, `--max-iter`, `--farm-case`) when the
+/// command has that option; any other field (a scenario key, a file) is shown as it is.
+std::string input_error_message(CLI::App& app, const awefarm::InputError& e) {
+  const std::string& f = e.field();
+  const bool key =
+      !f.empty() && f.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") == std::string::npos;
+  if (key)
+    for (const auto* sub : app.get_subcommands()) {
+      std::string flag = "--" + f;
+      for (char& c : flag)
+        if (c == '_') c = '-';
+      if (sub->get_option_no_throw(flag) != nullptr)
+        return awefarm::InputError(flag, e.value(), e.rule()).what();
+    }
+  return e.what();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -88,7 +106,7 @@ int main(int argc, char** argv) {
           if (v.empty()) throw awefarm::InputError("--out", "\"\"", "must name a folder");
     return awefarm::cli::dispatch(app, global);
   } catch (const awefarm::InputError& e) {
-    std::cerr << "awefarm: error: " << e.what() << "\n";
+    std::cerr << "awefarm: error: " << input_error_message(app, e) << "\n";
     return 2;
   } catch (const awefarm::SolverError& e) {
     std::cerr << "awefarm: solver failure (" << e.status() << "): " << e.what() << "\n";

@@ -252,7 +252,7 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
   }
   res.cases = static_cast<int>(cases.size());
   if (farm_label != 0 && !cases.contains(farm_label))
-    throw InputError("--farm-case", std::string(1, farm_label),
+    throw InputError("farm_case", std::string(1, farm_label),
                      "must be a converged case of the table found in DIR");
 
   OutputDir out(dir, "report DIR");  // report has no --out: name its argument

@@ -58,7 +58,7 @@ std::vector<std::string> split_key(const std::string& key) {
 ScenarioOverride parse_override(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos)
-    throw InputError("--set", shown(text),
+    throw InputError("set", shown(text),
                      "must be KEY=VALUE with a dotted scenario key (e.g. bounds.ddl_t_max=8)");
   ScenarioOverride o;
   o.key = text.substr(0, eq);
@@ -70,13 +70,13 @@ ScenarioOverride parse_override(const std::string& text) {
   const auto parts = split_key(o.key);
   for (const auto& p : parts)
     if (!valid_segment(p))
-      throw InputError("--set", shown(text),
+      throw InputError("set", shown(text),
                        "KEY must be a dotted scenario key of letters, digits, '_' and '-' (e.g. "
                        "model.acceleration_limit)");
   if (parts.size() < 2)
-    throw InputError("--set", shown(text),
+    throw InputError("set", shown(text),
                      "KEY must name a table and a key (e.g. wind.u_ref), as in the scenario file");
-  if (o.value.empty()) throw InputError("--set", shown(text), "VALUE must not be empty");
+  if (o.value.empty()) throw InputError("set", shown(text), "VALUE must not be empty");
   return o;
 }
 
@@ -86,7 +86,7 @@ std::vector<ScenarioOverride> parse_overrides(const std::vector<std::string>& te
   for (const auto& t : texts) {
     auto o = parse_override(t);
     if (!keys.insert(o.key).second)
-      throw InputError("--set", shown(t), fmt::format("sets {} a second time", o.key));
+      throw InputError("set", shown(t), fmt::format("sets {} a second time", o.key));
     out.push_back(std::move(o));
   }
   return out;
@@ -120,7 +120,7 @@ void apply_overrides(toml::table& doc, const std::vector<ScenarioOverride>& over
         n = t->get(parts[i]);
       }
       if (!n->is_table())
-        throw InputError("--set", shown(o.text()), fmt::format("{} is a value, not a table", path));
+        throw InputError("set", shown(o.text()), fmt::format("{} is a value, not a table", path));
       t = n->as_table();
     }
     toml::node* v = parsed.get("v");

@@ -8,7 +8,7 @@
 
 namespace awefarm::io::detail {
 
-/// Sets every override in `doc` (creating tables on the way). @throws InputError("--set", ...)
+/// Sets every override in `doc` (creating tables on the way). @throws InputError("set", ...)
 /// when a key's path runs through a value that is not a table.
 void apply_overrides(toml::table& doc, const std::vector<ScenarioOverride>& overrides);
 

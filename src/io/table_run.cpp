@@ -34,9 +34,9 @@ std::vector<char> parse_case_labels(const std::string& text) {
   for (char c : text + ",") {
     if (c == ',') {
       if (!cur.empty()) {
-        const char l = parse_case_label(cur, "--cases");
+        const char l = parse_case_label(cur, "cases");
         for (char o : labels)
-          if (o == l) throw InputError("--cases", text, fmt::format("lists case {} twice", l));
+          if (o == l) throw InputError("cases", text, fmt::format("lists case {} twice", l));
         labels.push_back(l);
       }
       cur.clear();
@@ -44,7 +44,7 @@ std::vector<char> parse_case_labels(const std::string& text) {
       cur += c;
     }
   }
-  if (labels.empty()) throw InputError("--cases", text, "must list at least one of A-E");
+  if (labels.empty()) throw InputError("cases", text, "must list at least one of A-E");
   return labels;
 }
 
@@ -53,21 +53,21 @@ namespace {
 study::OrbitProblem base_case(char label, const CaseSettings& s) {
   study::PaperSettings ps;
   if (s.u_ref) {
-    require(*s.u_ref > 0, "--u-ref", *s.u_ref, "must be > 0 [m/s]");
+    require(*s.u_ref > 0, "u_ref", *s.u_ref, "must be > 0 [m/s]");
     ps.u_ref = *s.u_ref;
   }
   if (s.no_acceleration_limit) ps.acceleration_limit = false;  // the reading's default is off
   if (s.omega_max_deg) {
-    require(*s.omega_max_deg > 0 && *s.omega_max_deg <= 36000, "--omega-max", *s.omega_max_deg,
+    require(*s.omega_max_deg > 0 && *s.omega_max_deg <= 36000, "omega_max", *s.omega_max_deg,
             "must be in (0, 36000] [deg/s]");
     ps.omega_max = *s.omega_max_deg * std::numbers::pi / 180;
   }
   if (s.intervals)
-    require(*s.intervals >= 4 && *s.intervals <= 2000, "--intervals", *s.intervals,
+    require(*s.intervals >= 4 && *s.intervals <= 2000, "intervals", *s.intervals,
             "must be in [4, 2000]");
   auto p = study::paper_case(label, ps, s.intervals.value_or(0));
   if (s.max_iter) {
-    require(*s.max_iter >= 1, "--max-iter", *s.max_iter, "must be >= 1");
+    require(*s.max_iter >= 1, "max_iter", *s.max_iter, "must be >= 1");
     p.max_iter = *s.max_iter;
   }
   return p;
@@ -100,7 +100,7 @@ int run_table(const TableRequest& o) {
     (void)paper_case_problem(l, o.settings);
     scenario[l] = paper_case_scenario(l, o.settings);
   }
-  require(o.jobs >= 0, "--jobs", o.jobs, "must be >= 0 (0: number of cores)");
+  require(o.jobs >= 0, "jobs", o.jobs, "must be >= 0 (0: number of cores)");
   if (o.dry_run) {
     const auto ov = parse_overrides(o.settings.overrides);
     for (char l : labels)
@@ -109,7 +109,7 @@ int run_table(const TableRequest& o) {
     return 0;
   }
   if (fs::exists(o.out) && !fs::is_directory(o.out))
-    throw InputError("--out", o.out.string(), "exists and is not a folder");
+    throw InputError("out", o.out.string(), "exists and is not a folder");
 
   EngineOptions eo;
   eo.jobs = o.jobs;

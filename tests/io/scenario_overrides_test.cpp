@@ -68,7 +68,7 @@ TEST(ScenarioOverrides, BadOverridesAreNamed) {
             std::string::npos);
   EXPECT_NE(message({"wind.u_ref=1", "wind.u_ref=2"}).find("sets wind.u_ref a second time"),
             std::string::npos);
-  EXPECT_NE(message({"=3"}).find("--set = =3"), std::string::npos);
+  EXPECT_NE(message({"=3"}).find("set = =3"), std::string::npos);
   EXPECT_NE(message({"wind.u_ref="}).find("VALUE must not be empty"), std::string::npos);
   EXPECT_NE(message({"model.acceleration_limit=[true]"}).find("must be true or false"),
             std::string::npos);
