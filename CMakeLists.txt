@@ -111,6 +111,21 @@ add_library(awefarm::awefarm ALIAS awefarm)
 
 add_subdirectory(apps/awefarm)
 
+# --- the run engine's MPI backend (docs/runs.md "Backends"): optional, on when Open MPI is found
+# (Debian libopenmpi-dev). Only the launcher awefarm-mpi links MPI; the awefarm binary never does
+# (IPOPT's sequential MUMPS exports MPI stub symbols that clash with Open MPI's).
+set(MPI_CXX_SKIP_MPICXX ON)  # the C API only, no C++ bindings library
+find_package(MPI COMPONENTS CXX)
+option(AWEFARM_MPI "Build awefarm-mpi, the MPI backend of table/pareto/study --mpi" ${MPI_CXX_FOUND})
+if(AWEFARM_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "AWEFARM_MPI needs MPI (Debian: libopenmpi-dev openmpi-bin)")
+endif()
+find_program(AWEFARM_MPIEXEC NAMES mpirun mpiexec)
+message(STATUS "awefarm MPI backend (awefarm-mpi): ${AWEFARM_MPI} (${AWEFARM_MPIEXEC})")
+if(AWEFARM_MPI)
+  add_subdirectory(apps/awefarm_mpi)
+endif()
+
 if(BUILD_TESTING)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -24,8 +24,11 @@ Command* add_study_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_flag("--force", opts->force, "run a design larger than 200 runs");
   sub->add_flag("--dry-run", opts->dry_run,
                 "validate every run and list them; solve and write nothing");
-  return register_command(sub, [opts, &global] {
+  auto mpi = std::make_shared<bool>(false);
+  add_mpi_option(sub, *mpi);
+  return register_command(sub, [opts, mpi, &global] {
     opts->quiet = global.quiet;
+    opts->launcher = batch_launcher(*mpi, opts->jobs, global);
     return io::run_study(*opts);
   });
 }

@@ -69,8 +69,11 @@ Command* add_table_command(CLI::App& app, const GlobalOptions& global) {
       app.add_subcommand("table", "the paper's Table I: cases A-E beside the published values");
   auto opts = std::make_shared<io::TableRequest>();
   add_table_options(sub, *opts);
-  return register_command(sub, [opts, &global] {
+  auto mpi = std::make_shared<bool>(false);
+  add_mpi_option(sub, *mpi);
+  return register_command(sub, [opts, mpi, &global] {
     opts->quiet = global.quiet;
+    opts->launcher = batch_launcher(*mpi, opts->jobs, global);
     return io::run_table(*opts);
   });
 }
@@ -84,8 +87,11 @@ Command* add_run_command(CLI::App& app, const GlobalOptions& global) {
   opts->cases = "B";
   opts->out = "awefarm-out/run";
   add_table_options(sub, *opts);
-  return register_command(sub, [opts, &global] {
+  auto mpi = std::make_shared<bool>(false);
+  add_mpi_option(sub, *mpi);
+  return register_command(sub, [opts, mpi, &global] {
     opts->quiet = global.quiet;
+    opts->launcher = batch_launcher(*mpi, opts->jobs, global);
     return io::run_table(*opts);
   });
 }

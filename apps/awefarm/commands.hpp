@@ -5,15 +5,18 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "awefarm/io/runs.hpp"
 #include "awefarm/study/orbit.hpp"
 
 namespace awefarm::cli {
 
 struct GlobalOptions {
   bool quiet = false;
+  std::vector<std::string> argv;  ///< the whole command line (--mpi re-executes it)
 };
 
 /// One registered command: its CLI11 sub-app and the function that runs it.
@@ -43,6 +46,13 @@ Command* add_study_command(CLI::App& app, const GlobalOptions& global);
 
 /// `--set KEY=VALUE` (repeatable; one KEY=VALUE per --set): scenario overrides.
 void add_set_option(CLI::App* sub, std::vector<std::string>& overrides);
+
+/// `--mpi`: run the batch's solves on the MPI backend (docs/runs.md "Backends").
+void add_mpi_option(CLI::App* sub, bool& mpi);
+/// The run engine's launcher for a batch command: nullptr (the local backend) without --mpi;
+/// with it the MPI relay (this process first becomes awefarm-mpi under mpirun, which starts the
+/// command again as the driver). @throws InputError for --mpi with --jobs.
+std::shared_ptr<io::RunLauncher> batch_launcher(bool mpi, int jobs, const GlobalOptions& g);
 
 /// Runs the parsed sub-command; returns the exit code.
 int dispatch(CLI::App& app, const GlobalOptions& global);

@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough();  // global options (--quiet) also after the sub-command
   awefarm::cli::GlobalOptions global;
+  global.argv.assign(argv, argv + argc);
   app.add_flag("-q,--quiet", global.quiet, "silence progress output on stderr");
   app.set_version_flag("--version", std::string("awefarm ") + AWEFARM_VERSION);
 

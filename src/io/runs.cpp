@@ -581,9 +581,14 @@ std::vector<RunRecord> RunEngine::run(const std::function<void(const RunRecord&)
       m.resumed_now.erase(m.resumed_now.begin());
       notify(i);
     }
-    if (g_signal != 0 && m.interrupt == 0) {
-      m.interrupt = g_signal;
-      if (!m.opt.quiet)
+    if ((g_signal != 0 || m.launcher->stopped() != 0) && m.interrupt == 0) {
+      m.interrupt = g_signal != 0 ? g_signal : m.launcher->stopped();
+      if (!m.opt.quiet && g_signal == 0)
+        fmt::print(stderr,
+                   "[{}] the backend stopped (the MPI job was ended by mpirun: a rank died or "
+                   "mpirun was signalled): {} running run(s) lost; --resume continues\n",
+                   m.opt.label, m.running.size());
+      else if (!m.opt.quiet)
         fmt::print(stderr, "[{}] {} received: stopping {} running run(s); --resume continues\n",
                    m.opt.label, signal_name(m.interrupt), m.running.size());
       for (auto& [h, run] : m.running) m.launcher->signal(h, m.interrupt);

@@ -95,6 +95,10 @@ class RunLauncher {
   virtual std::vector<std::pair<long, int>> wait(int timeout_ms) = 0;
   /// Sends `sig` to a started command.
   virtual void signal(long handle, int sig) = 0;
+  /// Non-zero (a signal number) once the backend itself has gone (the MPI job torn down by
+  /// mpirun): the engine then stops as if it had received that signal, and the launcher's
+  /// wait() reports every command still out as ended by SIGKILL.
+  virtual int stopped() const { return 0; }
 };
 
 struct EngineOptions {
