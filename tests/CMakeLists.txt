@@ -45,3 +45,15 @@ if(TARGET io_report_render_test)
   target_compile_definitions(io_report_render_test PRIVATE
                              AWEFARM_CHROMIUM="$<$<BOOL:${AWEFARM_CHROMIUM}>:${AWEFARM_CHROMIUM}>")
 endif()
+
+# The MPI backend (docs/runs.md "Backends"): its tests run awefarm-mpi under mpirun; without the
+# feature they skip.
+if(AWEFARM_MPI)
+  foreach(_t io_mpi_backend_test apps_cli_mpi_test apps_cli_mpi_study_test)
+    if(TARGET ${_t})
+      add_dependencies(${_t} awefarm_mpi)
+      target_compile_definitions(${_t} PRIVATE AWEFARM_MPI_LAUNCHER="$<TARGET_FILE:awefarm_mpi>"
+                                               AWEFARM_MPIEXEC="${AWEFARM_MPIEXEC}")
+    endif()
+  endforeach()
+endif()
