@@ -33,3 +33,8 @@ target_compile_options(awebox_head_bench PRIVATE -Wall -Wextra -Wpedantic)
 add_executable(runs_bench runs_bench.cpp)
 target_link_libraries(runs_bench PRIVATE awefarm::awefarm)
 target_compile_options(runs_bench PRIVATE -Wall -Wextra -Wpedantic)
+if(AWEFARM_MPI)
+  add_dependencies(runs_bench awefarm_mpi)
+  target_compile_definitions(runs_bench PRIVATE AWEFARM_MPI_LAUNCHER="$<TARGET_FILE:awefarm_mpi>"
+                                                AWEFARM_MPIEXEC="${AWEFARM_MPIEXEC}")
+endif()

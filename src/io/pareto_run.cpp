@@ -63,22 +63,12 @@ int run_pareto(const ParetoRequest& o) {
                       {"max_iter", o.max_iter ? json(*o.max_iter) : json(nullptr)},
                       {"overrides", o.overrides},
                       {"radii", o.radii}};
-  if (fs::exists(out / "sweep.json")) {
-    if (!o.resume)
-      throw InputError("--out", out.string(),
-                       "already holds a sweep (sweep.json): pass --resume to continue it, or "
-                       "choose another folder");
-    json old = read_json(out / "sweep.json");
-    if (!old.is_object() || old.value("scenario_text", "") != manifest["scenario_text"] ||
-        old["intervals"] != manifest["intervals"] || old["max_iter"] != manifest["max_iter"] ||
-        old.value("overrides", json::array()) != manifest["overrides"] ||
-        old.value("radii", "") != o.radii)
-      throw InputError("--resume", out.string(),
-                       "the folder's sweep was started with another scenario, --intervals, "
-                       "--max-iter, --set or --radii; resume it with the same ones");
-  } else if (fs::exists(out) && !fs::is_directory(out)) {
-    throw InputError("--out", out.string(), "exists and is not a folder");
-  }
+  const DriverManifest sweep{"sweep.json",
+                             "sweep",
+                             manifest,
+                             {"scenario_text", "intervals", "max_iter", "overrides", "radii"},
+                             "another scenario, --intervals, --max-iter, --set or --radii"};
+  check_manifest(out, sweep, o.resume);
 
   EngineOptions eo;
   eo.jobs = o.jobs;
@@ -98,10 +88,7 @@ int run_pareto(const ParetoRequest& o) {
   };
   RunEngine engine(out, eo);
   fs::create_directories(out / "points");
-  if (!fs::exists(out / "sweep.json")) {
-    write_text(out / ".tmp_sweep.json", manifest.dump(1) + "\n");
-    fs::rename(out / ".tmp_sweep.json", out / "sweep.json");
-  }
+  write_manifest(out, sweep);
   std::vector<std::string> args;
   if (o.intervals) args.insert(args.end(), {"--intervals", std::to_string(*o.intervals)});
   if (o.max_iter) args.insert(args.end(), {"--max-iter", std::to_string(*o.max_iter)});

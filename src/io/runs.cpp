@@ -656,4 +656,30 @@ std::vector<RunRecord> RunEngine::run(const std::function<void(const RunRecord&)
   return m.records;
 }
 
+void check_manifest(const fs::path& out, const DriverManifest& m, bool resume) {
+  const fs::path file = out / m.file;
+  if (fs::exists(file)) {
+    if (!resume)
+      throw InputError("--out", out.string(),
+                       fmt::format("already holds a {} ({}): pass --resume to continue it, or "
+                                   "choose another folder",
+                                   m.noun, m.file));
+    const json old = read_json(file);
+    bool same = old.is_object();
+    for (const auto& k : m.compared)
+      same = same && old.contains(k) && old[k] == m.doc.value(k, json());
+    if (!same)
+      throw InputError("--resume", out.string(),
+                       fmt::format("the folder's {} was started with {}; resume it with the same "
+                                   "ones",
+                                   m.noun, m.settings));
+  } else if (fs::exists(out) && !fs::is_directory(out)) {
+    throw InputError("--out", out.string(), "exists and is not a folder");
+  }
+}
+
+void write_manifest(const fs::path& out, const DriverManifest& m) {
+  if (!fs::exists(out / m.file)) write_atomically(out / m.file, m.doc.dump(1) + "\n");
+}
+
 }  // namespace awefarm::io

@@ -475,21 +475,12 @@ int run_study(const StudyRequest& o) {
       {"study_text", plan.text},
       {"scenario_text", plan.scenario.empty() ? json(nullptr) : json(read_text(plan.scenario))},
       {"runs", specs.size()}};
-  const fs::path plan_file = out / "study_plan.json";
-  if (fs::exists(plan_file)) {
-    if (!o.resume)
-      throw InputError("--out", out.string(),
-                       "already holds a study (study_plan.json): pass --resume to continue it, or "
-                       "choose another folder");
-    const json old = read_json(plan_file);
-    if (!old.is_object() || old.value("study_text", "") != plan.text ||
-        old.value("scenario_text", json()) != manifest["scenario_text"])
-      throw InputError("--resume", out.string(),
-                       "the folder's study was started with another study file or base scenario; "
-                       "resume it with the same ones");
-  } else if (fs::exists(out) && !fs::is_directory(out)) {
-    throw InputError("--out", out.string(), "exists and is not a folder");
-  }
+  const DriverManifest study_plan{"study_plan.json",
+                                  "study",
+                                  manifest,
+                                  {"study_text", "scenario_text"},
+                                  "another study file or base scenario"};
+  check_manifest(out, study_plan, o.resume);
   EngineOptions eo;
   eo.jobs = o.jobs;
   eo.resume = o.resume;
@@ -509,10 +500,7 @@ int run_study(const StudyRequest& o) {
         q["a"].is_number() ? fmt::format("{:.3f}", q["a"].get<double>()) : "-", r.wall_time);
   };
   RunEngine engine(out, eo);
-  if (!fs::exists(plan_file)) {
-    write_text(out / ".tmp_study_plan.json", manifest.dump(1) + "\n");
-    fs::rename(out / ".tmp_study_plan.json", plan_file);
-  }
+  write_manifest(out, study_plan);
   for (auto& s : specs) engine.add(std::move(s));
   const auto records = engine.run();
   if (engine.interrupted()) return interrupted_exit_code(engine.interrupted());

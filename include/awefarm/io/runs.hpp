@@ -153,6 +153,21 @@ class RunEngine {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The settings file a driver writes into its folder before its first run (pareto's sweep.json,
+/// study's study_plan.json): --resume continues the folder only with the same settings.
+struct DriverManifest {
+  std::string file;                   ///< "sweep.json"
+  std::string noun;                   ///< "sweep" (messages: "already holds a sweep")
+  nlohmann::json doc;                 ///< the file's content
+  std::vector<std::string> compared;  ///< keys of `doc` that must be unchanged to resume
+  std::string settings;  ///< "another scenario, --intervals ..." (what a change is called)
+};
+/// Before the engine: a folder that holds `m.file` is refused without --resume, and with it
+/// when a compared key differs; an --out that is a file is refused. @throws InputError.
+void check_manifest(const std::filesystem::path& out, const DriverManifest& m, bool resume);
+/// After the engine took the folder: writes `m.file` (atomically) unless it is there.
+void write_manifest(const std::filesystem::path& out, const DriverManifest& m);
+
 /// The exit code of a driver whose engine was interrupted by `sig` (128 + sig).
 inline int interrupted_exit_code(int sig) { return 128 + sig; }
 
