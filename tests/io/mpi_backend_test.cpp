@@ -6,7 +6,8 @@
 // worker ranks, in dependency order (a warm start only after its run ended, with its
 // nlp_point.json); a worker rank killed under `mpirun --enable-recovery` loses only its run,
 // reported killed and solved again by --resume; a worker killed under plain mpirun (the job is
-// torn down) leaves a state --resume continues with nothing lost or solved twice.
+// torn down) leaves a state --resume continues with nothing lost or solved twice; SIGTERM to
+// mpirun (a batch system's time limit) stops the driver as SIGTERM stops the local backend.
 // Skipped when the MPI backend is not built (no AWEFARM_MPI_LAUNCHER).
 #include "awefarm/io/mpi_backend.hpp"
 
@@ -298,6 +299,20 @@ TEST_F(MpiBackend, AKilledWorkerEndsAPlainMpirunJobResumably) {
   for (const auto& l : trace())
     if (l.starts_with("start ")) EXPECT_TRUE(started.insert(l).second) << "solved twice: " << l;
   EXPECT_EQ(started.size(), 6 - finished.size());
+}
+TEST_F(MpiBackend, SigtermToMpirunStopsTheRunsAndLeavesNoStagingFolder) {
+  const pid_t mpirun = start("KilledWorker", {});
+  ASSERT_GT(wait_for_victim(), 0) << log("KilledWorker");
+  ASSERT_EQ(::kill(mpirun, SIGTERM), 0);
+  const int code = finish(mpirun);
+  EXPECT_NE(code, 0);
+  wait_unlocked(dir_ / "out");
+  int sig = 0;
+  std::ifstream(dir_ / "interrupted.txt") >> sig;
+  EXPECT_EQ(sig, SIGTERM) << "the driver stopped as on SIGTERM (mpirun exit " << code << ")\n"
+                          << log("KilledWorker");
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "victim")) << "the stopped run is no finished folder";
+  EXPECT_TRUE(hidden(dir_ / "out").empty()) << hidden(dir_ / "out").front();
 }
 #else
 TEST(MpiBackend, NotBuilt) { GTEST_SKIP() << "the MPI backend is not built (no Open MPI)"; }
