@@ -116,7 +116,13 @@ add_subdirectory(apps/awefarm)
 # (IPOPT's sequential MUMPS exports MPI stub symbols that clash with Open MPI's).
 set(MPI_CXX_SKIP_MPICXX ON)  # the C API only, no C++ bindings library
 find_package(MPI COMPONENTS CXX)
-option(AWEFARM_MPI "Build awefarm-mpi, the MPI backend of table/pareto/study --mpi" ${MPI_CXX_FOUND})
+# Off in the sanitizer/fuzz build (Open MPI's own allocations are no finding of ours).
+set(_awefarm_mpi_default ${MPI_CXX_FOUND})
+if(AWEFARM_SANITIZE OR AWEFARM_FUZZ)
+  set(_awefarm_mpi_default OFF)
+endif()
+option(AWEFARM_MPI "Build awefarm-mpi, the MPI backend of table/pareto/study --mpi"
+       ${_awefarm_mpi_default})
 if(AWEFARM_MPI AND NOT MPI_CXX_FOUND)
   message(FATAL_ERROR "AWEFARM_MPI needs MPI (Debian: libopenmpi-dev openmpi-bin)")
 endif()

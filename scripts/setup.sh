@@ -14,6 +14,7 @@ packages=(
   python3-dev python3-numpy python3-pytest pybind11-dev
   libpng-dev chromium  # headless rendering test of the HTML report (tests/io/report_render_test.cpp)
   clang libclang-rt-14-dev libomp-dev
+  libopenmpi-dev openmpi-bin  # the run engine's MPI backend, awefarm-mpi (docs/runs.md "Backends")
 )
 missing=()
 for p in "${packages[@]}"; do
