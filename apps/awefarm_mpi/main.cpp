@@ -160,7 +160,8 @@ int worker(int rank) {
   char host[MPI_MAX_PROCESSOR_NAME] = {};
   int len = 0;
   MPI_Get_processor_name(host, &len);
-  bool quit = false;
+  bool quit = false, finalize = true;
+  const pid_t launcher = ::getppid();  // mpirun's daemon: if it goes, so does this rank
   auto kill_all = [&] {
     for (auto& [h, c] : children) ::kill(c.pid, SIGKILL);
     for (auto& [h, c] : children) {
@@ -212,9 +213,16 @@ int worker(int rank) {
         if (it != children.end()) ::kill(it->second.pid, m.value("sig", SIGTERM));
       } else if (op == "quit") {
         quit = true;
+        finalize = m.value("finalize", true);
       }
     }
     tx.progress();
+    if (::getppid() != launcher) {
+      std::fprintf(stderr, "awefarm-mpi: rank %d (%s): mpirun is gone; stopping my run\n", rank,
+                   host);
+      kill_all();
+      std::_Exit(1);
+    }
     if (seconds_since(heard) > timeout) {
       std::fprintf(stderr,
                    "awefarm-mpi: rank %d (%s): no message from rank 0 for %.0f s; stopping my "
@@ -226,7 +234,8 @@ int worker(int rank) {
   }
   kill_all();
   tx.drain(5);
-  MPI_Finalize();
+  // After a lost rank MPI_Finalize can wait for it forever (Open MPI 4.1, --enable-recovery).
+  if (finalize) MPI_Finalize();
   return 0;
 }
 
@@ -327,7 +336,12 @@ int rank0(int argc, char** argv, int size) {
       tx.send(w->rank, m);
     }
   };
+  const pid_t launcher = ::getppid();
   while (!driver_gone) {
+    if (::getppid() != launcher) {  // mpirun is gone: stop the driver (it cleans up)
+      ::kill(driver, SIGTERM);
+      std::_Exit(1);
+    }
     if (g_signal != 0) {
       ::kill(driver, g_signal);
       g_signal = 0;
@@ -415,10 +429,13 @@ int rank0(int argc, char** argv, int size) {
   while (::waitpid(driver, &status, 0) < 0 && errno == EINTR) {
   }
   exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  for (const auto& w : workers)
-    if (!w.lost) tx.send(w.rank, {{"op", "quit"}});
+  // After a lost rank MPI_Finalize can wait for it forever (Open MPI 4.1, --enable-recovery):
+  // then every rank ends without it.
+  const bool finalize =
+      std::none_of(workers.begin(), workers.end(), [](const Worker& w) { return w.lost; });
+  for (const auto& w : workers) tx.send(w.rank, {{"op", "quit"}, {"finalize", finalize}});
   tx.drain(5);
-  MPI_Finalize();
+  if (finalize) MPI_Finalize();
   return exit_code;
 }
 

@@ -156,7 +156,7 @@ class MpiBackend : public ::testing::Test {
     args.insert(args.end(), {AWEFARM_MPI_LAUNCHER, fs::read_symlink("/proc/self/exe").string(),
                              "--gtest_color=no", "--gtest_filter=MpiDriver." + test});
     std::vector<std::string> envs = {"AWEFARM_MPI_TEST_DIR=" + dir_.string(),
-                                     "AWEFARM_MPI_TIMEOUT=3"};
+                                     "AWEFARM_MPI_TIMEOUT=5"};
     envs.insert(envs.end(), env.begin(), env.end());
     for (char** e = environ; *e; ++e)
       if (!std::string(*e).starts_with("AWEFARM_MPI_TEST_")) envs.push_back(*e);
@@ -175,9 +175,21 @@ class MpiBackend : public ::testing::Test {
     posix_spawn_file_actions_destroy(&fa);
     return pid;
   }
+  /// mpirun's exit code; a job that hangs is stopped after 90 s (a failure).
   int finish(pid_t pid) {
     int status = 0;
-    ::waitpid(pid, &status, 0);
+    const auto until = Clock::now() + std::chrono::seconds(90);
+    while (::waitpid(pid, &status, WNOHANG) == 0) {
+      if (Clock::now() > until) {
+        ADD_FAILURE() << "mpirun did not end within 90 s: stopped";
+        ::kill(pid, SIGTERM);
+        std::this_thread::sleep_for(std::chrono::seconds(3));
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, &status, 0);
+        return -1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   }
   std::string log(const std::string& test) {
@@ -311,7 +323,13 @@ TEST_F(MpiBackend, SigtermToMpirunStopsTheRunsAndLeavesNoStagingFolder) {
   std::ifstream(dir_ / "interrupted.txt") >> sig;
   EXPECT_EQ(sig, SIGTERM) << "the driver stopped as on SIGTERM (mpirun exit " << code << ")\n"
                           << log("KilledWorker");
-  EXPECT_FALSE(fs::exists(dir_ / "out" / "victim")) << "the stopped run is no finished folder";
+  // mpirun signals the runs directly too: a run whose end reached the driver before the stop is
+  // recorded killed (solved again by --resume), otherwise it is interrupted (no folder).
+  if (fs::exists(dir_ / "out" / "victim")) {
+    std::ifstream f(dir_ / "out" / "victim" / "run.json");
+    const std::string meta((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    EXPECT_NE(meta.find("\"outcome\": \"killed\""), std::string::npos) << meta;
+  }
   EXPECT_TRUE(hidden(dir_ / "out").empty()) << hidden(dir_ / "out").front();
 }
 #else
