@@ -40,6 +40,8 @@
 #include <string>
 #include <vector>
 
+extern char** environ;
+
 namespace {
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
@@ -282,9 +284,17 @@ int rank0(int argc, char** argv, int size) {
     std::perror("awefarm-mpi: socketpair");
     return 1;
   }
-  // The driver's environment and arguments are prepared before fork().
+  // The driver's arguments, socket and environment are prepared before fork(): MPI runs threads,
+  // so the child only makes async-signal-safe calls.
   std::vector<char*> dargv(argv + 1, argv + argc);
   dargv.push_back(nullptr);
+  const int driver_fd = ::dup(sv[1]);  // without FD_CLOEXEC: the driver inherits it
+  std::vector<std::string> env_s = {"AWEFARM_MPI_FD=" + std::to_string(driver_fd)};
+  for (char** e = environ; *e; ++e)
+    if (!std::string(*e).starts_with("AWEFARM_MPI_FD=")) env_s.emplace_back(*e);
+  std::vector<char*> denv;
+  for (auto& e : env_s) denv.push_back(e.data());
+  denv.push_back(nullptr);
   const pid_t parent = ::getpid();
   const pid_t driver = ::fork();
   if (driver < 0) {
@@ -298,14 +308,12 @@ int rank0(int argc, char** argv, int size) {
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(127);
     for (int s : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) ::signal(s, SIG_DFL);
-    const int fd = ::dup(sv[1]);  // without FD_CLOEXEC
-    char num[32];
-    std::snprintf(num, sizeof num, "%d", fd);
-    ::setenv("AWEFARM_MPI_FD", num, 1);
-    ::execv(dargv[0], dargv.data());
-    std::fprintf(stderr, "awefarm-mpi: cannot start %s: %s\n", dargv[0], std::strerror(errno));
+    ::execve(dargv[0], dargv.data(), denv.data());
+    const char msg[] = "awefarm-mpi: cannot start the awefarm command (give its full path)\n";
+    [[maybe_unused]] const auto n = ::write(2, msg, sizeof msg - 1);
     ::_exit(127);
   }
+  ::close(driver_fd);
   ::close(sv[1]);
   const int sock = sv[0];
   Sender tx;
@@ -316,7 +324,6 @@ int rank0(int argc, char** argv, int size) {
   const double timeout = timeout_s();
   auto beat = Clock::now() - std::chrono::hours(1);
   bool driver_gone = false, told_no_workers = false;
-  int exit_code = 1;
   std::string buf;
   send_line(sock, {{"op", "hello"}, {"slots", size - 1}});
 
@@ -428,7 +435,7 @@ int rank0(int argc, char** argv, int size) {
   int status = 0;
   while (::waitpid(driver, &status, 0) < 0 && errno == EINTR) {
   }
-  exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  const int exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   // After a lost rank MPI_Finalize can wait for it forever (Open MPI 4.1, --enable-recovery):
   // then every rank ends without it.
   const bool finalize =
