@@ -7,6 +7,7 @@ file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cp
 # Measured (ctest -j2, 2 shared cores): cli_table 169 s, paper_cases 129 s, orbit 104 + 69 s,
 # cli_pareto 100 s, dynamics 85 s (an IDAS run of the dual kite), cli_solve 22 s.
 set(_slow_tests
+    apps/cli_mpi_study_test.cpp
     apps/cli_pareto_test.cpp
     apps/cli_solve_test.cpp
     apps/cli_table_test.cpp
@@ -44,4 +45,16 @@ if(TARGET io_report_render_test)
   target_link_libraries(io_report_render_test PRIVATE PNG::PNG)
   target_compile_definitions(io_report_render_test PRIVATE
                              AWEFARM_CHROMIUM="$<$<BOOL:${AWEFARM_CHROMIUM}>:${AWEFARM_CHROMIUM}>")
+endif()
+
+# The MPI backend (docs/runs.md "Backends"): its tests run awefarm-mpi under mpirun; without the
+# feature they skip.
+if(AWEFARM_MPI)
+  foreach(_t io_mpi_backend_test apps_cli_mpi_test apps_cli_mpi_study_test)
+    if(TARGET ${_t})
+      add_dependencies(${_t} awefarm_mpi)
+      target_compile_definitions(${_t} PRIVATE AWEFARM_MPI_LAUNCHER="$<TARGET_FILE:awefarm_mpi>"
+                                               AWEFARM_MPIEXEC="${AWEFARM_MPIEXEC}")
+    endif()
+  endforeach()
 endif()

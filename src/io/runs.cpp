@@ -581,9 +581,14 @@ std::vector<RunRecord> RunEngine::run(const std::function<void(const RunRecord&)
       m.resumed_now.erase(m.resumed_now.begin());
       notify(i);
     }
-    if (g_signal != 0 && m.interrupt == 0) {
-      m.interrupt = g_signal;
-      if (!m.opt.quiet)
+    if ((g_signal != 0 || m.launcher->stopped() != 0) && m.interrupt == 0) {
+      m.interrupt = g_signal != 0 ? g_signal : m.launcher->stopped();
+      if (!m.opt.quiet && g_signal == 0)
+        fmt::print(stderr,
+                   "[{}] the backend stopped (the MPI job was ended by mpirun: a rank died or "
+                   "mpirun was signalled): {} running run(s) lost; --resume continues\n",
+                   m.opt.label, m.running.size());
+      else if (!m.opt.quiet)
         fmt::print(stderr, "[{}] {} received: stopping {} running run(s); --resume continues\n",
                    m.opt.label, signal_name(m.interrupt), m.running.size());
       for (auto& [h, run] : m.running) m.launcher->signal(h, m.interrupt);
@@ -649,6 +654,32 @@ std::vector<RunRecord> RunEngine::run(const std::function<void(const RunRecord&)
                m.opt.label, signal_name(m.interrupt), finished, m.records.size(), m.root.string());
   }
   return m.records;
+}
+
+void check_manifest(const fs::path& out, const DriverManifest& m, bool resume) {
+  const fs::path file = out / m.file;
+  if (fs::exists(file)) {
+    if (!resume)
+      throw InputError("--out", out.string(),
+                       fmt::format("already holds a {} ({}): pass --resume to continue it, or "
+                                   "choose another folder",
+                                   m.noun, m.file));
+    const json old = read_json(file);
+    bool same = old.is_object();
+    for (const auto& k : m.compared)
+      same = same && old.contains(k) && old[k] == m.doc.value(k, json());
+    if (!same)
+      throw InputError("--resume", out.string(),
+                       fmt::format("the folder's {} was started with {}; resume it with the same "
+                                   "ones",
+                                   m.noun, m.settings));
+  } else if (fs::exists(out) && !fs::is_directory(out)) {
+    throw InputError("--out", out.string(), "exists and is not a folder");
+  }
+}
+
+void write_manifest(const fs::path& out, const DriverManifest& m) {
+  if (!fs::exists(out / m.file)) write_atomically(out / m.file, m.doc.dump(1) + "\n");
 }
 
 }  // namespace awefarm::io

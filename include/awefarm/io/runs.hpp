@@ -95,6 +95,10 @@ class RunLauncher {
   virtual std::vector<std::pair<long, int>> wait(int timeout_ms) = 0;
   /// Sends `sig` to a started command.
   virtual void signal(long handle, int sig) = 0;
+  /// Non-zero (a signal number) once the backend itself has gone (the MPI job torn down by
+  /// mpirun): the engine then stops as if it had received that signal, and the launcher's
+  /// wait() reports every command still out as ended by SIGKILL.
+  virtual int stopped() const { return 0; }
 };
 
 struct EngineOptions {
@@ -148,6 +152,21 @@ class RunEngine {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The settings file a driver writes into its folder before its first run (pareto's sweep.json,
+/// study's study_plan.json): --resume continues the folder only with the same settings.
+struct DriverManifest {
+  std::string file;                   ///< "sweep.json"
+  std::string noun;                   ///< "sweep" (messages: "already holds a sweep")
+  nlohmann::json doc;                 ///< the file's content
+  std::vector<std::string> compared;  ///< keys of `doc` that must be unchanged to resume
+  std::string settings;  ///< "another scenario, --intervals ..." (what a change is called)
+};
+/// Before the engine: a folder that holds `m.file` is refused without --resume, and with it
+/// when a compared key differs; an --out that is a file is refused. @throws InputError.
+void check_manifest(const std::filesystem::path& out, const DriverManifest& m, bool resume);
+/// After the engine took the folder: writes `m.file` (atomically) unless it is there.
+void write_manifest(const std::filesystem::path& out, const DriverManifest& m);
 
 /// The exit code of a driver whose engine was interrupted by `sig` (128 + sig).
 inline int interrupted_exit_code(int sig) { return 128 + sig; }
