@@ -142,7 +142,7 @@ std::shared_ptr<RunLauncher> mpi_launcher(const std::vector<std::string>& argv) 
   const fs::path launcher = fs::path(self).parent_path() / "awefarm-mpi";
   std::error_code ec;
   if (!fs::is_regular_file(launcher, ec))
-    throw InputError("--mpi", launcher.string(),
+    throw InputError("mpi", launcher.string(),
                      "does not exist: this awefarm was built without the MPI backend (it needs "
                      "Open MPI at build time: libopenmpi-dev, docs/runs.md \"Backends\")");
   std::vector<std::string> a = {launcher.string(), self};
@@ -153,7 +153,7 @@ std::shared_ptr<RunLauncher> mpi_launcher(const std::vector<std::string>& argv) 
   std::fflush(stdout);
   std::fflush(stderr);
   ::execv(cargv[0], cargv.data());
-  throw InputError("--mpi", launcher.string(),
+  throw InputError("mpi", launcher.string(),
                    fmt::format("cannot be started: {}", std::strerror(errno)));
 }
 

@@ -32,12 +32,12 @@ int run_pareto(const ParetoRequest& o) {
   const auto overrides = parse_overrides(o.overrides);
   auto problem = load_orbit_scenario(o.scenario, overrides);
   if (o.intervals) {
-    require(*o.intervals >= 4 && *o.intervals <= 2000, "--intervals", *o.intervals,
+    require(*o.intervals >= 4 && *o.intervals <= 2000, "intervals", *o.intervals,
             "must be in [4, 2000]");
     problem.ocp.n_intervals = *o.intervals;
   }
   if (o.max_iter) {
-    require(*o.max_iter >= 1, "--max-iter", *o.max_iter, "must be >= 1");
+    require(*o.max_iter >= 1, "max_iter", *o.max_iter, "must be >= 1");
     problem.max_iter = *o.max_iter;
   }
   validate_orbit_problem(problem);
@@ -52,8 +52,8 @@ int run_pareto(const ParetoRequest& o) {
     throw InputError("ocp.objective", ocp::to_string(problem.ocp.objective),
                      "must be \"power_density\" for a Pareto sweep");
   const auto spec = study::parse_radii(o.radii);
-  require(o.jobs >= 0, "--jobs", o.jobs, "must be >= 0 (0: number of cores)");
-  if (o.out.empty()) throw InputError("--out", "\"\"", "must name a folder");
+  require(o.jobs >= 0, "jobs", o.jobs, "must be >= 0 (0: number of cores)");
+  if (o.out.empty()) throw InputError("out", "\"\"", "must name a folder");
 
   const fs::path out(o.out);
   const json manifest{{"schema", "awefarm.pareto_sweep/1"},
@@ -153,7 +153,7 @@ int run_pareto(const ParetoRequest& o) {
       radii = study::sweep_radii(spec, seed->radius);
       if (radii.empty())
         throw InputError(
-            "--radii", o.radii,
+            "radii", o.radii,
             fmt::format("gives no radius above the PD-optimal R* = {:.4g} m", seed->radius));
       start_of[seed->radius] = "seed";
       top_up();

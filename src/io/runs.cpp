@@ -427,7 +427,7 @@ RunEngine::RunEngine(fs::path root, EngineOptions options) : impl_(std::make_uni
   auto& m = *impl_;
   m.root = std::move(root);
   m.opt = std::move(options);
-  require(m.opt.jobs >= 0, "--jobs", m.opt.jobs, "must be >= 0 (0: number of cores)");
+  require(m.opt.jobs >= 0, "jobs", m.opt.jobs, "must be >= 0 (0: number of cores)");
   m.jobs = m.opt.jobs > 0 ? m.opt.jobs
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   m.launcher = m.opt.launcher ? m.opt.launcher : std::make_shared<LocalLauncher>(m.jobs);
@@ -440,14 +440,14 @@ RunEngine::RunEngine(fs::path root, EngineOptions options) : impl_(std::make_uni
   }
   std::error_code ec;
   if (fs::exists(m.root, ec) && !fs::is_directory(m.root, ec))
-    throw InputError("--out", m.root.string(), "exists and is not a folder");
+    throw InputError("out", m.root.string(), "exists and is not a folder");
   fs::create_directories(m.root, ec);
-  if (ec) throw InputError("--out", m.root.string(), "cannot be created: " + ec.message());
+  if (ec) throw InputError("out", m.root.string(), "cannot be created: " + ec.message());
   m.lock_fd = ::open(m.root.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (m.lock_fd < 0 || ::flock(m.lock_fd, LOCK_EX | LOCK_NB) != 0) {
     if (m.lock_fd >= 0) ::close(m.lock_fd);
     m.lock_fd = -1;
-    throw InputError("--out", m.root.string(), "is in use by another running awefarm command");
+    throw InputError("out", m.root.string(), "is in use by another running awefarm command");
   }
   // Leftovers of an engine that died (we hold the lock, so nobody is using them): staging
   // folders of runs and of summary files are unfinished work; an .old_ folder whose replacement
@@ -527,13 +527,13 @@ void RunEngine::add(RunSpec spec) {
   const json meta = read_json(fin / "run.json");
   const bool has_meta = meta.is_object();
   if (has_meta && !m.opt.resume && !m.opt.replace_existing)
-    throw InputError("--out", m.root.string(),
+    throw InputError("out", m.root.string(),
                      fmt::format("already holds run {} ({}): pass --resume to continue, or choose "
                                  "another folder",
                                  rec.spec.id, fin.string()));
   if (has_meta && m.opt.resume) {
     if (meta.value("identity", json()) != identity_of(rec.spec))
-      throw InputError("--resume", fin.string(),
+      throw InputError("resume", fin.string(),
                        "was solved with another scenario, overrides or options; resume with the "
                        "same settings, or choose another folder");
     const auto outcome = outcome_from_string(meta.value("outcome", ""));
@@ -660,7 +660,7 @@ void check_manifest(const fs::path& out, const DriverManifest& m, bool resume) {
   const fs::path file = out / m.file;
   if (fs::exists(file)) {
     if (!resume)
-      throw InputError("--out", out.string(),
+      throw InputError("out", out.string(),
                        fmt::format("already holds a {} ({}): pass --resume to continue it, or "
                                    "choose another folder",
                                    m.noun, m.file));
@@ -669,12 +669,12 @@ void check_manifest(const fs::path& out, const DriverManifest& m, bool resume) {
     for (const auto& k : m.compared)
       same = same && old.contains(k) && old[k] == m.doc.value(k, json());
     if (!same)
-      throw InputError("--resume", out.string(),
+      throw InputError("resume", out.string(),
                        fmt::format("the folder's {} was started with {}; resume it with the same "
                                    "ones",
                                    m.noun, m.settings));
   } else if (fs::exists(out) && !fs::is_directory(out)) {
-    throw InputError("--out", out.string(), "exists and is not a folder");
+    throw InputError("out", out.string(), "exists and is not a folder");
   }
 }
 

@@ -438,7 +438,7 @@ Figure distance_figure(const json& points) {
 
 int run_study(const StudyRequest& o) {
   const StudyPlan plan = load_study(o.study_file, o.force);
-  require(o.jobs >= 0, "--jobs", o.jobs, "must be >= 0 (0: number of cores)");
+  require(o.jobs >= 0, "jobs", o.jobs, "must be >= 0 (0: number of cores)");
   const fs::path out = o.out.empty() ? fs::path("awefarm-out/study") / plan.name : o.out;
   // The runs.
   std::vector<RunSpec> specs;

@@ -26,7 +26,7 @@ RadiiSpec parse_radii(const std::string& text) {
     int n = 0;
     auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
     if (ec != std::errc() || p != text.data() + text.size() || n < 1 || n > 100)
-      throw InputError("--radii", text,
+      throw InputError("radii", text,
                        "must be FROM:TO:STEP [m], a count of radii in [1, 100], or auto");
     r.kind = RadiiSpec::Kind::kCount;
     r.count = n;
@@ -37,14 +37,14 @@ RadiiSpec parse_radii(const std::string& text) {
       !parse_number(text.substr(0, c1), r.from) ||
       !parse_number(text.substr(c1 + 1, c2 - c1 - 1), r.to) ||
       !parse_number(text.substr(c2 + 1), r.step))
-    throw InputError("--radii", text,
+    throw InputError("radii", text,
                      "must be FROM:TO:STEP with three numbers [m], a count, or auto");
   r.kind = RadiiSpec::Kind::kList;
-  if (!(r.from > 0)) throw InputError("--radii", text, "FROM must be > 0 [m]");
-  if (!(r.to >= r.from)) throw InputError("--radii", text, "TO must be >= FROM");
-  if (!(r.step > 0)) throw InputError("--radii", text, "STEP must be > 0 [m]");
+  if (!(r.from > 0)) throw InputError("radii", text, "FROM must be > 0 [m]");
+  if (!(r.to >= r.from)) throw InputError("radii", text, "TO must be >= FROM");
+  if (!(r.step > 0)) throw InputError("radii", text, "STEP must be > 0 [m]");
   if (!((r.to - r.from) / r.step <= 1000))
-    throw InputError("--radii", text, "must give at most 1000 radii");
+    throw InputError("radii", text, "must give at most 1000 radii");
   return r;
 }
 

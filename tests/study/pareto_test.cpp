@@ -35,7 +35,7 @@ TEST(Pareto, BadRadiiNameTheOption) {
       (void)parse_radii(t);
       ADD_FAILURE() << "accepted " << t;
     } catch (const awefarm::InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("--radii"), std::string::npos) << e.what();
+      EXPECT_EQ(e.field(), "radii") << e.what();  // the option's key; the CLI shows --radii
     }
   }
 }
