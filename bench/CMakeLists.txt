@@ -33,3 +33,10 @@ target_compile_options(awebox_head_bench PRIVATE -Wall -Wextra -Wpedantic)
 add_executable(runs_bench runs_bench.cpp)
 target_link_libraries(runs_bench PRIVATE awefarm::awefarm)
 target_compile_options(runs_bench PRIVATE -Wall -Wextra -Wpedantic)
+
+# Solver speed on the paper cases, AP2 and awebox-HEAD: iterations, MUMPS work per iteration,
+# ms per iteration per stage (issue 12, docs/solver.md).
+add_executable(table_bench table_bench.cpp)
+target_link_libraries(table_bench PRIVATE awefarm::awefarm awefarm::mumps_serialised)
+target_compile_definitions(table_bench PRIVATE AWEFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(table_bench PRIVATE -Wall -Wextra -Wpedantic)

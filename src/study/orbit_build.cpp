@@ -92,6 +92,7 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
     }
     auto stages = final_stages(schedule);
     stages.front().ipopt.mu_init = same_scales ? 1e-4 : 1e-2;
+    if (problem.schedule_hook) problem.schedule_hook(stages);
     out.homotopy = solve_homotopy(nlp, stages, progress, &warm);
     return out;
   }
@@ -99,6 +100,7 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   const int coarse_n = problem.coarse_intervals;
   if (!(coarse_n > 0 && coarse_n < problem.ocp.n_intervals)) {
     build.prepare(nlp, circular_orbit_guess(nlp, build.guess()));
+    if (problem.schedule_hook) problem.schedule_hook(schedule);
     out.homotopy = solve_homotopy(nlp, schedule, progress);
     return out;
   }
@@ -109,8 +111,12 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   // final stages (fine_grid_stages).
   coarse = build.transcription(coarse_n);
   build.prepare(*coarse, circular_orbit_guess(*coarse, build.guess()));
-  const auto fine_stages = fine_grid_stages(schedule);
+  auto fine_stages = fine_grid_stages(schedule);
   for (auto& s : schedule) s.grid = StageGrid::coarse;
+  if (problem.schedule_hook) {
+    problem.schedule_hook(schedule);
+    problem.schedule_hook(fine_stages);
+  }
   out.solved_on = coarse.get();
   out.homotopy = solve_homotopy(*coarse, schedule, progress);
   if (!out.homotopy.succeeded) return out;

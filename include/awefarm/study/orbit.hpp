@@ -56,6 +56,11 @@ struct OrbitProblem {
   int starts = 1;
   /// Extra IPOPT options for every stage, by type.
   IpoptOverrides ipopt;
+  /// Called on every list of homotopy stages just before it runs (the homotopy on the coarse or
+  /// the problem's grid, the fine-grid stages of the mesh continuation, the stages from a start
+  /// point; HomotopyStage::grid and id tell which): benchmarks and experiments change a stage's
+  /// settings or drop stages here. Not a scenario key; empty: the default schedule.
+  std::function<void(std::vector<HomotopyStage>&)> schedule_hook;
   /// @throws InputError naming the field.
   void validate() const;
 };

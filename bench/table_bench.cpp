@@ -1,0 +1,223 @@
+// Solver-speed benchmark (issue 12): solves the paper's Table I cases on the paper grids (as
+// `awefarm table` poses them), the AP2 orbit and the awebox-HEAD scenario, and reports per
+// homotopy stage the IPOPT iterations, MUMPS factorisations and solves per iteration (IPOPT's
+// inertia corrections and iterative refinement), iterations with a Hessian regularisation,
+// ms per iteration and wall time; per problem the wall time (median of --reps) and the optimum.
+//
+//   table_bench [--reps N] [--cold] [--json FILE] [--set 'SEL:KEY=VALUE' ...] TARGET ...
+//   TARGET: A B C D E (paper cases), ap2 (scenarios/ap2_single_power.toml), head
+//           (scenarios/awebox_head_dual.toml), dual (scenarios/ap2_dual_power.toml), or a file.
+//   SEL:    '*' every stage, 'coarse' / 'fine' every stage of that grid (fine: the problem's
+//           grid), or a stage's report name ('coarse tracking', 'objective', 'final', ...).
+//   KEY:    tol, mu_init, mu_target, mu_strategy, warm_start (0/1), acceptable_iter,
+//           acceptable_tol, max_iter, allow_acceptable (0/1), drop (1: remove the stage), or any
+//           IPOPT option (VALUE with a letter: string option; with '.', 'e': number; else int).
+// Default: B ap2. Run with OPENBLAS_NUM_THREADS=1 and state the machine load.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "awefarm/io/orbit_scenario.hpp"
+#include "awefarm/io/table_run.hpp"
+#include "awefarm/study/orbit.hpp"
+
+namespace {
+
+using awefarm::study::HomotopyStage;
+using awefarm::study::StageGrid;
+
+struct Setting {
+  std::string selector, key, value;
+};
+
+Setting parse_setting(const std::string& s) {
+  const auto colon = s.rfind(':', s.find('='));
+  const auto eq = s.find('=');
+  if (colon == std::string::npos || eq == std::string::npos || eq < colon)
+    throw std::runtime_error("--set wants SEL:KEY=VALUE, got '" + s + "'");
+  return {s.substr(0, colon), s.substr(colon + 1, eq - colon - 1), s.substr(eq + 1)};
+}
+
+bool selects(const std::string& sel, const HomotopyStage& st) {
+  if (sel == "*") return true;
+  if (sel == "coarse") return st.grid == StageGrid::coarse;
+  if (sel == "fine") return st.grid == StageGrid::problem;
+  return sel == st.name();
+}
+
+void apply_settings(const std::vector<Setting>& settings, std::vector<HomotopyStage>& stages) {
+  std::vector<bool> drop(stages.size(), false);
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    auto& st = stages[i];
+    auto& ip = st.ipopt;
+    for (const auto& s : settings) {
+      if (!selects(s.selector, st)) continue;
+      const auto& v = s.value;
+      if (s.key == "tol")
+        ip.tol = std::stod(v);
+      else if (s.key == "mu_init")
+        ip.mu_init = std::stod(v);
+      else if (s.key == "mu_target")
+        ip.mu_target = std::stod(v);
+      else if (s.key == "mu_strategy")
+        ip.mu_strategy = v;
+      else if (s.key == "warm_start")
+        ip.warm_start = v == "1";
+      else if (s.key == "acceptable_iter")
+        ip.acceptable_iter = std::stoi(v);
+      else if (s.key == "acceptable_tol")
+        ip.acceptable_tol = std::stod(v);
+      else if (s.key == "max_iter")
+        ip.max_iter = std::stoi(v);
+      else if (s.key == "allow_acceptable")
+        st.allow_acceptable = v == "1";
+      else if (s.key == "drop")
+        drop[i] = v == "1";
+      else if (std::any_of(v.begin(), v.end(), [](char c) { return std::isalpha(c) && c != 'e'; }))
+        ip.string_options[s.key] = v;
+      else if (v.find_first_of(".e") != std::string::npos)
+        ip.double_options[s.key] = std::stod(v);
+      else
+        ip.int_options[s.key] = std::stoi(v);
+    }
+  }
+  std::vector<HomotopyStage> kept;
+  for (std::size_t i = 0; i < stages.size(); ++i)
+    if (!drop[i]) kept.push_back(stages[i]);
+  stages = std::move(kept);
+}
+
+awefarm::study::OrbitProblem target_problem(const std::string& t) {
+  const std::string dir = std::string(AWEFARM_SOURCE_DIR) + "/scenarios/";
+  if (t.size() == 1 && t[0] >= 'A' && t[0] <= 'E')
+    return awefarm::io::paper_case_problem(t[0], awefarm::io::CaseSettings{});
+  if (t == "ap2") return awefarm::io::load_orbit_scenario(dir + "ap2_single_power.toml");
+  if (t == "head") return awefarm::io::load_orbit_scenario(dir + "awebox_head_dual.toml");
+  if (t == "dual") return awefarm::io::load_orbit_scenario(dir + "ap2_dual_power.toml");
+  return awefarm::io::load_orbit_scenario(t);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const auto n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> targets;
+  std::vector<Setting> settings;
+  int reps = 1;
+  bool cold = false;
+  std::string json_file;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--reps" && i + 1 < argc)
+      reps = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--cold")
+      cold = true;
+    else if (a == "--json" && i + 1 < argc)
+      json_file = argv[++i];
+    else if (a == "--set" && i + 1 < argc)
+      settings.push_back(parse_setting(argv[++i]));
+    else
+      targets.push_back(a);
+  }
+  if (targets.empty()) targets = {"B", "ap2"};
+  nlohmann::json doc = nlohmann::json::array();
+  bool all_ok = true;
+  for (const auto& t : targets) {
+    auto problem = target_problem(t);
+    if (cold) problem.coarse_intervals = 0;
+    if (!settings.empty())
+      problem.schedule_hook = [&](std::vector<HomotopyStage>& s) { apply_settings(settings, s); };
+    std::vector<double> walls;
+    awefarm::study::OrbitSolution sol;
+    std::vector<std::vector<int>> regularised;  // per rep, per stage
+    for (int r = 0; r < reps; ++r) {
+      std::vector<int> reg;
+      std::string cur;
+      awefarm::study::OrbitProgress progress = [&](const std::string& st,
+                                                   const awefarm::solver::IterationInfo& it) {
+        if (st != cur) {
+          cur = st;
+          reg.push_back(0);
+        }
+        if (it.regularization > 0) ++reg.back();
+        return true;
+      };
+      const auto t0 = std::chrono::steady_clock::now();
+      sol = awefarm::study::solve_orbit(problem, progress);
+      walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      regularised.push_back(reg);
+    }
+    all_ok = all_ok && sol.succeeded;
+    fmt::print("{} [{}] ({} intervals{}, d = {}): {}\n", t, problem.name, problem.ocp.n_intervals,
+               problem.coarse_intervals > 0
+                   ? fmt::format(", mesh continuation from {}", problem.coarse_intervals)
+                   : std::string(", cold"),
+               problem.ocp.degree, sol.succeeded ? "converged" : "FAILED");
+    fmt::print("  {:<18} {:<26} {:>5} {:>8} {:>7} {:>6} {:>7} {:>6} {:>8} {:>5}\n", "stage",
+               "status", "iter", "wall[s]", "ms/it", "fac/it", "ms/fac", "sol/it", "cb ms/it",
+               "reg");
+    nlohmann::json stages = nlohmann::json::array();
+    int iters = 0;
+    for (std::size_t k = 0; k < sol.homotopy.stages.size(); ++k) {
+      const auto& s = sol.homotopy.stages[k];
+      const double n = std::max(1, s.iterations);
+      const int reg = k < regularised.back().size() ? regularised.back()[k] : 0;
+      fmt::print(
+          "  {:<18} {:<26} {:>5} {:>8.2f} {:>7.1f} {:>6.2f} {:>7.1f} {:>6.1f} {:>8.1f} {:>5}\n",
+          s.name, s.status_name, s.iterations, s.wall_time, 1e3 * s.wall_time / n,
+          s.factorizations / n,
+          s.factorizations ? 1e3 * s.factorization_time / s.factorizations : 0.0,
+          s.linear_solves / n, 1e3 * s.callback_time / n, reg);
+      iters += s.iterations;
+      stages.push_back({{"name", s.name},
+                        {"status", s.status_name},
+                        {"iterations", s.iterations},
+                        {"wall_s", s.wall_time},
+                        {"callback_s", s.callback_time},
+                        {"factorizations", s.factorizations},
+                        {"factorization_s", s.factorization_time},
+                        {"linear_solves", s.linear_solves},
+                        {"linear_solve_s", s.linear_solve_time},
+                        {"regularised_iterations", reg}});
+    }
+    const double wmed = median(walls);
+    fmt::print(
+        "  total {} iterations; wall {:.2f} s (median of {}; min {:.2f}, max {:.2f}); build "
+        "{:.2f} s\n",
+        iters, wmed, reps, *std::min_element(walls.begin(), walls.end()),
+        *std::max_element(walls.begin(), walls.end()), sol.build_time);
+    fmt::print(
+        "  optimum: PD {:.6g} W/m2, P {:.6g} kW, R {:.5g} m, a {:.5g}, theta_e {:.4g} deg, T "
+        "{:.5g} s\n",
+        sol.power_density, sol.average_power / 1e3, sol.radius, sol.induction,
+        sol.elevation * 180 / M_PI, sol.period);
+    doc.push_back({{"target", t},
+                   {"name", problem.name},
+                   {"succeeded", sol.succeeded},
+                   {"iterations", iters},
+                   {"wall_s", walls},
+                   {"wall_median_s", wmed},
+                   {"power_density_W_per_m2", sol.power_density},
+                   {"average_power_W", sol.average_power},
+                   {"radius_m", sol.radius},
+                   {"induction", sol.induction},
+                   {"period_s", sol.period},
+                   {"stages", stages}});
+    std::fflush(stdout);
+  }
+  if (!json_file.empty()) std::ofstream(json_file) << doc.dump(2) << "\n";
+  return all_ok ? 0 : 1;
+}
