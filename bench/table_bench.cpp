@@ -2,7 +2,8 @@
 // `awefarm table` poses them), the AP2 orbit and the awebox-HEAD scenario, and reports per
 // homotopy stage the IPOPT iterations, MUMPS factorisations and solves per iteration (IPOPT's
 // inertia corrections and iterative refinement), iterations with a Hessian regularisation,
-// ms per iteration and wall time; per problem the wall time (median of --reps) and the optimum.
+// ms per iteration and wall time (--json: also every iteration's record); per problem the wall time
+// (median of --reps) and the optimum.
 //
 //   table_bench [--reps N] [--cold] [--json FILE] [--set 'SEL:KEY=VALUE' ...] TARGET ...
 //   TARGET: A B C D E (paper cases), ap2 (scenarios/ap2_single_power.toml), head
@@ -10,8 +11,10 @@
 //   SEL:    '*' every stage, 'coarse' / 'fine' every stage of that grid (fine: the problem's
 //           grid), or a stage's report name ('coarse tracking', 'objective', 'final', ...).
 //   KEY:    tol, mu_init, mu_target, mu_strategy, warm_start (0/1), acceptable_iter,
-//           acceptable_tol, max_iter, allow_acceptable (0/1), drop (1: remove the stage), or any
-//           IPOPT option (VALUE with a letter: string option; with '.', 'e': number; else int).
+//           acceptable_tol, max_iter, print_level, allow_acceptable (0/1), drop
+//           (1: remove the stage), fast_pivtol (this mumps_pivtol, the settings so far as the
+//           fallback on failure), or any IPOPT option (VALUE with a letter: string option; with
+//           '.', 'e': number; else int).
 // Default: B ap2. Run with OPENBLAS_NUM_THREADS=1 and state the machine load.
 #include <fmt/format.h>
 
@@ -75,11 +78,16 @@ void apply_settings(const std::vector<Setting>& settings, std::vector<HomotopySt
         ip.acceptable_iter = std::stoi(v);
       else if (s.key == "acceptable_tol")
         ip.acceptable_tol = std::stod(v);
+      else if (s.key == "print_level")
+        ip.print_level = std::stoi(v);
       else if (s.key == "max_iter")
         ip.max_iter = std::stoi(v);
       else if (s.key == "allow_acceptable")
         st.allow_acceptable = v == "1";
-      else if (s.key == "drop")
+      else if (s.key == "fast_pivtol") {  // this pivot tolerance, the settings so far on failure
+        if (!st.fallback) st.fallback = ip;
+        ip.double_options["mumps_pivtol"] = std::stod(v);
+      } else if (s.key == "drop")
         drop[i] = v == "1";
       else if (std::any_of(v.begin(), v.end(), [](char c) { return std::isalpha(c) && c != 'e'; }))
         ip.string_options[s.key] = v;
@@ -143,16 +151,22 @@ int main(int argc, char** argv) {
     std::vector<double> walls;
     awefarm::study::OrbitSolution sol;
     std::vector<std::vector<int>> regularised;  // per rep, per stage
+    nlohmann::json history;                     // last rep: per stage, every iteration
     for (int r = 0; r < reps; ++r) {
       std::vector<int> reg;
       std::string cur;
+      history = nlohmann::json::array();
       awefarm::study::OrbitProgress progress = [&](const std::string& st,
                                                    const awefarm::solver::IterationInfo& it) {
         if (st != cur) {
           cur = st;
           reg.push_back(0);
+          history.push_back(nlohmann::json::array());
         }
         if (it.regularization > 0) ++reg.back();
+        history.back().push_back({it.iter, it.objective, it.inf_pr, it.inf_du, it.mu,
+                                  it.regularization, it.alpha_pr, it.alpha_du, it.ls_trials,
+                                  it.restoration});
         return true;
       };
       const auto t0 = std::chrono::steady_clock::now();
@@ -191,7 +205,9 @@ int main(int argc, char** argv) {
                         {"factorization_s", s.factorization_time},
                         {"linear_solves", s.linear_solves},
                         {"linear_solve_s", s.linear_solve_time},
-                        {"regularised_iterations", reg}});
+                        {"regularised_iterations", reg},
+                        {"attempts", s.attempts},
+                        {"history", k < history.size() ? history[k] : nlohmann::json()}});
     }
     const double wmed = median(walls);
     fmt::print(
@@ -204,6 +220,11 @@ int main(int argc, char** argv) {
         "{:.5g} s\n",
         sol.power_density, sol.average_power / 1e3, sol.radius, sol.induction,
         sol.elevation * 180 / M_PI, sol.period);
+    fmt::print(
+        "  model: nx {}, nz {}, nu {}, ntheta {} (per collocation point {} + {} controls per "
+        "interval)\n",
+        sol.x_names.size(), sol.z_names.size(), sol.u_names.size(), sol.theta_names.size(),
+        sol.x_names.size() + sol.z_names.size(), sol.u_names.size());
     doc.push_back({{"target", t},
                    {"name", problem.name},
                    {"succeeded", sol.succeeded},

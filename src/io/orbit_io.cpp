@@ -192,7 +192,8 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
                       {"primal_infeasibility", num(st.primal_infeasibility)},
                       {"dual_infeasibility", num(st.dual_infeasibility)},
                       {"worst_constraint", st.worst_constraint},
-                      {"worst_violation", num(st.worst_violation)}});
+                      {"worst_violation", num(st.worst_violation)},
+                      {"attempts", st.attempts}});
   doc["stages"] = stages;
   doc["total_iterations"] = s.homotopy.total_iterations();
   doc["build_time_s"] = s.build_time;

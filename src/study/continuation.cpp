@@ -41,6 +41,10 @@ void IpoptOverrides::apply(solver::IpoptSettings& s) const {
   for (const auto& [k, v] : double_options) s.double_options[k] = v;
   for (const auto& [k, v] : string_options) s.string_options[k] = v;
 }
+void IpoptOverrides::apply(HomotopyStage& st) const {
+  apply(st.ipopt);
+  if (st.fallback) apply(*st.fallback);
+}
 
 std::vector<HomotopyStage> default_schedule(int max_iter) {
   std::vector<HomotopyStage> s;
@@ -154,6 +158,21 @@ HomotopyResult solve_homotopy(ocp::PeriodicOcp& ocp, const std::vector<HomotopyS
     solver::SolveResult r =
         solver::solve(ocp, st.ipopt, have_warm && st.ipopt.warm_start ? &warm : nullptr, cb);
     StageReport rep = solver::stage_report(name, r, st.allow_acceptable);
+    if (!rep.succeeded && st.fallback && r.status != solver::SolveStatus::kUserRequestedStop) {
+      // The fast attempt failed: the same stage from the same start with the safe settings.
+      const StageReport first = rep;
+      r = solver::solve(ocp, *st.fallback, have_warm && st.fallback->warm_start ? &warm : nullptr,
+                        cb);
+      rep = solver::stage_report(name, r, st.allow_acceptable);
+      rep.attempts = 2;
+      rep.iterations += first.iterations;
+      rep.wall_time += first.wall_time;
+      rep.callback_time += first.callback_time;
+      rep.factorizations += first.factorizations;
+      rep.factorization_time += first.factorization_time;
+      rep.linear_solves += first.linear_solves;
+      rep.linear_solve_time += first.linear_solve_time;
+    }
     out.stages.push_back(rep);
     const bool ok = rep.succeeded;
     if (ok) {

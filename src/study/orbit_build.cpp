@@ -63,7 +63,7 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   auto schedule = default_schedule(problem.max_iter);
   for (auto& s : schedule) {
     s.settings.induction = build.params().options.averaged_induction;
-    problem.ipopt.apply(s.ipopt);
+    problem.ipopt.apply(s);
   }
 
   if (problem.start) {

@@ -219,4 +219,50 @@ TEST(OrbitMultiStart, TwoStartsOnACoarseGridReportBothAndKeepTheBest) {
   EXPECT_EQ(single.average_power, sol.starts[0].average_power);
 }
 
+TEST(OrbitSchedule, AFailedFirstAttemptIsSolvedAgainWithTheFallbackSettings) {
+  // The objective stage's first attempt is cut at 2 iterations (Maximum_Iterations_Exceeded, a
+  // failure); its fallback is the stage's own settings, solved from the same start, so the
+  // solve must end on the reference solve's optimum, iterate for iterate, with 2 more iterations.
+  auto problem = ap2_single(10);
+  const auto reference = solve_orbit(problem);
+  ASSERT_TRUE(reference.succeeded);
+  problem.schedule_hook = [](std::vector<HomotopyStage>& stages) {
+    for (auto& st : stages)
+      if (st.id == StageId::objective) {
+        st.fallback = st.ipopt;
+        st.ipopt.max_iter = 2;
+      }
+  };
+  const auto sol = solve_orbit(problem);
+  ASSERT_TRUE(sol.succeeded);
+  ASSERT_EQ(sol.homotopy.stages.size(), reference.homotopy.stages.size());
+  for (std::size_t i = 0; i < sol.homotopy.stages.size(); ++i) {
+    const auto& s = sol.homotopy.stages[i];
+    const auto& r = reference.homotopy.stages[i];
+    EXPECT_TRUE(s.succeeded) << s.name;
+    if (s.name == "objective") {
+      EXPECT_EQ(s.attempts, 2);
+      EXPECT_EQ(s.iterations, r.iterations + 2);
+    } else {
+      EXPECT_EQ(s.attempts, 1) << s.name;
+      EXPECT_EQ(s.iterations, r.iterations) << s.name;
+    }
+  }
+  EXPECT_EQ(sol.average_power, reference.average_power);
+  // A fallback that fails too stops the schedule at that stage.
+  problem.schedule_hook = [](std::vector<HomotopyStage>& stages) {
+    for (auto& st : stages)
+      if (st.id == StageId::objective) {
+        st.ipopt.max_iter = 2;
+        st.fallback = st.ipopt;
+      }
+  };
+  const auto failed = solve_orbit(problem);
+  EXPECT_FALSE(failed.succeeded);
+  ASSERT_FALSE(failed.homotopy.stages.empty());
+  EXPECT_EQ(failed.homotopy.stages.back().name, "objective");
+  EXPECT_EQ(failed.homotopy.stages.back().attempts, 2);
+  EXPECT_EQ(failed.homotopy.stages.back().iterations, 4);
+}
+
 }  // namespace awefarm::study

@@ -172,6 +172,10 @@ struct StageReport {
   double objective = 0, primal_infeasibility = 0, dual_infeasibility = 0;
   std::string worst_constraint;  ///< where it failed (if it failed)
   double worst_violation = 0;
+  /// Solves of the stage: 2 if the first attempt failed and the stage was solved again with its
+  /// fallback settings (study::HomotopyStage::fallback); iterations, times and MUMPS counts are
+  /// then the sums of both attempts, the status the second's.
+  int attempts = 1;
 };
 
 /// The report of `result` under `name`; succeeded as SolveResult::succeeded(allow_acceptable).

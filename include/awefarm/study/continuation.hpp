@@ -41,6 +41,10 @@ struct HomotopyStage {
   ocp::StageSettings settings;
   solver::IpoptSettings ipopt;
   bool allow_acceptable = true;  ///< intermediate stages may end at the acceptable level
+  /// If set, a stage that does not succeed is solved once more from the same start with these
+  /// settings (a fast first attempt, e.g. a looser MUMPS pivot tolerance, and the safe settings
+  /// on failure); the report sums both attempts (StageReport::attempts = 2).
+  std::optional<solver::IpoptSettings> fallback;
   /// The name in reports and progress: to_string(id), prefixed "coarse " on the coarse grid.
   std::string name() const;
 };
@@ -65,6 +69,8 @@ struct IpoptOverrides {
     return !print_level && int_options.empty() && double_options.empty() && string_options.empty();
   }
   void apply(solver::IpoptSettings& s) const;
+  /// Applies to the stage's settings and to its fallback settings.
+  void apply(HomotopyStage& st) const;
 };
 
 /// Default schedule: tracking, fictitious inputs out, average power at fixed R, the problem's
