@@ -38,3 +38,10 @@ if(AWEFARM_MPI)
   target_compile_definitions(runs_bench PRIVATE AWEFARM_MPI_LAUNCHER="$<TARGET_FILE:awefarm_mpi>"
                                                 AWEFARM_MPIEXEC="${AWEFARM_MPIEXEC}")
 endif()
+
+# Solver speed on the paper cases, AP2 and awebox-HEAD: iterations, MUMPS work per iteration,
+# ms per iteration per stage (issue 12, docs/solver.md).
+add_executable(table_bench table_bench.cpp)
+target_link_libraries(table_bench PRIVATE awefarm::awefarm awefarm::mumps_serialised)
+target_compile_definitions(table_bench PRIVATE AWEFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(table_bench PRIVATE -Wall -Wextra -Wpedantic)

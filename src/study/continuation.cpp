@@ -41,6 +41,10 @@ void IpoptOverrides::apply(solver::IpoptSettings& s) const {
   for (const auto& [k, v] : double_options) s.double_options[k] = v;
   for (const auto& [k, v] : string_options) s.string_options[k] = v;
 }
+void IpoptOverrides::apply(HomotopyStage& st) const {
+  apply(st.ipopt);
+  if (st.fallback) apply(*st.fallback);
+}
 
 std::vector<HomotopyStage> default_schedule(int max_iter) {
   std::vector<HomotopyStage> s;
@@ -132,6 +136,17 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
   // iterations instead of 54 + 21).
   fine.front().ipopt.warm_start = false;
   fine.front().ipopt.mu_init = 1e-2;
+  // Objective and final stages on the fine grid: MUMPS pivot tolerance 1e-4 (IPOPT's default
+  // 1e-6) first, the stage's own settings if that attempt fails. Fewer inertia corrections and
+  // refinement solves: case B's fine objective + final stages 130 -> 54 iterations, 468 -> 75
+  // factorisations, 1529 -> 270 solves; C 53 -> 28 iterations; AP2 35 -> 28; the same optima
+  // (PD within 3e-7; docs/solver.md). Not on the coarse grid nor the resampled stage: there it
+  // led case B to another local optimum (PD -1.7 %). A mumps_pivtol given as an override wins.
+  for (auto& st : fine)
+    if (!st.ipopt.double_options.contains("mumps_pivtol")) {
+      st.fallback = st.ipopt;
+      st.ipopt.double_options["mumps_pivtol"] = 1e-4;
+    }
   fine.insert(fine.begin(), track);
   return fine;
 }
@@ -154,6 +169,21 @@ HomotopyResult solve_homotopy(ocp::PeriodicOcp& ocp, const std::vector<HomotopyS
     solver::SolveResult r =
         solver::solve(ocp, st.ipopt, have_warm && st.ipopt.warm_start ? &warm : nullptr, cb);
     StageReport rep = solver::stage_report(name, r, st.allow_acceptable);
+    if (!rep.succeeded && st.fallback && r.status != solver::SolveStatus::kUserRequestedStop) {
+      // The fast attempt failed: the same stage from the same start with the safe settings.
+      const StageReport first = rep;
+      r = solver::solve(ocp, *st.fallback, have_warm && st.fallback->warm_start ? &warm : nullptr,
+                        cb);
+      rep = solver::stage_report(name, r, st.allow_acceptable);
+      rep.attempts = 2;
+      rep.iterations += first.iterations;
+      rep.wall_time += first.wall_time;
+      rep.callback_time += first.callback_time;
+      rep.factorizations += first.factorizations;
+      rep.factorization_time += first.factorization_time;
+      rep.linear_solves += first.linear_solves;
+      rep.linear_solve_time += first.linear_solve_time;
+    }
     out.stages.push_back(rep);
     const bool ok = rep.succeeded;
     if (ok) {

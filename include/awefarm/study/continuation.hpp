@@ -41,6 +41,10 @@ struct HomotopyStage {
   ocp::StageSettings settings;
   solver::IpoptSettings ipopt;
   bool allow_acceptable = true;  ///< intermediate stages may end at the acceptable level
+  /// If set, a stage that does not succeed is solved once more from the same start with these
+  /// settings (a fast first attempt, e.g. a looser MUMPS pivot tolerance, and the safe settings
+  /// on failure); the report sums both attempts (StageReport::attempts = 2).
+  std::optional<solver::IpoptSettings> fallback;
   /// The name in reports and progress: to_string(id), prefixed "coarse " on the coarse grid.
   std::string name() const;
 };
@@ -65,6 +69,8 @@ struct IpoptOverrides {
     return !print_level && int_options.empty() && double_options.empty() && string_options.empty();
   }
   void apply(solver::IpoptSettings& s) const;
+  /// Applies to the stage's settings and to its fallback settings.
+  void apply(HomotopyStage& st) const;
 };
 
 /// Default schedule: tracking, fictitious inputs out, average power at fixed R, the problem's
@@ -88,7 +94,8 @@ std::vector<HomotopyStage> final_stages(const std::vector<HomotopyStage>& schedu
 /// The fine-grid schedule of the mesh continuation: first the feasible fine-grid orbit nearest
 /// to the resampled coarse optimum (the `fictitious` stage's tracking with phase fixing on,
 /// warm-started), then the objective and final stages, the objective stage from the tracked
-/// orbit alone (primal warm start).
+/// orbit alone (primal warm start). The objective and final stages first try MUMPS pivot
+/// tolerance 1e-4 and fall back to their own settings (HomotopyStage::fallback).
 std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& schedule);
 
 }  // namespace awefarm::study
