@@ -37,6 +37,7 @@ Command* add_table_command(CLI::App& app, const GlobalOptions& global);
 
 Command* add_pareto_command(CLI::App& app, const GlobalOptions& global);
 Command* add_report_command(CLI::App& app, const GlobalOptions& global);
+Command* add_powercurve_command(CLI::App& app, const GlobalOptions& global);
 
 Command* add_check_command(CLI::App& app, const GlobalOptions& global);
 Command* add_study_command(CLI::App& app, const GlobalOptions& global);

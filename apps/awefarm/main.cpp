@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
   awefarm::cli::add_case_command(app, global);
   awefarm::cli::add_table_command(app, global);
   awefarm::cli::add_pareto_command(app, global);
+  awefarm::cli::add_powercurve_command(app, global);
   awefarm::cli::add_report_command(app, global);
   awefarm::cli::add_check_command(app, global);
   awefarm::cli::add_study_command(app, global);

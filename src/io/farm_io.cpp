@@ -42,6 +42,7 @@ study::FarmStudyInput parse_farm_scenario(const std::string& toml_text, const st
       in.wind.frequencies = wind.get_double_array("frequencies");
       break;
   }
+  in.wind.height = wind.get_double("height", in.wind.height);
   wind.finish();
   site.finish();
 

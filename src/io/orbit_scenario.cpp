@@ -189,6 +189,7 @@ study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std
   B.anticollision_factor = bnd.get_double("anticollision_factor", B.anticollision_factor);
   B.tether_force_min = bnd.get_double("tether_force_min", B.tether_force_min);
   B.tether_force_max = bnd.get_double("tether_force_max", B.tether_force_max);
+  B.rated_power = bnd.get_double("rated_power", B.rated_power);
   B.elevation_min = get_deg(bnd, "elevation_min_deg", B.elevation_min, 0, 90);
   B.elevation_max = get_deg(bnd, "elevation_max_deg", B.elevation_max, 0, 90);
   require(B.elevation_max > B.elevation_min, bnd.path_of("elevation_max_deg"),
@@ -305,6 +306,7 @@ void check_physical_ranges(const study::OrbitProblem& p) {
   in_range("bounds.tether_force_min", B.tether_force_min, 0, 1e9, "N");
   in_range("bounds.tether_force_max", B.tether_force_max, std::max(B.tether_force_min, 1e-3), 1e9,
            "N");
+  if (B.rated_power != 0) in_range("bounds.rated_power", B.rated_power, 1, 1e10, "W");
   in_range("ocp.packing_density", C.packing_density, 1e-3, 1, "");
   in_range("ocp.phase_time_min", C.phase_time_min, 1e-3, 1e4, "s");
   in_range("ocp.phase_time_max", C.phase_time_max, C.phase_time_min, 1e4, "s");
@@ -468,7 +470,8 @@ nlohmann::json problem_to_json(const study::OrbitProblem& p) {
         {"airspeed_max", B.airspeed_max},
         {"anticollision_factor", B.anticollision_factor},
         {"tether_force_min", B.tether_force_min},
-        {"tether_force_max", B.tether_force_max}}},
+        {"tether_force_max", B.tether_force_max},
+        {"rated_power", B.rated_power > 0 ? json(B.rated_power) : json(nullptr)}}},
       {"ocp", ocp},
       {"guess",
        {{"l_t", G.l_t},

@@ -14,6 +14,7 @@
 #include "awefarm/io/output_dir.hpp"
 #include "awefarm/io/paper_figures.hpp"
 #include "awefarm/io/pareto_io.hpp"
+#include "awefarm/io/powercurve_run.hpp"
 #include "awefarm/study/paper_cases.hpp"
 
 namespace awefarm::io {
@@ -130,16 +131,78 @@ std::string text(const json& v) { return v.is_string() ? v.get<std::string>() : 
 std::string num(const json& v, const char* fmt_spec) {
   return v.is_number() ? fmt::format(fmt::runtime(fmt_spec), v.get<double>()) : "–";
 }
+
+/// The power-curve folders found in DIR (docs/powercurve.md): per folder a table of its points
+/// and its annual figures; the two figures are drawn from powercurve.json through `save`.
+template <class Save>
+std::string powercurve_section(const fs::path& dir, const std::vector<fs::path>& files,
+                               Save&& save) {
+  std::string html;
+  int k = 0;
+  for (const auto& f : files) {
+    const json doc = load_result(f, "a powercurve.json written by awefarm powercurve");
+    if (!doc.is_object() || doc.value("schema", "") != "awefarm.powercurve/1" ||
+        !member(doc, "points").is_array() || !member(doc, "annual").is_object())
+      throw InputError(f.string(), "not schema awefarm.powercurve/1",
+                       "must be a powercurve.json written by awefarm powercurve");
+    const json a = doc["annual"], c = member(doc, "conventional");
+    html += fmt::format(
+        "<h3>Power curve {} (<code>{}</code>, {} cylinder)</h3>\n<p>Site {}; per unit {} MWh/yr, "
+        "capacity factor {}; {} units/km² give {} MWh/km²/yr; conventional farm (Sec. II) {} "
+        "MWh/km²/yr, at the same rated power density {} MWh/km²/yr.</p>\n"
+        "<table><tr><th>u_ref [m/s]</th><th>region</th><th>P̄ [kW]</th><th>PD [MW/km²]</th>"
+        "<th>a</th><th>θe [°]</th><th>R [m]</th><th>T [s]</th><th>F_t [kN]</th>"
+        "<th>σ [MPa]</th><th>V_a [m/s]</th><th>verified</th><th>status</th></tr>\n",
+        html_escape(text(member(doc, "name"))), html_escape(fs::relative(f, dir).string()),
+        html_escape(text(member(doc, "mode"))),
+        html_escape(text(member(member(doc, "site"), "resource"))),
+        num(member(a, "energy_per_unit_MWh"), "{:.1f}"),
+        num(member(a, "capacity_factor"), "{:.3f}"), html_escape(member(a, "units_per_km2").dump()),
+        num(member(a, "energy_per_km2_MWh"), "{:.0f}"),
+        num(member(member(c, "sec2_farm"), "annual_energy_MWh_per_km2"), "{:.0f}"),
+        num(member(member(c, "same_rated_power_density"), "annual_energy_MWh_per_km2"), "{:.0f}"));
+    for (const auto& p : doc["points"]) {
+      const json ver = member(p, "verified");
+      const json force = member(p, "max_tether_force_N");
+      html += fmt::format(
+          "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+          "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+          num(member(p, "wind_speed_m_per_s"), "{:.2f}"), html_escape(text(member(p, "region"))),
+          num(member(p, "average_power_kW"), "{:.2f}"),
+          num(member(p, "power_density_MW_per_km2"), "{:.3f}"),
+          num(member(p, "induction_factor"), "{:.3f}"), num(member(p, "elevation_deg"), "{:.1f}"),
+          num(member(p, "radius_m"), "{:.2f}"), num(member(p, "period_s"), "{:.2f}"),
+          force.is_number() ? fmt::format("{:.2f}", force.get<double>() / 1e3) : "–",
+          num(member(p, "max_tether_stress_MPa"), "{:.0f}"),
+          num(member(p, "max_airspeed_m_per_s"), "{:.1f}"),
+          ver.is_boolean() ? (ver.get<bool>() ? "passed" : "<b>FAILED</b>") : "–",
+          html_escape(text(member(p, "status"))));
+    }
+    html += "</table>\n";
+    try {
+      ++k;
+      save(powercurve_figure(doc), fmt::format("powercurve_{}", k),
+           fmt::format("Power curve of {}: P̄ and PD against the wind speed.", text(doc["name"])));
+      save(resource_figure(doc), fmt::format("resource_{}", k),
+           fmt::format("Wind resource of {} and the unit's annual energy per bin.",
+                       text(doc["name"])));
+    } catch (const json::exception& e) {
+      throw InputError(f.string(), "malformed", std::string("cannot be drawn: ") + e.what());
+    }
+  }
+  return html.empty() ? html : "<h2>Power curves and annual energy</h2>\n" + html;
+}
 }  // namespace
 
 ReportResult write_report(const fs::path& dir, char farm_label) {
   if (!fs::is_directory(dir)) throw InputError("DIR", dir.string(), "must be a folder of results");
   const auto tables = find(dir, "table.json");
   const auto sweeps = find(dir, "pareto.json");
-  if (tables.empty() && sweeps.empty())
-    throw InputError(
-        "DIR", dir.string(),
-        "holds neither a table.json (awefarm table/run) nor a pareto.json (awefarm pareto)");
+  const auto curves = find(dir, "powercurve.json");
+  if (tables.empty() && sweeps.empty() && curves.empty())
+    throw InputError("DIR", dir.string(),
+                     "holds neither a table.json (awefarm table/run), a pareto.json (awefarm "
+                     "pareto) nor a powercurve.json (awefarm powercurve)");
   ReportResult res;
   res.tables = static_cast<int>(tables.size());
   res.sweeps = static_cast<int>(sweeps.size());
@@ -342,6 +405,7 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
         number((*farm_case)["summary"], "power_density_W_per_m2") * farm.park_area / 1e6);
   }
 
+  const std::string curves_html = powercurve_section(dir, curves, save);
   std::string html =
       "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>awefarm report</title>\n"
       "<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;}"
@@ -354,6 +418,7 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
       "in italics.</p>\n" +
       body + farm_html;
   if (!sweep_html.empty()) html += "<h2>Pareto sweeps (paper Sec. V-B)</h2>\n" + sweep_html;
+  html += curves_html;
   // Every figure's ids get their own prefix: cairo numbers its glyphs and clip paths from 1 in
   // every file, and inlined SVGs share the page's id space (a later figure would otherwise
   // draw its text with the first figure's glyphs).

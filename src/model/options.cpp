@@ -69,6 +69,8 @@ void EnvelopeBounds::validate() const {
           "must be > 0");
   require(tether_force_min >= 0 && tether_force_max > tether_force_min, "bounds.tether_force_max",
           tether_force_max, "must be > bounds.tether_force_min >= 0 [N]");
+  require(std::isfinite(rated_power) && rated_power >= 0, "bounds.rated_power", rated_power,
+          "must be >= 0 [W] (0: no limit)");
 }
 
 void ModelOptions::validate() const {

@@ -162,6 +162,8 @@ SystemModel::SystemModel(Architecture arch, SystemParams params, ScalingHints hi
         constraints_.push_back(
             {"anticollision" + arch_.label(arch_.kites()[a]) + arch_.label(arch_.kites()[b]), -kInf,
              0.0});
+  if (params_.options.bounds.rated_power > 0)  // reel-out power ≤ rated power (generator)
+    constraints_.push_back({"rated_power", -kInf, 0.0});
 
   // ---- outputs ----
   for (int n = 1; n < nn; ++n) {

@@ -451,6 +451,8 @@ void SystemModel::path_constraint_values(const T* in, T* out) const {
         out[row++] = 1.0 - dot(d, d) / (dmin * dmin);
       }
   }
+  if (bd.rated_power > 0)  // (λ10 l_t l̇_t − P_rated)/P_rated ≤ 0 (docs/model-formulation.md §10)
+    out[row++] = (P.z[off_.lambda[1]] * P.lt() * P.dlt() - bd.rated_power) / bd.rated_power;
   AWEFARM_DEMAND(row == static_cast<int>(constraints_.size()));
 }
 

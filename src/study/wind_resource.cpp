@@ -25,6 +25,8 @@ WindResourceKind wind_resource_kind_from_string(const std::string& name, const s
 }
 
 void WindResource::validate() const {
+  require(std::isfinite(height) && height >= 0 && height <= 1e4, "site.wind.height", height,
+          "must be in [0, 10000] [m] (0: the reference height)");
   switch (kind) {
     case WindResourceKind::kCubicMean:
       require(std::isfinite(speed) && speed > 0 && speed <= kMaxWindSpeed, "site.wind.speed", speed,
@@ -91,9 +93,11 @@ std::string WindResource::describe() const {
     case WindResourceKind::kCubicMean:
       return fmt::format("cubic-mean speed {:g} m/s", speed);
     case WindResourceKind::kWeibull:
-      return fmt::format("Weibull(k = {:g}, A = {:g} m/s)", weibull_k, weibull_a);
+      return fmt::format("Weibull(k = {:g}, A = {:g} m/s){}", weibull_k, weibull_a,
+                         height > 0 ? fmt::format(" at {:g} m", height) : "");
     case WindResourceKind::kTable:
-      return fmt::format("table of {} speed bins", speeds.size());
+      return fmt::format("table of {} speed bins{}", speeds.size(),
+                         height > 0 ? fmt::format(" at {:g} m", height) : "");
   }
   throw InternalError("unknown WindResourceKind");
 }

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "awefarm/ad/ad.hpp"
+#include "awefarm/core/error.hpp"
 #include "awefarm/model/model_functions.hpp"
 #include "test_points.hpp"
 
@@ -29,6 +30,7 @@ SystemParams all_rows(const std::string& profile) {
     p.options.airspeed_limits = true;
     p.options.anticollision = true;
     p.options.tether_force_limits = true;
+    p.options.bounds.rated_power = 5e4;  // the reel-out power row (docs/model-formulation.md §10)
   }
   return p;
 }
@@ -167,6 +169,36 @@ INSTANTIATE_TEST_SUITE_P(SAndMAwes, ModelDerivatives,
 
 namespace awefarm::model {
 namespace {
+
+TEST(SystemModel, RatedPowerRowIsTheReelOutPowerOverTheRating) {
+  // bounds.rated_power adds one row (λ10 l_t l̇_t − P_r)/P_r ≤ 0: at a point whose reel-out power
+  // is P, a rating of P/2 gives +1 (violated), a rating of 2P gives −1/2 (satisfied).
+  SystemParams p = base_params();
+  SystemModel plain(Architecture::dual(), p);
+  const auto x = random_point(plain, 7);
+  std::vector<double> w(kNumIntegrands);
+  plain.integrands(x.data(), w.data());
+  const double power = w[kPower];
+  ASSERT_GT(std::abs(power), 1.0);
+  for (double ratio : {0.5, 2.0}) {
+    p.options.bounds.rated_power = std::abs(power) * ratio;
+    SystemModel m(Architecture::dual(), p);
+    const auto& rows = m.path_constraints();
+    ASSERT_EQ(rows.size(), plain.path_constraints().size() + 1);
+    EXPECT_EQ(rows.back().name, "rated_power");
+    EXPECT_EQ(rows.back().ub, 0.0);
+    std::vector<double> g(rows.size());
+    m.path_constraint_values(x.data(), g.data());
+    EXPECT_NEAR(g.back(), power / (std::abs(power) * ratio) - 1, 1e-12);
+  }
+  p.options.bounds.rated_power = -1;  // validated once, when the model is built
+  try {
+    SystemModel bad(Architecture::dual(), p);
+    FAIL() << "a negative rating was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "bounds.rated_power");
+  }
+}
 
 TEST(InductionModel, ZeroInductionEqualsNoInductionModel) {
   // Issue 5 sanity check: with a = 0 the averaged induction model is the model without

@@ -12,7 +12,8 @@ namespace awefarm::io {
 
 /// Parses a farm scenario (TOML). Tables and keys (all optional, defaults = paper Sec. II/Fig. 1):
 ///   [site] air_density; [site.wind] kind = "cubic_mean"|"weibull"|"table", speed, k, A,
-///   speeds, frequencies; [farm] packing_density, elevation_deg, wind_direction_deg;
+///   speeds, frequencies, height (measurement height [m], 0: the reference height);
+///   [farm] packing_density, elevation_deg, wind_direction_deg;
 ///   [farm.layout] park_diameter, unit_count, unit_diameter, l_min;
 ///   [conventional] spacing_rotor_diameters.
 /// @throws InputError for syntax errors, unknown keys, wrong types and invalid values.

@@ -68,6 +68,9 @@ struct EnvelopeBounds {
   double anticollision_factor = 5.0;                ///< min. kite distance / b_ref [-] (awebox)
   double tether_force_min = 50.0,
          tether_force_max = 1800.0;  ///< kite-segment tension [N] (AP2 settings)
+  /// Rated power of the generator [W]: the reel-out power λ10 l_t l̇_t ≤ rated_power at every
+  /// point (docs/model-formulation.md §10); 0 (default): no limit.
+  double rated_power = 0.0;
   void validate() const;
 };
 

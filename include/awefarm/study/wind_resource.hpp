@@ -25,6 +25,10 @@ struct WindResource {
   double weibull_a = 8.0;           ///< Weibull scale A [m/s] (kWeibull)
   std::vector<double> speeds;       ///< bin speeds [m/s] (kTable)
   std::vector<double> frequencies;  ///< bin frequencies, any positive normalisation (kTable)
+  /// Height the speeds were measured at [m]; 0: the reference height of whoever uses them (the
+  /// farm bound takes the speeds as given; `awefarm powercurve` carries them to the scenario's
+  /// z_ref with the wind profile, study/power_curve.hpp).
+  double height = 0;
 
   /// @throws InputError naming the field, the value and the rule.
   void validate() const;

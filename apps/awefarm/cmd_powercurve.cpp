@@ -1,0 +1,46 @@
+// `awefarm powercurve scenario.toml --wind-speeds FROM:TO:STEP`: the orbit re-optimised at each
+// wind speed, annual energy per unit and per km² (docs/powercurve.md). Argument parsing only; the
+// sweep is io::run_powercurve (src/io/powercurve_run.cpp) on the run engine.
+#include <memory>
+
+#include "awefarm/io/powercurve_run.hpp"
+#include "commands.hpp"
+
+namespace awefarm::cli {
+
+Command* add_powercurve_command(CLI::App& app, const GlobalOptions& global) {
+  auto* sub = app.add_subcommand(
+      "powercurve", "power curve of a unit over wind speed and its annual energy per km²");
+  auto opts = std::make_shared<io::PowercurveRequest>();
+  sub->add_option("scenario", opts->scenario, "orbit scenario with the flight cylinder")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("--wind-speeds", opts->wind_speeds, "FROM:TO:STEP [m/s] of u_ref")->required();
+  sub->add_option("--fixed-radius", opts->fixed_radius,
+                  "fix the cylinder radius R [m] at every speed (a unit of a built farm)");
+  sub->add_option("--elevation", opts->elevation_deg,
+                  "fix θe [deg] with the radius (default: θe of the design point)");
+  sub->add_option("--design", opts->design,
+                  "solution.json of a design point: its R and θe are fixed at every speed");
+  sub->add_option("--radius", opts->radius,
+                  "free: the PD-optimal cylinder at each speed (default: fixed if the scenario "
+                  "or an option fixes R)");
+  sub->add_option("--site", opts->site,
+                  "farm scenario with the wind resource ([site.wind]: weibull or table, height) "
+                  "and farm.packing_density (default: Weibull k 2, mean 7 m/s at 100 m)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("-o,--out", opts->out,
+                  "folder (powercurve.json, powercurve.csv, powercurve.*, resource.*, points/)")
+      ->capture_default_str();
+  sub->add_option("-j,--jobs", opts->jobs, "points solved at once (default: number of cores)");
+  sub->add_flag("--resume", opts->resume, "continue an interrupted power curve in --out");
+  sub->add_option("--intervals", opts->intervals, "collocation intervals N");
+  sub->add_option("--max-iter", opts->max_iter, "IPOPT iterations per homotopy stage");
+  add_set_option(sub, opts->overrides);
+  return register_command(sub, [opts, &global] {
+    opts->quiet = global.quiet;
+    return io::run_powercurve(*opts);
+  });
+}
+
+}  // namespace awefarm::cli

@@ -1,0 +1,134 @@
+#pragma once
+/// @file power_curve.hpp
+/// Power curves of a vertical AWE unit and what a wind resource makes of them over a year
+/// (docs/powercurve.md): the wind speeds of a sweep and the order they are solved in (the design
+/// point first, then outward), one point's record and its region of the curve, the curve used for
+/// annual figures (piecewise linear through the operating points, zero outside them: never
+/// extrapolated), annual energy and capacity factor for a Weibull or tabulated resource, the
+/// farm's units per km², and the generic conventional turbine the farm is compared with.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "awefarm/physics/params.hpp"
+#include "awefarm/study/wind_resource.hpp"
+
+namespace awefarm::study {
+
+/// Hours of an average year (365.25 days).
+inline constexpr double kHoursPerYear = 8766.0;
+
+/// `--wind-speeds FROM:TO:STEP` [m/s]: FROM, FROM + STEP, ... <= TO (at most 200 speeds).
+/// @throws InputError("--wind-speeds", text, rule) for an empty range, a speed <= 0, STEP <= 0.
+std::vector<double> parse_wind_speeds(const std::string& text);
+
+/// Index of the speed nearest to `design_speed` (the first point of the sweep; ties: the lower).
+std::size_t design_index(const std::vector<double>& speeds, double design_speed);
+
+/// Where a point lies on the curve.
+enum class CurveRegion {
+  kOperating,    ///< converged with positive mean power
+  kRated,        ///< converged with the reel-out power at the rated limit (bounds.rated_power)
+  kBelowCutIn,   ///< below the design speed: no converged positive-power orbit
+  kBeyondLimit,  ///< above the design speed: no converged orbit (structural or rated limit)
+  kNotSolved,    ///< not attempted: its side of the sweep had already ended
+};
+std::string to_string(CurveRegion r);
+
+/// One point of the curve (SI units unless named).
+struct PowerCurvePoint {
+  double wind_speed = 0;  ///< u_ref at z_ref [m/s]
+  bool converged = false;
+  std::string status;  ///< "converged" or the failure (IPOPT status and stage, outcome)
+  CurveRegion region = CurveRegion::kNotSolved;
+  double average_power = 0;       ///< P̄ [W]
+  double power_density = 0;       ///< PD [W/m² = MW/km²]
+  double induction = 0;           ///< a [-]
+  double elevation_deg = 0;       ///< θe [deg]
+  double radius = 0;              ///< R [m]
+  double period = 0;              ///< [s]
+  double max_tension = 0;         ///< peak main-tether force [N]
+  double max_stress = 0;          ///< peak main-tether stress [Pa]
+  double max_airspeed = 0;        ///< [m/s]
+  double max_reel_out_power = 0;  ///< peak λ10 l_t l̇_t [W]
+  std::optional<bool> verified;   ///< the IDAS verification (none: not run)
+  int iterations = 0;
+  double solve_time = 0;  ///< [s]
+};
+
+/// Sets every point's region: converged with P̄ > 0 → operating (rated if `rated_power` > 0 and
+/// the peak reel-out power is within 0.5 % of it); otherwise below cut-in under the design
+/// speed, beyond the limit above it; a point that was not attempted stays kNotSolved.
+/// `attempted[i]` says whether point i was solved.
+void classify_points(std::vector<PowerCurvePoint>& points, const std::vector<bool>& attempted,
+                     double design_speed, double rated_power);
+
+/// A power curve P(v) [W] (or a power density): linear between its knots, zero outside
+/// [first knot, last knot] (never extrapolated).
+class PowerCurve {
+ public:
+  PowerCurve() = default;
+  /// @param speeds strictly increasing [m/s]; @param values >= 0, one per speed.
+  PowerCurve(std::vector<double> speeds, std::vector<double> values);
+  double operator()(double v) const;
+  bool empty() const { return speeds_.empty(); }
+  double rated() const;  ///< the largest value
+  const std::vector<double>& speeds() const { return speeds_; }
+
+ private:
+  std::vector<double> speeds_, values_;
+};
+
+/// The curve of the operating and rated points (sorted by speed); a gap in the operating range
+/// (a failed point between operating ones) ends the curve at the design point's side of it, so
+/// nothing is interpolated across a speed where no orbit was found.
+PowerCurve curve_of(const std::vector<PowerCurvePoint>& points, double design_speed,
+                    bool power_density = false);
+
+/// One bin of the resource histogram.
+struct ResourceBin {
+  double from = 0, to = 0;  ///< [m/s] (a table bin: its speed twice)
+  double hours = 0;         ///< [h/yr]
+  double energy = 0;        ///< of the curve in the bin [Wh/yr]
+};
+
+struct AnnualEnergy {
+  double energy = 0;           ///< ∫ P f dv × 8766 h [Wh/yr]
+  double mean_power = 0;       ///< ∫ P f dv [W]
+  double rated = 0;            ///< largest value of the curve [W]
+  double capacity_factor = 0;  ///< mean_power / rated (0 for an empty curve)
+  std::vector<ResourceBin> bins;
+};
+
+/// Annual energy of `curve` in `resource` (kinds weibull and table; a cubic-mean speed has no
+/// distribution): Weibull: ∫ P(v) f(v) dv with f the Weibull density, integrated by Simpson's
+/// rule between the curve's knots, reported in bins of `bin_width`; table: Σ f_i P(v_i) / Σ f_i.
+/// @throws InputError("site.wind.kind", ...) for a cubic-mean resource.
+AnnualEnergy annual_energy(const PowerCurve& curve, const WindResource& resource,
+                           double bin_width = 1.0);
+
+/// The ratio u∞(to_height) / u∞(from_height) of the wind profile `wind` (physics::wind_speed:
+/// the power law of the paper), used to carry a resource measured at one height to the
+/// reference height of the scenario.
+double shear_factor(const physics::WindParams& wind, double from_height, double to_height);
+/// The resource with every speed multiplied by `factor` (Weibull: A; table: the speeds).
+WindResource scaled_resource(const WindResource& resource, double factor);
+
+/// Units per km² of a farm of units with cylinder radius R (ground circles of diameter 2R) by
+/// the sizing rule of paper eq. (1), N = ρ_circle D²/d² rounded down, for a park of 1 km²
+/// (FarmLayoutParams::resolved).
+int units_per_km2(double radius, double packing_density);
+
+/// The generic conventional turbine of docs/powercurve.md: normalised power p(v) = 0 below
+/// cut-in, (v³ − v_ci³)/(v_r³ − v_ci³) up to rated, 1 up to cut-out, 0 beyond.
+struct GenericTurbine {
+  double cut_in = 3.0;        ///< [m/s]
+  double rated_speed = 12.0;  ///< [m/s]
+  double cut_out = 25.0;      ///< [m/s]
+  double normalised_power(double v) const;
+  /// p(v) × rated as a PowerCurve (knots every 0.05 m/s on the cubic part).
+  PowerCurve curve(double rated) const;
+};
+
+}  // namespace awefarm::study

@@ -1,0 +1,608 @@
+#include "awefarm/io/powercurve_run.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include "awefarm/core/error.hpp"
+#include "awefarm/io/farm_io.hpp"
+#include "awefarm/io/orbit_scenario.hpp"
+#include "awefarm/io/output_dir.hpp"
+#include "awefarm/io/scenario_overrides.hpp"
+#include "awefarm/study/power_density.hpp"
+
+namespace awefarm::io {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+std::string point_id(double u) { return fmt::format("points/u_{:07.3f}", u); }
+
+double get(const json& o, const char* key) {
+  return o.is_object() && o.contains(key) && o[key].is_number() ? o[key].get<double>() : 0.0;
+}
+/// Largest value of grid.outputs[name] (0 if absent).
+double grid_max(const json& sol, const std::string& name, double scale = 1.0) {
+  double m = 0;
+  const json* g = sol.contains("grid") ? &sol["grid"] : nullptr;
+  if (!g || !g->is_object() || !(*g)["outputs"].contains(name)) return 0;
+  for (const auto& v : (*g)["outputs"][name]["values"])
+    if (v.is_number()) m = std::max(m, v.get<double>() * scale);
+  return m;
+}
+
+/// The default site of docs/powercurve.md: Weibull k = 2 with a mean of 7 m/s at 100 m.
+study::FarmStudyInput default_site() {
+  study::FarmStudyInput in;
+  in.wind.kind = study::WindResourceKind::kWeibull;
+  in.wind.weibull_k = 2.0;
+  in.wind.weibull_a = 7.0 / std::tgamma(1.0 + 1.0 / 2.0);  // mean = A Γ(1 + 1/k)
+  in.wind.height = 100.0;
+  return in;
+}
+
+json nullable(double v, bool ok) { return ok ? json(v) : json(nullptr); }
+
+json point_to_json(const study::PowerCurvePoint& p) {
+  const bool c = p.converged;
+  return {{"wind_speed_m_per_s", p.wind_speed},
+          {"region", study::to_string(p.region)},
+          {"converged", p.converged},
+          {"status", p.status},
+          {"average_power_kW", nullable(p.average_power / 1e3, c)},
+          {"power_density_MW_per_km2", nullable(p.power_density, c)},
+          {"induction_factor", nullable(p.induction, c)},
+          {"elevation_deg", nullable(p.elevation_deg, c)},
+          {"radius_m", nullable(p.radius, c)},
+          {"period_s", nullable(p.period, c)},
+          {"max_tether_force_N", nullable(p.max_tension, c)},
+          {"max_tether_stress_MPa", nullable(p.max_stress / 1e6, c)},
+          {"max_airspeed_m_per_s", nullable(p.max_airspeed, c)},
+          {"max_reel_out_power_kW", nullable(p.max_reel_out_power / 1e3, c)},
+          {"verified", p.verified ? json(*p.verified) : json(nullptr)},
+          {"iterations", p.iterations},
+          {"solve_time_s", p.solve_time}};
+}
+
+std::string csv_num(const json& v, const char* spec) {
+  return v.is_number() ? fmt::format(fmt::runtime(spec), v.get<double>()) : "";
+}
+
+std::string powercurve_csv(const json& points) {
+  std::string s =
+      "wind_speed_m_per_s,region,status,P_kW,PD_MW_per_km2,a,theta_e_deg,R_m,period_s,"
+      "max_tether_force_N,max_tether_stress_MPa,max_airspeed_m_per_s,max_reel_out_power_kW,"
+      "verified,iterations,solve_time_s\n";
+  for (const auto& p : points) {
+    std::string status = p["status"].get<std::string>();
+    std::replace(status.begin(), status.end(), ',', ';');
+    s += fmt::format(
+        "{:g},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.2f}\n",
+        p["wind_speed_m_per_s"].get<double>(), p["region"].get<std::string>(), status,
+        csv_num(p["average_power_kW"], "{:.6g}"), csv_num(p["power_density_MW_per_km2"], "{:.6g}"),
+        csv_num(p["induction_factor"], "{:.6g}"), csv_num(p["elevation_deg"], "{:.6g}"),
+        csv_num(p["radius_m"], "{:.6g}"), csv_num(p["period_s"], "{:.6g}"),
+        csv_num(p["max_tether_force_N"], "{:.6g}"), csv_num(p["max_tether_stress_MPa"], "{:.6g}"),
+        csv_num(p["max_airspeed_m_per_s"], "{:.6g}"), csv_num(p["max_reel_out_power_kW"], "{:.6g}"),
+        p["verified"].is_boolean() ? (p["verified"].get<bool>() ? "true" : "false") : "",
+        p["iterations"].get<int>(), p["solve_time_s"].get<double>());
+  }
+  return s;
+}
+
+json bins_to_json(const study::AnnualEnergy& e) {
+  json b = json::array();
+  for (const auto& x : e.bins)
+    b.push_back({{"from_m_per_s", x.from},
+                 {"to_m_per_s", x.to},
+                 {"hours_per_year", x.hours},
+                 {"energy_MWh_per_year", x.energy / 1e6}});
+  return b;
+}
+}  // namespace
+
+study::PowerCurvePoint powercurve_point_from_solution(const json& sol, double u) {
+  study::PowerCurvePoint p;
+  p.wind_speed = u;
+  if (!sol.is_object()) {
+    p.status = "no solution.json";
+    return p;
+  }
+  p.iterations = sol.value("total_iterations", 0);
+  p.solve_time = sol.value("solve_time_s", 0.0);
+  p.converged = sol.value("succeeded", false) && sol["summary"].is_object();
+  if (!p.converged) {
+    p.status = sol.contains("failure") && sol["failure"].is_object()
+                   ? fmt::format("{} in stage {}", sol["failure"].value("ipopt_status", "?"),
+                                 sol["failure"].value("stage", "?"))
+                   : "failed";
+    return p;
+  }
+  const auto& s = sol["summary"];
+  p.status = "converged";
+  p.average_power = get(s, "average_power_W");
+  p.power_density = get(s, "power_density_W_per_m2");
+  p.induction = get(s, "induction_factor");
+  p.elevation_deg = get(s, "elevation_deg");
+  p.radius = get(s, "radius_m");
+  p.period = get(s, "period_s");
+  p.max_tension = get(s, "max_tension_N");
+  p.max_airspeed = get(s, "max_airspeed_m_per_s");
+  // Peak stress over the segments: the main tether (tension10, diam_t) and the kite tethers of
+  // an M-AWES (tension21, tension31, diam_s).
+  const double dt = get(s, "diam_t_m"), ds = get(s, "diam_s_m");
+  const auto area = [](double d) { return std::numbers::pi * d * d / 4; };
+  if (dt > 0) p.max_stress = grid_max(sol, "tension10", 1 / area(dt));
+  if (ds > 0)
+    for (const char* n : {"tension21", "tension31"})
+      p.max_stress = std::max(p.max_stress, grid_max(sol, n, 1 / area(ds)));
+  p.max_reel_out_power = grid_max(sol, "power");
+  const json checks = sol.value("checks", json::object());
+  if (checks.is_object() && checks.contains("verified") && checks["verified"].is_boolean())
+    p.verified = checks["verified"].get<bool>();
+  return p;
+}
+
+int run_powercurve(const PowercurveRequest& o) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+
+  // ---- everything is checked before anything is written ----
+  const auto overrides = parse_overrides(o.overrides);
+  for (const auto& ov : overrides)
+    if (ov.key == "wind.u_ref" || ov.key == "ocp.fixed_radius" ||
+        ov.key == "ocp.fixed_elevation_deg")
+      throw InputError("--set", ov.text(),
+                       "is set by powercurve at each point (use --wind-speeds, --fixed-radius, "
+                       "--elevation or --design)");
+  auto problem = load_orbit_scenario(o.scenario, overrides);
+  if (o.intervals) {
+    require(*o.intervals >= 4 && *o.intervals <= 2000, "--intervals", *o.intervals,
+            "must be in [4, 2000]");
+    problem.ocp.n_intervals = *o.intervals;
+  }
+  if (o.max_iter) {
+    require(*o.max_iter >= 1, "--max-iter", *o.max_iter, "must be >= 1");
+    problem.max_iter = *o.max_iter;
+  }
+  const auto speeds = study::parse_wind_speeds(o.wind_speeds);
+  require(o.jobs >= 0, "--jobs", o.jobs, "must be >= 0 (0: number of cores)");
+  if (o.out.empty()) throw InputError("--out", "\"\"", "must name a folder");
+  if (!o.radius.empty() && o.radius != "free")
+    throw InputError("--radius", o.radius, "must be \"free\" (or give --fixed-radius R)");
+  const bool free_mode = o.radius == "free";
+  if (free_mode && (o.fixed_radius || !o.design.empty() || o.elevation_deg))
+    throw InputError("--radius", "free",
+                     "excludes --fixed-radius, --design and --elevation (the cylinder is "
+                     "optimised at each speed)");
+
+  // The design point: R and θe.
+  std::optional<double> radius = problem.fixed_radius, elevation;
+  if (problem.fixed_elevation) elevation = *problem.fixed_elevation * 180 / std::numbers::pi;
+  if (!o.design.empty()) {
+    const json d = read_json(o.design);
+    const bool ok = d.is_object() && d.value("schema", "") == "awefarm.solution/1" &&
+                    d.value("succeeded", false) && d["summary"].is_object() &&
+                    d["summary"]["radius_m"].is_number() &&
+                    d["summary"]["elevation_deg"].is_number();
+    if (!ok)
+      throw InputError("--design", o.design.string(),
+                       "must be a converged solution.json of awefarm solve with a flight "
+                       "cylinder (summary.radius_m and summary.elevation_deg)");
+    radius = d["summary"]["radius_m"].get<double>();
+    elevation = d["summary"]["elevation_deg"].get<double>();
+  }
+  if (o.fixed_radius) radius = *o.fixed_radius;
+  if (o.elevation_deg) elevation = *o.elevation_deg;
+  const bool fixed_mode = !free_mode && radius.has_value();
+  if (!problem.system.options.flight_cylinder) {
+    if (o.fixed_radius)
+      throw InputError("--fixed-radius", fmt::format("{:g}", *o.fixed_radius),
+                       "needs the flight cylinder (model.flight_cylinder = true in the scenario)");
+    throw InputError("model.flight_cylinder", "false",
+                     "must be true for a power curve (R, θe and PD belong to the cylinder)");
+  }
+  if (free_mode && problem.fixed_radius)
+    throw InputError("ocp.fixed_radius", fmt::format("{:g}", *problem.fixed_radius),
+                     "must be unset for --radius free (the cylinder is optimised at each speed)");
+  if (!fixed_mode && o.elevation_deg)
+    throw InputError("--elevation", fmt::format("{:g}", *o.elevation_deg),
+                     "needs a fixed cylinder (--fixed-radius R or --design)");
+  if (fixed_mode) {
+    problem.fixed_radius = *radius;
+    if (elevation) {
+      require(std::isfinite(*elevation) && *elevation > 0 && *elevation < 90, "--elevation",
+              *elevation, "must be in (0, 90) [deg]");
+      problem.fixed_elevation = *elevation * std::numbers::pi / 180;
+    }
+  }
+  validate_orbit_problem(problem);  // R, θe within their bounds
+  const double design_speed = problem.system.wind.u_ref;
+  const std::size_t d0 = study::design_index(speeds, design_speed);
+  const double rated_power = problem.system.options.bounds.rated_power;
+
+  // The site: its resource carried from its height to the scenario's z_ref.
+  study::FarmStudyInput site = default_site();
+  std::string site_text;
+  if (!o.site.empty()) {
+    site_text = read_text(o.site);
+    site = parse_farm_scenario(site_text, o.site.string());
+  }
+  site.validate();
+  if (site.wind.kind == study::WindResourceKind::kCubicMean)
+    throw InputError("site.wind.kind", "\"cubic_mean\"",
+                     "must be \"weibull\" or \"table\" for a power curve (a cubic-mean speed has "
+                     "no distribution)");
+  const double z_ref = problem.system.wind.z_ref;
+  const double resource_height = site.wind.height > 0 ? site.wind.height : z_ref;
+  const double shear = study::shear_factor(problem.system.wind, resource_height, z_ref);
+  auto resource = study::scaled_resource(site.wind, shear);
+  resource.height = z_ref;
+
+  const fs::path out(o.out);
+  const json manifest{{"schema", "awefarm.powercurve_sweep/1"},
+                      {"scenario", fs::absolute(o.scenario).string()},
+                      {"scenario_text", read_text(o.scenario)},
+                      {"intervals", o.intervals ? json(*o.intervals) : json(nullptr)},
+                      {"max_iter", o.max_iter ? json(*o.max_iter) : json(nullptr)},
+                      {"overrides", o.overrides},
+                      {"wind_speeds", o.wind_speeds},
+                      {"mode", fixed_mode ? "fixed" : "free"},
+                      {"radius_m", fixed_mode ? json(*radius) : json(nullptr)},
+                      {"elevation_deg", fixed_mode && elevation ? json(*elevation) : json(nullptr)},
+                      {"site_text", site_text}};
+  const fs::path manifest_path = out / "powercurve_sweep.json";
+  if (fs::exists(manifest_path)) {
+    if (!o.resume)
+      throw InputError("--out", out.string(),
+                       "already holds a power curve (powercurve_sweep.json): pass --resume to "
+                       "continue it, or choose another folder");
+    json old = read_json(manifest_path);
+    if (old != manifest)
+      throw InputError("--resume", out.string(),
+                       "the folder's power curve was started with another scenario, "
+                       "--wind-speeds, cylinder, --site, --intervals, --max-iter or --set; resume "
+                       "it with the same ones");
+  } else if (fs::exists(out) && !fs::is_directory(out)) {
+    throw InputError("--out", out.string(), "exists and is not a folder");
+  }
+
+  EngineOptions eo;
+  eo.jobs = o.jobs;
+  eo.resume = o.resume;
+  eo.quiet = o.quiet;
+  eo.launcher = o.launcher;
+  eo.label = "powercurve";
+  std::map<std::string, double> speed_of;
+  eo.describe = [&speed_of](const RunRecord& r) {
+    if (!r.solution.is_object()) return std::string(to_string(r.outcome)) + ": " + r.detail;
+    const auto p = powercurve_point_from_solution(r.solution, speed_of.at(r.spec.id));
+    if (!p.converged) return std::string(to_string(r.outcome)) + ": " + p.status;
+    return fmt::format(
+        "converged: u_ref {:.2f} m/s, P {:.2f} kW, PD {:.3f} MW/km², theta_e {:.1f} deg, R "
+        "{:.2f} m, a {:.3f}, peak reel-out power {:.1f} kW",
+        p.wind_speed, p.average_power / 1e3, p.power_density, p.elevation_deg, p.radius,
+        p.induction, p.max_reel_out_power / 1e3);
+  };
+  RunEngine engine(out, eo);
+  fs::create_directories(out / "points");
+  if (!fs::exists(manifest_path)) {
+    write_text(out / ".tmp_powercurve_sweep.json", manifest.dump(1) + "\n");
+    fs::rename(out / ".tmp_powercurve_sweep.json", manifest_path);
+  }
+
+  // ---- the design point, then each side outward, each from its side's last operating point --
+  std::optional<double> elevation_used = elevation;  // fixed mode: θe of every point but maybe d0
+  std::map<std::size_t, study::PowerCurvePoint> done;
+  auto spec_for = [&](std::size_t i) {
+    RunSpec s;
+    s.id = point_id(speeds[i]);
+    s.scenario_file = fs::absolute(o.scenario);
+    s.overrides = o.overrides;
+    s.overrides.push_back(fmt::format("wind.u_ref={:.17g}", speeds[i]));
+    if (fixed_mode) {
+      s.overrides.push_back(fmt::format("ocp.fixed_radius={:.17g}", *radius));
+      if (elevation_used)
+        s.overrides.push_back(fmt::format("ocp.fixed_elevation_deg={:.17g}", *elevation_used));
+    }
+    if (o.intervals) s.args.insert(s.args.end(), {"--intervals", std::to_string(*o.intervals)});
+    if (o.max_iter) s.args.insert(s.args.end(), {"--max-iter", std::to_string(*o.max_iter)});
+    s.tag = {{"wind_speed_m_per_s", speeds[i]}};
+    speed_of[s.id] = speeds[i];
+    return s;
+  };
+  std::map<std::string, std::size_t> index_of;
+  // Each side: the next index to solve, the last operating run id, consecutive failures.
+  struct Side {
+    int step;
+    long next;
+    std::string from;
+    int failures = 0;
+    bool ended = false;
+  };
+  Side sides[2] = {{+1, static_cast<long>(d0) + 1, ""}, {-1, static_cast<long>(d0) - 1, ""}};
+  auto add_next = [&](Side& sd) {
+    if (sd.ended || sd.next < 0 || sd.next >= static_cast<long>(speeds.size())) return;
+    RunSpec s = spec_for(static_cast<std::size_t>(sd.next));
+    s.warm_start = sd.from;
+    index_of[s.id] = static_cast<std::size_t>(sd.next);
+    sd.next += sd.step;
+    engine.add(std::move(s));
+  };
+  bool design_ok = false;
+  std::string design_problem;
+  {
+    RunSpec s = spec_for(d0);
+    index_of[s.id] = d0;
+    engine.add(std::move(s));
+  }
+  engine.run([&](const RunRecord& rec) {
+    // add() may reallocate the engine's records: copy what is needed from `rec` first.
+    const std::string id = rec.spec.id;
+    const std::size_t i = index_of.at(id);
+    study::PowerCurvePoint p;
+    if (rec.solution.is_object()) {
+      p = powercurve_point_from_solution(rec.solution, speeds[i]);
+    } else {
+      p.wind_speed = speeds[i];
+      p.status = fmt::format("{}: {}", to_string(rec.outcome), rec.detail);
+    }
+    if (rec.outcome == RunOutcome::kSkipped) return;
+    done[i] = p;
+    const bool operating = p.converged && p.average_power > 0;
+    if (i == d0) {
+      design_ok = operating;
+      if (!operating) {
+        design_problem = p.status;
+        return;
+      }
+      if (fixed_mode && !elevation_used) elevation_used = p.elevation_deg;
+      for (auto& sd : sides) {
+        sd.from = id;
+        add_next(sd);
+      }
+      return;
+    }
+    Side& sd = i > d0 ? sides[0] : sides[1];
+    if (operating) {
+      sd.from = id;
+      sd.failures = 0;
+    } else if (++sd.failures >= 2) {
+      sd.ended = true;  // two speeds in a row without an orbit: the curve ends on this side
+    }
+    add_next(sd);
+  });
+  if (engine.interrupted()) return interrupted_exit_code(engine.interrupted());
+  if (!design_ok) {
+    fmt::print(stderr, "awefarm: the design point at u_ref = {:g} m/s failed ({}); see {}\n",
+               speeds[d0], design_problem, (out / point_id(speeds[d0]) / "solve.log").string());
+    return 3;
+  }
+
+  // ---- the curve, the annual figures ----
+  std::vector<study::PowerCurvePoint> points;
+  std::vector<bool> attempted;
+  for (std::size_t i = 0; i < speeds.size(); ++i) {
+    if (done.contains(i)) {
+      points.push_back(done[i]);
+      attempted.push_back(true);
+    } else {
+      study::PowerCurvePoint p;
+      p.wind_speed = speeds[i];
+      p.status = "not solved: the curve had ended on this side";
+      points.push_back(p);
+      attempted.push_back(false);
+    }
+  }
+  study::classify_points(points, attempted, speeds[d0], rated_power);
+  const auto curve = study::curve_of(points, speeds[d0]);
+  const auto pd_curve = study::curve_of(points, speeds[d0], true);
+  const auto unit = study::annual_energy(curve, resource);
+  const auto per_m2 = study::annual_energy(pd_curve, resource);  // [Wh/m² = MWh/km²]
+  const double packing = site.layout.packing_density;
+  const double design_radius = done.at(d0).radius;
+  const int units = study::units_per_km2(design_radius, packing);
+  // Fixed cylinder: the built farm, N units per km². Free: every speed has its own optimal
+  // cylinder, so the per-km² figure is the PD-weighted envelope, not one farm.
+  const double energy_km2_MWh = fixed_mode ? units * unit.energy / 1e6 : per_m2.energy;
+  const double rated_pd = pd_curve.rated();  // [MW/km²]
+
+  const study::GenericTurbine turbine;
+  const auto turbine_norm = study::annual_energy(turbine.curve(1.0), resource);
+  const auto conv = study::conventional_farm_bound(site.air_density, turbine.rated_speed,
+                                                   site.conventional_spacing, packing);
+  json conventional{
+      {"turbine",
+       {{"definition",
+         "p(v) = 0 below cut-in, (v^3 - v_ci^3)/(v_r^3 - v_ci^3) to rated, 1 to cut-out, 0 "
+         "beyond (docs/powercurve.md)"},
+        {"cut_in_m_per_s", turbine.cut_in},
+        {"rated_speed_m_per_s", turbine.rated_speed},
+        {"cut_out_m_per_s", turbine.cut_out}}},
+      {"capacity_factor", turbine_norm.capacity_factor},
+      {"sec2_farm",
+       {{"description",
+         "rotors at Betz' limit at rated speed, ground circles of spacing rotor diameters, "
+         "packed with rho_circle (paper Sec. II)"},
+        {"spacing_rotor_diameters", site.conventional_spacing},
+        {"rated_power_density_MW_per_km2", conv.pd_max},
+        {"annual_energy_MWh_per_km2",
+         conv.pd_max * turbine_norm.mean_power * study::kHoursPerYear}}},
+      {"same_rated_power_density",
+       {{"rated_power_density_MW_per_km2", rated_pd},
+        {"annual_energy_MWh_per_km2", rated_pd * turbine_norm.mean_power * study::kHoursPerYear}}}};
+
+  json jpoints = json::array();
+  for (const auto& p : points) jpoints.push_back(point_to_json(p));
+  int converged = 0;
+  for (const auto& p : points) converged += p.converged ? 1 : 0;
+  double cut_in = 0, last = 0;
+  if (!curve.empty()) {
+    cut_in = curve.speeds().front();
+    last = curve.speeds().back();
+  }
+  json doc{
+      {"schema", "awefarm.powercurve/1"},
+      {"source",
+       "awefarm powercurve: the orbit re-optimised at each wind speed (docs/powercurve.md)"},
+      {"scenario", fs::absolute(o.scenario).string()},
+      {"name", problem.name},
+      {"mode", fixed_mode ? "fixed" : "free"},
+      {"fixed_radius_m", fixed_mode ? json(*radius) : json(nullptr)},
+      {"fixed_elevation_deg", fixed_mode && elevation_used ? json(*elevation_used) : json(nullptr)},
+      {"design_speed_m_per_s", speeds[d0]},
+      {"rated_power_W", rated_power > 0 ? json(rated_power) : json(nullptr)},
+      {"wind_speeds", o.wind_speeds},
+      {"overrides", o.overrides},
+      {"converged_points", converged},
+      {"curve",
+       {{"description",
+         "P linear between the operating points around the design point, zero outside them "
+         "(never extrapolated)"},
+        {"first_speed_m_per_s", curve.empty() ? json(nullptr) : json(cut_in)},
+        {"last_speed_m_per_s", curve.empty() ? json(nullptr) : json(last)}}},
+      {"points", jpoints},
+      {"site",
+       {{"resource", site.wind.describe()},
+        {"resource_height_m", resource_height},
+        {"reference_height_m", z_ref},
+        {"shear_factor", shear},
+        {"resource_at_reference_height", resource.describe()},
+        {"mean_cube_at_reference_height_m3_per_s3", resource.mean_cube()},
+        {"air_density_kg_per_m3", site.air_density},
+        {"packing_density", packing}}},
+      {"annual",
+       {{"energy_per_unit_MWh", unit.energy / 1e6},
+        {"mean_power_per_unit_kW", unit.mean_power / 1e3},
+        {"rated_power_per_unit_kW", unit.rated / 1e3},
+        {"capacity_factor", unit.capacity_factor},
+        {"farm_radius_m", design_radius},
+        {"units_per_km2", units},
+        {"energy_per_km2_MWh", energy_km2_MWh},
+        {"energy_per_km2_from_PD_MWh", per_m2.energy},
+        {"energy_per_km2_note",
+         fixed_mode ? "units_per_km2 (sizing rule of paper eq. (1) for 1 km^2, d = 2R) x the "
+                      "unit's annual energy"
+                    : "free cylinder: each speed has its own optimal R, so this is the "
+                      "PD-weighted envelope (integral of PD f dv), not one built farm"},
+        {"rated_power_density_MW_per_km2", rated_pd},
+        {"bins", bins_to_json(unit)}}},
+      {"conventional", conventional}};
+
+  OutputDir files(out);
+  write_text(files.stage("powercurve.json"), doc.dump(1) + "\n");
+  write_text(files.stage("powercurve.csv"), powercurve_csv(jpoints));
+  for (const auto& f : powercurve_figure(doc).save(files.staging() / "powercurve")) files.add(f);
+  for (const auto& f : resource_figure(doc).save(files.staging() / "resource")) files.add(f);
+  files.commit();
+
+  fmt::print("awefarm powercurve: '{}', {} cylinder{}, design point u_ref = {:g} m/s\n",
+             problem.name, fixed_mode ? "fixed" : "free",
+             fixed_mode ? fmt::format(" (R = {:.2f} m, theta_e = {:.1f} deg)", *radius,
+                                      elevation_used.value_or(0))
+                        : "",
+             speeds[d0]);
+  fmt::print("  {:>7} {:>9} {:>9} {:>7} {:>7} {:>7} {:>9} {:>9}  {}\n", "u [m/s]", "P [kW]", "PD",
+             "a", "th_e", "R [m]", "F_t [kN]", "sigma MPa", "region");
+  for (const auto& p : points)
+    if (p.converged)
+      fmt::print("  {:>7.2f} {:>9.2f} {:>9.3f} {:>7.3f} {:>7.1f} {:>7.2f} {:>9.2f} {:>9.1f}  {}\n",
+                 p.wind_speed, p.average_power / 1e3, p.power_density, p.induction, p.elevation_deg,
+                 p.radius, p.max_tension / 1e3, p.max_stress / 1e6, study::to_string(p.region));
+    else
+      fmt::print("  {:>7.2f} {:>9} {:>9} {:>7} {:>7} {:>7} {:>9} {:>9}  {} ({})\n", p.wind_speed,
+                 "-", "-", "-", "-", "-", "-", "-", study::to_string(p.region), p.status);
+  fmt::print(
+      "  site {} -> {}; unit: {:.1f} MWh/yr, capacity factor {:.3f}; farm: {} units/km², "
+      "{:.0f} MWh/km²/yr; conventional (Sec. II, rated {:.2f} MW/km²): {:.0f} MWh/km²/yr\n",
+      site.wind.describe(), resource.describe(), unit.energy / 1e6, unit.capacity_factor, units,
+      energy_km2_MWh, conv.pd_max, conv.pd_max * turbine_norm.mean_power * study::kHoursPerYear);
+  fmt::print(
+      "  files: {}/powercurve.json, powercurve.csv, powercurve.*, resource.*, points/ ({:.0f} s)\n",
+      out.string(), elapsed());
+  return 0;
+}
+
+Figure powercurve_figure(const json& doc) {
+  Figure fig(1100, 450, 1, 2);
+  std::vector<double> u, p, pd, fu;
+  double umin = 1e9, umax = 0, pmax = 0, pdmax = 0;
+  for (const auto& x : doc["points"]) {
+    const double v = x["wind_speed_m_per_s"].get<double>();
+    umin = std::min(umin, v);
+    umax = std::max(umax, v);
+    if (x["converged"].get<bool>() && x["average_power_kW"].is_number()) {
+      u.push_back(v);
+      p.push_back(x["average_power_kW"].get<double>());
+      pd.push_back(x["power_density_MW_per_km2"].get<double>());
+      pmax = std::max(pmax, p.back());
+      pdmax = std::max(pdmax, pd.back());
+    } else {
+      fu.push_back(v);
+    }
+  }
+  if (umax <= umin) {
+    umin -= 1;
+    umax += 1;
+  }
+  const std::string name = doc.value("name", "");
+  for (int c = 0; c < 2; ++c) {
+    auto& pan = fig.panel(0, c);
+    const auto& y = c == 0 ? p : pd;
+    const double ymax = std::max(c == 0 ? pmax : pdmax, 1e-3) * 1.15;
+    pan.set_limits(umin - 0.5, umax + 0.5, 0, ymax);
+    pan.set_labels("wind speed u_ref [m/s]", c == 0 ? "P [kW]" : "PD [MW/km²]",
+                   fmt::format("{} ({} cylinder): {}", name, doc.value("mode", "?"),
+                               c == 0 ? "mean power" : "power density"));
+    if (!u.empty()) {
+      pan.line(u, y, colors::kBlue, 1.5);
+      pan.markers(u, y, colors::kBlue, "converged");
+    }
+    if (!fu.empty())
+      pan.markers(fu, std::vector<double>(fu.size(), 0.0), colors::kRed,
+                  "no orbit (below cut-in / beyond limit)");
+  }
+  return fig;
+}
+
+Figure resource_figure(const json& doc) {
+  Figure fig(1100, 450, 1, 2);
+  const auto& bins = doc["annual"]["bins"];
+  double hmax = 0, emax = 0, vmax = 1;
+  double width = 1;
+  std::vector<double> centres;
+  for (const auto& b : bins) {
+    hmax = std::max(hmax, b["hours_per_year"].get<double>());
+    emax = std::max(emax, b["energy_MWh_per_year"].get<double>());
+    vmax = std::max(vmax, b["to_m_per_s"].get<double>());
+    centres.push_back(0.5 * (b["from_m_per_s"].get<double>() + b["to_m_per_s"].get<double>()));
+  }
+  for (std::size_t i = 1; i < centres.size(); ++i)
+    width = std::min(width, 0.8 * (centres[i] - centres[i - 1]));
+  for (int c = 0; c < 2; ++c) {
+    auto& pan = fig.panel(0, c);
+    const double ymax = std::max(c == 0 ? hmax : emax, 1e-6) * 1.15;
+    pan.set_limits(0, vmax + 0.5, 0, ymax);
+    pan.set_labels("wind speed at the reference height [m/s]",
+                   c == 0 ? "hours per year" : "energy per unit [MWh/yr]",
+                   c == 0 ? fmt::format("resource: {}", doc["site"].value("resource", ""))
+                          : fmt::format("energy per bin: {:.1f} MWh/yr in total",
+                                        doc["annual"]["energy_per_unit_MWh"].get<double>()));
+    for (const auto& b : bins) {
+      const double lo = b["from_m_per_s"].get<double>(), hi = b["to_m_per_s"].get<double>();
+      const double a = hi > lo ? lo : lo - width / 2, z = hi > lo ? hi : lo + width / 2;
+      const double h =
+          c == 0 ? b["hours_per_year"].get<double>() : b["energy_MWh_per_year"].get<double>();
+      if (h <= 0) continue;
+      pan.polygon({a, z, z, a}, {0, 0, h, h}, c == 0 ? colors::kSky : colors::kOrange);
+    }
+  }
+  return fig;
+}
+
+}  // namespace awefarm::io

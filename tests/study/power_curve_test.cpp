@@ -1,0 +1,172 @@
+#include "awefarm/study/power_curve.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "awefarm/core/error.hpp"
+
+namespace awefarm::study {
+namespace {
+
+std::string field_of(const std::string& text) {
+  try {
+    (void)parse_wind_speeds(text);
+  } catch (const InputError& e) {
+    return e.field();
+  }
+  return "";
+}
+
+TEST(PowerCurve, WindSpeedsParsed) {
+  const auto v = parse_wind_speeds("4:16:2");
+  ASSERT_EQ(v.size(), 7u);
+  EXPECT_DOUBLE_EQ(v.front(), 4);
+  EXPECT_DOUBLE_EQ(v.back(), 16);
+  EXPECT_EQ(parse_wind_speeds("7:7:1").size(), 1u);
+  EXPECT_EQ(parse_wind_speeds("4:5:0.1").size(), 11u);  // 5 is kept despite 4 + 10 * 0.1 noise
+  for (const char* bad : {"8:4:1", "-2:4:1", "0:4:1", "4:8:0", "4:8:-1", "4:8", "a:b:c", "4:8:1:2",
+                          "4:200:1", "1:1000:0.001"})
+    EXPECT_EQ(field_of(bad), "--wind-speeds") << bad;
+}
+
+TEST(PowerCurve, DesignIndexIsTheNearestSpeed) {
+  const std::vector<double> v{4, 6, 8, 10};
+  EXPECT_EQ(design_index(v, 7.0), 1u);  // a tie: the lower speed
+  EXPECT_EQ(design_index(v, 9.1), 3u);
+  EXPECT_EQ(design_index(v, 2.0), 0u);
+  EXPECT_EQ(design_index(v, 30.0), 3u);
+}
+
+TEST(PowerCurve, LinearBetweenKnotsAndZeroOutside) {
+  const PowerCurve c({4, 8}, {100, 300});
+  EXPECT_DOUBLE_EQ(c(6), 200);
+  EXPECT_DOUBLE_EQ(c(4), 100);
+  EXPECT_DOUBLE_EQ(c(8), 300);
+  EXPECT_DOUBLE_EQ(c(3.99), 0);  // never extrapolated
+  EXPECT_DOUBLE_EQ(c(8.01), 0);
+  EXPECT_DOUBLE_EQ(c.rated(), 300);
+}
+
+TEST(PowerCurve, StepCurveInAWeibullResourceHasTheClosedForm) {
+  // P = P_r on [v1, v2], 0 elsewhere: mean power P_r (F(v2) − F(v1)) with the Weibull
+  // distribution function F(v) = 1 − exp(−(v/A)^k).
+  WindResource w;
+  w.kind = WindResourceKind::kWeibull;
+  w.weibull_k = 2.0;
+  w.weibull_a = 8.0;
+  const double v1 = 4.3, v2 = 12.6, pr = 1000;
+  const auto e = annual_energy(PowerCurve({v1, v2}, {pr, pr}), w);
+  const double expected =
+      pr * (std::exp(-std::pow(v1 / 8.0, 2)) - std::exp(-std::pow(v2 / 8.0, 2)));
+  EXPECT_NEAR(e.mean_power, expected, 1e-6 * expected);
+  EXPECT_NEAR(e.energy, expected * 8766, 1e-6 * expected * 8766);
+  EXPECT_NEAR(e.capacity_factor, expected / pr, 1e-9);
+  double hours = 0, energy = 0;
+  for (const auto& b : e.bins) {
+    hours += b.hours;
+    energy += b.energy;
+  }
+  EXPECT_NEAR(hours, 8766, 8766 * 1e-5);  // the bins cover the distribution
+  EXPECT_NEAR(energy, e.energy, 1e-9 * e.energy);
+}
+
+TEST(PowerCurve, RampInAnExponentialResourceHasTheClosedForm) {
+  // k = 1 (exponential, mean A), P = c v on [0, V]: ∫ c v e^(−v/A)/A dv = c A (1 − e^(−x)(1 + x)),
+  // x = V/A (integration by parts).
+  WindResource w;
+  w.kind = WindResourceKind::kWeibull;
+  w.weibull_k = 1.0;
+  w.weibull_a = 6.0;
+  const double c = 50, vmax = 15;
+  const auto e = annual_energy(PowerCurve({0, 5, vmax}, {0, 5 * c, vmax * c}), w);
+  const double x = vmax / 6.0;
+  EXPECT_NEAR(e.mean_power, c * 6.0 * (1 - std::exp(-x) * (1 + x)), 1e-6 * c * 6.0);
+}
+
+TEST(PowerCurve, TableResourceWeighsTheCurveAtItsSpeeds) {
+  WindResource w;
+  w.kind = WindResourceKind::kTable;
+  w.speeds = {5, 10, 15};
+  w.frequencies = {2, 1, 1};
+  // P(5) = 0 (below the first knot), P(10) = 300, P(15) = 0 (above the last): 300/4.
+  const auto e = annual_energy(PowerCurve({6, 14}, {100, 500}), w);
+  EXPECT_NEAR(e.mean_power, 75, 1e-12);
+  EXPECT_NEAR(e.capacity_factor, 0.15, 1e-12);
+  ASSERT_EQ(e.bins.size(), 3u);
+  EXPECT_NEAR(e.bins[0].hours, 8766 / 2.0, 1e-9);
+  EXPECT_NEAR(e.bins[1].energy, 8766 / 4.0 * 300, 1e-6);
+  w.kind = WindResourceKind::kCubicMean;
+  EXPECT_THROW((void)annual_energy(PowerCurve({6, 14}, {100, 500}), w), InputError);
+}
+
+PowerCurvePoint pt(double u, bool converged, double p, double peak = 0) {
+  PowerCurvePoint x;
+  x.wind_speed = u;
+  x.converged = converged;
+  x.average_power = p;
+  x.power_density = p / 1000;
+  x.max_reel_out_power = peak;
+  return x;
+}
+
+TEST(PowerCurve, RegionsAndTheCurveAroundTheDesignPoint) {
+  std::vector<PowerCurvePoint> p{pt(4, false, 0),          pt(6, true, -50), pt(8, true, 800, 2000),
+                                 pt(10, true, 1500, 4990), pt(12, false, 0), pt(14, false, 0)};
+  classify_points(p, {true, true, true, true, true, false}, 8.0, 5000);
+  EXPECT_EQ(p[0].region, CurveRegion::kBelowCutIn);
+  EXPECT_EQ(p[1].region, CurveRegion::kBelowCutIn);  // converged, but no positive power
+  EXPECT_EQ(p[2].region, CurveRegion::kOperating);
+  EXPECT_EQ(p[3].region, CurveRegion::kRated);  // peak reel-out power at the rating
+  EXPECT_EQ(p[4].region, CurveRegion::kBeyondLimit);
+  EXPECT_EQ(p[5].region, CurveRegion::kNotSolved);
+  const auto c = curve_of(p, 8.0);
+  ASSERT_EQ(c.speeds().size(), 2u);
+  EXPECT_DOUBLE_EQ(c(9), 1150);
+  EXPECT_DOUBLE_EQ(c(11), 0);
+  EXPECT_DOUBLE_EQ(curve_of(p, 8.0, true)(10), 1.5);
+  // An operating point beyond a failed one is not joined across the gap.
+  std::vector<PowerCurvePoint> q{pt(4, true, 100), pt(6, false, 0), pt(8, true, 800),
+                                 pt(10, true, 1500)};
+  classify_points(q, {true, true, true, true}, 8.0, 0);
+  EXPECT_EQ(q[0].region, CurveRegion::kOperating);
+  EXPECT_DOUBLE_EQ(curve_of(q, 8.0)(4), 0);
+  EXPECT_DOUBLE_EQ(curve_of(q, 8.0)(8), 800);
+}
+
+TEST(PowerCurve, ShearCarriesTheResourceToTheReferenceHeight) {
+  physics::WindParams w;  // the paper's power law, exponent 0.15, z_ref 100 m
+  EXPECT_NEAR(shear_factor(w, 50, 100), 1.1095694720678451, 1e-9);  // 2^0.15 by hand
+  EXPECT_NEAR(shear_factor(w, 100, 100), 1.0, 1e-15);
+  EXPECT_NEAR(shear_factor(w, 50, 100) * shear_factor(w, 100, 50), 1.0, 1e-12);
+  EXPECT_THROW((void)shear_factor(w, 0, 100), InputError);
+  WindResource r;
+  r.kind = WindResourceKind::kWeibull;
+  r.weibull_k = 2.3;
+  r.weibull_a = 7.1;
+  const auto s = scaled_resource(r, 1.2);  // every speed × 1.2: <v³> × 1.728
+  EXPECT_NEAR(s.mean_cube(), 1.728 * r.mean_cube(), 1e-9 * r.mean_cube());
+}
+
+TEST(PowerCurve, UnitsPerSquareKilometreBySizingRule) {
+  // N = floor(ρ D²/d²) with π D²/4 = 1 km²: R = 30.4 m, ρ = 0.7: 0.7 · 1.2732e6 / 3696.6 = 241.1.
+  EXPECT_EQ(units_per_km2(30.4, 0.7), 241);
+  EXPECT_EQ(units_per_km2(100.0, 0.7), 22);  // 0.7 · 1.2732e6 / 4e4 = 22.3
+}
+
+TEST(PowerCurve, GenericTurbine) {
+  const GenericTurbine t;
+  EXPECT_DOUBLE_EQ(t.normalised_power(2.9), 0);
+  EXPECT_NEAR(t.normalised_power(7.5), (421.875 - 27) / (1728.0 - 27), 1e-12);
+  EXPECT_DOUBLE_EQ(t.normalised_power(20), 1);
+  EXPECT_DOUBLE_EQ(t.normalised_power(25.5), 0);
+  WindResource w;
+  w.kind = WindResourceKind::kTable;
+  w.speeds = {7.5, 20, 30};
+  w.frequencies = {1, 1, 1};
+  const auto e = annual_energy(t.curve(2.0), w);
+  EXPECT_NEAR(e.capacity_factor, ((421.875 - 27) / 1701.0 + 1) / 3, 1e-4);
+}
+
+}  // namespace
+}  // namespace awefarm::study
