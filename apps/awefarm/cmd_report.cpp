@@ -24,9 +24,9 @@ Command* add_report_command(CLI::App& app, const GlobalOptions& global) {
     if (!global.quiet) fmt::print(stderr, "[report] collecting results in {}\n", *dir);
     const auto r = io::write_report(*dir, farm->empty() ? 0 : (*farm)[0]);
     fmt::print(
-        "awefarm report: {} table(s), {} case(s), {} sweep(s) -> {} ({} figure files in "
-        "report_figures/)\n",
-        r.tables, r.cases, r.sweeps, r.html.string(), r.figures.size());
+        "awefarm report: {} table(s), {} case(s), {} sweep(s), {} power curve(s) -> {} ({} figure "
+        "files in report_figures/)\n",
+        r.tables, r.cases, r.sweeps, r.curves, r.html.string(), r.figures.size());
     return 0;
   });
 }

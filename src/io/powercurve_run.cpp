@@ -530,7 +530,7 @@ int run_powercurve(const PowercurveRequest& o) {
 
 Figure powercurve_figure(const json& doc) {
   Figure fig(1100, 450, 1, 2);
-  std::vector<double> u, p, pd, fu;
+  std::vector<double> u, p, pd, fu, ru, rp, rpd;
   double umin = 1e9, umax = 0, pmax = 0, pdmax = 0;
   for (const auto& x : doc["points"]) {
     const double v = x["wind_speed_m_per_s"].get<double>();
@@ -540,6 +540,11 @@ Figure powercurve_figure(const json& doc) {
       u.push_back(v);
       p.push_back(x["average_power_kW"].get<double>());
       pd.push_back(x["power_density_MW_per_km2"].get<double>());
+      if (x["region"] == "rated") {
+        ru.push_back(v);
+        rp.push_back(p.back());
+        rpd.push_back(pd.back());
+      }
       pmax = std::max(pmax, p.back());
       pdmax = std::max(pdmax, pd.back());
     } else {
@@ -563,6 +568,8 @@ Figure powercurve_figure(const json& doc) {
       pan.line(u, y, colors::kBlue, 1.5);
       pan.markers(u, y, colors::kBlue, "converged");
     }
+    if (!ru.empty())
+      pan.markers(ru, c == 0 ? rp : rpd, colors::kOrange, "rated (peak reel-out power)");
     if (!fu.empty())
       pan.markers(fu, std::vector<double>(fu.size(), 0.0), colors::kRed,
                   "no orbit (below cut-in / beyond limit)");
@@ -590,7 +597,8 @@ Figure resource_figure(const json& doc) {
     pan.set_limits(0, vmax + 0.5, 0, ymax);
     pan.set_labels("wind speed at the reference height [m/s]",
                    c == 0 ? "hours per year" : "energy per unit [MWh/yr]",
-                   c == 0 ? fmt::format("resource: {}", doc["site"].value("resource", ""))
+                   c == 0 ? fmt::format("resource at {:g} m: hours per bin",
+                                        doc["site"].value("reference_height_m", 0.0))
                           : fmt::format("energy per bin: {:.1f} MWh/yr in total",
                                         doc["annual"]["energy_per_unit_MWh"].get<double>()));
     for (const auto& b : bins) {

@@ -206,6 +206,7 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
   ReportResult res;
   res.tables = static_cast<int>(tables.size());
   res.sweeps = static_cast<int>(sweeps.size());
+  res.curves = static_cast<int>(curves.size());
 
   // Cases of the (first) table: label → solution.json. A result that cannot be read is an
   // error naming the file, never skipped: the page must not silently show less than DIR holds.

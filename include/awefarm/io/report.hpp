@@ -14,6 +14,7 @@ struct ReportResult {
   std::filesystem::path html;                  ///< DIR/report.html
   std::vector<std::filesystem::path> figures;  ///< DIR/report_figures/*
   int tables = 0, sweeps = 0, cases = 0;       ///< what was found
+  int curves = 0;                              ///< powercurve.json files found
 };
 
 /// Writes DIR/report.html and DIR/report_figures/ (all-or-nothing): Table I as computed beside
