@@ -9,6 +9,7 @@ file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cp
 set(_slow_tests
     apps/cli_mpi_study_test.cpp
     apps/cli_pareto_test.cpp
+    apps/cli_powercurve_test.cpp
     apps/cli_solve_test.cpp
     apps/cli_table_test.cpp
     model/dynamics_test.cpp
