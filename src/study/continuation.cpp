@@ -136,17 +136,6 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
   // iterations instead of 54 + 21).
   fine.front().ipopt.warm_start = false;
   fine.front().ipopt.mu_init = 1e-2;
-  // Objective and final stages on the fine grid: MUMPS pivot tolerance 1e-4 (IPOPT's default
-  // 1e-6) first, the stage's own settings if that attempt fails. Fewer inertia corrections and
-  // refinement solves: case B's fine objective + final stages 130 -> 54 iterations, 468 -> 75
-  // factorisations, 1529 -> 270 solves; C 53 -> 28 iterations; AP2 35 -> 28; the same optima
-  // (PD within 3e-7; docs/solver.md). Not on the coarse grid nor the resampled stage: there it
-  // led case B to another local optimum (PD -1.7 %). A mumps_pivtol given as an override wins.
-  for (auto& st : fine)
-    if (!st.ipopt.double_options.contains("mumps_pivtol")) {
-      st.fallback = st.ipopt;
-      st.ipopt.double_options["mumps_pivtol"] = 1e-4;
-    }
   fine.insert(fine.begin(), track);
   return fine;
 }

@@ -94,8 +94,7 @@ std::vector<HomotopyStage> final_stages(const std::vector<HomotopyStage>& schedu
 /// The fine-grid schedule of the mesh continuation: first the feasible fine-grid orbit nearest
 /// to the resampled coarse optimum (the `fictitious` stage's tracking with phase fixing on,
 /// warm-started), then the objective and final stages, the objective stage from the tracked
-/// orbit alone (primal warm start). The objective and final stages first try MUMPS pivot
-/// tolerance 1e-4 and fall back to their own settings (HomotopyStage::fallback).
+/// orbit alone (primal warm start).
 std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& schedule);
 
 }  // namespace awefarm::study
