@@ -37,8 +37,11 @@ Command* add_powercurve_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--intervals", opts->intervals, "collocation intervals N");
   sub->add_option("--max-iter", opts->max_iter, "IPOPT iterations per homotopy stage");
   add_set_option(sub, opts->overrides);
-  return register_command(sub, [opts, &global] {
+  auto mpi = std::make_shared<bool>(false);
+  add_mpi_option(sub, *mpi);
+  return register_command(sub, [opts, mpi, &global] {
     opts->quiet = global.quiet;
+    opts->launcher = batch_launcher(*mpi, opts->jobs, global);
     return io::run_powercurve(*opts);
   });
 }

@@ -157,27 +157,27 @@ int run_powercurve(const PowercurveRequest& o) {
   for (const auto& ov : overrides)
     if (ov.key == "wind.u_ref" || ov.key == "ocp.fixed_radius" ||
         ov.key == "ocp.fixed_elevation_deg")
-      throw InputError("--set", ov.text(),
+      throw InputError("set", ov.text(),
                        "is set by powercurve at each point (use --wind-speeds, --fixed-radius, "
                        "--elevation or --design)");
   auto problem = load_orbit_scenario(o.scenario, overrides);
   if (o.intervals) {
-    require(*o.intervals >= 4 && *o.intervals <= 2000, "--intervals", *o.intervals,
+    require(*o.intervals >= 4 && *o.intervals <= 2000, "intervals", *o.intervals,
             "must be in [4, 2000]");
     problem.ocp.n_intervals = *o.intervals;
   }
   if (o.max_iter) {
-    require(*o.max_iter >= 1, "--max-iter", *o.max_iter, "must be >= 1");
+    require(*o.max_iter >= 1, "max_iter", *o.max_iter, "must be >= 1");
     problem.max_iter = *o.max_iter;
   }
   const auto speeds = study::parse_wind_speeds(o.wind_speeds);
-  require(o.jobs >= 0, "--jobs", o.jobs, "must be >= 0 (0: number of cores)");
-  if (o.out.empty()) throw InputError("--out", "\"\"", "must name a folder");
+  require(o.jobs >= 0, "jobs", o.jobs, "must be >= 0 (0: number of cores)");
+  if (o.out.empty()) throw InputError("out", "\"\"", "must name a folder");
   if (!o.radius.empty() && o.radius != "free")
-    throw InputError("--radius", o.radius, "must be \"free\" (or give --fixed-radius R)");
+    throw InputError("radius", o.radius, "must be \"free\" (or give --fixed-radius R)");
   const bool free_mode = o.radius == "free";
   if (free_mode && (o.fixed_radius || !o.design.empty() || o.elevation_deg))
-    throw InputError("--radius", "free",
+    throw InputError("radius", "free",
                      "excludes --fixed-radius, --design and --elevation (the cylinder is "
                      "optimised at each speed)");
 
@@ -191,7 +191,7 @@ int run_powercurve(const PowercurveRequest& o) {
                     d["summary"]["radius_m"].is_number() &&
                     d["summary"]["elevation_deg"].is_number();
     if (!ok)
-      throw InputError("--design", o.design.string(),
+      throw InputError("design", o.design.string(),
                        "must be a converged solution.json of awefarm solve with a flight "
                        "cylinder (summary.radius_m and summary.elevation_deg)");
     radius = d["summary"]["radius_m"].get<double>();
@@ -202,7 +202,7 @@ int run_powercurve(const PowercurveRequest& o) {
   const bool fixed_mode = !free_mode && radius.has_value();
   if (!problem.system.options.flight_cylinder) {
     if (o.fixed_radius)
-      throw InputError("--fixed-radius", fmt::format("{:g}", *o.fixed_radius),
+      throw InputError("fixed_radius", fmt::format("{:g}", *o.fixed_radius),
                        "needs the flight cylinder (model.flight_cylinder = true in the scenario)");
     throw InputError("model.flight_cylinder", "false",
                      "must be true for a power curve (R, θe and PD belong to the cylinder)");
@@ -211,12 +211,12 @@ int run_powercurve(const PowercurveRequest& o) {
     throw InputError("ocp.fixed_radius", fmt::format("{:g}", *problem.fixed_radius),
                      "must be unset for --radius free (the cylinder is optimised at each speed)");
   if (!fixed_mode && o.elevation_deg)
-    throw InputError("--elevation", fmt::format("{:g}", *o.elevation_deg),
+    throw InputError("elevation", fmt::format("{:g}", *o.elevation_deg),
                      "needs a fixed cylinder (--fixed-radius R or --design)");
   if (fixed_mode) {
     problem.fixed_radius = *radius;
     if (elevation) {
-      require(std::isfinite(*elevation) && *elevation > 0 && *elevation < 90, "--elevation",
+      require(std::isfinite(*elevation) && *elevation > 0 && *elevation < 90, "elevation",
               *elevation, "must be in (0, 90) [deg]");
       problem.fixed_elevation = *elevation * std::numbers::pi / 180;
     }
@@ -256,21 +256,15 @@ int run_powercurve(const PowercurveRequest& o) {
                       {"radius_m", fixed_mode ? json(*radius) : json(nullptr)},
                       {"elevation_deg", fixed_mode && elevation ? json(*elevation) : json(nullptr)},
                       {"site_text", site_text}};
-  const fs::path manifest_path = out / "powercurve_sweep.json";
-  if (fs::exists(manifest_path)) {
-    if (!o.resume)
-      throw InputError("--out", out.string(),
-                       "already holds a power curve (powercurve_sweep.json): pass --resume to "
-                       "continue it, or choose another folder");
-    json old = read_json(manifest_path);
-    if (old != manifest)
-      throw InputError("--resume", out.string(),
-                       "the folder's power curve was started with another scenario, "
-                       "--wind-speeds, cylinder, --site, --intervals, --max-iter or --set; resume "
-                       "it with the same ones");
-  } else if (fs::exists(out) && !fs::is_directory(out)) {
-    throw InputError("--out", out.string(), "exists and is not a folder");
-  }
+  // Resume only with the same settings: every key of the manifest (io::check_manifest).
+  DriverManifest sweep{"powercurve_sweep.json",
+                       "power curve",
+                       manifest,
+                       {},
+                       "another scenario, --wind-speeds, cylinder, --site, --intervals, "
+                       "--max-iter or --set"};
+  for (const auto& [k, v] : manifest.items()) sweep.compared.push_back(k);
+  check_manifest(out, sweep, o.resume);
 
   EngineOptions eo;
   eo.jobs = o.jobs;
@@ -291,10 +285,7 @@ int run_powercurve(const PowercurveRequest& o) {
   };
   RunEngine engine(out, eo);
   fs::create_directories(out / "points");
-  if (!fs::exists(manifest_path)) {
-    write_text(out / ".tmp_powercurve_sweep.json", manifest.dump(1) + "\n");
-    fs::rename(out / ".tmp_powercurve_sweep.json", manifest_path);
-  }
+  write_manifest(out, sweep);
 
   // ---- the design point, then each side outward, each from its side's last operating point --
   std::optional<double> elevation_used = elevation;  // fixed mode: θe of every point but maybe d0

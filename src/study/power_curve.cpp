@@ -39,13 +39,13 @@ std::vector<double> parse_wind_speeds(const std::string& text) {
       text.find(':', c2 + 1) != std::string::npos || !parse_number(text.substr(0, c1), from) ||
       !parse_number(text.substr(c1 + 1, c2 - c1 - 1), to) ||
       !parse_number(text.substr(c2 + 1), step))
-    throw InputError("--wind-speeds", text, "must be FROM:TO:STEP with three numbers [m/s]");
-  if (!(from > 0)) throw InputError("--wind-speeds", text, "FROM must be > 0 [m/s]");
-  if (!(to >= from)) throw InputError("--wind-speeds", text, "TO must be >= FROM (empty range)");
-  if (!(step > 0)) throw InputError("--wind-speeds", text, "STEP must be > 0 [m/s]");
+    throw InputError("wind_speeds", text, "must be FROM:TO:STEP with three numbers [m/s]");
+  if (!(from > 0)) throw InputError("wind_speeds", text, "FROM must be > 0 [m/s]");
+  if (!(to >= from)) throw InputError("wind_speeds", text, "TO must be >= FROM (empty range)");
+  if (!(step > 0)) throw InputError("wind_speeds", text, "STEP must be > 0 [m/s]");
   if (!(to <= kMaxWindSpeed))
-    throw InputError("--wind-speeds", text, fmt::format("TO must be <= {:g} m/s", kMaxWindSpeed));
-  if (!((to - from) / step < 200)) throw InputError("--wind-speeds", text, "gives over 200 speeds");
+    throw InputError("wind_speeds", text, fmt::format("TO must be <= {:g} m/s", kMaxWindSpeed));
+  if (!((to - from) / step < 200)) throw InputError("wind_speeds", text, "gives over 200 speeds");
   std::vector<double> out;
   for (int i = 0;; ++i) {
     const double v = from + i * step;

@@ -27,7 +27,7 @@ TEST(PowerCurve, WindSpeedsParsed) {
   EXPECT_EQ(parse_wind_speeds("4:5:0.1").size(), 11u);  // 5 is kept despite 4 + 10 * 0.1 noise
   for (const char* bad : {"8:4:1", "-2:4:1", "0:4:1", "4:8:0", "4:8:-1", "4:8", "a:b:c", "4:8:1:2",
                           "4:200:1", "1:1000:0.001"})
-    EXPECT_EQ(field_of(bad), "--wind-speeds") << bad;
+    EXPECT_EQ(field_of(bad), "wind_speeds") << bad;  // the option key; the CLI shows --wind-speeds
 }
 
 TEST(PowerCurve, DesignIndexIsTheNearestSpeed) {
