@@ -14,6 +14,7 @@
 #include "awefarm/io/runs.hpp"
 #include "awefarm/io/scenario_overrides.hpp"
 #include "awefarm/study/pareto.hpp"
+#include "run_tables.hpp"
 
 namespace awefarm::io {
 namespace fs = std::filesystem;
@@ -31,15 +32,7 @@ int run_pareto(const ParetoRequest& o) {
   // ---- everything is checked before anything is solved ----
   const auto overrides = parse_overrides(o.overrides);
   auto problem = load_orbit_scenario(o.scenario, overrides);
-  if (o.intervals) {
-    require(*o.intervals >= 4 && *o.intervals <= 2000, "intervals", *o.intervals,
-            "must be in [4, 2000]");
-    problem.ocp.n_intervals = *o.intervals;
-  }
-  if (o.max_iter) {
-    require(*o.max_iter >= 1, "max_iter", *o.max_iter, "must be >= 1");
-    problem.max_iter = *o.max_iter;
-  }
+  detail::apply_solve_options(problem, o.intervals, o.max_iter);
   validate_orbit_problem(problem);
   if (!problem.system.options.flight_cylinder)
     throw InputError("model.flight_cylinder", "false",

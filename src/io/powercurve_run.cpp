@@ -14,6 +14,7 @@
 #include "awefarm/io/output_dir.hpp"
 #include "awefarm/io/scenario_overrides.hpp"
 #include "awefarm/study/power_density.hpp"
+#include "run_tables.hpp"
 
 namespace awefarm::io {
 namespace fs = std::filesystem;
@@ -161,15 +162,7 @@ int run_powercurve(const PowercurveRequest& o) {
                        "is set by powercurve at each point (use --wind-speeds, --fixed-radius, "
                        "--elevation or --design)");
   auto problem = load_orbit_scenario(o.scenario, overrides);
-  if (o.intervals) {
-    require(*o.intervals >= 4 && *o.intervals <= 2000, "intervals", *o.intervals,
-            "must be in [4, 2000]");
-    problem.ocp.n_intervals = *o.intervals;
-  }
-  if (o.max_iter) {
-    require(*o.max_iter >= 1, "max_iter", *o.max_iter, "must be >= 1");
-    problem.max_iter = *o.max_iter;
-  }
+  detail::apply_solve_options(problem, o.intervals, o.max_iter);
   const auto speeds = study::parse_wind_speeds(o.wind_speeds);
   require(o.jobs >= 0, "jobs", o.jobs, "must be >= 0 (0: number of cores)");
   if (o.out.empty()) throw InputError("out", "\"\"", "must name a folder");

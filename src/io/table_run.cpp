@@ -62,14 +62,9 @@ study::OrbitProblem base_case(char label, const CaseSettings& s) {
             "must be in (0, 36000] [deg/s]");
     ps.omega_max = *s.omega_max_deg * std::numbers::pi / 180;
   }
-  if (s.intervals)
-    require(*s.intervals >= 4 && *s.intervals <= 2000, "intervals", *s.intervals,
-            "must be in [4, 2000]");
+  if (s.intervals) ocp::require_interval_count(*s.intervals, "intervals");
   auto p = study::paper_case(label, ps, s.intervals.value_or(0));
-  if (s.max_iter) {
-    require(*s.max_iter >= 1, "max_iter", *s.max_iter, "must be >= 1");
-    p.max_iter = *s.max_iter;
-  }
+  detail::apply_solve_options(p, std::nullopt, s.max_iter);  // the intervals: paper_case's grids
   return p;
 }
 
