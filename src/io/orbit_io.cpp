@@ -227,6 +227,12 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
   return doc;
 }
 
+std::string solution_failure_text(const json& sol, const std::string& otherwise) {
+  const json f = sol.is_object() ? sol.value("failure", json()) : json();
+  if (!f.is_object()) return otherwise;
+  return fmt::format("{} in stage '{}'", f.value("ipopt_status", "?"), f.value("stage", "?"));
+}
+
 std::string trajectory_csv(const study::OrbitSolution& s) {
   std::string out = "time [s],phase [-]";
   auto header = [&](const std::vector<std::string>& names, const std::vector<std::string>& units) {

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "awefarm/io/orbit_io.hpp"
+
 namespace awefarm::io {
 namespace {
 using nlohmann::json;
@@ -44,11 +46,8 @@ study::ParetoPoint pareto_point_from_solution(const json& sol, bool seed) {
     p.elevation_deg = get(s, "elevation_deg");
     p.induction = get(s, "induction_factor");
     p.max_ellipse_ratio = get(sol["checks"], "max_ellipse_ratio");
-  } else if (sol.contains("failure")) {
-    p.status = fmt::format("{} in stage {}", sol["failure"].value("ipopt_status", "?"),
-                           sol["failure"].value("stage", "?"));
   } else {
-    p.status = "failed";
+    p.status = solution_failure_text(sol, "failed");
   }
   return p;
 }

@@ -10,6 +10,7 @@
 
 #include "awefarm/core/error.hpp"
 #include "awefarm/io/farm_io.hpp"
+#include "awefarm/io/orbit_io.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
 #include "awefarm/io/output_dir.hpp"
 #include "awefarm/io/scenario_overrides.hpp"
@@ -117,10 +118,7 @@ study::PowerCurvePoint powercurve_point_from_solution(const json& sol, double u)
   p.solve_time = sol.value("solve_time_s", 0.0);
   p.converged = sol.value("succeeded", false) && sol["summary"].is_object();
   if (!p.converged) {
-    p.status = sol.contains("failure") && sol["failure"].is_object()
-                   ? fmt::format("{} in stage {}", sol["failure"].value("ipopt_status", "?"),
-                                 sol["failure"].value("stage", "?"))
-                   : "failed";
+    p.status = solution_failure_text(sol, "failed");
     return p;
   }
   const auto& s = sol["summary"];

@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/io/orbit_io.hpp"
 #include "awefarm/io/output_dir.hpp"
 
 namespace awefarm::io {
@@ -375,10 +376,7 @@ struct RunEngine::Impl {
       r.outcome = RunOutcome::kConverged;
     } else if (r.exit_code == 3 && sol.is_object()) {
       r.outcome = RunOutcome::kFailed;
-      const json f = sol.value("failure", json::object());
-      r.detail = f.is_object() ? fmt::format("{} in stage '{}'", f.value("ipopt_status", "?"),
-                                             f.value("stage", "?"))
-                               : "solver failure";
+      r.detail = solution_failure_text(sol, "solver failure");
     } else {
       r.outcome = RunOutcome::kError;
       r.detail = fmt::format("exit code {}: {}", r.exit_code, last_line(log));

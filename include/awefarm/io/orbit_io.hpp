@@ -24,6 +24,9 @@ nlohmann::json to_json(const study::OrbitSolution& solution, const study::OrbitP
 /// checks.verification of solution.json: every number of the IDAS re-simulation, the tolerances
 /// and the verdict.
 nlohmann::json verification_to_json(const study::OrbitVerification& v);
+/// The failure of a solution.json in one phrase, "<IPOPT status> in stage '<stage>'", or
+/// `otherwise` when it holds no failure object (the wording of every batch summary).
+std::string solution_failure_text(const nlohmann::json& solution, const std::string& otherwise);
 
 /// The final NLP point of a solution (schema "awefarm.nlp_point/1"): variables in SI units, their
 /// scales and the multipliers, to start another solve from (`awefarm solve --start`, Pareto).
