@@ -48,6 +48,7 @@ __all__ = [
     "paper_case",
     "paper_table",
     "pareto",
+    "powercurve",
     "simulate",
     "solve",
     "table",
@@ -1056,6 +1057,99 @@ def pareto(scenario: Scenario | PathLike | Mapping[str, Any], *,
         "all_converged": all(p["converged"] for p in points),
         "points": points,
     }
+
+
+def powercurve(scenario: Scenario | PathLike | Mapping[str, Any], *, wind_speeds: str,
+               radius: str | None = None, fixed_radius: float | None = None,
+               elevation_deg: float | None = None, design: Solution | None = None,
+               site: PathLike | Mapping[str, Any] | None = None, jobs: int | None = None,
+               intervals: int | None = None, max_iter: int | None = None,
+               out: PathLike | None = None, figures: bool = True,
+               verbose: bool = False) -> dict[str, Any]:
+    """The power curve of a unit and its annual energy (``awefarm powercurve``,
+    docs/powercurve.md), returned as powercurve.json's document (schema awefarm.powercurve/1).
+
+    The orbit is re-optimised at each speed u_ref of ``wind_speeds`` ("FROM:TO:STEP" [m/s]): the
+    design point (the speed nearest the scenario's u_ref) first, then outward both ways, each
+    point warm-started from its side's last operating point, in ``jobs`` threads (one per side).
+    The cylinder is fixed (``fixed_radius`` [m] and ``elevation_deg``, or the R and θe of a
+    ``design`` solution, or the scenario's ocp.fixed_radius) or free (``radius="free"``: the
+    PD-optimal design at each speed). ``site`` is a farm scenario with the wind resource (None:
+    Weibull k 2, mean 7 m/s at 100 m). With ``out`` powercurve.json, powercurve.csv and (with
+    ``figures``) the figures are written there. Raises :class:`SolverError` if the design point
+    fails.
+    """
+    sc = _as_scenario(scenario).copy()
+    if intervals is not None:
+        sc.set("ocp.n_intervals", _integer("intervals", intervals, 4, 2000))
+    if max_iter is not None:
+        sc.set("solver.max_iter", _integer("max_iter", max_iter, 1))
+    if design is not None and not isinstance(design, Solution):
+        raise TypeError("design must be a Solution")
+    site_text, site_source = _scenario_text(site)
+    plan = _core.powercurve_plan(
+        sc._problem, str(wind_speeds), "" if radius is None else str(radius),
+        None if fixed_radius is None else _number("fixed_radius", fixed_radius),
+        None if elevation_deg is None else _number("elevation", elevation_deg),
+        None if design is None else design.to_dict(), "" if design is None else design.name,
+        site_text, site_source)
+    speeds = list(plan.speeds)
+    n_jobs = _jobs(jobs)
+    t0 = time.monotonic()
+    schedule = _core.CurveSchedule(len(speeds), plan.design)
+    solutions: list[Solution | None] = [None] * len(speeds)
+
+    with _Pool(n_jobs) as pool:
+        def scenario_at(keys: Sequence[tuple[str, float]]) -> Scenario:
+            point = sc.copy()
+            for key, value in keys:
+                point.set(key, value)
+            return point
+
+        def submit_ready() -> None:
+            for i, warm in schedule.take_ready():
+                if plan.two_step(warm):
+                    # First the new speed on the neighbour's cylinder, then the cylinder freed.
+                    s = solutions[warm].summary
+                    keys = plan.start_keys(i, s["radius_m"], s["elevation_deg"])
+                    pool.submit((i, True), scenario_at(keys), solutions[warm])
+                else:
+                    pool.submit((i, False), scenario_at(plan.point_keys(i)),
+                                None if warm is None else solutions[warm])
+                if verbose:
+                    start = "cold" if warm is None else f"warm start from {speeds[warm]:g} m/s"
+                    print(f"[powercurve] u_ref = {speeds[i]:g} m/s started ({start})",
+                          file=sys.stderr)
+
+        submit_ready()
+        while pool.running:
+            (i, first_step), sol = pool.next_done()
+            s = sol.summary if sol.succeeded else None
+            operating = s is not None and s["average_power_W"] > 0
+            if first_step and operating:
+                pool.submit((i, False), scenario_at(plan.point_keys(i)), sol)
+                continue
+            solutions[i] = sol
+            if i == plan.design and operating and plan.fixed_mode and plan.elevation_deg is None:
+                plan.elevation_deg = s["elevation_deg"]  # the other points fly at its θe
+            if verbose:
+                what = (f"P {s['average_power_W'] / 1e3:.2f} kW, R {s['radius_m']:.2f} m"
+                        if s is not None else sol.status)
+                print(f"[powercurve] u_ref = {speeds[i]:g} m/s {sol.status}: {what} "
+                      f"({time.monotonic() - t0:.0f} s)", file=sys.stderr)
+            schedule.finished(i, operating)
+            submit_ready()
+
+    if not schedule.design_operating:
+        d = solutions[plan.design]
+        assert d is not None
+        raise SolverError(f"the design point at u_ref = {speeds[plan.design]:g} m/s failed "
+                          f"({d.status})", d.status, str((d.failure or {}).get("stage", "")), d)
+    doc = _core.powercurve_document(plan, [None if x is None else x.to_dict() for x in solutions],
+                                    sc.source or "", [])
+    if out is not None:
+        _core.write_powercurve_files(doc, os.fspath(out), figures)
+    return doc
 
 
 # ---------------------------------------------------------------------------------------------

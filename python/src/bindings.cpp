@@ -21,6 +21,7 @@
 #include "awefarm/io/orbit_scenario.hpp"
 #include "awefarm/io/output_dir.hpp"
 #include "awefarm/io/pareto_io.hpp"
+#include "awefarm/io/powercurve_run.hpp"
 #include "awefarm/io/simulate_scenario.hpp"
 #include "awefarm/sim/simulator.hpp"
 #include "awefarm/solver/ipopt_solver.hpp"
@@ -28,6 +29,7 @@
 #include "awefarm/study/orbit.hpp"
 #include "awefarm/study/paper_cases.hpp"
 #include "awefarm/study/pareto.hpp"
+#include "awefarm/study/power_curve.hpp"
 #include "convert.hpp"
 
 namespace py = pybind11;
@@ -420,6 +422,74 @@ PYBIND11_MODULE(_core, m) {
             io::pareto_to_json({io::pareto_point_from_solution(py_to_json(doc), seed)})[0]);
       },
       py::arg("document"), py::arg("seed"), "The Pareto point of a solution.json document.");
+  py::class_<io::PowercurvePlan>(m, "PowercurvePlan",
+                                 "A power curve's checked settings (io::plan_powercurve).")
+      .def_readonly("speeds", &io::PowercurvePlan::speeds)
+      .def_readonly("design", &io::PowercurvePlan::design)
+      .def_readonly("fixed_mode", &io::PowercurvePlan::fixed_mode)
+      .def_readonly("radius", &io::PowercurvePlan::radius)
+      .def_readwrite("elevation_deg", &io::PowercurvePlan::elevation_deg)
+      .def("point_keys", &io::PowercurvePlan::point_keys, py::arg("index"),
+           "The scenario keys of one point: wind.u_ref (and the fixed cylinder).")
+      .def("two_step", &io::PowercurvePlan::two_step, py::arg("neighbour"),
+           "Whether a point warm-started from `neighbour` is first solved on its cylinder.")
+      .def("start_keys", &io::PowercurvePlan::start_keys, py::arg("index"), py::arg("radius"),
+           py::arg("elevation_deg"), "The keys of a two-step point's first step.");
+  py::class_<study::CurveSchedule>(m, "CurveSchedule",
+                                   "The order a power curve is solved in (study::CurveSchedule).")
+      .def(py::init<std::size_t, std::size_t>(), py::arg("n_speeds"), py::arg("design"))
+      .def(
+          "take_ready",
+          [](study::CurveSchedule& s) {
+            py::list out;
+            for (const auto& t : s.take_ready())
+              out.append(py::make_tuple(
+                  t.index, t.warm_start ? py::cast(*t.warm_start) : py::object(py::none())));
+            return out;
+          },
+          "(index, warm-start index or None) of every point that can start now.")
+      .def("finished", &study::CurveSchedule::finished, py::arg("index"), py::arg("operating"))
+      .def_property_readonly("design_operating", &study::CurveSchedule::design_operating);
+  m.def(
+      "powercurve_plan",
+      [](const study::OrbitProblem& problem, const std::string& wind_speeds,
+         const std::string& radius, std::optional<double> fixed_radius,
+         std::optional<double> elevation_deg, const py::object& design,
+         const std::string& design_name, const std::string& site_text,
+         const std::string& site_source) {
+        study::OrbitProblem p = problem;
+        io::PowercurveCylinder c{radius, fixed_radius, elevation_deg, std::nullopt, design_name};
+        if (!design.is_none()) c.design = py_to_json(design);
+        return io::plan_powercurve(p, wind_speeds, c, site_text, site_source);
+      },
+      py::arg("problem"), py::arg("wind_speeds"), py::arg("radius"), py::arg("fixed_radius"),
+      py::arg("elevation_deg"), py::arg("design"), py::arg("design_name"), py::arg("site_text"),
+      py::arg("site_source"));
+  m.def(
+      "powercurve_document",
+      [](const io::PowercurvePlan& plan, const py::list& solutions, const std::string& scenario,
+         const std::vector<std::string>& overrides) {
+        if (solutions.size() != plan.speeds.size())
+          throw InputError("solutions", std::to_string(solutions.size()),
+                           "must hold one entry per wind speed");
+        std::vector<std::optional<study::PowerCurvePoint>> points(plan.speeds.size());
+        for (std::size_t i = 0; i < points.size(); ++i)
+          if (!solutions[i].is_none())
+            points[i] =
+                io::powercurve_point_from_solution(py_to_json(solutions[i]), plan.speeds[i]);
+        return json_to_py(io::powercurve_document(plan, points, scenario, overrides));
+      },
+      py::arg("plan"), py::arg("solutions"), py::arg("scenario"), py::arg("overrides"),
+      "powercurve.json's document from one solution.json document (or None) per speed.");
+  m.def(
+      "write_powercurve_files",
+      [](const py::object& doc, const std::string& out, bool figures) {
+        std::vector<std::string> paths;
+        for (const auto& f : io::write_powercurve_files(py_to_json(doc), out, figures))
+          paths.push_back(f.string());
+        return paths;
+      },
+      py::arg("document"), py::arg("out"), py::arg("figures") = true);
   m.def("farm", &farm, py::arg("toml_text"), py::arg("source"), py::arg("overrides"),
         py::arg("out") = "", py::arg("figures") = true);
   m.def("simulate", &simulate, py::arg("toml_text"), py::arg("source"), py::arg("out") = "");

@@ -64,6 +64,64 @@ std::size_t design_index(const std::vector<double>& speeds, double design_speed)
   return best;
 }
 
+CurveSchedule::CurveSchedule(std::size_t n_speeds, std::size_t design)
+    : n_(n_speeds),
+      design_(design),
+      sides_{{+1, static_cast<long>(design) + 1, {}}, {-1, static_cast<long>(design) - 1, {}}},
+      attempted_(n_speeds, false) {
+  AWEFARM_DEMAND(design < n_speeds);
+}
+
+std::vector<CurveSchedule::Task> CurveSchedule::take_ready() {
+  std::vector<Task> out;
+  if (!design_taken_) {
+    design_taken_ = true;
+    attempted_[design_] = true;
+    ++running_;
+    out.push_back({design_, std::nullopt});
+    return out;
+  }
+  if (!design_ok_) return out;
+  for (auto& sd : sides_) {
+    if (sd.ended || sd.busy || sd.next < 0 || sd.next >= static_cast<long>(n_)) continue;
+    const auto i = static_cast<std::size_t>(sd.next);
+    sd.next += sd.step;
+    sd.busy = true;
+    attempted_[i] = true;
+    ++running_;
+    out.push_back({i, sd.from});
+  }
+  return out;
+}
+
+void CurveSchedule::finished(std::size_t index, bool operating) {
+  AWEFARM_DEMAND(index < n_ && attempted_[index] && running_ > 0);
+  --running_;
+  if (index == design_) {
+    design_done_ = true;
+    design_ok_ = operating;
+    for (auto& sd : sides_) sd.from = index;
+    return;
+  }
+  Side& sd = index > design_ ? sides_[0] : sides_[1];
+  sd.busy = false;
+  if (operating) {
+    sd.from = index;
+    sd.failures = 0;
+  } else if (++sd.failures >= 2) {
+    sd.ended = true;  // two speeds in a row without an orbit: the curve ends on this side
+  }
+}
+
+bool CurveSchedule::done() const {
+  if (running_ > 0) return false;
+  if (!design_taken_) return false;
+  if (!design_ok_) return design_done_;
+  for (const auto& sd : sides_)
+    if (!sd.ended && sd.next >= 0 && sd.next < static_cast<long>(n_)) return false;
+  return true;
+}
+
 std::string to_string(CurveRegion r) {
   switch (r) {
     case CurveRegion::kOperating:

@@ -24,7 +24,8 @@ def test_core_stub_lists_exactly_the_module():
     module = {n for n in dir(_core) if not n.startswith("_")} | {"__version__"}
     assert stub == module
     for cls in (n for n in tree.body if isinstance(n, ast.ClassDef)):
-        members = {n.name for n in cls.body if isinstance(n, ast.FunctionDef)}
+        members = {n.name for n in cls.body
+                   if isinstance(n, ast.FunctionDef) and not n.name.startswith("_")}
         actual = {n for n in dir(getattr(_core, cls.name)) if not n.startswith("_")}
         assert members == actual, cls.name
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "awefarm/core/error.hpp"
@@ -170,3 +171,47 @@ TEST(PowerCurve, GenericTurbine) {
 
 }  // namespace
 }  // namespace awefarm::study
+
+// The sweep order of docs/powercurve.md, followed step by step on 7 speeds with the design at
+// index 3: the design first and alone; then one point per side, each from its side's last
+// operating point; a failure keeps the warm start; two failures in a row end a side.
+TEST(PowerCurve, ScheduleGoesOutwardFromTheDesignPoint) {
+  using Task = awefarm::study::CurveSchedule::Task;
+  awefarm::study::CurveSchedule s(7, 3);
+  auto take = [&s] {
+    std::vector<std::pair<std::size_t, long>> out;
+    for (const Task& t : s.take_ready())
+      out.emplace_back(t.index, t.warm_start ? static_cast<long>(*t.warm_start) : -1L);
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  using V = std::vector<std::pair<std::size_t, long>>;
+  EXPECT_EQ(take(), (V{{3, -1}}));
+  EXPECT_EQ(take(), V{});  // nothing else before the design point has finished
+  s.finished(3, true);
+  EXPECT_TRUE(s.design_operating());
+  EXPECT_EQ(take(), (V{{2, 3}, {4, 3}}));
+  EXPECT_EQ(take(), V{});  // one point at a time per side
+  s.finished(4, false);    // the upper side fails once: its next point still starts from 3
+  EXPECT_EQ(take(), (V{{5, 3}}));
+  s.finished(2, true);
+  EXPECT_EQ(take(), (V{{1, 2}}));
+  s.finished(5, false);  // two failures in a row: the upper side ends, 6 is never tried
+  EXPECT_EQ(take(), V{});
+  EXPECT_FALSE(s.done());
+  s.finished(1, true);
+  EXPECT_EQ(take(), (V{{0, 1}}));
+  s.finished(0, false);
+  EXPECT_EQ(take(), V{});
+  EXPECT_TRUE(s.done());
+  EXPECT_EQ(s.attempted(), (std::vector<bool>{true, true, true, true, true, true, false}));
+}
+
+TEST(PowerCurve, ScheduleStopsAtAFailedDesignPoint) {
+  awefarm::study::CurveSchedule s(3, 1);
+  ASSERT_EQ(s.take_ready().size(), 1u);
+  s.finished(1, false);
+  EXPECT_TRUE(s.take_ready().empty());
+  EXPECT_TRUE(s.done());
+  EXPECT_FALSE(s.design_operating());
+}

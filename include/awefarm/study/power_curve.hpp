@@ -26,6 +26,45 @@ std::vector<double> parse_wind_speeds(const std::string& text);
 /// Index of the speed nearest to `design_speed` (the first point of the sweep; ties: the lower).
 std::size_t design_index(const std::vector<double>& speeds, double design_speed);
 
+/// The order a power curve is solved in (docs/powercurve.md), shared by `awefarm powercurve` and
+/// the Python package: the design point first, cold; once it operates, each side outward, one
+/// point at a time per side, each warm-started from its side's last operating point; two speeds
+/// in a row without an operating orbit end a side. A side of a failed design point never starts.
+class CurveSchedule {
+ public:
+  struct Task {
+    std::size_t index = 0;                  ///< speed index to solve
+    std::optional<std::size_t> warm_start;  ///< index of the point it starts from (none: cold)
+  };
+  CurveSchedule(std::size_t n_speeds, std::size_t design);
+  /// The tasks that can start now, each returned once (the design point first).
+  std::vector<Task> take_ready();
+  /// Point `index` (a task taken before) finished; `operating`: converged with P̄ > 0.
+  void finished(std::size_t index, bool operating);
+  std::size_t design() const { return design_; }
+  bool design_finished() const { return design_done_; }
+  bool design_operating() const { return design_ok_; }
+  /// Whether every taken task has finished and none can follow.
+  bool done() const;
+  /// Which points were taken (solved or being solved).
+  const std::vector<bool>& attempted() const { return attempted_; }
+
+ private:
+  struct Side {
+    int step;
+    long next;
+    std::optional<std::size_t> from;
+    int failures = 0;
+    bool ended = false;
+    bool busy = false;
+  };
+  std::size_t n_, design_;
+  bool design_taken_ = false, design_done_ = false, design_ok_ = false;
+  Side sides_[2];
+  std::vector<bool> attempted_;
+  int running_ = 0;
+};
+
 /// Where a point lies on the curve.
 enum class CurveRegion {
   kOperating,    ///< converged with positive mean power
