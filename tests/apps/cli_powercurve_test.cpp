@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -141,6 +142,36 @@ TEST_F(CliPowercurve, CaseEConvergesAtEverySpeedAndResumesAfterAKill) {
     ++dirs;
   }
   EXPECT_EQ(dirs, 3);
+}
+
+// The free cylinder (case B, R optimised at each speed): the point above the design speed is
+// solved first on the design point's cylinder (its own run folder, R and θe fixed there), then
+// with the cylinder freed from it; the freed point improves PD on the first step and stays near
+// the design radius (a direct warm start leaves for the degenerate R → ∞ orbit).
+TEST_F(CliPowercurve, FreeCylinderStepsThroughTheNeighboursCylinder) {
+  const std::string b_scenario = std::string(AWEFARM_SOURCE_DIR) + "/scenarios/paper_case_B.toml";
+  const fs::path a = dir_ / "free";
+  const auto r = run_cli(fmt::format(
+      "powercurve {} --radius free --wind-speeds 7:8:1 --intervals 8 --jobs 1 --quiet --out {}",
+      b_scenario, a.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const json doc = read_json(a / "powercurve.json");
+  EXPECT_EQ(doc["mode"], "free");
+  const auto& pts = doc["points"];
+  ASSERT_EQ(pts.size(), 2u);
+  ASSERT_TRUE(pts[0]["converged"].get<bool>() && pts[1]["converged"].get<bool>()) << pts.dump();
+  const fs::path first = a / "points" / "u_008.000_at_neighbour_cylinder";
+  ASSERT_TRUE(fs::exists(first / "solution.json"));
+  const json step1 = read_json(first / "solution.json")["summary"];
+  EXPECT_NEAR(step1["radius_m"].get<double>(), pts[0]["radius_m"].get<double>(), 1e-9);
+  EXPECT_NEAR(step1["elevation_deg"].get<double>(), pts[0]["elevation_deg"].get<double>(), 1e-9);
+  const double r8 = pts[1]["radius_m"].get<double>(), r7 = pts[0]["radius_m"].get<double>();
+  EXPECT_NE(r8, r7) << "the second step frees R";
+  EXPECT_LT(std::abs(r8 / r7 - 1), 0.3);
+  // Within the share of the objective's regularisation terms (~1e-4 on this grid).
+  EXPECT_GT(pts[1]["power_density_MW_per_km2"].get<double>(),
+            step1["power_density_W_per_m2"].get<double>() * (1 - 1e-3));
+  EXPECT_GT(pts[1]["average_power_kW"].get<double>(), pts[0]["average_power_kW"].get<double>());
 }
 
 TEST_F(CliPowercurve, BadInputIsRefusedAndNothingIsWritten) {
