@@ -2,6 +2,7 @@
 // Shared helpers of the CLI end-to-end tests: run the awefarm binary, capture its output.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -36,7 +37,8 @@ class TempDirTest : public ::testing::Test {
     dir_ = std::filesystem::temp_directory_path() /
            ("awefarm_" +
             std::string(::testing::UnitTest::GetInstance()->current_test_suite()->name()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+            ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+            std::to_string(::getpid()));  // two checkouts may run the same test at once
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
