@@ -31,7 +31,6 @@ SimulateScenario::SimulateScenario() {
 }
 
 void SimulateScenario::validate() const {
-  (void)model::ModelOptions::from_profile(profile, "system.profile");
   require(std::isfinite(span) && span > 0, "system.span", span, "must be > 0 [m]");
   require(span <= 100, "system.span", span, "must be <= 100 [m]");
   require(std::isfinite(u_ref) && u_ref >= 0 && u_ref <= 100, "wind.u_ref", u_ref,
@@ -108,7 +107,8 @@ SimulateScenario parse_simulate_scenario(const std::string& toml_text, const std
   s.architecture = model::architecture_kind_from_string(
       sys.get_string("architecture", std::string(to_string(s.architecture))),
       "system.architecture");
-  s.profile = sys.get_string("profile", s.profile);
+  s.profile = model::profile_from_string(
+      sys.get_string("profile", std::string(to_string(s.profile))), sys.path_of("profile"));
   s.span = sys.get_double("span", s.span);
   s.aerodynamics = sys.get_bool("aerodynamics", s.aerodynamics);
   s.tether_drag = sys.get_bool("tether_drag", s.tether_drag);
@@ -184,7 +184,7 @@ SimulateScenario load_simulate_scenario(const std::filesystem::path& path) {
 SimulationSetup build_simulation(const SimulateScenario& s) {
   s.validate();
   model::SystemParams p;
-  p.options = model::ModelOptions::from_profile(s.profile, "system.profile");
+  p.options = model::ModelOptions::from_profile(s.profile);
   p.aircraft =
       physics::upscale(physics::ap2(), s.span);  // paper Sec. III-A, docs/model-formulation.md §6
   p.wind.u_ref = s.u_ref;
@@ -316,7 +316,7 @@ nlohmann::json trajectory_json(const SimulateScenario& s, const model::SystemMod
        "docs/simulation.md"},
       {"system",
        {{"architecture", m.architecture().name()},
-        {"profile", s.profile},
+        {"profile", to_string(s.profile)},
         {"span_m", ac.b_ref},
         {"kite_mass_kg", ac.m_k},
         {"wind_u_ref_m_per_s", s.u_ref},
@@ -354,7 +354,7 @@ std::string simulation_summary(const SimulateScenario& s, const model::SystemMod
   const auto& ac = m.params().aircraft;
   std::string out = fmt::format(
       "awefarm simulate: {} ({} profile), span {:g} m, kite mass {:.1f} kg, u_ref {:g} m/s\n",
-      m.architecture().name(), s.profile, ac.b_ref, ac.m_k, s.u_ref);
+      m.architecture().name(), to_string(s.profile), ac.b_ref, ac.m_k, s.u_ref);
   out += fmt::format("  horizon                  {:g} .. {:g} s, {} samples\n", t.times.front(),
                      t.times.back(), t.size());
   for (std::size_t k = 0; k < m.output_names().size(); ++k) {

@@ -13,6 +13,8 @@
 namespace awefarm::model {
 namespace {
 
+constexpr EnumNames<Profile, 2> kProfile{
+    {{Profile::paper, "paper"}, {Profile::awebox2022, "awebox2022"}}};
 constexpr EnumNames<TetherEnergy, 2> kTetherEnergy{
     {{TetherEnergy::head, "head"}, {TetherEnergy::p22, "p22"}}};
 constexpr EnumNames<EllipseMargin, 2> kEllipseMargin{
@@ -24,6 +26,10 @@ constexpr EnumNames<NoOverlapReelIn, 2> kNoOverlap{
 
 }  // namespace
 
+std::string_view to_string(Profile p) { return enum_name(kProfile, p); }
+Profile profile_from_string(std::string_view s, std::string_view f) {
+  return enum_from_name(kProfile, s, f);
+}
 std::string_view to_string(TetherEnergy e) { return enum_name(kTetherEnergy, e); }
 TetherEnergy tether_energy_from_string(std::string_view s, std::string_view f) {
   return enum_from_name(kTetherEnergy, s, f);
@@ -80,20 +86,21 @@ void ModelOptions::validate() const {
   bounds.validate();
 }
 
-ModelOptions ModelOptions::from_profile(std::string_view name, std::string_view field) {
+ModelOptions ModelOptions::from_profile(Profile profile) {
   ModelOptions o;
-  if (name == "paper") return o;
-  if (name == "awebox2022") {
-    o.profile = "awebox2022";
-    o.induction_force = InductionForce::kite_tethers;
-    o.ellipse_margin = EllipseMargin::awebox;
-    o.no_overlap_reel_in = NoOverlapReelIn::dropped;
-    o.bounds.omega_max = 50 * std::numbers::pi / 180;  // awebox ±50°/s
-    o.bounds.ddl_t_max = 15.0;                         // awebox 2022 ddl_t_max
-    return o;
+  o.profile = profile;
+  switch (profile) {
+    case Profile::paper:
+      break;
+    case Profile::awebox2022:
+      o.induction_force = InductionForce::kite_tethers;
+      o.ellipse_margin = EllipseMargin::awebox;
+      o.no_overlap_reel_in = NoOverlapReelIn::dropped;
+      o.bounds.omega_max = 50 * std::numbers::pi / 180;  // awebox ±50°/s
+      o.bounds.ddl_t_max = 15.0;                         // awebox 2022 ddl_t_max
+      break;
   }
-  throw InputError(std::string(field), "\"" + std::string(name) + "\"",
-                   "must be one of \"paper\", \"awebox2022\"");
+  return o;
 }
 
 }  // namespace awefarm::model

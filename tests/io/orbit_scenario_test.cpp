@@ -35,7 +35,7 @@ TEST(OrbitScenario, EmptyFileGivesTheLibraryDefaults) {
   const awefarm::study::OrbitProblem d;
   EXPECT_EQ(p.name, d.name);
   EXPECT_EQ(p.architecture, awefarm::model::ArchitectureKind::single);
-  EXPECT_EQ(p.system.options.profile, "paper");
+  EXPECT_EQ(p.system.options.profile, awefarm::model::Profile::paper);
   EXPECT_DOUBLE_EQ(p.span, d.span);
   EXPECT_DOUBLE_EQ(p.upscaling_exponent, d.upscaling_exponent);
   EXPECT_FALSE(p.reference_mass.has_value());
@@ -133,7 +133,7 @@ max_iter = 77
 )");
   EXPECT_EQ(p.name, "case_b");
   EXPECT_EQ(p.architecture, awefarm::model::ArchitectureKind::dual);
-  EXPECT_EQ(p.system.options.profile, "awebox2022");
+  EXPECT_EQ(p.system.options.profile, awefarm::model::Profile::awebox2022);
   EXPECT_DOUBLE_EQ(p.span, 26.0);
   EXPECT_DOUBLE_EQ(p.upscaling_exponent, 2.2);
   EXPECT_DOUBLE_EQ(*p.reference_mass, 36.8);
@@ -196,7 +196,7 @@ max_iter = 77
 
 TEST(OrbitScenario, ProfileDefaultsApplyWithoutOverrides) {
   const auto p = parse_orbit_scenario("[system]\nprofile = \"awebox2022\"\n");
-  const auto ref = awefarm::model::ModelOptions::from_profile("awebox2022");
+  const auto ref = awefarm::model::ModelOptions::from_profile(awefarm::model::Profile::awebox2022);
   EXPECT_EQ(p.system.options.ellipse_margin, ref.ellipse_margin);
   EXPECT_EQ(p.system.options.induction_force, ref.induction_force);
   EXPECT_DOUBLE_EQ(p.system.options.bounds.omega_max, ref.bounds.omega_max);

@@ -16,16 +16,16 @@ namespace {
 
 using testing::random_point;
 
-SystemParams base_params(const std::string& profile = "paper") {
+SystemParams base_params(Profile profile = Profile::paper) {
   SystemParams p;
   p.options = ModelOptions::from_profile(profile);
   return p;
 }
 
 /// The awebox profile with every optional envelope row on (derivative tests cover them too).
-SystemParams all_rows(const std::string& profile) {
+SystemParams all_rows(Profile profile) {
   SystemParams p = base_params(profile);
-  if (profile == "awebox2022") {
+  if (profile == Profile::awebox2022) {
     p.options.acceleration_limit = true;
     p.options.airspeed_limits = true;
     p.options.anticollision = true;
@@ -119,12 +119,12 @@ ad::PerturbFunction rotation_perturbation(const SystemModel& m) {
   };
 }
 
-class ModelDerivatives : public ::testing::TestWithParam<std::tuple<int, const char*>> {};
+class ModelDerivatives : public ::testing::TestWithParam<std::tuple<int, Profile>> {};
 
 TEST_P(ModelDerivatives, AllFunctionsMatchFiniteDifferences) {
   const auto [arch_id, profile] = GetParam();
   SystemModel m(arch_id == 1 ? Architecture::single() : Architecture::dual(), all_rows(profile));
-  if (std::string(profile) == "awebox2022")
+  if (profile == Profile::awebox2022)
     EXPECT_GT(m.path_constraints().size(), base_params().options.no_overlap ? 7u : 0u);
   const auto fns = ModelFunctions::record(m);
   std::mt19937_64 rng(7);
@@ -162,7 +162,8 @@ TEST_P(ModelDerivatives, AllFunctionsMatchFiniteDifferences) {
 
 INSTANTIATE_TEST_SUITE_P(SAndMAwes, ModelDerivatives,
                          ::testing::Combine(::testing::Values(1, 2),
-                                            ::testing::Values("paper", "awebox2022")));
+                                            ::testing::Values(Profile::paper,
+                                                              Profile::awebox2022)));
 
 }  // namespace
 }  // namespace awefarm::model

@@ -41,7 +41,7 @@ struct ScenarioControls {
 ///     [20000], max_step [0 = none].
 struct SimulateScenario {
   model::ArchitectureKind architecture = model::ArchitectureKind::single;
-  std::string profile = "paper";
+  model::Profile profile = model::Profile::paper;
   double span = 5.5;
   bool aerodynamics = true, tether_drag = true, gravity = true;
   double u_ref = 10.0;

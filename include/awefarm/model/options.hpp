@@ -47,6 +47,16 @@ enum class NoOverlapReelIn {
 std::string_view to_string(NoOverlapReelIn n);
 NoOverlapReelIn no_overlap_reel_in_from_string(std::string_view s, std::string_view field);
 
+/// The named option sets (docs/model.md): `paper` (the paper's wording where it says something,
+/// the 2022 awebox code otherwise) and `awebox2022` (the 2022 awebox code throughout).
+enum class Profile {
+  paper,       ///< default
+  awebox2022,  ///< induction on the kite tethers, awebox ellipse margin, no-overlap dropped on
+               ///< reel-in, awebox rate limits
+};
+std::string_view to_string(Profile p);
+Profile profile_from_string(std::string_view s, std::string_view field);
+
 /// Bounds of the flight envelope and of the variables (paper Sec. IV-A, docs/model-formulation.md
 /// §10).
 struct EnvelopeBounds {
@@ -75,7 +85,7 @@ struct EnvelopeBounds {
 };
 
 struct ModelOptions {
-  std::string profile = "paper";
+  Profile profile = Profile::paper;  ///< the profile these options started from
   physics::SideSlipSign beta_sign = physics::SideSlipSign::p22;
   TetherEnergy tether_energy = TetherEnergy::p22;
   double winch_mass =
@@ -97,9 +107,8 @@ struct ModelOptions {
   bool tether_force_limits = false;  ///< F_min ≤ T ≤ F_max on the segments ending at a kite
   EnvelopeBounds bounds;
 
-  /// The named profiles: "paper" (default) and "awebox2022".
-  /// @throws InputError for an unknown name.
-  static ModelOptions from_profile(std::string_view name, std::string_view field = "model.profile");
+  /// The options of a named profile.
+  static ModelOptions from_profile(Profile profile);
   void validate() const;
 };
 
