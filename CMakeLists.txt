@@ -78,9 +78,7 @@ endif()
 # include.
 awefarm_add_layer(core PUBLIC_LIBS Eigen3::Eigen fmt::fmt Threads::Threads)
 awefarm_add_layer(ad DEPS core)
-awefarm_add_layer(physics DEPS core PRIVATE_LIBS PkgConfig::TOMLPLUSPLUS)
-include(EmbedData)
-awefarm_embed_text(awefarm_physics ${AWEFARM_DATA_DIR}/aircraft/ap2.toml awefarm/physics/embedded_ap2_toml.hpp ap2_toml)
+awefarm_add_layer(physics DEPS core)
 awefarm_add_layer(model DEPS ad physics)
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS idas sunlinsoldense sunmatrixdense nvecserial)
 awefarm_add_layer(sim DEPS model PRIVATE_LIBS SUNDIALS::idas SUNDIALS::sunlinsoldense

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/io/aircraft_file.hpp"
 #include "awefarm/io/atomic_file.hpp"
 #include "awefarm/physics/params.hpp"
 #include "scenario_overrides.hpp"
@@ -61,14 +62,14 @@ study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std
     std::filesystem::path path(data);
     if (path.is_relative() && !base_dir.empty()) path = base_dir / path;
     try {
-      // Read here (a regular file of bounded size, io/atomic_file.hpp), parsed by physics.
+      // A regular file of bounded size (io/atomic_file.hpp), parsed by io/aircraft_file.hpp.
       std::string text;
       try {
         text = read_input_file(path, ac.path_of("data"));
       } catch (const InputError& e) {  // the file itself (missing, a folder, too large)
         throw InputError(ac.path_of("data"), "\"" + data + "\"", e.rule());
       }
-      p.system.aircraft = physics::parse_aircraft_toml(text, path.string());
+      p.system.aircraft = parse_aircraft_toml(text, path.string());
     } catch (const InputError& e) {
       if (e.field() == ac.path_of("data")) throw;
       throw InputError(ac.path_of("data"), "\"" + data + "\"",

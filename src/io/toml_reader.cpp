@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "awefarm/core/error.hpp"
@@ -104,22 +105,82 @@ std::string TomlReader::get_string(const std::string& key, const std::string& fa
   type_error(key, *n, "a string");
 }
 
-std::vector<double> TomlReader::get_double_array(const std::string& key) {
+const toml::node& TomlReader::required_node(const std::string& key) {
   const auto* n = node(key);
-  if (!n) return {};
-  const auto* a = n->as_array();
-  if (!a) type_error(key, *n, "an array of numbers");
+  if (!n) throw InputError(path_of(key), "<missing>", "required key");
+  return *n;
+}
+
+std::vector<double> TomlReader::numbers(const std::string& key, const toml::node& n,
+                                        std::size_t min_size, std::size_t max_size) const {
+  const auto* a = n.as_array();
+  if (!a) type_error(key, n, "an array of numbers");
+  if (a->size() < min_size || a->size() > max_size)
+    throw InputError(path_of(key), show(n),
+                     min_size == max_size
+                         ? fmt::format("must have {} entries", min_size)
+                         : fmt::format("must have {} to {} entries", min_size, max_size));
   std::vector<double> out;
   for (std::size_t i = 0; i < a->size(); ++i) {
     const auto& e = *a->get(i);
-    if (auto v = e.as_floating_point())
+    const std::string ki = fmt::format("{}[{}]", key, i);
+    if (auto v = e.as_floating_point()) {
+      if (!std::isfinite(v->get())) type_error(ki, e, "a finite number");
       out.push_back(v->get());
-    else if (auto w = e.as_integer())
+    } else if (auto w = e.as_integer()) {
       out.push_back(static_cast<double>(w->get()));
-    else
-      type_error(fmt::format("{}[{}]", key, i), e, "a number");
+    } else {
+      type_error(ki, e, "a number");
+    }
   }
   return out;
+}
+
+std::vector<double> TomlReader::get_double_array(const std::string& key) {
+  const auto* n = node(key);
+  if (!n) return {};
+  return numbers(key, *n, 0, std::numeric_limits<std::size_t>::max());
+}
+
+std::vector<double> TomlReader::get_double_array(const std::string& key, std::size_t min_size,
+                                                 std::size_t max_size) {
+  const auto* n = node(key);
+  if (!n) return {};
+  return numbers(key, *n, min_size, max_size);
+}
+
+double TomlReader::require_double(const std::string& key) {
+  (void)required_node(key);
+  return *get_double(key);
+}
+
+std::string TomlReader::require_string(const std::string& key) {
+  (void)required_node(key);
+  return get_string(key, "");
+}
+
+std::vector<double> TomlReader::require_double_array(const std::string& key, std::size_t min_size,
+                                                     std::size_t max_size) {
+  return numbers(key, required_node(key), min_size, max_size);
+}
+
+std::vector<std::vector<double>> TomlReader::require_double_matrix(const std::string& key,
+                                                                   std::size_t rows,
+                                                                   std::size_t cols) {
+  const auto& n = required_node(key);
+  const auto* a = n.as_array();
+  if (!a || a->size() != rows)
+    throw InputError(path_of(key), show(n),
+                     fmt::format("must be a {}x{} array of arrays of numbers", rows, cols));
+  std::vector<std::vector<double>> out;
+  for (std::size_t r = 0; r < rows; ++r)
+    out.push_back(numbers(fmt::format("{}[{}]", key, r), *a->get(r), cols, cols));
+  return out;
+}
+
+TomlReader TomlReader::require_table(const std::string& key) {
+  (void)required_node(key);
+  return table(key);
 }
 
 TomlReader TomlReader::table(const std::string& key) {

@@ -24,6 +24,19 @@ class TomlReader {
   bool get_bool(const std::string& key, bool fallback);
   std::string get_string(const std::string& key, const std::string& fallback);
   std::vector<double> get_double_array(const std::string& key);
+  /// As get_double_array, and a present array must have min_size to max_size entries.
+  std::vector<double> get_double_array(const std::string& key, std::size_t min_size,
+                                       std::size_t max_size);
+
+  /// Required keys: absent is an InputError "path.key = <missing>: required key".
+  double require_double(const std::string& key);
+  std::string require_string(const std::string& key);
+  std::vector<double> require_double_array(const std::string& key, std::size_t min_size,
+                                           std::size_t max_size);
+  /// A rows × cols array of arrays of numbers.
+  std::vector<std::vector<double>> require_double_matrix(const std::string& key, std::size_t rows,
+                                                         std::size_t cols);
+  TomlReader require_table(const std::string& key);
   /// Sub-table `key` (empty reader if absent); a non-table value is a type error.
   TomlReader table(const std::string& key);
 
@@ -32,6 +45,9 @@ class TomlReader {
 
  private:
   const toml::node* node(const std::string& key);
+  const toml::node& required_node(const std::string& key);
+  std::vector<double> numbers(const std::string& field, const toml::node& n, std::size_t min_size,
+                              std::size_t max_size) const;
   [[noreturn]] void type_error(const std::string& key, const toml::node& n,
                                const std::string& expected) const;
   const toml::table* table_;

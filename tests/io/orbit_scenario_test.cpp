@@ -215,7 +215,8 @@ TEST(OrbitScenario, AircraftDataFileResolvesAgainstTheScenarioFolder) {
   namespace fs = std::filesystem;
   const auto dir = fs::temp_directory_path() / "awefarm_orbit_scenario_test";
   fs::create_directories(dir / "sub");
-  std::ofstream(dir / "sub" / "kite.toml") << awefarm::physics::embedded_ap2_toml();
+  fs::copy_file(fs::path(AWEFARM_DATA_DIR) / "aircraft" / "ap2.toml", dir / "sub" / "kite.toml",
+                fs::copy_options::overwrite_existing);
   std::ofstream(dir / "s.toml") << "[system]\n[aircraft]\ndata = \"sub/kite.toml\"\n";
   const auto p = awefarm::io::load_orbit_scenario(dir / "s.toml");
   EXPECT_EQ(p.system.aircraft, awefarm::physics::ap2());

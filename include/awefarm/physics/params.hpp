@@ -120,7 +120,8 @@ struct StabilityDerivatives {
 };
 
 /// A rigid aircraft with a 6-DOF stability-derivative aerodynamic model (docs/model-formulation.md
-/// §3, §6). Schema and defaults: data/aircraft/ap2.toml, docs/physics.md.
+/// §3, §6). Data-file schema: data/aircraft/ap2.toml, docs/physics.md (read by
+/// io/aircraft_file.hpp).
 struct AircraftParams {
   std::string name;
   double b_ref = 0.0;  ///< wing span [m]
@@ -202,18 +203,9 @@ struct TetherParams {
 // ------------------------------------------------------------------------------------------------
 // Built-in data
 
-/// The Ampyx AP2 as embedded at build time from data/aircraft/ap2.toml.
+/// The Ampyx AP2 (src/physics/ap2.cpp): the numbers of data/aircraft/ap2.toml as a struct, equal
+/// to what io::parse_aircraft_toml reads from that file (tests/io/aircraft_file_test.cpp).
+/// Aircraft data files are read by the io layer (io/aircraft_file.hpp).
 const AircraftParams& ap2();
-/// The verbatim text of the embedded data/aircraft/ap2.toml.
-std::string_view embedded_ap2_toml();
-
-/// Parses an aircraft data file (schema of data/aircraft/ap2.toml) and validates it.
-/// @param toml_text   file contents
-/// @param source_name name used in parse-error messages
-/// @throws InputError for syntax errors, unknown keys, wrong types or invalid values.
-AircraftParams parse_aircraft_toml(std::string_view toml_text,
-                                   std::string_view source_name = "aircraft");
-/// Reads and parses an aircraft data file. @throws InputError if it cannot be read or is invalid.
-AircraftParams load_aircraft_toml(const std::string& path);
 
 }  // namespace awefarm::physics

@@ -1,3 +1,5 @@
+#include "awefarm/io/aircraft_file.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -5,10 +7,15 @@
 #include <sstream>
 #include <string>
 
+#include "awefarm/core/error.hpp"
 #include "awefarm/physics/params.hpp"
 
-namespace awefarm::physics {
+namespace awefarm::io {
 namespace {
+
+using physics::AeroCoefficient;
+using physics::AeroInput;
+using physics::AircraftParams;
 
 const std::string kAp2Path = std::string(AWEFARM_DATA_DIR) + "/aircraft/ap2.toml";
 
@@ -19,9 +26,9 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
-/// The embedded AP2 text with the first occurrence of `from` replaced by `to`.
+/// The text of data/aircraft/ap2.toml with the first occurrence of `from` replaced by `to`.
 std::string ap2_with(const std::string& from, const std::string& to) {
-  std::string text(embedded_ap2_toml());
+  std::string text = read_file(kAp2Path);
   const auto pos = text.find(from);
   EXPECT_NE(pos, std::string::npos) << from;
   return text.replace(pos, from.size(), to);
@@ -36,13 +43,14 @@ std::string error_of(const std::string& text) {
   return "<no error>";
 }
 
-TEST(AircraftToml, EmbeddedEqualsDataFile) {
-  EXPECT_EQ(std::string(embedded_ap2_toml()), read_file(kAp2Path));
-  EXPECT_EQ(load_aircraft_toml(kAp2Path), ap2());
+// physics::ap2() is written in code (src/physics/ap2.cpp); the data file is the schema's example
+// and the numbers' documented source. Both must hold the same aircraft, to the last bit.
+TEST(AircraftFile, DataFileGivesTheBuiltInAp2) {
+  EXPECT_EQ(load_aircraft_toml(kAp2Path), physics::ap2());
 }
 
-TEST(AircraftToml, Ap2Numbers) {  // ap2_aircraft.json
-  const AircraftParams& ac = ap2();
+TEST(AircraftFile, Ap2Numbers) {  // the numbers of the data file, read back
+  const AircraftParams ac = load_aircraft_toml(kAp2Path);
   EXPECT_EQ(ac.name, "Ampyx AP2");
   EXPECT_EQ(ac.b_ref, 5.5);
   EXPECT_EQ(ac.s_ref, 3.0);
@@ -73,58 +81,77 @@ TEST(AircraftToml, Ap2Numbers) {  // ap2_aircraft.json
   EXPECT_EQ(n_lists, 4 + 5 + 4 + 5 + 4 + 5);
 }
 
-TEST(AircraftToml, NegativeSpan) {
+TEST(AircraftFile, NegativeSpan) {
   EXPECT_EQ(error_of(ap2_with("b_ref = 5.5", "b_ref = -5.5")),
             "aircraft.geometry.b_ref = -5.5: must be > 0");
 }
 
-TEST(AircraftToml, UnknownKey) {
+TEST(AircraftFile, UnknownKey) {
   const std::string msg = error_of(ap2_with("b_ref = 5.5", "b_ref = 5.5\nspan = 5.5"));
   EXPECT_TRUE(
       std::regex_match(msg, std::regex(R"(aircraft\.geometry\.span = 5\.5: unknown key .*)")))
       << msg;
-  EXPECT_TRUE(std::regex_match(error_of(ap2_with("[aero]", "[aerodynamics]")),
-                               std::regex(R"(aircraft\.aerodynamics = <table>: unknown key .*)")));
+  const std::string table_msg = error_of(ap2_with("[aero]", "[aerodynamics]"));
+  EXPECT_TRUE(
+      std::regex_match(table_msg, std::regex(R"(aircraft\.aerodynamics = .*: unknown key .*)")))
+      << table_msg;
+  const std::string input_msg = error_of(ap2_with("deltae = [-0.0106", "delta_e = [-0.0106"));
   EXPECT_TRUE(std::regex_match(
-      error_of(ap2_with("deltae = [-0.0106", "delta_e = [-0.0106")),
-      std::regex(R"(aircraft\.stability_derivatives\.CX\.delta_e = .*: unknown key .*)")));
+      input_msg,
+      std::regex(R"(aircraft\.stability_derivatives\.CX\.delta_e = .*: unknown key .*)")))
+      << input_msg;
+  const std::string coeff_msg =
+      error_of(ap2_with("[stability_derivatives.CX]", "[stability_derivatives.CD]"));
+  EXPECT_TRUE(std::regex_match(
+      coeff_msg, std::regex(R"(aircraft\.stability_derivatives\.CD = .*: unknown key .*)")))
+      << coeff_msg;
 }
 
-TEST(AircraftToml, WrongType) {
+TEST(AircraftFile, WrongType) {
   EXPECT_EQ(error_of(ap2_with("b_ref = 5.5", "b_ref = \"5.5\"")),
-            "aircraft.geometry.b_ref = \"5.5\": must be a number");
+            "aircraft.geometry.b_ref = \"5.5\": must be a number (got a string)");
   EXPECT_EQ(error_of(ap2_with("ddelta_max = [2.0, 2.0, 2.0]", "ddelta_max = [2.0, 2.0]")),
-            "aircraft.control_surfaces.ddelta_max = <array of 2>: must have 3 entries");
+            "aircraft.control_surfaces.ddelta_max = (an array of 2): must have 3 entries");
   EXPECT_EQ(error_of(ap2_with("ddelta_max = [2.0, 2.0, 2.0]", "ddelta_max = [2.0, true, 2.0]")),
-            "aircraft.control_surfaces.ddelta_max[1] = true: must be a number");
+            "aircraft.control_surfaces.ddelta_max[1] = true: must be a number (got a boolean)");
   EXPECT_EQ(error_of(ap2_with("delta_limits = \"ap2_settings\"", "delta_limits = \"max\"")),
             "aircraft.control_surfaces.delta_limits = \"max\": must be one of data, ap2_settings");
+  EXPECT_EQ(error_of(ap2_with("j = [[25.0, 0.0, 0.47], ", "j = [")),
+            "aircraft.mass.j = (an array of 2): must be a 3x3 array of arrays of numbers");
+  EXPECT_EQ(error_of(ap2_with("r = [0.1694, 0.1368]", "r = []")),
+            "aircraft.stability_derivatives.CY.r = (an array of 0): must have 1 to 16 entries");
 }
 
-TEST(AircraftToml, OutOfRangeValues) {
+TEST(AircraftFile, OutOfRangeValues) {
   EXPECT_EQ(error_of(ap2_with("m_k = 36.8", "m_k = 0")), "aircraft.mass.m_k = 0: must be > 0");
   EXPECT_EQ(
       error_of(ap2_with("[0.0, 32.0, 0.0]", "[0.0, -32.0, 0.0]")).rfind("aircraft.mass.j = ", 0),
       0u);
   EXPECT_EQ(error_of(ap2_with("alpha_max_deg = 9.0", "alpha_max_deg = -9.0")),
             "aircraft.aero_validity.alpha_max = -0.15708: must be > 0");
+  EXPECT_EQ(error_of(ap2_with("q = [-0.6029, 4.4124]", "q = [-0.6029, inf]")),
+            "aircraft.stability_derivatives.CX.q[1] = inf: must be a finite number (got a number)");
 }
 
-TEST(AircraftToml, MissingKeyAndSyntaxError) {
+TEST(AircraftFile, MissingKeyAndSyntaxError) {
   EXPECT_EQ(error_of(ap2_with("s_ref = 3.0", "")),
             "aircraft.geometry.s_ref = <missing>: required key");
+  EXPECT_EQ(error_of(ap2_with("[aero_validity]", "[validity]"))
+                .rfind("aircraft.aero_validity = <missing>", 0),
+            0u);
   const std::string msg = error_of(ap2_with("b_ref = 5.5", "b_ref = = 5.5"));
   EXPECT_NE(msg.find("TOML syntax error"), std::string::npos) << msg;
   EXPECT_THROW(load_aircraft_toml("/nonexistent/ap2.toml"), InputError);
 }
 
-TEST(AircraftToml, UserFileWithDataLimitsAndIntegerNumbers) {
-  AircraftParams ac = parse_aircraft_toml(
-      ap2_with("delta_limits = \"ap2_settings\"", "delta_limits = \"data\"").replace(0, 0, ""));
-  EXPECT_EQ(ac.delta_limits, DeflectionLimitSet::data);
+TEST(AircraftFile, UserFileWithDataLimitsAndIntegerNumbers) {
+  AircraftParams ac =
+      parse_aircraft_toml(ap2_with("delta_limits = \"ap2_settings\"", "delta_limits = \"data\""));
+  EXPECT_EQ(ac.delta_limits, physics::DeflectionLimitSet::data);
+  EXPECT_EQ(ac.delta_max(), ac.delta_max_data);
   ac = parse_aircraft_toml(ap2_with("s_ref = 3.0", "s_ref = 3"));  // integers accepted as numbers
   EXPECT_EQ(ac.s_ref, 3.0);
 }
 
 }  // namespace
-}  // namespace awefarm::physics
+}  // namespace awefarm::io
