@@ -76,22 +76,20 @@ int run_solve(const SolveOptions& o, const GlobalOptions& g) {
             "needs the flight cylinder (model.flight_cylinder = true in the scenario)");
     problem.fixed_radius = *o.fixed_radius;
   }
-  io::validate_orbit_problem(problem);
+  if (!o.start.empty()) problem.start = io::load_nlp_point(o.start);
+  const study::ValidatedProblem checked(std::move(problem));  // the flags applied: check once
   if (o.dry_run) {
-    fmt::print("{}", io::resolved_scenario_text(problem, o.scenario, overrides));
+    fmt::print("{}", io::resolved_scenario_text(checked.get(), o.scenario, overrides));
     return 0;
   }
-  if (!o.start.empty()) problem.start = io::load_nlp_point(o.start);
-  return solve_and_write(problem, o.out, g, "awefarm solve");
+  return solve_and_write(checked, o.out, g, "awefarm solve");
 }
 
 }  // namespace
 
-int solve_and_write(const study::OrbitProblem& problem, const std::string& out_dir,
+int solve_and_write(const study::ValidatedProblem& checked, const std::string& out_dir,
                     const GlobalOptions& g, const std::string& title) {
-  // Every number in its physical range before anything is built, whichever way the problem was
-  // made (a scenario file, CLI overrides, a paper case).
-  io::validate_orbit_problem(problem);
+  const study::OrbitProblem& problem = checked.get();  // checked before anything is written
   io::OutputDir out(out_dir);
 
   if (!g.quiet)
@@ -107,7 +105,7 @@ int solve_and_write(const study::OrbitProblem& problem, const std::string& out_d
       printer(st, it);
       return true;
     };
-  const auto sol = study::solve_orbit(problem, progress);
+  const auto sol = study::solve_orbit(checked, progress);
   if (!g.quiet) {
     printer.flush();
     for (const auto& st : sol.homotopy.stages)

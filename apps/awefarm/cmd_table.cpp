@@ -60,7 +60,8 @@ Command* add_case_command(CLI::App& app, const GlobalOptions& global) {
                                                   io::parse_overrides(opts->settings.overrides)));
       return 0;
     }
-    return solve_and_write(problem, opts->out, global, fmt::format("awefarm case {}", l));
+    return solve_and_write(study::ValidatedProblem(problem), opts->out, global,
+                           fmt::format("awefarm case {}", l));
   });
 }
 

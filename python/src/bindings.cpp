@@ -158,8 +158,8 @@ Result solve(const study::OrbitProblem& problem, std::optional<int> intervals,
     require(*intervals >= 4 && *intervals <= 2000, "intervals", *intervals, "must be in [4, 2000]");
     p.ocp.n_intervals = *intervals;
   }
-  io::validate_orbit_problem(p);
   if (start) p.start = *start;
+  const study::ValidatedProblem checked(p);  // the one check (p is kept for the result)
   PendingError pending;
   // Every IPOPT iteration: with the GIL re-acquired, Ctrl-C (PyErr_CheckSignals, main thread
   // only) and then the user's callback; either stops the solve (IPOPT User_Requested_Stop).
@@ -187,7 +187,7 @@ Result solve(const study::OrbitProblem& problem, std::optional<int> intervals,
   Result res;
   {
     py::gil_scoped_release release;
-    res.solution = study::solve_orbit(p, callback);
+    res.solution = study::solve_orbit(checked, callback);
   }
   if (pending) pending.raise();
   p.start.reset();  // the echo of the problem needs no copy of the start point
@@ -213,7 +213,7 @@ study::OrbitProblem paper_case(const std::string& label, int intervals, std::opt
   if (intervals != 0)
     require(intervals >= 4 && intervals <= 2000, "intervals", intervals, "must be in [4, 2000]");
   auto p = study::paper_case(label[0], ps, intervals);
-  io::validate_orbit_problem(p);
+  p.validate();
   return p;
 }
 

@@ -33,7 +33,7 @@ int run_pareto(const ParetoRequest& o) {
   const auto overrides = parse_overrides(o.overrides);
   auto problem = load_orbit_scenario(o.scenario, overrides);
   detail::apply_solve_options(problem, o.intervals, o.max_iter);
-  validate_orbit_problem(problem);
+  problem.validate();
   if (!problem.system.options.flight_cylinder)
     throw InputError("model.flight_cylinder", "false",
                      "must be true for a Pareto sweep (the sweep fixes the cylinder radius R)");

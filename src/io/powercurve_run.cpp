@@ -212,7 +212,7 @@ int run_powercurve(const PowercurveRequest& o) {
       problem.fixed_elevation = *elevation * std::numbers::pi / 180;
     }
   }
-  validate_orbit_problem(problem);  // R, θe within their bounds
+  problem.validate();  // R, θe within their bounds
   const double design_speed = problem.system.wind.u_ref;
   const std::size_t d0 = study::design_index(speeds, design_speed);
   const double rated_power = problem.system.options.bounds.rated_power;

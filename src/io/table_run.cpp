@@ -80,7 +80,7 @@ std::string paper_case_scenario(char label, const CaseSettings& s) {
 study::OrbitProblem paper_case_problem(char label, const CaseSettings& s) {
   auto p = base_case(label, s);
   if (s.overrides.empty()) {
-    validate_orbit_problem(p);
+    p.validate();
     return p;
   }
   return parse_orbit_scenario(paper_case_scenario(label, s), fmt::format("case {}", label), {},

@@ -15,7 +15,77 @@
 
 namespace awefarm::study {
 
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+
+/// `field = v` must be finite and in [lo, hi] (a physical range; bounds stated in the message).
+void in_range(const char* field, double v, double lo, double hi, const char* unit) {
+  require(
+      std::isfinite(v) && v >= lo && v <= hi, field, v,
+      fmt::format("must be in [{:g}, {:g}]{}", lo, hi, *unit ? fmt::format(" [{}]", unit) : ""));
+}
+/// Every number of the problem finite and in a physical range, whichever way it was set
+/// (scenario file, CLI override, paper case): checked before any model or NLP is built.
+void check_physical_ranges(const OrbitProblem& p) {
+  const auto& W = p.system.wind;
+  const auto& T = p.system.tether;
+  const auto& O = p.system.options;
+  const auto& B = O.bounds;
+  const auto& G = p.guess;
+  const auto& C = p.ocp;
+  const double deg = kDeg;
+  in_range("aircraft.span", p.span, 0.1, 200, "m");
+  if (p.reference_mass) in_range("aircraft.reference_mass", *p.reference_mass, 1e-3, 1e6, "kg");
+  in_range("wind.u_ref", W.u_ref, 0.1, 100, "m/s");
+  in_range("wind.z_ref", W.z_ref, 0.1, 1e4, "m");
+  in_range("wind.z0", W.z0, 1e-6, 100, "m");
+  in_range("tether.density", T.rho, 1, 1e5, "kg/m^3");
+  in_range("tether.cd", T.cd, 0, 10, "");
+  in_range("tether.safety_factor", T.stress_safety_factor, 1, 1000, "");
+  in_range("tether.max_stress", T.max_stress, 1e3, 1e12, "Pa");
+  in_range("tether.diameter_min", T.diameter_min, 1e-6, 1, "m");
+  in_range("tether.diameter_max", T.diameter_max, 1e-6, 1, "m");
+  in_range("model.kappa", O.kappa, 1e-6, 1e4, "1/s");
+  in_range("model.kappa_r", O.kappa_r, 0, 1e4, "1/s");
+  in_range("model.winch_mass", O.winch_mass, 0, 1e6, "kg");
+  in_range("bounds.z_min", B.z_min, 0, 1e4, "m");
+  in_range("bounds.l_t_min", B.l_t_min, 0.1, 1e5, "m");
+  in_range("bounds.l_t_max", B.l_t_max, B.l_t_min, 1e5, "m");
+  in_range("bounds.dl_t_min", B.dl_t_min, -100, 0, "m/s");
+  in_range("bounds.dl_t_max", B.dl_t_max, 0, 100, "m/s");
+  in_range("bounds.ddl_t_max", B.ddl_t_max, 1e-3, 1e4, "m/s^2");
+  in_range("bounds.omega_max_deg", B.omega_max / deg, 0.1, 36000, "deg/s");
+  in_range("bounds.l_s_min", B.l_s_min, 1e-3, 1e4, "m");
+  in_range("bounds.l_s_max", B.l_s_max, B.l_s_min, 1e4, "m");
+  in_range("bounds.a_min", B.a_min, 0, 0.5, "");
+  in_range("bounds.a_max", B.a_max, B.a_min, 0.5, "");
+  in_range("bounds.radius_min", B.radius_min, 0, 1e5, "m");
+  in_range("bounds.acceleration_max", B.acceleration_max, 1e-2, 1e5, "m/s^2");
+  in_range("bounds.airspeed_min", B.airspeed_min, 0, 500, "m/s");
+  in_range("bounds.airspeed_max", B.airspeed_max, std::max(B.airspeed_min, 0.1), 500, "m/s");
+  in_range("bounds.anticollision_factor", B.anticollision_factor, 0, 1000, "");
+  in_range("bounds.tether_force_min", B.tether_force_min, 0, 1e9, "N");
+  in_range("bounds.tether_force_max", B.tether_force_max, std::max(B.tether_force_min, 1e-3), 1e9,
+           "N");
+  if (B.rated_power != 0) in_range("bounds.rated_power", B.rated_power, 1, 1e10, "W");
+  in_range("ocp.packing_density", C.packing_density, 1e-3, 1, "");
+  in_range("ocp.phase_time_min", C.phase_time_min, 1e-3, 1e4, "s");
+  in_range("ocp.phase_time_max", C.phase_time_max, C.phase_time_min, 1e4, "s");
+  if (p.fixed_radius) in_range("ocp.fixed_radius", *p.fixed_radius, 0.1, 1e5, "m");
+  in_range("guess.l_t", G.l_t, 0.1, 1e5, "m");
+  in_range("guess.l_s", G.l_s, 1e-3, 1e4, "m");
+  in_range("guess.groundspeed", G.groundspeed, 0.1, 500, "m/s");
+  in_range("guess.radius", G.radius, 0, 1e5, "m");
+  in_range("guess.induction", G.induction, 0, 0.5, "");
+  in_range("guess.diam_t", G.diam_t, 1e-6, 1, "m");
+  in_range("guess.diam_s", G.diam_s, 1e-6, 1, "m");
+}
+}  // namespace
+
 void OrbitProblem::validate() const {
+  // The rules of the problem's own fields and of its parts first, then the physical ranges,
+  // then the rules across parts (their messages name both fields).
   require(span > 0, "aircraft.span", span, "must be > 0 [m]");
   require(upscaling_exponent > 0 && upscaling_exponent < 10, "aircraft.upscaling_exponent",
           upscaling_exponent, "must be in (0, 10)");
@@ -37,6 +107,56 @@ void OrbitProblem::validate() const {
   if (start && starts > 1)
     throw InputError("solver.starts", std::to_string(starts),
                      "must be 1 when the solve starts from a given solution point");
+  check_physical_ranges(*this);
+  // The guess and the fixed values inside their bounds.
+  const auto& B = system.options.bounds;
+  const auto& G = guess;
+  const auto& T = system.tether;
+  const auto& O = system.options;
+  const bool dual = architecture == model::ArchitectureKind::dual;
+  require(G.l_t >= B.l_t_min && G.l_t <= B.l_t_max, "guess.l_t", G.l_t,
+          fmt::format("must be in [bounds.l_t_min, bounds.l_t_max] = [{:g}, {:g}] [m]", B.l_t_min,
+                      B.l_t_max));
+  if (dual)
+    require(G.l_s >= B.l_s_min && G.l_s <= B.l_s_max, "guess.l_s", G.l_s,
+            fmt::format("must be in [bounds.l_s_min, bounds.l_s_max] = [{:g}, {:g}] [m]", B.l_s_min,
+                        B.l_s_max));
+  if (O.flight_cylinder && !fixed_elevation)
+    require(G.elevation >= B.elevation_min && G.elevation <= B.elevation_max, "guess.elevation_deg",
+            G.elevation / kDeg,
+            fmt::format("must be in [bounds.elevation_min_deg, bounds.elevation_max_deg] = "
+                        "[{:g}, {:g}]",
+                        B.elevation_min / kDeg, B.elevation_max / kDeg));
+  if (O.averaged_induction)
+    require(
+        G.induction >= B.a_min && G.induction <= B.a_max, "guess.induction", G.induction,
+        fmt::format("must be in [bounds.a_min, bounds.a_max] = [{:g}, {:g}]", B.a_min, B.a_max));
+  const auto in_diam = [&](double d, const char* key) {
+    require(d >= T.diameter_min && d <= T.diameter_max, key, d,
+            fmt::format("must be in [tether.diameter_min, tether.diameter_max] = [{:g}, {:g}] [m]",
+                        T.diameter_min, T.diameter_max));
+  };
+  in_diam(T.diameter, "tether.diameter");
+  in_diam(G.diam_t, "guess.diam_t");
+  if (dual) in_diam(G.diam_s, "guess.diam_s");
+  if (G.radius > 0)
+    require(G.radius >= B.radius_min, "guess.radius", G.radius,
+            fmt::format("must be 0 (automatic) or >= bounds.radius_min ({:g} m)", B.radius_min));
+  if (fixed_radius)
+    require(*fixed_radius >= B.radius_min, "ocp.fixed_radius", *fixed_radius,
+            fmt::format("must be >= bounds.radius_min ({:g} m)", B.radius_min));
+  if (fixed_elevation)
+    require(*fixed_elevation >= B.elevation_min && *fixed_elevation <= B.elevation_max,
+            "ocp.fixed_elevation_deg", *fixed_elevation / kDeg,
+            fmt::format("must be in [bounds.elevation_min_deg, bounds.elevation_max_deg] = "
+                        "[{:g}, {:g}]",
+                        B.elevation_min / kDeg, B.elevation_max / kDeg));
+  const int n_ro = static_cast<int>(std::lround(ocp.n_intervals * ocp.reel_out_fraction));
+  require(n_ro >= 1 && n_ro <= ocp.n_intervals - 1, "ocp.reel_out_fraction", ocp.reel_out_fraction,
+          fmt::format("must leave at least one interval to each phase (round({} * f) = {})",
+                      ocp.n_intervals, n_ro));
+  require(ocp.threads <= 256, "ocp.threads", ocp.threads, "must be <= 256 (0: default)");
+  require(max_iter <= 100000, "solver.max_iter", max_iter, "must be <= 100000");
 }
 
 physics::AircraftParams problem_aircraft(const OrbitProblem& p) {
@@ -160,7 +280,6 @@ CircularOrbitParams multistart_guess(const CircularOrbitParams& base, int i) {
   const auto& pat = kRound[(i - 1) % 6];
   const double amplitude = 1 + (i - 1) / 6;  // round 1, 2, 3: wider steps
   auto g = base;
-  constexpr double kDeg = std::numbers::pi / 180;
   g.cone = std::clamp(base.cone * (1 + 0.25 * amplitude * pat.cone), 1 * kDeg, 80 * kDeg);
   g.groundspeed = base.groundspeed * (1 + 0.2 * amplitude * pat.speed);
   g.windings = base.windings * pat.windings;
@@ -174,8 +293,16 @@ double start_merit(const OrbitProblem& problem, const OrbitSolution& sol) {
              : sol.average_power;
 }
 
+ValidatedProblem::ValidatedProblem(OrbitProblem problem) : problem_(std::move(problem)) {
+  problem_.validate();
+}
+
 OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
-  problem.validate();
+  return solve_orbit(ValidatedProblem(problem), std::move(progress));
+}
+
+OrbitSolution solve_orbit(const ValidatedProblem& checked, OrbitProgress progress) {
+  const OrbitProblem& problem = checked.get();
   if (problem.starts == 1) return solve_one(problem, progress);
   OrbitSolution best;
   std::vector<StartReport> reports;

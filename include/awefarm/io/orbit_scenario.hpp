@@ -32,12 +32,6 @@ study::OrbitProblem parse_orbit_scenario(const std::string& toml_text,
 study::OrbitProblem load_orbit_scenario(const std::filesystem::path& path,
                                         const std::vector<ScenarioOverride>& overrides = {});
 
-/// Cross-field checks of a problem beyond OrbitProblem::validate() (the guess inside the
-/// bounds, fixed values inside their bounds). Called by parse_orbit_scenario; call it again
-/// after changing the problem (e.g. CLI overrides).
-/// @throws InputError naming the scenario key.
-void validate_orbit_problem(const study::OrbitProblem& problem);
-
 /// The problem in the scenario's own key layout (angles in degrees, as in the file), for
 /// echoing it in solution.json.
 nlohmann::json problem_to_json(const study::OrbitProblem& problem);

@@ -61,8 +61,26 @@ struct OrbitProblem {
   /// point; HomotopyStage::grid and id tell which): benchmarks and experiments change a stage's
   /// settings or drop stages here. Not a scenario key; empty: the default schedule.
   std::function<void(std::vector<HomotopyStage>&)> schedule_hook;
-  /// @throws InputError naming the field.
+  /// Every rule of the problem, with the scenario's key names (docs/solve.md): the parts
+  /// (system, ocp, guess), the physical range of every number, the guess and the fixed values
+  /// inside their bounds, and the cross-field rules. The one check of a problem, whichever way it
+  /// was made (scenario file, CLI flags, paper case, a library caller's own).
+  /// @throws InputError naming the scenario key.
   void validate() const;
+};
+
+/// An OrbitProblem that passed OrbitProblem::validate(): the constructor runs the check and the
+/// problem cannot change afterwards. solve_orbit takes one, so a problem is checked once at the
+/// point it is complete (after CLI flags, before anything is built or written).
+class ValidatedProblem {
+ public:
+  /// @throws InputError naming the scenario key of the first rule `problem` breaks.
+  explicit ValidatedProblem(OrbitProblem problem);
+  const OrbitProblem& get() const { return problem_; }
+  const OrbitProblem* operator->() const { return &problem_; }
+
+ private:
+  OrbitProblem problem_;
 };
 
 /// One start of a multi-start solve.
@@ -129,6 +147,8 @@ using OrbitProgress = std::function<bool(const std::string& stage, const solver:
 /// With problem.starts > 1 every start is solved in turn (progress stage names prefixed
 /// "start i/N: ") and the best succeeded one is returned (start 0's if none succeeded), with
 /// all starts in OrbitSolution::starts.
+OrbitSolution solve_orbit(const ValidatedProblem& problem, OrbitProgress progress = {});
+/// solve_orbit(ValidatedProblem(problem), progress): for a problem not checked yet.
 /// @throws InputError for an invalid problem.
 OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress = {});
 
