@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/io/aircraft_file.hpp"
 #include "awefarm/io/atomic_file.hpp"
 #include "awefarm/physics/params.hpp"
 #include "scenario_overrides.hpp"
@@ -49,8 +50,9 @@ study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std
   p.architecture = model::architecture_kind_from_string(
       sys.get_string("architecture", std::string(to_string(p.architecture))),
       sys.path_of("architecture"));
-  const std::string profile = sys.get_string("profile", "paper");
-  p.system.options = model::ModelOptions::from_profile(profile, sys.path_of("profile"));
+  p.system.options = model::ModelOptions::from_profile(model::profile_from_string(
+      sys.get_string("profile", std::string(to_string(model::Profile::paper))),
+      sys.path_of("profile")));
   sys.finish();
 
   // ---- [aircraft] ----
@@ -60,14 +62,14 @@ study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std
     std::filesystem::path path(data);
     if (path.is_relative() && !base_dir.empty()) path = base_dir / path;
     try {
-      // Read here (a regular file of bounded size, io/atomic_file.hpp), parsed by physics.
+      // A regular file of bounded size (io/atomic_file.hpp), parsed by io/aircraft_file.hpp.
       std::string text;
       try {
         text = read_input_file(path, ac.path_of("data"));
       } catch (const InputError& e) {  // the file itself (missing, a folder, too large)
         throw InputError(ac.path_of("data"), "\"" + data + "\"", e.rule());
       }
-      p.system.aircraft = physics::parse_aircraft_toml(text, path.string());
+      p.system.aircraft = parse_aircraft_toml(text, path.string());
     } catch (const InputError& e) {
       if (e.field() == ac.path_of("data")) throw;
       throw InputError(ac.path_of("data"), "\"" + data + "\"",
@@ -251,127 +253,8 @@ study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std
   sv.finish();
   root.finish();
 
-  validate_orbit_problem(p);
+  p.validate();  // every rule of the problem, with the scenario key names
   return p;
-}
-
-namespace {
-/// `field = v` must be finite and in [lo, hi] (a physical range; bounds stated in the message).
-void in_range(const char* field, double v, double lo, double hi, const char* unit) {
-  require(
-      std::isfinite(v) && v >= lo && v <= hi, field, v,
-      fmt::format("must be in [{:g}, {:g}]{}", lo, hi, *unit ? fmt::format(" [{}]", unit) : ""));
-}
-/// Every number of the problem finite and in a physical range, whichever way it was set
-/// (scenario file, CLI override, paper case): checked before any model or NLP is built.
-void check_physical_ranges(const study::OrbitProblem& p) {
-  const auto& W = p.system.wind;
-  const auto& T = p.system.tether;
-  const auto& O = p.system.options;
-  const auto& B = O.bounds;
-  const auto& G = p.guess;
-  const auto& C = p.ocp;
-  const double deg = kDeg;
-  in_range("aircraft.span", p.span, 0.1, 200, "m");
-  if (p.reference_mass) in_range("aircraft.reference_mass", *p.reference_mass, 1e-3, 1e6, "kg");
-  in_range("wind.u_ref", W.u_ref, 0.1, 100, "m/s");
-  in_range("wind.z_ref", W.z_ref, 0.1, 1e4, "m");
-  in_range("wind.z0", W.z0, 1e-6, 100, "m");
-  in_range("tether.density", T.rho, 1, 1e5, "kg/m^3");
-  in_range("tether.cd", T.cd, 0, 10, "");
-  in_range("tether.safety_factor", T.stress_safety_factor, 1, 1000, "");
-  in_range("tether.max_stress", T.max_stress, 1e3, 1e12, "Pa");
-  in_range("tether.diameter_min", T.diameter_min, 1e-6, 1, "m");
-  in_range("tether.diameter_max", T.diameter_max, 1e-6, 1, "m");
-  in_range("model.kappa", O.kappa, 1e-6, 1e4, "1/s");
-  in_range("model.kappa_r", O.kappa_r, 0, 1e4, "1/s");
-  in_range("model.winch_mass", O.winch_mass, 0, 1e6, "kg");
-  in_range("bounds.z_min", B.z_min, 0, 1e4, "m");
-  in_range("bounds.l_t_min", B.l_t_min, 0.1, 1e5, "m");
-  in_range("bounds.l_t_max", B.l_t_max, B.l_t_min, 1e5, "m");
-  in_range("bounds.dl_t_min", B.dl_t_min, -100, 0, "m/s");
-  in_range("bounds.dl_t_max", B.dl_t_max, 0, 100, "m/s");
-  in_range("bounds.ddl_t_max", B.ddl_t_max, 1e-3, 1e4, "m/s^2");
-  in_range("bounds.omega_max_deg", B.omega_max / deg, 0.1, 36000, "deg/s");
-  in_range("bounds.l_s_min", B.l_s_min, 1e-3, 1e4, "m");
-  in_range("bounds.l_s_max", B.l_s_max, B.l_s_min, 1e4, "m");
-  in_range("bounds.a_min", B.a_min, 0, 0.5, "");
-  in_range("bounds.a_max", B.a_max, B.a_min, 0.5, "");
-  in_range("bounds.radius_min", B.radius_min, 0, 1e5, "m");
-  in_range("bounds.acceleration_max", B.acceleration_max, 1e-2, 1e5, "m/s^2");
-  in_range("bounds.airspeed_min", B.airspeed_min, 0, 500, "m/s");
-  in_range("bounds.airspeed_max", B.airspeed_max, std::max(B.airspeed_min, 0.1), 500, "m/s");
-  in_range("bounds.anticollision_factor", B.anticollision_factor, 0, 1000, "");
-  in_range("bounds.tether_force_min", B.tether_force_min, 0, 1e9, "N");
-  in_range("bounds.tether_force_max", B.tether_force_max, std::max(B.tether_force_min, 1e-3), 1e9,
-           "N");
-  if (B.rated_power != 0) in_range("bounds.rated_power", B.rated_power, 1, 1e10, "W");
-  in_range("ocp.packing_density", C.packing_density, 1e-3, 1, "");
-  in_range("ocp.phase_time_min", C.phase_time_min, 1e-3, 1e4, "s");
-  in_range("ocp.phase_time_max", C.phase_time_max, C.phase_time_min, 1e4, "s");
-  if (p.fixed_radius) in_range("ocp.fixed_radius", *p.fixed_radius, 0.1, 1e5, "m");
-  in_range("guess.l_t", G.l_t, 0.1, 1e5, "m");
-  in_range("guess.l_s", G.l_s, 1e-3, 1e4, "m");
-  in_range("guess.groundspeed", G.groundspeed, 0.1, 500, "m/s");
-  in_range("guess.radius", G.radius, 0, 1e5, "m");
-  in_range("guess.induction", G.induction, 0, 0.5, "");
-  in_range("guess.diam_t", G.diam_t, 1e-6, 1, "m");
-  in_range("guess.diam_s", G.diam_s, 1e-6, 1, "m");
-}
-}  // namespace
-
-void validate_orbit_problem(const study::OrbitProblem& p) {
-  p.validate();  // its cross-field rules first (their messages name both fields)
-  check_physical_ranges(p);
-  const auto& B = p.system.options.bounds;
-  const auto& G = p.guess;
-  const auto& T = p.system.tether;
-  const auto& O = p.system.options;
-  const bool dual = p.architecture == model::ArchitectureKind::dual;
-  require(G.l_t >= B.l_t_min && G.l_t <= B.l_t_max, "guess.l_t", G.l_t,
-          fmt::format("must be in [bounds.l_t_min, bounds.l_t_max] = [{:g}, {:g}] [m]", B.l_t_min,
-                      B.l_t_max));
-  if (dual)
-    require(G.l_s >= B.l_s_min && G.l_s <= B.l_s_max, "guess.l_s", G.l_s,
-            fmt::format("must be in [bounds.l_s_min, bounds.l_s_max] = [{:g}, {:g}] [m]", B.l_s_min,
-                        B.l_s_max));
-  if (O.flight_cylinder && !p.fixed_elevation)
-    require(G.elevation >= B.elevation_min && G.elevation <= B.elevation_max, "guess.elevation_deg",
-            G.elevation / kDeg,
-            fmt::format("must be in [bounds.elevation_min_deg, bounds.elevation_max_deg] = "
-                        "[{:g}, {:g}]",
-                        B.elevation_min / kDeg, B.elevation_max / kDeg));
-  if (O.averaged_induction)
-    require(
-        G.induction >= B.a_min && G.induction <= B.a_max, "guess.induction", G.induction,
-        fmt::format("must be in [bounds.a_min, bounds.a_max] = [{:g}, {:g}]", B.a_min, B.a_max));
-  const auto in_diam = [&](double d, const char* key) {
-    require(d >= T.diameter_min && d <= T.diameter_max, key, d,
-            fmt::format("must be in [tether.diameter_min, tether.diameter_max] = [{:g}, {:g}] [m]",
-                        T.diameter_min, T.diameter_max));
-  };
-  in_diam(T.diameter, "tether.diameter");
-  in_diam(G.diam_t, "guess.diam_t");
-  if (dual) in_diam(G.diam_s, "guess.diam_s");
-  if (G.radius > 0)
-    require(G.radius >= B.radius_min, "guess.radius", G.radius,
-            fmt::format("must be 0 (automatic) or >= bounds.radius_min ({:g} m)", B.radius_min));
-  if (p.fixed_radius)
-    require(*p.fixed_radius >= B.radius_min, "ocp.fixed_radius", *p.fixed_radius,
-            fmt::format("must be >= bounds.radius_min ({:g} m)", B.radius_min));
-  if (p.fixed_elevation)
-    require(*p.fixed_elevation >= B.elevation_min && *p.fixed_elevation <= B.elevation_max,
-            "ocp.fixed_elevation_deg", *p.fixed_elevation / kDeg,
-            fmt::format("must be in [bounds.elevation_min_deg, bounds.elevation_max_deg] = "
-                        "[{:g}, {:g}]",
-                        B.elevation_min / kDeg, B.elevation_max / kDeg));
-  const int n_ro = static_cast<int>(std::lround(p.ocp.n_intervals * p.ocp.reel_out_fraction));
-  require(n_ro >= 1 && n_ro <= p.ocp.n_intervals - 1, "ocp.reel_out_fraction",
-          p.ocp.reel_out_fraction,
-          fmt::format("must leave at least one interval to each phase (round({} * f) = {})",
-                      p.ocp.n_intervals, n_ro));
-  require(p.ocp.threads <= 256, "ocp.threads", p.ocp.threads, "must be <= 256 (0: default)");
-  require(p.max_iter <= 100000, "solver.max_iter", p.max_iter, "must be <= 100000");
 }
 
 study::OrbitProblem load_orbit_scenario(const std::filesystem::path& path,
@@ -413,78 +296,79 @@ nlohmann::json problem_to_json(const study::OrbitProblem& p) {
            {"threads", C.threads}};
   ocp["fixed_radius"] = p.fixed_radius ? json(*p.fixed_radius) : json(nullptr);
   ocp["fixed_elevation_deg"] = p.fixed_elevation ? json(*p.fixed_elevation / kDeg) : json(nullptr);
-  return json{
-      {"system",
-       {{"name", p.name}, {"architecture", to_string(p.architecture)}, {"profile", O.profile}}},
-      {"aircraft", aircraft},
-      {"wind",
-       {{"model", std::string(to_string(W.model))},
-        {"u_ref", W.u_ref},
-        {"z_ref", W.z_ref},
-        {"exponent", W.exp_ref},
-        {"z0", W.z0}}},
-      {"tether",
-       {{"density", T.rho},
-        {"cd", T.cd},
-        {"safety_factor", T.stress_safety_factor},
-        {"max_stress", T.max_stress},
-        {"n_elements", T.n_elements},
-        {"diameter", T.diameter},
-        {"diameter_min", T.diameter_min},
-        {"diameter_max", T.diameter_max}}},
-      {"model",
-       {{"averaged_induction", O.averaged_induction},
-        {"flight_cylinder", O.flight_cylinder},
-        {"no_overlap", O.no_overlap},
-        {"acceleration_limit", O.acceleration_limit},
-        {"airspeed_limits", O.airspeed_limits},
-        {"anticollision", O.anticollision},
-        {"tether_stress", O.tether_stress},
-        {"tether_force_limits", O.tether_force_limits},
-        {"ellipse_margin", std::string(to_string(O.ellipse_margin))},
-        {"induction_force", std::string(to_string(O.induction_force))},
-        {"no_overlap_reel_in", std::string(to_string(O.no_overlap_reel_in))},
-        {"tether_energy", std::string(to_string(O.tether_energy))},
-        {"kappa", O.kappa},
-        {"kappa_r", O.kappa_r},
-        {"winch_mass", O.winch_mass},
-        {"beta_sign", std::string(to_string(O.beta_sign))}}},
-      {"bounds",
-       {{"z_min", B.z_min},
-        {"l_t_min", B.l_t_min},
-        {"l_t_max", B.l_t_max},
-        {"dl_t_min", B.dl_t_min},
-        {"dl_t_max", B.dl_t_max},
-        {"ddl_t_max", B.ddl_t_max},
-        {"omega_max_deg", B.omega_max / kDeg},
-        {"rotation_max_angle_deg", B.rotation_max_angle / kDeg},
-        {"l_s_min", B.l_s_min},
-        {"l_s_max", B.l_s_max},
-        {"a_min", B.a_min},
-        {"a_max", B.a_max},
-        {"radius_min", B.radius_min},
-        {"elevation_min_deg", B.elevation_min / kDeg},
-        {"elevation_max_deg", B.elevation_max / kDeg},
-        {"acceleration_max", B.acceleration_max},
-        {"airspeed_min", B.airspeed_min},
-        {"airspeed_max", B.airspeed_max},
-        {"anticollision_factor", B.anticollision_factor},
-        {"tether_force_min", B.tether_force_min},
-        {"tether_force_max", B.tether_force_max},
-        {"rated_power", B.rated_power > 0 ? json(B.rated_power) : json(nullptr)}}},
-      {"ocp", ocp},
-      {"guess",
-       {{"l_t", G.l_t},
-        {"elevation_deg", G.elevation / kDeg},
-        {"cone_deg", G.cone / kDeg},
-        {"l_s", G.l_s},
-        {"groundspeed", G.groundspeed},
-        {"clockwise", G.clockwise},
-        {"radius", G.radius},
-        {"induction", G.induction},
-        {"diam_t", G.diam_t},
-        {"diam_s", G.diam_s}}},
-      {"solver", {{"max_iter", p.max_iter}, {"coarse_intervals", p.coarse_intervals}}}};
+  return json{{"system",
+               {{"name", p.name},
+                {"architecture", to_string(p.architecture)},
+                {"profile", to_string(O.profile)}}},
+              {"aircraft", aircraft},
+              {"wind",
+               {{"model", std::string(to_string(W.model))},
+                {"u_ref", W.u_ref},
+                {"z_ref", W.z_ref},
+                {"exponent", W.exp_ref},
+                {"z0", W.z0}}},
+              {"tether",
+               {{"density", T.rho},
+                {"cd", T.cd},
+                {"safety_factor", T.stress_safety_factor},
+                {"max_stress", T.max_stress},
+                {"n_elements", T.n_elements},
+                {"diameter", T.diameter},
+                {"diameter_min", T.diameter_min},
+                {"diameter_max", T.diameter_max}}},
+              {"model",
+               {{"averaged_induction", O.averaged_induction},
+                {"flight_cylinder", O.flight_cylinder},
+                {"no_overlap", O.no_overlap},
+                {"acceleration_limit", O.acceleration_limit},
+                {"airspeed_limits", O.airspeed_limits},
+                {"anticollision", O.anticollision},
+                {"tether_stress", O.tether_stress},
+                {"tether_force_limits", O.tether_force_limits},
+                {"ellipse_margin", std::string(to_string(O.ellipse_margin))},
+                {"induction_force", std::string(to_string(O.induction_force))},
+                {"no_overlap_reel_in", std::string(to_string(O.no_overlap_reel_in))},
+                {"tether_energy", std::string(to_string(O.tether_energy))},
+                {"kappa", O.kappa},
+                {"kappa_r", O.kappa_r},
+                {"winch_mass", O.winch_mass},
+                {"beta_sign", std::string(to_string(O.beta_sign))}}},
+              {"bounds",
+               {{"z_min", B.z_min},
+                {"l_t_min", B.l_t_min},
+                {"l_t_max", B.l_t_max},
+                {"dl_t_min", B.dl_t_min},
+                {"dl_t_max", B.dl_t_max},
+                {"ddl_t_max", B.ddl_t_max},
+                {"omega_max_deg", B.omega_max / kDeg},
+                {"rotation_max_angle_deg", B.rotation_max_angle / kDeg},
+                {"l_s_min", B.l_s_min},
+                {"l_s_max", B.l_s_max},
+                {"a_min", B.a_min},
+                {"a_max", B.a_max},
+                {"radius_min", B.radius_min},
+                {"elevation_min_deg", B.elevation_min / kDeg},
+                {"elevation_max_deg", B.elevation_max / kDeg},
+                {"acceleration_max", B.acceleration_max},
+                {"airspeed_min", B.airspeed_min},
+                {"airspeed_max", B.airspeed_max},
+                {"anticollision_factor", B.anticollision_factor},
+                {"tether_force_min", B.tether_force_min},
+                {"tether_force_max", B.tether_force_max},
+                {"rated_power", B.rated_power > 0 ? json(B.rated_power) : json(nullptr)}}},
+              {"ocp", ocp},
+              {"guess",
+               {{"l_t", G.l_t},
+                {"elevation_deg", G.elevation / kDeg},
+                {"cone_deg", G.cone / kDeg},
+                {"l_s", G.l_s},
+                {"groundspeed", G.groundspeed},
+                {"clockwise", G.clockwise},
+                {"radius", G.radius},
+                {"induction", G.induction},
+                {"diam_t", G.diam_t},
+                {"diam_s", G.diam_s}}},
+              {"solver", {{"max_iter", p.max_iter}, {"coarse_intervals", p.coarse_intervals}}}};
 }
 
 }  // namespace awefarm::io

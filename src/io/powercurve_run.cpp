@@ -202,7 +202,7 @@ PowercurvePlan plan_powercurve(study::OrbitProblem& problem, const std::string& 
     plan.radius = radius;
     plan.elevation_deg = elevation;
   }
-  validate_orbit_problem(problem);  // R, θe within their bounds
+  problem.validate();  // R, θe within their bounds
   plan.design = study::design_index(plan.speeds, problem.system.wind.u_ref);
   plan.rated_power = problem.system.options.bounds.rated_power;
 
