@@ -5,13 +5,16 @@
 // ms per iteration and wall time (--json: also every iteration's record); per problem the wall time
 // (median of --reps) and the optimum.
 //
-//   table_bench [--reps N] [--cold] [--json FILE] [--set 'SEL:KEY=VALUE' ...] TARGET ...
+//   table_bench [--reps N] [--cold] [--intervals N] [--coarse N] [--json FILE]
+//               [--set 'SEL:KEY=VALUE' ...] TARGET ...
+//   --intervals / --coarse: the fine and coarse grids instead of the target's (quick checks).
 //   TARGET: A B C D E (paper cases), ap2 (scenarios/ap2_single_power.toml), head
 //           (scenarios/awebox_head_dual.toml), dual (scenarios/ap2_dual_power.toml), or a file.
 //   SEL:    '*' every stage, 'coarse' / 'fine' every stage of that grid (fine: the problem's
 //           grid), or a stage's report name ('coarse tracking', 'objective', 'final', ...).
 //   KEY:    tol, mu_init, mu_target, mu_strategy, warm_start (0/1), acceptable_iter,
-//           acceptable_tol, max_iter, print_level, allow_acceptable (0/1), drop
+//           acceptable_tol, max_iter, print_level, allow_acceptable (0/1), start_duals
+//           (0/1: the multipliers of the start, e.g. the resampled coarse optimum's), drop
 //           (1: remove the stage), fast_pivtol (this mumps_pivtol, the settings so far as the
 //           fallback on failure), or any IPOPT option (VALUE with a letter: string option; with
 //           '.', 'e': number; else int).
@@ -82,6 +85,8 @@ void apply_settings(const std::vector<Setting>& settings, std::vector<HomotopySt
         ip.print_level = std::stoi(v);
       else if (s.key == "max_iter")
         ip.max_iter = std::stoi(v);
+      else if (s.key == "start_duals")
+        st.start_duals = v == "1";
       else if (s.key == "allow_acceptable")
         st.allow_acceptable = v == "1";
       else if (s.key == "fast_pivtol") {  // this pivot tolerance, the settings so far on failure
@@ -126,6 +131,7 @@ int main(int argc, char** argv) {
   std::vector<Setting> settings;
   int reps = 1;
   bool cold = false;
+  int intervals = 0, coarse_n = -1;  // --intervals N, --coarse N (0: off): another grid
   std::string json_file;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -133,6 +139,10 @@ int main(int argc, char** argv) {
       reps = std::max(1, std::atoi(argv[++i]));
     else if (a == "--cold")
       cold = true;
+    else if (a == "--intervals" && i + 1 < argc)
+      intervals = std::atoi(argv[++i]);
+    else if (a == "--coarse" && i + 1 < argc)
+      coarse_n = std::atoi(argv[++i]);
     else if (a == "--json" && i + 1 < argc)
       json_file = argv[++i];
     else if (a == "--set" && i + 1 < argc)
@@ -145,6 +155,8 @@ int main(int argc, char** argv) {
   bool all_ok = true;
   for (const auto& t : targets) {
     auto problem = target_problem(t);
+    if (intervals > 0) problem.ocp.n_intervals = intervals;
+    if (coarse_n >= 0) problem.coarse_intervals = coarse_n;
     if (cold) problem.coarse_intervals = 0;
     if (!settings.empty())
       problem.schedule_hook = [&](std::vector<HomotopyStage>& s) { apply_settings(settings, s); };

@@ -127,7 +127,9 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
   track.id = StageId::resampled;
   track.grid = StageGrid::problem;
   track.settings.phase_fix = true;
-  track.ipopt.warm_start = true;
+  // Primal start only: the multipliers the start carries (the coarse optimum's) belong to the
+  // objective, not to this tracking problem.
+  track.ipopt.warm_start = false;
   track.ipopt.mu_init = 1e-2;
   auto fine = final_stages(schedule);
   AWEFARM_DEMAND(!fine.empty());
@@ -155,14 +157,22 @@ HomotopyResult solve_homotopy(ocp::PeriodicOcp& ocp, const std::vector<HomotopyS
     const std::string name = st.name();
     solver::ProgressCallback cb;
     if (progress) cb = [&](const solver::IterationInfo& it) { return progress(name, it); };
+    // The multipliers of the schedule's start (with the current primal point), if asked for.
+    solver::WarmStart mixed;
+    const bool use_start_duals = st.start_duals && start && !start->lambda.empty() && have_warm;
+    if (use_start_duals) {
+      mixed = *start;
+      mixed.w = warm.w;
+    }
+    const solver::WarmStart* stage_warm = use_start_duals ? &mixed : &warm;
     solver::SolveResult r =
-        solver::solve(ocp, st.ipopt, have_warm && st.ipopt.warm_start ? &warm : nullptr, cb);
+        solver::solve(ocp, st.ipopt, have_warm && st.ipopt.warm_start ? stage_warm : nullptr, cb);
     StageReport rep = solver::stage_report(name, r, st.allow_acceptable);
     if (!rep.succeeded && st.fallback && r.status != solver::SolveStatus::kUserRequestedStop) {
       // The fast attempt failed: the same stage from the same start with the safe settings.
       const StageReport first = rep;
-      r = solver::solve(ocp, *st.fallback, have_warm && st.fallback->warm_start ? &warm : nullptr,
-                        cb);
+      r = solver::solve(ocp, *st.fallback,
+                        have_warm && st.fallback->warm_start ? stage_warm : nullptr, cb);
       rep = solver::stage_report(name, r, st.allow_acceptable);
       rep.attempts = 2;
       rep.iterations += first.iterations;

@@ -124,6 +124,17 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   out.build_time += std::chrono::duration<double>(Clock::now() - t1).count();
   solver::WarmStart warm;
   warm.w = nlp.initial_point_ref();
+  {
+    // The coarse optimum's multipliers on the fine grid, for the stages that ask for them
+    // (HomotopyStage::start_duals, or a first stage with ipopt.warm_start).
+    const auto& last = out.homotopy.last;
+    if (!last.lambda.empty() && !last.z_l.empty() && !last.z_u.empty()) {
+      auto duals = nlp.resample_duals_from(*coarse, last.lambda, last.z_l, last.z_u);
+      warm.lambda = std::move(duals.lambda);
+      warm.z_l = std::move(duals.z_l);
+      warm.z_u = std::move(duals.z_u);
+    }
+  }
   auto fine = solve_homotopy(nlp, fine_stages, progress, &warm);
   out.solved_on = &nlp;
   out.homotopy.stages.insert(out.homotopy.stages.end(), fine.stages.begin(), fine.stages.end());

@@ -97,6 +97,62 @@ TEST_F(Resample, SameGridIsTheIdentity) {
   EXPECT_LT(worst, 1e-13);
 }
 
+// Multipliers: a quadrature-weighted density λ_kj = h_k b_j g(t_kj) with g linear in the
+// phase-normalised time (what collocation multipliers approximate: the costate times the
+// quadrature weight) is carried exactly on the DAE rows, and to within the nearest source point
+// on the path rows and the bounds; global rows and bounds are copied.
+TEST_F(Resample, MultiplierDensitiesAreCarriedToAFinerGrid) {
+  const auto coarse = make(6), fine = make(14);
+  const int nres = m.num_residuals(), ng = static_cast<int>(m.path_constraints().size());
+  const int d = 4, pp = nres + ng;
+  const auto& b = coarse.collocation().quadrature_weights();
+  const auto g = [](int r, int phase, double s) { return (1.0 + 0.01 * r) * f(0, phase, s); };
+  const auto h = [](const PeriodicOcp& o, int k) {
+    const int N = o.options().n_intervals, nro = o.n_reel_out();
+    return 1.0 / (k < nro ? nro : N - nro);
+  };
+  std::vector<double> lam(coarse.num_constraints(), 0.0), zl(coarse.num_variables(), 0.0),
+      zu(coarse.num_variables(), 0.0);
+  for (int k = 0; k < 6; ++k)
+    for (int j = 1; j <= d; ++j) {
+      const auto [p, s] = phase_time(coarse, k, coarse.collocation().nodes()(j));
+      for (int r = 0; r < pp; ++r)
+        lam[(k * d + j - 1) * pp + r] = h(coarse, k) * b(j - 1) * g(r, p, s);
+      zl[coarse.idx_x(k, j, 0)] = h(coarse, k) * b(j - 1) * 2.0;  // constant density
+    }
+  const int n_glob_rows = coarse.num_constraints() - 6 * d * pp;
+  for (int r = 0; r < n_glob_rows; ++r) lam[6 * d * pp + r] = 3.0 + r;
+  zu[0] = 7.0;  // a θ bound
+  const auto du = fine.resample_duals_from(coarse, lam, zl, zu);
+  ASSERT_EQ(du.lambda.size(), static_cast<std::size_t>(fine.num_constraints()));
+  double worst_dae = 0, worst_path = 0, worst_zl = 0;
+  for (int k = 0; k < 14; ++k)
+    for (int j = 1; j <= d; ++j) {
+      const auto [p, s] = phase_time(fine, k, fine.collocation().nodes()(j));
+      const double w = h(fine, k) * b(j - 1);
+      for (int r = 0; r < nres; ++r)
+        worst_dae =
+            std::max(worst_dae, std::abs(du.lambda[(k * d + j - 1) * pp + r] / w - g(r, p, s)));
+      for (int r = nres; r < pp; ++r)
+        worst_path =
+            std::max(worst_path, std::abs(du.lambda[(k * d + j - 1) * pp + r] / w - g(r, p, s)));
+      worst_zl = std::max(worst_zl, std::abs(du.z_l[fine.idx_x(k, j, 0)] / w - 2.0));
+    }
+  EXPECT_LT(worst_dae, 1e-12);
+  // Nearest point: |dg/ds| ≤ 0.3 (1 + 0.01 pp); the nearest of the Radau points τ = 0.088,
+  // 0.409, 0.788, 1 is at most 0.19 of a coarse interval away.
+  const int n_min = std::min(coarse.n_reel_out(), 6 - coarse.n_reel_out());
+  EXPECT_GT(worst_path, 0.0);
+  EXPECT_LT(worst_path, 0.3 * (1 + 0.01 * pp) * 0.19 / n_min);
+  EXPECT_LT(worst_zl, 1e-12);
+  for (int r = 0; r < n_glob_rows; ++r) EXPECT_DOUBLE_EQ(du.lambda[14 * d * pp + r], 3.0 + r);
+  EXPECT_NEAR(du.z_u[0], 7.0 * fine.scales()[0] / coarse.scales()[0], 1e-12);
+  // The same grid: the identity.
+  const auto same = coarse.resample_duals_from(coarse, lam, zl, zu);
+  for (std::size_t i = 0; i < lam.size(); ++i) EXPECT_NEAR(same.lambda[i], lam[i], 1e-13) << i;
+  for (std::size_t i = 0; i < zl.size(); ++i) EXPECT_NEAR(same.z_l[i], zl[i], 1e-13) << i;
+}
+
 TEST_F(Resample, DifferentModelsAreRefused) {
   model::SystemModel dual(model::Architecture::dual(), model::SystemParams{});
   const auto dfns = model::ModelFunctions::record(dual);

@@ -196,6 +196,25 @@ class PeriodicOcp final : public Nlp {
   /// @throws std::invalid_argument if the models' variable sizes differ.
   std::vector<double> resample_from(const PeriodicOcp& from, std::span<const double> w_from) const;
 
+  /// IPOPT-convention multipliers of this transcription: λ per constraint row, z_L and z_U per
+  /// variable (scaled variables).
+  struct Duals {
+    std::vector<double> lambda, z_l, z_u;
+  };
+  /// The multipliers of a solution of `from` (another grid of the same model) carried to this
+  /// grid alongside resample_from (mesh refinement). Multipliers of quantities at a collocation
+  /// point (DAE and path rows, bounds of X_kj and Z_kj) are quadrature-weighted densities,
+  /// λ_kj ≈ h_k b_j p(t_kj) (docs/solver.md): they are divided by h b_j on `from`'s grid,
+  /// interpolated at the same phase-normalised time (DAE rows: the polynomial through the
+  /// source interval's collocation points; path rows and bounds, whose sign and activity can
+  /// change: the nearest source point) and multiplied by this grid's h b_j; control bounds by
+  /// h alike (piecewise constant, the interval holding the midpoint); the rows and bounds of
+  /// θ, phase durations and integrals copied (bound multipliers in SI units).
+  /// @throws std::invalid_argument if the models' sizes differ or a vector has the wrong size.
+  Duals resample_duals_from(const PeriodicOcp& from, std::span<const double> lambda_from,
+                            std::span<const double> z_l_from,
+                            std::span<const double> z_u_from) const;
+
   /// The point vector [ẋ, x, u, z, θ, p] (SI) of collocation point (k, j ≥ 1) at w.
   std::vector<double> point(std::span<const double> w, int k, int j) const;
   /// Power term parts at w: average power [W], period [s], PD [W/m²].

@@ -45,6 +45,11 @@ struct HomotopyStage {
   /// settings (a fast first attempt, e.g. a looser MUMPS pivot tolerance, and the safe settings
   /// on failure); the report sums both attempts (StageReport::attempts = 2).
   std::optional<solver::IpoptSettings> fallback;
+  /// Warm-start this stage's multipliers from the schedule's start point (solve_homotopy's
+  /// `start`, e.g. the coarse optimum's multipliers resampled onto the fine grid) instead of
+  /// the previous stage's; the primal point is still the previous stage's. Needs
+  /// ipopt.warm_start and a start with multipliers (else the previous stage's are used).
+  bool start_duals = false;
   /// The name in reports and progress: to_string(id), prefixed "coarse " on the coarse grid.
   std::string name() const;
 };
