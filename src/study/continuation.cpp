@@ -46,7 +46,7 @@ void IpoptOverrides::apply(HomotopyStage& st) const {
   if (st.fallback) apply(*st.fallback);
 }
 
-std::vector<HomotopyStage> default_schedule(int max_iter) {
+std::vector<HomotopyStage> default_schedule(int max_iter, ocp::ObjectiveKind objective) {
   std::vector<HomotopyStage> s;
   solver::IpoptSettings loose;
   loose.max_iter = max_iter;
@@ -105,6 +105,15 @@ std::vector<HomotopyStage> default_schedule(int max_iter) {
   // stages' acceptable_iter = 5 ended case C's final stage after 5 iterations at 1e-5).
   fin.ipopt.acceptable_iter = 0;
   s.push_back(fin);
+  if (objective == ocp::ObjectiveKind::average_power) {
+    // Monotone μ on the stages with R frozen: AP2 (10 → 40 intervals) coarse fictitious 75 → 29
+    // and power 105 → 46 iterations, the same optimum (4728.776 W to 1e-9). Not for the power
+    // density: case B's power stage then ended infeasible, and with monotone μ on the objective
+    // stage (R free) B ran away to R → 5e6 m (docs/solver.md).
+    for (auto& st : s)
+      if (st.id == StageId::fictitious || st.id == StageId::power)
+        st.ipopt.mu_strategy = "monotone";
+  }
   return s;
 }
 
@@ -116,7 +125,17 @@ std::vector<HomotopyStage> final_stages(const std::vector<HomotopyStage>& schedu
   return out;
 }
 
-std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& schedule) {
+std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& schedule,
+                                            FineStart start) {
+  if (start == FineStart::multipliers) {
+    // The objective stage from the resampled point with the coarse optimum's multipliers
+    // (solve_homotopy's start): primal-dual warm start.
+    auto fine = final_stages(schedule);
+    AWEFARM_DEMAND(!fine.empty());
+    fine.front().ipopt.warm_start = true;
+    fine.front().ipopt.mu_init = 1e-2;
+    return fine;
+  }
   // Without the tracking stage the fine objective stage of case A (20 → 100 intervals) wandered
   // from the resampled point, which is infeasible by ~1 on the fine grid, to an orbit with
   // P̄ ≈ 0.
@@ -125,6 +144,10 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
   AWEFARM_DEMAND(fict != schedule.end());
   auto track = *fict;
   track.id = StageId::resampled;
+  // The adaptive μ of the objective stages (the fine tracking was measured with it).
+  const auto obj = std::find_if(schedule.begin(), schedule.end(),
+                                [](const auto& s) { return s.id == StageId::objective; });
+  if (obj != schedule.end()) track.ipopt.mu_strategy = obj->ipopt.mu_strategy;
   track.grid = StageGrid::problem;
   track.settings.phase_fix = true;
   // Primal start only: the multipliers the start carries (the coarse optimum's) belong to the

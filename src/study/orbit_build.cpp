@@ -59,7 +59,7 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   auto& nlp = build.nlp();
   ContinuationOutcome out;
   out.solved_on = &nlp;
-  auto schedule = default_schedule(problem.max_iter);
+  auto schedule = default_schedule(problem.max_iter, problem.ocp.objective);
   for (auto& s : schedule) {
     s.settings.induction = build.params().options.averaged_induction;
     problem.ipopt.apply(s);
@@ -110,7 +110,13 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   // final stages (fine_grid_stages).
   coarse = build.transcription(coarse_n);
   build.prepare(*coarse, circular_orbit_guess(*coarse, build.guess()));
-  auto fine_stages = fine_grid_stages(schedule);
+  // Average power: the fine objective stage from the coarse optimum's multipliers (AP2 fine
+  // stages 66 → 35 iterations, the M-AWES AP2 scenario 55 → 36, the same optima); the power
+  // density (R free, several local optima) keeps the tracked start (case B reached another
+  // optimum from the multipliers; docs/solver.md).
+  auto fine_stages = fine_grid_stages(
+      schedule, problem.ocp.objective == ocp::ObjectiveKind::average_power ? FineStart::multipliers
+                                                                           : FineStart::tracked);
   for (auto& s : schedule) s.grid = StageGrid::coarse;
   if (problem.schedule_hook) {
     problem.schedule_hook(schedule);

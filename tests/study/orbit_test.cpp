@@ -266,3 +266,30 @@ TEST(OrbitSchedule, AFailedFirstAttemptIsSolvedAgainWithTheFallbackSettings) {
 }
 
 }  // namespace awefarm::study
+
+namespace awefarm::study {
+namespace {
+
+// Mesh continuation of an average-power problem (issue 12): the fine grid starts with the
+// objective stage from the coarse optimum's multipliers carried to the fine grid (no tracking
+// stage there), and lands on the optimum of the cold solve on the fine grid itself.
+TEST(OrbitMeshContinuation, AveragePowerStartsTheFineGridFromTheCoarseMultipliers) {
+  auto problem = testing::ap2_single_problem(16, "ap2_mesh_continuation");
+  const auto cold = solve_orbit(problem);
+  ASSERT_TRUE(cold.succeeded);
+  problem.coarse_intervals = 8;
+  const auto sol = solve_orbit(problem);
+  ASSERT_TRUE(sol.succeeded);
+  std::vector<std::string> names;
+  for (const auto& s : sol.homotopy.stages) names.push_back(s.name);
+  const std::vector<std::string> expected = {
+      "coarse tracking", "coarse fictitious", "coarse power", "coarse objective",
+      "coarse final",    "objective",         "final"};
+  EXPECT_EQ(names, expected);
+  EXPECT_EQ(sol.time.size(), 16u * 4u);
+  EXPECT_NEAR(sol.average_power, cold.average_power, 1e-4 * cold.average_power);
+  EXPECT_NEAR(sol.period, cold.period, 1e-3 * cold.period);
+}
+
+}  // namespace
+}  // namespace awefarm::study

@@ -79,8 +79,12 @@ struct IpoptOverrides {
 };
 
 /// Default schedule: tracking, fictitious inputs out, average power at fixed R, the problem's
-/// objective, final accurate solve.
-std::vector<HomotopyStage> default_schedule(int max_iter = 1000);
+/// objective, final accurate solve. For the average-power objective the fictitious and power
+/// stages use IPOPT's monotone μ (the AP2 orbit: 266 → 165 iterations, the same optimum;
+/// docs/solver.md); the power-density problems keep the adaptive μ everywhere (monotone on the
+/// power stage made case B infeasible).
+std::vector<HomotopyStage> default_schedule(
+    int max_iter = 1000, ocp::ObjectiveKind objective = ocp::ObjectiveKind::power_density);
 
 /// Called for every IPOPT iteration with the stage name; return false to stop the solve (the
 /// stage ends with status User_Requested_Stop).
@@ -96,10 +100,22 @@ HomotopyResult solve_homotopy(ocp::PeriodicOcp& ocp, const std::vector<HomotopyS
 /// The schedule of a solve started from a solution: the objective and final stages only.
 std::vector<HomotopyStage> final_stages(const std::vector<HomotopyStage>& schedule);
 
-/// The fine-grid schedule of the mesh continuation: first the feasible fine-grid orbit nearest
-/// to the resampled coarse optimum (the `fictitious` stage's tracking with phase fixing on,
-/// warm-started), then the objective and final stages, the objective stage from the tracked
-/// orbit alone (primal warm start).
-std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& schedule);
+/// How the fine grid of the mesh continuation starts.
+enum class FineStart {
+  /// First the feasible fine-grid orbit nearest to the resampled coarse optimum (the
+  /// `fictitious` stage's tracking with phase fixing on, primal start), then the objective
+  /// stage from the tracked orbit alone (primal warm start). The power-density problems: with
+  /// `multipliers` case B's fine objective stage reached another optimum (PD −1.6 %).
+  tracked,
+  /// The objective stage directly from the resampled coarse optimum with its multipliers
+  /// carried to the fine grid (PeriodicOcp::resample_duals_from, warm start). The
+  /// average-power problems: AP2 fine stages 66 → 35 iterations, the same optimum.
+  multipliers
+};
+
+/// The fine-grid schedule of the mesh continuation: the start of `start`, then the objective
+/// and final stages.
+std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& schedule,
+                                            FineStart start = FineStart::tracked);
 
 }  // namespace awefarm::study
