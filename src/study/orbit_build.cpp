@@ -59,7 +59,7 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   auto& nlp = build.nlp();
   ContinuationOutcome out;
   out.solved_on = &nlp;
-  auto schedule = default_schedule(problem.max_iter);
+  auto schedule = default_schedule(problem.max_iter, problem.ocp.objective);
   for (auto& s : schedule) {
     s.settings.induction = build.params().options.averaged_induction;
     problem.ipopt.apply(s);
@@ -110,7 +110,13 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   // final stages (fine_grid_stages).
   coarse = build.transcription(coarse_n);
   build.prepare(*coarse, circular_orbit_guess(*coarse, build.guess()));
-  auto fine_stages = fine_grid_stages(schedule);
+  // Average power: the fine objective stage from the coarse optimum's multipliers (AP2 fine
+  // stages 66 → 35 iterations, the M-AWES AP2 scenario 55 → 36, the same optima); the power
+  // density (R free, several local optima) keeps the tracked start (case B reached another
+  // optimum from the multipliers; docs/solver.md).
+  auto fine_stages = fine_grid_stages(
+      schedule, problem.ocp.objective == ocp::ObjectiveKind::average_power ? FineStart::multipliers
+                                                                           : FineStart::tracked);
   for (auto& s : schedule) s.grid = StageGrid::coarse;
   if (problem.schedule_hook) {
     problem.schedule_hook(schedule);
@@ -124,6 +130,17 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   out.build_time += std::chrono::duration<double>(Clock::now() - t1).count();
   solver::WarmStart warm;
   warm.w = nlp.initial_point_ref();
+  {
+    // The coarse optimum's multipliers on the fine grid, for the stages that ask for them
+    // (HomotopyStage::start_duals, or a first stage with ipopt.warm_start).
+    const auto& last = out.homotopy.last;
+    if (!last.lambda.empty() && !last.z_l.empty() && !last.z_u.empty()) {
+      auto duals = nlp.resample_duals_from(*coarse, last.lambda, last.z_l, last.z_u);
+      warm.lambda = std::move(duals.lambda);
+      warm.z_l = std::move(duals.z_l);
+      warm.z_u = std::move(duals.z_u);
+    }
+  }
   auto fine = solve_homotopy(nlp, fine_stages, progress, &warm);
   out.solved_on = &nlp;
   out.homotopy.stages.insert(out.homotopy.stages.end(), fine.stages.begin(), fine.stages.end());
