@@ -12,7 +12,7 @@ namespace awefarm::io {
 enum class ScenarioKind { kOrbit, kFarm, kSimulate };
 
 /// Parses `toml_text` as a scenario of `kind` and validates it (orbit: parse_orbit_scenario with
-/// validate_orbit_problem; farm: parse_farm_scenario; simulate: parse_simulate_scenario). Data
+/// OrbitProblem::validate; farm: parse_farm_scenario; simulate: parse_simulate_scenario). Data
 /// files named in the text (aircraft.data) are read only if `allow_files`.
 /// @throws InputError for invalid input (the only exception it may throw for any text).
 void check_scenario(std::string_view toml_text, ScenarioKind kind, bool allow_files = false);
