@@ -183,7 +183,7 @@ Figure farm_figure(const study::FarmStudyResult& r) {
     return Eigen::Vector3d(g.x(), g.y(), 0) + l * L.tether_dir;
   };
   const double ext = p.park_diameter / 2 + p.l_min * ce;
-  Figure fig(1400, 640, 1, 2);
+  Figure fig(kTextWidthIn, 3.6, 1, 2);
 
   // Top view.
   auto& top = fig.panel(0, 0);

@@ -323,7 +323,7 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
   const std::size_t last = s.time.size() - 1;  // x(T) = x(0)
   const double zmin = p.system.options.bounds.z_min;
 
-  Figure fig(cylinder ? 1650 : 1150, 620, 1, cylinder ? 3 : 2);
+  Figure fig(kTextWidthIn, cylinder ? 3.4 : 3.6, 1, cylinder ? 3 : 2);
   // Side-view extents over every node and the ground station.
   std::vector<double> ax{0}, az{0};
   for (const auto& [l, c] : q) {
@@ -425,7 +425,8 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
 
 Figure timeseries_figure(const study::OrbitSolution& s, int degree) {
   AWEFARM_DEMAND(!s.time.empty());
-  Figure fig(1100, 1000, 4, 1);
+  // One column wide, four stacked panels with 1 in high data boxes (docs/figures.md).
+  Figure fig(kColumnWidthIn, 5.6, 4, 1);
   // The grid starts at the first collocation point: prepend t = 0 from the periodic node.
   std::vector<double> t{0.0};
   t.insert(t.end(), s.time.begin(), s.time.end());
@@ -455,21 +456,24 @@ Figure timeseries_figure(const study::OrbitSolution& s, int degree) {
     lo -= pad;
     hi += pad;
     p.set_limits(0, T, lo, hi);
-    p.set_labels(row == 3 ? "time [s]" : "", ylabel, title);
+    p.set_labels(row == 3 ? "time [s] (reel-out shaded)" : "", ylabel, title);
+    if (row != 3) p.hide_x_tick_labels();  // one time axis, numbered on the bottom panel
     p.polygon({0, t_ro, t_ro, 0}, {lo, lo, hi, hi}, Color{160, 200, 235, 0.35});
     const Color palette[] = {colors::kBlue, colors::kOrange, colors::kGreen, colors::kPurple};
     for (std::size_t i = 0; i < ys.size(); ++i) {
       const Color c = palette[i % 4];
+      // A legend only to tell several series apart (one series: the y label names it).
+      const std::string name = ys.size() > 1 ? names[i] : "";
       if (per_interval && d > 0) {
         // ys[i] is on the grid (no periodic node prepended): interval k is points k d .. k d + d
         // − 1.
         for (std::size_t k = 0; k * d < s.time.size(); ++k) {
           const auto b = static_cast<std::ptrdiff_t>(k * d), e = b + d;
           p.line({s.time.begin() + b, s.time.begin() + e}, {ys[i].begin() + b, ys[i].begin() + e},
-                 c, 1.6, LineStyle::kSolid, k == 0 ? names[i] : "");
+                 c, 1.6, LineStyle::kSolid, k == 0 ? name : "");
         }
       } else {
-        p.line(per_interval ? s.time : t, ys[i], c, 1.6, LineStyle::kSolid, names[i]);
+        p.line(per_interval ? s.time : t, ys[i], c, 1.6, LineStyle::kSolid, name);
       }
     }
     if (lo < 0 && hi > 0) p.line({0, T}, {0, 0}, colors::kGrey, 0.8, LineStyle::kDotted);
@@ -477,11 +481,10 @@ Figure timeseries_figure(const study::OrbitSolution& s, int degree) {
 
   std::vector<double> power;
   for (double v : output_column(s, "power")) power.push_back(v / 1e3);
-  const std::string per = d > 0 ? ", one line per collocation interval" : "";
-  panel(0, {power}, {"P = lambda10 l_t dl_t/dt"}, "power [kW]",
-        fmt::format("mechanical power (average {:.2f} kW){}; reel-out shaded",
-                    s.average_power / 1e3, per),
-        true);
+  // Titles fit the column at kFontPt (docs/figures.md); the legend says how a series is drawn.
+  const std::string per = d > 0 ? ", per interval" : "";
+  panel(0, {power}, {"P"}, "power [kW]",
+        fmt::format("power (mean {:.2f} kW){}", s.average_power / 1e3, per), true);
   std::vector<std::vector<double>> tensions;
   std::vector<std::string> tnames;
   for (const auto& n : s.output_names)
@@ -491,9 +494,10 @@ Figure timeseries_figure(const study::OrbitSolution& s, int degree) {
       tensions.push_back(v);
       tnames.push_back("segment " + n.substr(7));
     }
-  panel(1, tensions, tnames, "tether force [kN]", "tether forces" + per, true);
-  panel(2, {periodic(x_column(s, "l_t"))}, {"l_t"}, "l_t [m]", "main-tether length", false);
-  panel(3, {periodic(x_column(s, "dl_t"))}, {"dl_t/dt"}, "dl_t/dt [m/s]", "reel speed", false);
+  panel(1, tensions, tnames, "force [kN]", "tether forces" + per, true);
+  // One state per panel: its y label names it, no legend.
+  panel(2, {periodic(x_column(s, "l_t"))}, {""}, "l_t [m]", "main-tether length", false);
+  panel(3, {periodic(x_column(s, "dl_t"))}, {""}, "dl_t/dt [m/s]", "reel speed", false);
   return fig;
 }
 

@@ -65,7 +65,9 @@ EllipseView ellipse_view(const json& sol, const std::string& label) {
 Figure trajectories_figure(const std::vector<EllipseView>& views, const std::string& title) {
   AWEFARM_DEMAND(!views.empty());
   const int n = static_cast<int>(views.size());
-  Figure fig(520 * n, 560, 1, n);
+  // One view fills a column; two or three share the text width, square boxes under a legend of
+  // up to six entries.
+  Figure fig(n == 1 ? kColumnWidthIn : kTextWidthIn, n == 1 ? 4.2 : kTextWidthIn / n + 1.9, 1, n);
   for (int i = 0; i < n; ++i) {
     const auto& v = views[i];
     Panel& p = fig.panel(0, i);

@@ -103,7 +103,7 @@ std::string pareto_csv(const std::vector<study::ParetoPoint>& points) {
 
 Figure pareto_figure(const std::vector<ParetoFront>& fronts,
                      const std::vector<MarkedPoint>& marks) {
-  Figure fig(900, 620);
+  Figure fig(kColumnWidthIn, 3.2);
   Panel& p = fig.panel(0, 0);
   const Color palette[] = {colors::kBlue,   colors::kOrange, colors::kGreen,
                            colors::kPurple, colors::kRed,    colors::kGrey};
@@ -137,7 +137,7 @@ Figure pareto_figure(const std::vector<ParetoFront>& fronts,
   }
   p.set_limits(0, 1.1 * xmax, 0, 1.12 * ymax);
   p.set_labels("power per wing area P_S [kW/m²]", "power density PD [MW/km²]",
-               "Pareto front: power density vs power per wing area (paper Fig. 4)");
+               "Pareto front (paper Fig. 4)");  // fits the column (docs/figures.md)
   return fig;
 }
 

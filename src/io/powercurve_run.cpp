@@ -511,7 +511,7 @@ int run_powercurve(const PowercurveRequest& o) {
 }
 
 Figure powercurve_figure(const json& doc) {
-  Figure fig(1100, 450, 1, 2);
+  Figure fig(kTextWidthIn, 2.8, 1, 2);
   std::vector<double> u, p, pd, fu, ru, rp, rpd;
   double umin = 1e9, umax = 0, pmax = 0, pdmax = 0;
   for (const auto& x : doc["points"]) {
@@ -560,7 +560,7 @@ Figure powercurve_figure(const json& doc) {
 }
 
 Figure resource_figure(const json& doc) {
-  Figure fig(1100, 450, 1, 2);
+  Figure fig(kTextWidthIn, 2.8, 1, 2);
   const auto& bins = doc["annual"]["bins"];
   double hmax = 0, emax = 0, vmax = 1;
   double width = 1;

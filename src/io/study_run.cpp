@@ -343,8 +343,9 @@ namespace {
 /// the mean of the converged runs at each level.
 Figure main_effect_figure(const StudyPlan& plan, const json& runs, const Quantity& q) {
   const int nf = static_cast<int>(plan.factors.size());
-  const int cols = std::min(3, nf), rows = (nf + cols - 1) / cols;
-  Figure fig(360 * cols, 300 * rows + 20, rows, cols);
+  // Two panels per row across the text width (one in a column): factor keys as axis labels.
+  const int cols = std::min(2, nf), rows = (nf + cols - 1) / cols;
+  Figure fig(cols == 1 ? kColumnWidthIn : kTextWidthIn, 2.6 * rows, rows, cols);
   const std::vector<Color> palette = {colors::kBlue, colors::kOrange, colors::kGreen, colors::kRed,
                                       colors::kPurple};
   std::vector<std::string> series;
@@ -392,7 +393,7 @@ Figure main_effect_figure(const StudyPlan& plan, const json& runs, const Quantit
     if (xhi - xlo < 1e-12) xlo -= 0.5, xhi += 0.5;
     const double xpad = 0.08 * (xhi - xlo);
     p.set_limits(xlo - xpad, xhi + xpad, ylo - pad, yhi + pad);
-    p.set_labels(fac.key, q.label, "main effect of " + fac.key);
+    p.set_labels(fac.key, q.label, "");  // the figure is the main effect of each key
     for (std::size_t s = 0; s < series.size(); ++s) {
       std::vector<double> xs, yv;
       for (std::size_t i = 0; i < x.size(); ++i)
@@ -411,7 +412,7 @@ Figure main_effect_figure(const StudyPlan& plan, const json& runs, const Quantit
 }
 
 Figure distance_figure(const json& points) {
-  Figure fig(720, 420);
+  Figure fig(kColumnWidthIn, 2.6);
   Panel& p = fig.panel(0, 0);
   std::vector<double> x, y;
   double best = std::numeric_limits<double>::infinity();
@@ -425,8 +426,7 @@ Figure distance_figure(const json& points) {
   double yhi = y.empty() ? 1 : *std::max_element(y.begin(), y.end());
   const double n = static_cast<double>(points.size());
   p.set_limits(0.5, n + 0.5, 0, 1.1 * std::max(yhi, 1e-6));
-  p.set_labels("study point", "distance to Table I",
-               "distance to the paper's Table I per point (lower is closer)");
+  p.set_labels("study point", "distance to Table I", "distance to Table I (lower is closer)");
   for (std::size_t i = 0; i < x.size(); ++i) p.line({x[i], x[i]}, {0, y[i]}, colors::kSky, 6.0);
   p.markers(x, y, colors::kBlue);
   if (!x.empty())

@@ -76,12 +76,13 @@ TEST_F(CliPareto, SmallSweepConvergesWithPhysicalTrendsAndResumesAfterAKill) {
     ASSERT_TRUE(fs::exists(a / f)) << f;
     EXPECT_GT(fs::file_size(a / f), 200u) << f;
   }
-  EXPECT_EQ(png_size(a / "pareto.png"), (std::pair<std::uint32_t, std::uint32_t>{900, 620}));
+  // One column, 3.5 in × 3.2 in at 300 px per inch (docs/figures.md).
+  EXPECT_EQ(png_size(a / "pareto.png"), (std::pair<std::uint32_t, std::uint32_t>{1050, 960}));
   // The report of the sweep: Fig. 4 with the front.
   const auto rep = run_cli("report --quiet " + a.string());
   ASSERT_EQ(rep.exit_code, 0) << rep.out;
   EXPECT_EQ(png_size(a / "report_figures" / "fig4_pareto.png"),
-            (std::pair<std::uint32_t, std::uint32_t>{900, 620}));
+            (std::pair<std::uint32_t, std::uint32_t>{1050, 960}));
   const auto reference = points_of(a);
   ASSERT_EQ(reference.size(), 3u);
 

@@ -155,8 +155,10 @@ TEST(CliTable, MainJobSolvesCaseBBesideThePaper) {
   EXPECT_NE(page.find("<svg"), std::string::npos) << "figures are inlined";
   EXPECT_NE(page.find("Table I"), std::string::npos);
   EXPECT_NE(page.find("d = 2R"), std::string::npos);
-  EXPECT_EQ(awefarm::testing::png_size(out / "report_figures" / "fig2_trajectories_small.png"),
-            (std::pair<std::uint32_t, std::uint32_t>{520, 560}));
+  // One panel: one column wide (3.5 in at 300 px per inch, docs/figures.md).
+  EXPECT_EQ(
+      awefarm::testing::png_size(out / "report_figures" / "fig2_trajectories_small.png").first,
+      1050u);
   EXPECT_GT(fs::file_size(out / "report_figures" / "fig1_farm_computed_unit.svg"), 1000u);
   // A case that is not in the table is refused.
   const auto nofarm = run_cli("report --farm-case D " + out.string());

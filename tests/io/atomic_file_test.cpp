@@ -143,7 +143,7 @@ TEST_F(AtomicFile, WriteTextOfOutputDirIsAtomicToo) {
 TEST_F(AtomicFile, TruncatedFigureIsNotCalledComplete) {
   // PLplot writes through its own FILE* and does not report the failed writes: Figure::save must
   // notice the incomplete file itself.
-  awefarm::io::Figure fig(640, 480);
+  awefarm::io::Figure fig(awefarm::io::kColumnWidthIn, 2.6);
   auto& p = fig.panel(0, 0);
   p.set_limits(0, 1, 0, 1);
   std::vector<double> x, y;

@@ -16,7 +16,7 @@ TEST(Figure, WritesSvgPngPdfOfTheRequestedSize) {
   const auto dir = std::filesystem::temp_directory_path() / "awefarm_figure_test";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  Figure fig(640, 360, 1, 2);
+  Figure fig(kTextWidthIn, 3.0, 1, 2);
   auto& a = fig.panel(0, 0);
   a.set_limits(-1, 1, -1, 1, true);
   a.set_labels("x [m]", "y [m]", "circle");
@@ -36,8 +36,9 @@ TEST(Figure, WritesSvgPngPdfOfTheRequestedSize) {
   ASSERT_EQ(files.size(), 3u);
   for (const auto& f : files) EXPECT_GT(std::filesystem::file_size(f), 500u) << f;
   const auto [w, h] = png_size(dir / "test.png");
-  EXPECT_EQ(w, 640u);
-  EXPECT_EQ(h, 360u);
+  // kPngDpi pixels per inch of the print size.
+  EXPECT_EQ(w, 2160u);
+  EXPECT_EQ(h, 900u);
   std::ifstream svg(dir / "test.svg");
   std::string head((std::istreambuf_iterator<char>(svg)), {});
   EXPECT_NE(head.find("<svg"), std::string::npos);

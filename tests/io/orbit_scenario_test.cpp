@@ -399,9 +399,9 @@ TEST(OrbitIo, FiguresShowPathsPhasesAndTheEllipseBoundary) {
   EXPECT_GE(blue, 1);
   EXPECT_GE(orange, 1);
   p.system.options.flight_cylinder = false;
-  EXPECT_EQ(awefarm::io::orbit_figure(s, p).width(), 1150);  // two panels only
+  EXPECT_EQ(awefarm::io::orbit_figure(s, p).cols(), 2);  // two panels only
   auto ts = awefarm::io::timeseries_figure(s);
-  EXPECT_EQ(ts.panel(3, 0).xlabel_, "time [s]");
+  EXPECT_EQ(ts.panel(3, 0).xlabel_, "time [s] (reel-out shaded)");
   // Rendered by PLplot (the folder is cleared first, not last, so the images can be looked at).
   namespace fs = std::filesystem;
   const auto dir = fs::temp_directory_path() / "awefarm_orbit_io_test";

@@ -164,8 +164,11 @@ TEST(ReportRender, EveryFigureInChromiumLooksLikeItsPng) {
     const auto& stem = figures[i].second;
     std::printf("[measured] %s: blurred mean |Chromium - PNG| %.4f (clashing ids: %.4f)\n",
                 stem.c_str(), diff[0][i], diff[1][i]);
-    EXPECT_LT(diff[0][i], 0.04) << stem << ": the page's figure does not look like its PNG";
-    if (i > 0) EXPECT_GT(diff[1][i], 0.06) << stem << ": the comparison misses clashing ids";
+    // Figures sized for print have 8 pt text (docs/figures.md), a larger share of their area:
+    // Chromium's and cairo's glyph rasterisation differ there (measured 0.02-0.06 for the right
+    // page, 0.08-0.09 with clashing ids).
+    EXPECT_LT(diff[0][i], 0.065) << stem << ": the page's figure does not look like its PNG";
+    if (i > 0) EXPECT_GT(diff[1][i], 0.075) << stem << ": the comparison misses clashing ids";
   }
 }
 
