@@ -3,10 +3,13 @@
 # scenario-parser fuzzer (libFuzzer) for a bounded time, in a separate clang build directory.
 #   AWEFARM_SAN_BUILD_DIR  build folder (default build-sanitize/)
 #   AWEFARM_FUZZ_SECONDS   fuzzing time (default 60)
-#   AWEFARM_SAN_TESTS      ctest name regex of the sanitized tier (default: the input-facing tests
-#                          that were verified clean under ASan+UBSan: scenario checking, the
-#                          bounded swept-area check, atomic files); AWEFARM_SAN_TESTS=all builds
-#                          and runs every unit test but the CLI end-to-end and slow ones
+#   AWEFARM_SAN_TESTS      ctest name regex of the sanitized tier (default: input-facing and
+#                          numerics tests verified clean under ASan+UBSan: scenario checking and
+#                          overrides, aircraft files, atomic files, the bounded swept-area and
+#                          packing/layout checks, the AD core and its derivative checks, the
+#                          collocation, errors); AWEFARM_SAN_TESTS=all builds and runs every unit
+#                          test but the CLI end-to-end and slow ones (on 2 loaded cores: build
+#                          88 min, tests 3.7 min; 283 of 287 clean, see the commit message)
 # Prints the number of fuzz inputs tried and findings; exits non-zero on any sanitizer report,
 # failing test or fuzz finding.
 set -euo pipefail
@@ -19,7 +22,11 @@ if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=cc
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DAWEFARM_SANITIZE=ON -DAWEFARM_FUZZ=ON -DBUILD_BENCHMARKS=OFF -DBUILD_EXAMPLES=OFF -DAWEFARM_PYTHON=OFF \
   "${launcher[@]}" >&2
-tier="${AWEFARM_SAN_TESTS:-io_scenario_check_test|study_swept_area_test|io_atomic_file_test}"
+default_tier="io_scenario_check_test|io_scenario_overrides_test|physics_aircraft_toml_test"
+default_tier+="|io_atomic_file_test|study_swept_area_test|study_circle_packing_test"
+default_tier+="|study_farm_layout_test|ad_elementary_test|ad_function_test"
+default_tier+="|ad_derivative_check_test|ocp_collocation_test|core_error_test"
+tier="${AWEFARM_SAN_TESTS:-$default_tier}"
 if [ "$tier" = all ]; then
   cmake --build "$build" -j "$jobs" >&2
 else

@@ -30,7 +30,9 @@ typedef double V4 __attribute__((vector_size(32), may_alias));
 /// Values of all slots; with Partials, also d result/d a and d result/d b of every operation.
 template <bool Partials>
 void forward(const FunctionData& d, const double* x, double* __restrict v, double* __restrict pd) {
-  std::memcpy(v, x, sizeof(double) * d.n_in);
+  // A function of no inputs may get an empty span (x == nullptr): memcpy(…, nullptr, 0) is
+  // undefined behaviour (UBSan, scripts/sanitize.sh).
+  if (d.n_in > 0) std::memcpy(v, x, sizeof(double) * d.n_in);
   const std::uint32_t n_in = d.n_in;
   const Op* ops = d.ops.data();
   const std::size_t n_ops = d.ops.size();
@@ -253,7 +255,7 @@ AWEFARM_AD_CLONES void reverse(const FunctionData& d, const SweepPlan& plan, con
   const std::size_t S = plan.stride;
   const std::uint32_t n_in = d.n_in;
   const detail::DirRange* ar = plan.a_range.data();
-  std::memset(ab, 0, sizeof(double) * n_in);
+  if (n_in > 0) std::memset(ab, 0, sizeof(double) * n_in);  // ab may be null without inputs
   for (std::size_t j = 0; j < n_in; ++j)
     for (std::size_t q = ar[j].lo; q < ar[j].hi; ++q) at[j * S + q] = 0.0;
   for (std::size_t i = 0; i < d.n_out; ++i) {
