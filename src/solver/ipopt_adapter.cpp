@@ -416,6 +416,13 @@ SolveResult solve(ocp::Nlp& nlp, const IpoptSettings& settings, const WarmStart*
   SolveResult result;
   result.history.reserve(static_cast<std::size_t>(std::min(settings.max_iter, 10000)) + 1);
 
+  // Default mode: whole IPOPT runs are serialised, from the application's creation to its
+  // destruction, because MUMPS frees its instance when the application is destroyed (dmumps_c
+  // job -2): a teardown concurrent with another run double-freed inside MUMPS (found by ASan,
+  // and a segfault of ConcurrentSolvesOnSeparateProblemsAgree). Declared before `app` so that
+  // `app` is destroyed inside the lock on every path, exceptions included.
+  std::unique_lock<std::mutex> whole_solve_lock(fallback_solve_mutex(), std::defer_lock);
+  if (!mumps_calls_serialised()) whole_solve_lock.lock();
   // Own application per call (thread-safety); no console journal unless output is wanted.
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
       new Ipopt::IpoptApplication(/*create_console_out=*/settings.print_level > 0);
@@ -426,11 +433,7 @@ SolveResult solve(ocp::Nlp& nlp, const IpoptSettings& settings, const WarmStart*
 
   const auto start = Clock::now();
   mumps_counters = MumpsCounters{};
-  if (status == Ipopt::Solve_Succeeded) {
-    std::unique_lock<std::mutex> whole_solve_lock(fallback_solve_mutex(), std::defer_lock);
-    if (!mumps_calls_serialised()) whole_solve_lock.lock();
-    status = app->OptimizeTNLP(tnlp);
-  }
+  if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(tnlp);
   result.wall_time = std::chrono::duration<double>(Clock::now() - start).count();
   result.factorizations = mumps_counters.factorizations;
   result.linear_solves = mumps_counters.solves;
@@ -451,6 +454,9 @@ SolveResult solve(ocp::Nlp& nlp, const IpoptSettings& settings, const WarmStart*
     result.primal_infeasibility = result.history.back().inf_pr;
     result.dual_infeasibility = result.history.back().inf_du;
   }
+  stats = nullptr;
+  app = nullptr;  // the algorithm and its MUMPS instance go here, still inside the lock
+  if (whole_solve_lock.owns_lock()) whole_solve_lock.unlock();
   if (!tnlp_raw->finalized() && result.w.empty()) {
     // IPOPT stopped before finalize_solution (invalid option or problem definition).
     result.w.assign(n, 0.0);

@@ -17,6 +17,7 @@
 
 #include "cli_test_util.hpp"
 #include "png_size.hpp"
+#include "temp_dir.hpp"
 
 extern char** environ;
 
@@ -42,7 +43,7 @@ pid_t find_process(const std::string& needle) {
 // Issue 11 item 2: a case whose child is killed (or fails) loses nothing: every case's outcome,
 // folder and log are kept and reported, and table.json claims no convergence that did not happen.
 TEST(CliTable, EveryOutcomeIsKeptWhenACaseIsKilledOrFails) {
-  const auto out = fs::temp_directory_path() / "awefarm_cli_table_kill";
+  const auto out = awefarm::testing::temp_dir("awefarm_cli_table_kill");
   fs::remove_all(out);
   std::vector<std::string> args = {AWEFARM_CLI,   "--quiet", "table",      "--cases", "B,E",
                                    "--intervals", "8",       "--max-iter", "3",       "--jobs",
@@ -93,7 +94,7 @@ TEST(CliTable, EveryOutcomeIsKeptWhenACaseIsKilledOrFails) {
 }
 
 TEST(CliTable, BadInputExitsTwoAndWritesNothing) {
-  const auto dir = fs::temp_directory_path() / "awefarm_cli_table_test";
+  const auto dir = awefarm::testing::temp_dir("awefarm_cli_table_test");
   fs::remove_all(dir);
   struct Case {
     std::string args, message;
@@ -129,7 +130,7 @@ TEST(CliTable, BadInputExitsTwoAndWritesNothing) {
 // The README's main job (`awefarm run` = case B beside the paper) end to end on a coarse grid:
 // the row is printed with the published values, table.json/csv and the case's files are written.
 TEST(CliTable, MainJobSolvesCaseBBesideThePaper) {
-  const auto out = fs::temp_directory_path() / "awefarm_cli_run_test";
+  const auto out = awefarm::testing::temp_dir("awefarm_cli_run_test");
   fs::remove_all(out);
   const auto r = run_cli("run --quiet --intervals 8 --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.out;
@@ -168,7 +169,7 @@ TEST(CliTable, MainJobSolvesCaseBBesideThePaper) {
 }
 
 TEST(CliTable, ReportNeedsResults) {
-  const auto dir = fs::temp_directory_path() / "awefarm_cli_report_empty";
+  const auto dir = awefarm::testing::temp_dir("awefarm_cli_report_empty");
   fs::remove_all(dir);
   fs::create_directories(dir);
   const auto r = run_cli("report " + dir.string());

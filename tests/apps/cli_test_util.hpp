@@ -10,6 +10,8 @@
 #include <fstream>
 #include <string>
 
+#include "temp_dir.hpp"
+
 namespace awefarm::testing {
 
 struct RunResult {
@@ -34,11 +36,9 @@ inline RunResult run_cli(const std::string& args) {
 class TempDirTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("awefarm_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_suite()->name()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
-            std::to_string(::getpid()));  // two checkouts may run the same test at once
+    dir_ = awefarm::testing::temp_dir(
+        "awefarm_" + std::string(::testing::UnitTest::GetInstance()->current_test_suite()->name()) +
+        "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }

@@ -18,6 +18,7 @@
 #include "awefarm/core/error.hpp"
 #include "awefarm/io/figure.hpp"
 #include "awefarm/io/output_dir.hpp"
+#include "temp_dir.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -27,9 +28,9 @@ using awefarm::io::WriteError;
 class AtomicFile : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("awefarm_atomic_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = awefarm::testing::temp_dir(
+        "awefarm_atomic_" +
+        std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

@@ -17,6 +17,7 @@
 #include "awefarm/io/orbit_io.hpp"
 #include "awefarm/io/pareto_io.hpp"
 #include "png_size.hpp"
+#include "temp_dir.hpp"
 
 namespace awefarm::io {
 namespace {
@@ -27,7 +28,7 @@ bool intersects(const std::array<double, 4>& a, const std::array<double, 4>& b) 
 }
 
 fs::path temp(const std::string& stem) {
-  const auto dir = fs::temp_directory_path() / "awefarm_figure_layout_test";
+  const auto dir = awefarm::testing::temp_dir("awefarm_figure_layout_test");
   fs::create_directories(dir);
   return dir / stem;
 }

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "png_size.hpp"
+#include "temp_dir.hpp"
 
 namespace awefarm::io {
 namespace {
@@ -13,7 +14,7 @@ namespace {
 using awefarm::testing::png_size;
 
 TEST(Figure, WritesSvgPngPdfOfTheRequestedSize) {
-  const auto dir = std::filesystem::temp_directory_path() / "awefarm_figure_test";
+  const auto dir = awefarm::testing::temp_dir("awefarm_figure_test");
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   Figure fig(kTextWidthIn, 3.0, 1, 2);

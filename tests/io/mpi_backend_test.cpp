@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "awefarm/io/runs.hpp"
+#include "temp_dir.hpp"
 
 extern char** environ;
 
@@ -136,9 +137,9 @@ TEST(MpiDriver, KilledWorker) {
 class MpiBackend : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("awefarm_mpi_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = awefarm::testing::temp_dir(
+        "awefarm_mpi_" +
+        std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     write_fake(dir_);

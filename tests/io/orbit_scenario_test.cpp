@@ -14,6 +14,7 @@
 #include "awefarm/core/error.hpp"
 #include "awefarm/io/orbit_io.hpp"
 #include "awefarm/study/paper_cases.hpp"
+#include "temp_dir.hpp"
 
 namespace {
 
@@ -213,7 +214,7 @@ TEST(OrbitScenario, TetherDiameterIsAlsoTheDiameterGuess) {
 
 TEST(OrbitScenario, AircraftDataFileResolvesAgainstTheScenarioFolder) {
   namespace fs = std::filesystem;
-  const auto dir = fs::temp_directory_path() / "awefarm_orbit_scenario_test";
+  const auto dir = awefarm::testing::temp_dir("awefarm_orbit_scenario_test");
   fs::create_directories(dir / "sub");
   fs::copy_file(fs::path(AWEFARM_DATA_DIR) / "aircraft" / "ap2.toml", dir / "sub" / "kite.toml",
                 fs::copy_options::overwrite_existing);
@@ -405,7 +406,7 @@ TEST(OrbitIo, FiguresShowPathsPhasesAndTheEllipseBoundary) {
   EXPECT_EQ(ts.panel(3, 0).xlabel_, "time [s] (reel-out shaded)");
   // Rendered by PLplot (the folder is cleared first, not last, so the images can be looked at).
   namespace fs = std::filesystem;
-  const auto dir = fs::temp_directory_path() / "awefarm_orbit_io_test";
+  const auto dir = awefarm::testing::temp_dir("awefarm_orbit_io_test");
   fs::remove_all(dir);
   fs::create_directories(dir);
   p.system.options.flight_cylinder = true;

@@ -21,6 +21,7 @@
 #include "awefarm/io/output_dir.hpp"
 #include "awefarm/io/report.hpp"
 #include "io/report_fixture.hpp"
+#include "temp_dir.hpp"
 
 namespace awefarm::io {
 namespace {
@@ -120,7 +121,7 @@ TEST(ReportRender, EveryFigureInChromiumLooksLikeItsPng) {
   if (std::string(AWEFARM_CHROMIUM).empty())
     FAIL()
         << "chromium not found at configure time: install it (scripts/setup.sh) and re-run cmake";
-  const fs::path dir = fs::temp_directory_path() / "awefarm_report_render";
+  const fs::path dir = awefarm::testing::temp_dir("awefarm_report_render");
   fs::remove_all(dir);
   fs::create_directories(dir);
   testing::write_synthetic_results(dir);

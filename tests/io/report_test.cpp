@@ -14,6 +14,7 @@
 #include "awefarm/core/error.hpp"
 #include "awefarm/io/output_dir.hpp"
 #include "io/report_fixture.hpp"
+#include "temp_dir.hpp"
 
 namespace awefarm::io {
 namespace {
@@ -22,9 +23,9 @@ namespace fs = std::filesystem;
 class Report : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("awefarm_report_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = awefarm::testing::temp_dir(
+        "awefarm_report_" +
+        std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     testing::write_synthetic_results(dir_);

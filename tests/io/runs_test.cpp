@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "awefarm/core/error.hpp"
+#include "temp_dir.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -23,9 +24,9 @@ using namespace awefarm::io;
 class RunEngineTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("awefarm_runs_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = awefarm::testing::temp_dir(
+        "awefarm_runs_" +
+        std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     fake_ = dir_ / "fake_solve.sh";
