@@ -172,6 +172,18 @@ double lagrange(const std::vector<double>& nodes, int r, double t) {
     if (static_cast<int>(m) != r) v *= (t - nodes[m]) / (nodes[r] - nodes[m]);
   return v;
 }
+
+/// Resampling between grids of N and Nf intervals (n_ro and nf_ro of them in reel-out): the
+/// phase-normalised time s ∈ [0, 1] of the target's (k, τ) → the source interval that holds it
+/// and the local time there. Intervals are (k, k + 1] in the source (Radau points lie in (0, 1]).
+std::pair<int, double> locate_in_source(int k, double tau, int n_ro, int N, int nf_ro, int Nf) {
+  const bool ro = k < n_ro;
+  const int n = ro ? n_ro : N - n_ro, nf = ro ? nf_ro : Nf - nf_ro;
+  const double s = ((ro ? k : k - n_ro) + tau) / n;
+  const double pos = s * nf;
+  const int kl = std::clamp(static_cast<int>(std::ceil(pos - 1e-9)) - 1, 0, nf - 1);
+  return {(ro ? 0 : nf_ro) + kl, pos - kl};
+}
 }  // namespace
 
 std::vector<double> PeriodicOcp::resample_from(const PeriodicOcp& from,
@@ -188,15 +200,8 @@ std::vector<double> PeriodicOcp::resample_from(const PeriodicOcp& from,
   std::vector<double> nodes_x(df + 1), nodes_z(df);
   for (int r = 0; r <= df; ++r) nodes_x[r] = from.coll_.nodes()(r);
   for (int r = 1; r <= df; ++r) nodes_z[r - 1] = from.coll_.nodes()(r);
-  // Phase-normalised time s ∈ [0, 1] of this grid's (k, τ) → source interval and local time.
   const auto locate = [&](int k, double tau) {
-    const bool ro = k < n_ro_;
-    const int n = ro ? n_ro_ : N - n_ro_, nf = ro ? from.n_ro_ : Nf - from.n_ro_;
-    const double s = ((ro ? k : k - n_ro_) + tau) / n;
-    const double pos = s * nf;
-    // Intervals are (k, k + 1] in the source (Radau points lie in (0, 1]).
-    const int kl = std::clamp(static_cast<int>(std::ceil(pos - 1e-9)) - 1, 0, nf - 1);
-    return std::pair{(ro ? 0 : from.n_ro_) + kl, pos - kl};
+    return locate_in_source(k, tau, n_ro_, N, from.n_ro_, Nf);
   };
   for (int k = 0; k < N; ++k) {
     const int kc = locate(k, 0.5).first;
@@ -257,12 +262,7 @@ PeriodicOcp::Duals PeriodicOcp::resample_duals_from(const PeriodicOcp& from,
   // Interval lengths relative to the phase duration (the phase durations are copied).
   const auto h_rel = [](int k, int n_ro, int n) { return 1.0 / (k < n_ro ? n_ro : n - n_ro); };
   const auto locate = [&](int k, double tau) {
-    const bool ro = k < n_ro_;
-    const int n = ro ? n_ro_ : N - n_ro_, nf = ro ? from.n_ro_ : Nf - from.n_ro_;
-    const double s = ((ro ? k : k - n_ro_) + tau) / n;
-    const double pos = s * nf;
-    const int kl = std::clamp(static_cast<int>(std::ceil(pos - 1e-9)) - 1, 0, nf - 1);
-    return std::pair{(ro ? 0 : from.n_ro_) + kl, pos - kl};
+    return locate_in_source(k, tau, n_ro_, N, from.n_ro_, Nf);
   };
   const auto row = [](int k, int j, int r, int deg, int pp) {
     return (k * deg + (j - 1)) * pp + r;
