@@ -22,7 +22,7 @@ if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=cc
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DAWEFARM_SANITIZE=ON -DAWEFARM_FUZZ=ON -DBUILD_BENCHMARKS=OFF -DBUILD_EXAMPLES=OFF -DAWEFARM_PYTHON=OFF \
   "${launcher[@]}" >&2
-default_tier="io_scenario_check_test|io_scenario_overrides_test|physics_aircraft_toml_test"
+default_tier="io_scenario_check_test|io_scenario_overrides_test|io_aircraft_file_test"
 default_tier+="|io_atomic_file_test|study_swept_area_test|study_circle_packing_test"
 default_tier+="|study_farm_layout_test|ad_elementary_test|ad_function_test"
 default_tier+="|ad_derivative_check_test|ocp_collocation_test|core_error_test"
