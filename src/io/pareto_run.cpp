@@ -63,12 +63,7 @@ int run_pareto(const ParetoRequest& o) {
                              "another scenario, --intervals, --max-iter, --set or --radii"};
   check_manifest(out, sweep, o.resume);
 
-  EngineOptions eo;
-  eo.jobs = o.jobs;
-  eo.resume = o.resume;
-  eo.quiet = o.quiet;
-  eo.launcher = o.launcher;
-  eo.label = "pareto";
+  EngineOptions eo = detail::engine_options(o, "pareto");
   eo.describe = [](const RunRecord& r) {
     if (!r.solution.is_object()) return std::string(to_string(r.outcome)) + ": " + r.detail;
     const auto p = pareto_point_from_solution(r.solution, r.spec.id == "seed");

@@ -395,12 +395,7 @@ int run_powercurve(const PowercurveRequest& o) {
   for (const auto& [k, v] : manifest.items()) sweep.compared.push_back(k);
   check_manifest(out, sweep, o.resume);
 
-  EngineOptions eo;
-  eo.jobs = o.jobs;
-  eo.resume = o.resume;
-  eo.quiet = o.quiet;
-  eo.launcher = o.launcher;
-  eo.label = "powercurve";
+  EngineOptions eo = detail::engine_options(o, "powercurve");
   std::map<std::string, double> speed_of;
   eo.describe = [&speed_of](const RunRecord& r) {
     if (!r.solution.is_object()) return std::string(to_string(r.outcome)) + ": " + r.detail;

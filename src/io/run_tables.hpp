@@ -10,10 +10,24 @@
 #include <vector>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/io/runs.hpp"
 #include "awefarm/ocp/intervals.hpp"
 #include "awefarm/study/orbit.hpp"
 
 namespace awefarm::io::detail {
+
+/// The run-engine options every batch command takes from its request (jobs, resume, quiet,
+/// launcher), with its progress label.
+template <class Request>
+EngineOptions engine_options(const Request& o, std::string label) {
+  EngineOptions eo;
+  eo.jobs = o.jobs;
+  eo.resume = o.resume;
+  eo.quiet = o.quiet;
+  eo.launcher = o.launcher;
+  eo.label = std::move(label);
+  return eo;
+}
 
 /// A batch command's grid and iteration options (`intervals`, `max_iter`) on its problem, each
 /// validated under its option key.

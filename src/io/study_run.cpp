@@ -497,12 +497,7 @@ int run_study(const StudyRequest& o) {
                                   {"study_text", "scenario_text"},
                                   "another study file or base scenario"};
   check_manifest(out, study_plan, o.resume);
-  EngineOptions eo;
-  eo.jobs = o.jobs;
-  eo.resume = o.resume;
-  eo.quiet = o.quiet;
-  eo.launcher = o.launcher;
-  eo.label = "study";
+  EngineOptions eo = detail::engine_options(o, "study");
   eo.describe = [](const RunRecord& r) {
     const json q = quantities_of(r);
     if (!q["PD_MW_per_km2"].is_number() && !q["P_kW"].is_number())

@@ -106,13 +106,8 @@ int run_table(const TableRequest& o) {
   if (fs::exists(o.out) && !fs::is_directory(o.out))
     throw InputError("out", o.out.string(), "exists and is not a folder");
 
-  EngineOptions eo;
-  eo.jobs = o.jobs;
-  eo.resume = o.resume;
+  EngineOptions eo = detail::engine_options(o, "table");
   eo.replace_existing = true;
-  eo.quiet = o.quiet;
-  eo.launcher = o.launcher;
-  eo.label = "table";
   eo.describe = [](const RunRecord& r) {
     if (r.outcome != RunOutcome::kConverged || !r.solution.is_object() ||
         !r.solution["summary"].is_object())
