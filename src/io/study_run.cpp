@@ -29,6 +29,12 @@ using nlohmann::json;
 namespace {
 
 std::string toml_text(const toml::node& n) {
+  if (const auto* d =
+          n.as_floating_point()) {  // shortest round-trip text: 3.3, not 3.2999999999999998
+    std::string s = fmt::format("{}", d->get());
+    if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // stays a TOML float
+    return s;
+  }
   std::ostringstream os;
   n.visit([&](auto&& v) { os << v; });
   return os.str();

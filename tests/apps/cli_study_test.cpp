@@ -212,6 +212,17 @@ TEST_F(CliStudy, BadStudyFilesExitTwoAndWriteNothing) {
   EXPECT_NE(dry.out.find("--set bounds.airspeed_max=32.0 --set wind.u_ref=10.0"), std::string::npos)
       << dry.out;
   EXPECT_FALSE(fs::exists(out));
+  // A level is passed on as the text the user wrote (shortest round trip), not as 17 digits.
+  const auto g = write("levels.toml",
+                       "[base]\ncases = [\"B\"]\n[factors]\n\"bounds.anticollision_factor\" = "
+                       "[3.3, 0.1, 4e-7]\n");
+  const auto lv = run_cli(fmt::format("study {} --dry-run --out {}", g.string(), out.string()));
+  EXPECT_EQ(lv.exit_code, 0) << lv.out;
+  for (const char* t :
+       {"anticollision_factor=3.3\n", "anticollision_factor=0.1\n", "anticollision_factor=4e-07\n"})
+    EXPECT_NE(lv.out.find(t), std::string::npos) << t << "\n" << lv.out;
+  EXPECT_EQ(lv.out.find("2999"), std::string::npos) << lv.out;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace
