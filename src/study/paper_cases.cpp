@@ -40,6 +40,7 @@ OrbitProblem paper_case(char label, const PaperSettings& st, int intervals) {
   auto& o = p.system.options;  // "paper" profile defaults: docs/model.md
   o.acceleration_limit = st.acceleration_limit;
   o.anticollision = st.anticollision;
+  o.bounds.anticollision_factor = st.anticollision_factor;
   o.induction_force = st.kite_tether_force ? model::InductionForce::kite_tethers
                                            : model::InductionForce::main_tether;
   if (st.omega_max) o.bounds.omega_max = *st.omega_max;

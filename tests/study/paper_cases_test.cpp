@@ -56,14 +56,25 @@ TEST(PaperCases, CaseBCoarseConvergesToItsRegressionValues) {
               100 * sol.swept_overlap_fraction);
   EXPECT_GT(sol.swept_area, 100.0);
   EXPECT_LT(sol.swept_overlap_fraction, 0.25);
+  // A geometric consequence of three rows, not a row itself: the no-overlap half planes swap
+  // between reel-out and reel-in, so the kite-to-kite line turns through half a turn per cycle
+  // and is parallel to the ellipse's minor axis at some instant; both kites are inside the
+  // ellipse then, so the anticollision distance f b fits only if 2 R̂_z ≥ f b (docs/paper.md,
+  // "Stage 3").
+  const auto problem = paper_case('B', 10);
+  const double f = problem.system.options.bounds.anticollision_factor;
+  const auto axes =
+      model::ellipse_axes(sol.radius, sol.elevation, problem.span, model::EllipseMargin::paper);
+  std::printf("2 R_z = %.2f m, anticollision distance %.2f m\n", 2 * axes.z, f * problem.span);
+  EXPECT_GE(2 * axes.z, f * problem.span * (1 - 1e-6));
   // Regression values measured at commit time with the reading of docs/paper.md (u_ref 7 m/s, no
-  // 12 g limit, anticollision 5 b, kite-tether induction force; tolerances: local-optimum paths on
-  // other machines): PD 8.45 MW/km², P̄ 21.63 kW, R 23.88 m, a 0.128, θe 45.4°.
-  EXPECT_NEAR(sol.power_density, 8.45, 0.05 * 8.45);
-  EXPECT_NEAR(sol.average_power / 1e3, 21.63, 0.05 * 21.63);
-  EXPECT_NEAR(sol.radius, 23.88, 0.03 * 23.88);
-  EXPECT_NEAR(sol.induction, 0.128, 0.01);
-  EXPECT_NEAR(sol.elevation * 180 / std::numbers::pi, 45.4, 2.0);
+  // 12 g limit, anticollision 3.3 b, kite-tether induction force; tolerances: local-optimum paths
+  // on other machines): PD 10.70 MW/km², P̄ 15.04 kW, R 17.70 m, a 0.175, θe 45.7°.
+  EXPECT_NEAR(sol.power_density, 10.70, 0.05 * 10.70);
+  EXPECT_NEAR(sol.average_power / 1e3, 15.04, 0.05 * 15.04);
+  EXPECT_NEAR(sol.radius, 17.70, 0.03 * 17.70);
+  EXPECT_NEAR(sol.induction, 0.175, 0.01);
+  EXPECT_NEAR(sol.elevation * 180 / std::numbers::pi, 45.7, 2.0);
 }
 
 }  // namespace

@@ -38,9 +38,14 @@ OrbitProblem paper_case(char label, int intervals = 0);
 struct PaperSettings {
   double u_ref = 7.0;  ///< reference wind speed at 100 m [m/s] (the paper's Sec. II speed)
   bool acceleration_limit = false;  ///< 12 g node-acceleration limit (not in the paper's list)
-  /// Kite distance ≥ 5 b between the two aircraft of an M-AWES (the paper-era awebox default;
-  /// no rows for an S-AWES).
+  /// Kite distance ≥ anticollision_factor · b between the two aircraft of an M-AWES (no rows for
+  /// an S-AWES).
   bool anticollision = true;
+  /// 3.3: the largest distance the paper's own case B orbit admits (R = 18.4 m, θe ≈ 40°: the
+  /// kites are at most 2 (R sin θe − b/2) = 3.3 b apart when their line crosses the ellipse's
+  /// minor axis); the paper-era awebox default of 5 b cannot have been used (docs/paper.md,
+  /// "Stage 3: the anticollision distance").
+  double anticollision_factor = 3.3;
   /// The induction balance's force: the sum of the kite-tether tensions (the paper-era awebox
   /// code) instead of the main-tether tension of the paper's text.
   bool kite_tether_force = true;
