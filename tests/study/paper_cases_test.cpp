@@ -50,8 +50,8 @@ TEST(PaperCases, CaseBCoarseConvergesToItsRegressionValues) {
   EXPECT_NEAR(sol.check_power_density, sol.power_density, 1e-6 * sol.power_density);
   EXPECT_LT(sol.induction_residual, 1e-6);
   // The reel-out bands of the two wings (width b) overlap only near the no-overlap plane
-  // (measured 0.9 % on 10 intervals with the anticollision distance of 5 b; the no-overlap rows
-  // keep the aircraft centres apart, not their wing tips).
+  // (measured 12.7 % on 10 intervals with the anticollision distance of 3.3 b, 0.9 % with 5 b;
+  // the no-overlap rows keep the aircraft centres apart, not their wing tips).
   std::printf("swept area %.0f m2, %.1f %% swept twice\n", sol.swept_area,
               100 * sol.swept_overlap_fraction);
   EXPECT_GT(sol.swept_area, 100.0);
