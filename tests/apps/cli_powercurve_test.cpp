@@ -168,9 +168,15 @@ TEST_F(CliPowercurve, FreeCylinderStepsThroughTheNeighboursCylinder) {
   const double r8 = pts[1]["radius_m"].get<double>(), r7 = pts[0]["radius_m"].get<double>();
   EXPECT_NE(r8, r7) << "the second step frees R";
   EXPECT_LT(std::abs(r8 / r7 - 1), 0.3);
-  // Within the share of the objective's regularisation terms (~1e-4 on this grid).
+  // The fixed-cylinder orbit is feasible for the free problem and starts it, so freeing R cannot
+  // make the objective worse; PD alone may differ by the share of the objective's
+  // regularisation terms (measured 1.1e-3 on this grid with anticollision 3.3 b).
+  const auto final_objective = [&](const fs::path& p) {
+    return read_json(p / "solution.json")["stages"].back()["objective"].get<double>();
+  };
+  EXPECT_LE(final_objective(a / "points" / "u_008.000"), final_objective(first) + 1e-9);
   EXPECT_GT(pts[1]["power_density_MW_per_km2"].get<double>(),
-            step1["power_density_W_per_m2"].get<double>() * (1 - 1e-3));
+            step1["power_density_W_per_m2"].get<double>() * (1 - 3e-3));
   EXPECT_GT(pts[1]["average_power_kW"].get<double>(), pts[0]["average_power_kW"].get<double>());
 }
 
