@@ -28,22 +28,17 @@ default_tier+="|study_farm_layout_test|ad_elementary_test|ad_function_test"
 default_tier+="|ad_derivative_check_test|ocp_collocation_test|core_error_test"
 tier="${AWEFARM_SAN_TESTS:-$default_tier}"
 if [ "$tier" = all ]; then
-  cmake --build "$build" -j "$jobs" >&2
-else
-  cmake --build "$build" -j "$jobs" --target scenario_fuzz \
-    $(echo "$tier" | tr '|' ' ') >&2
+  # The unit tier as tests/CMakeLists.txt lists it (no apps/ end-to-end, no slow tests).
+  tier="$(paste -sd'|' "$build/unit_test_targets.txt")"
 fi
+cmake --build "$build" -j "$jobs" --target scenario_fuzz $(echo "$tier" | tr '|' ' ') >&2
 
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$here/scripts/lsan.supp"
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 echo "== sanitizer stage: unit tests under ASan+UBSan ==" >&2
-if [ "$tier" = all ]; then
-  (cd "$build" && ctest --output-on-failure -j "$jobs" -LE "^apps$|slow")
-else
-  (cd "$build" && ctest --output-on-failure -j "$jobs" -R "^($tier)\.")
-fi
+(cd "$build" && ctest --output-on-failure -j "$jobs" -R "^($tier)\.")
 
 echo "== fuzz stage: scenario parsers, ${seconds} s ==" >&2
 corpus="$build/fuzz-corpus"

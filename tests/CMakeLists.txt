@@ -15,12 +15,21 @@ set(_slow_tests
     model/dynamics_test.cpp
     study/orbit_test.cpp
     study/paper_cases_test.cpp)
+# The unit tier (every test executable but the CLI end-to-end tests of apps/ and the slow ones)
+# is listed in <build>/unit_test_targets.txt, one target a line: the sanitizer stage
+# (scripts/sanitize.sh) builds and runs exactly these.
+set(_unit_targets)
 foreach(_t IN LISTS _tests)
   file(RELATIVE_PATH _rel ${CMAKE_CURRENT_SOURCE_DIR} ${_t})
   if(_rel IN_LIST _slow_tests)
     awefarm_add_test(${_t} LABELS slow)
   else()
     awefarm_add_test(${_t})
+    if(NOT _rel MATCHES "^apps/")
+      get_filename_component(_stem ${_t} NAME_WE)
+      get_filename_component(_dir ${_rel} DIRECTORY)
+      list(APPEND _unit_targets ${_dir}_${_stem})
+    endif()
   endif()
 endforeach()
 
@@ -37,6 +46,9 @@ awefarm_add_test(${CMAKE_CURRENT_SOURCE_DIR}/solver/mumps_serialisation_test.cpp
 target_link_libraries(solver_mumps_serialisation_optin_test PRIVATE awefarm::mumps_serialised)
 target_compile_definitions(solver_mumps_serialisation_optin_test PRIVATE
                            AWEFARM_EXPECT_MUMPS_SERIALISED=1)
+list(APPEND _unit_targets solver_mumps_serialisation_optin_test)
+list(JOIN _unit_targets "\n" _unit_lines)
+file(WRITE ${CMAKE_BINARY_DIR}/unit_test_targets.txt "${_unit_lines}\n")
 
 # The report's rendering test drives headless Chromium (scripts/setup.sh installs it) and reads
 # PNGs with libpng.

@@ -221,6 +221,48 @@ TEST_F(RunEngineTest, SigtermIsForwardedAndLeavesAResumableState) {
   EXPECT_LE(starts, 4);
 }
 
+// Issue 11 item 13: `table` and `run` used to print nothing while a case ran. Each child's stage
+// and IPOPT iteration lines reach stderr prefixed with the label and the run's id; --quiet (and
+// forward_progress = false) silence them.
+TEST_F(RunEngineTest, ChildProgressIsForwardedPrefixedWithTheRun) {
+  const auto captured = [&](bool quiet, bool forward) {
+    const fs::path root = dir_ / (quiet ? "q" : forward ? "f" : "n");
+    auto o = options(1);
+    o.quiet = quiet;
+    o.forward_progress = forward;
+    o.label = "table";
+    RunEngine e(root, o);
+    e.add(spec("case_B", "converge"));
+    ::testing::internal::CaptureStderr();
+    const auto recs = e.run();
+    const std::string err = ::testing::internal::GetCapturedStderr();
+    EXPECT_EQ(recs.at(0).outcome, RunOutcome::kConverged);
+    return err;
+  };
+  const std::string err = captured(false, true);
+  EXPECT_NE(err.find("[table case_B] stage 'power'\n"), std::string::npos) << err;
+  EXPECT_NE(err.find("[table case_B] power       iter     0  objective 1\n"), std::string::npos)
+      << err;
+  EXPECT_EQ(err.find("[solve]"), std::string::npos)
+      << "the child's own prefix is replaced: " << err;
+  const std::string unforwarded = captured(false, false);
+  EXPECT_EQ(unforwarded.find("stage 'power'"), std::string::npos) << unforwarded;
+  EXPECT_NE(unforwarded.find("[table"), std::string::npos) << "the engine's own lines stay";
+  EXPECT_EQ(captured(true, true), "") << "--quiet";
+}
+
+// Issue 11 item 10: `pareto --out <a folder that cannot be written>` used to end in an internal
+// "filesystem error" (exit 1). /proc refuses new folders even for root.
+TEST_F(RunEngineTest, AnOutFolderThatCannotBeCreatedIsAnInputErrorNamingOut) {
+  try {
+    RunEngine e("/proc/awefarm-no-such-folder/runs", options());
+    ADD_FAILURE() << "no error";
+  } catch (const awefarm::InputError& e) {
+    EXPECT_EQ(e.field(), "out");
+    EXPECT_NE(std::string(e.what()).find("cannot be created"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(RunEngineTest, ASecondEngineOnTheSameFolderIsRefused) {
   const fs::path root = dir_ / "out";
   RunEngine a(root, options());
