@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
-# CI stage: the fast unit-test tier under AddressSanitizer + UndefinedBehaviorSanitizer, and the
+# CI stage: the unit tests under AddressSanitizer + UndefinedBehaviorSanitizer, and the
 # scenario-parser fuzzer (libFuzzer) for a bounded time, in a separate clang build directory.
 #   AWEFARM_SAN_BUILD_DIR  build folder (default build-sanitize/)
 #   AWEFARM_FUZZ_SECONDS   fuzzing time (default 60)
-#   AWEFARM_SAN_TESTS      ctest name regex of the sanitized tier (default: input-facing and
-#                          numerics tests verified clean under ASan+UBSan: scenario checking and
-#                          overrides, aircraft files, atomic files, the bounded swept-area and
-#                          packing/layout checks, the AD core and its derivative checks, the
-#                          collocation, errors); AWEFARM_SAN_TESTS=all builds and runs every unit
-#                          test but the CLI end-to-end and slow ones (on 2 loaded cores: build
-#                          88 min, tests 3.7 min; 283 of 287 clean, see the commit message)
+#   AWEFARM_SAN_TESTS      the sanitized tier. Default (or `all`): the whole unit tier, i.e. every
+#                          test executable but the CLI end-to-end tests of tests/apps/ and the
+#                          files labelled slow, as tests/CMakeLists.txt lists them in
+#                          <build>/unit_test_targets.txt (46 executables, 295 tests). `quick`: 12
+#                          input-facing and numerics files (129 tests) for iterating. Anything
+#                          else: a `|`-separated list of test executables. Measured cost and
+#                          result of the tiers: CONTRIBUTING.md "Tests".
 # Prints the number of fuzz inputs tried and findings; exits non-zero on any sanitizer report,
 # failing test or fuzz finding.
 set -euo pipefail
@@ -22,14 +22,15 @@ if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=cc
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DAWEFARM_SANITIZE=ON -DAWEFARM_FUZZ=ON -DBUILD_BENCHMARKS=OFF -DBUILD_EXAMPLES=OFF -DAWEFARM_PYTHON=OFF \
   "${launcher[@]}" >&2
-default_tier="io_scenario_check_test|io_scenario_overrides_test|io_aircraft_file_test"
-default_tier+="|io_atomic_file_test|study_swept_area_test|study_circle_packing_test"
-default_tier+="|study_farm_layout_test|ad_elementary_test|ad_function_test"
-default_tier+="|ad_derivative_check_test|ocp_collocation_test|core_error_test"
-tier="${AWEFARM_SAN_TESTS:-$default_tier}"
+quick_tier="io_scenario_check_test|io_scenario_overrides_test|io_aircraft_file_test"
+quick_tier+="|io_atomic_file_test|study_swept_area_test|study_circle_packing_test"
+quick_tier+="|study_farm_layout_test|ad_elementary_test|ad_function_test"
+quick_tier+="|ad_derivative_check_test|ocp_collocation_test|core_error_test"
+tier="${AWEFARM_SAN_TESTS:-all}"
 if [ "$tier" = all ]; then
-  # The unit tier as tests/CMakeLists.txt lists it (no apps/ end-to-end, no slow tests).
   tier="$(paste -sd'|' "$build/unit_test_targets.txt")"
+elif [ "$tier" = quick ]; then
+  tier="$quick_tier"
 fi
 cmake --build "$build" -j "$jobs" --target scenario_fuzz $(echo "$tier" | tr '|' ' ') >&2
 
