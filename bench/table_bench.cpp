@@ -111,7 +111,7 @@ void apply_settings(const std::vector<Setting>& settings, std::vector<HomotopySt
 awefarm::study::OrbitProblem target_problem(const std::string& t) {
   const std::string dir = std::string(AWEFARM_SOURCE_DIR) + "/scenarios/";
   if (t.size() == 1 && t[0] >= 'A' && t[0] <= 'E')
-    return awefarm::io::paper_case_problem(t[0], awefarm::io::CaseSettings{});
+    return awefarm::io::paper_case_problem(t[0], awefarm::io::CaseSettings{}).get();
   if (t == "ap2") return awefarm::io::load_orbit_scenario(dir + "ap2_single_power.toml");
   if (t == "head") return awefarm::io::load_orbit_scenario(dir + "awebox_head_dual.toml");
   if (t == "dual") return awefarm::io::load_orbit_scenario(dir + "ap2_dual_power.toml");

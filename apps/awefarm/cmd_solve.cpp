@@ -12,7 +12,6 @@
 #include "awefarm/io/orbit_scenario.hpp"
 #include "awefarm/io/output_dir.hpp"
 #include "awefarm/io/scenario_overrides.hpp"
-#include "awefarm/ocp/intervals.hpp"
 #include "awefarm/study/orbit.hpp"
 #include "awefarm/study/verification.hpp"
 #include "commands.hpp"
@@ -63,21 +62,15 @@ class ProgressPrinter {
 };
 
 int run_solve(const SolveOptions& o, const GlobalOptions& g) {
-  // Everything is checked before the solve starts: the scenario, the overrides, --out.
+  // Everything is checked before the solve starts: the scenario, the overrides, --out. The
+  // problem is checked once, complete (the scenario with its flags applied).
   const auto overrides = io::parse_overrides(o.overrides);
-  auto problem = io::load_orbit_scenario(o.scenario, overrides);
-  if (o.max_iter) problem.max_iter = *o.max_iter;
-  if (o.intervals) problem.ocp.n_intervals = *o.intervals;
+  auto problem = io::read_orbit_scenario_file(o.scenario, overrides);
   if (o.starts) problem.starts = *o.starts;
-  if (o.max_iter) require(*o.max_iter >= 1, "--max-iter", *o.max_iter, "must be >= 1");
-  if (o.intervals) ocp::require_interval_count(*o.intervals, "--intervals");
-  if (o.fixed_radius) {
-    require(problem.system.options.flight_cylinder, "--fixed-radius", *o.fixed_radius,
-            "needs the flight cylinder (model.flight_cylinder = true in the scenario)");
-    problem.fixed_radius = *o.fixed_radius;
-  }
+  if (o.fixed_radius) problem.fixed_radius = *o.fixed_radius;
   if (!o.start.empty()) problem.start = io::load_nlp_point(o.start);
-  const study::ValidatedProblem checked(std::move(problem));  // the flags applied: check once
+  const study::ValidatedProblem checked =
+      io::SolveSettings{o.intervals, o.max_iter}.check(std::move(problem));
   if (o.dry_run) {
     fmt::print("{}", io::resolved_scenario_text(checked.get(), o.scenario, overrides));
     return 0;

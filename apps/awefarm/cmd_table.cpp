@@ -54,14 +54,13 @@ Command* add_case_command(CLI::App& app, const GlobalOptions& global) {
   add_case_settings(sub, opts->settings);
   return register_command(sub, [opts, &global] {
     const char l = io::parse_case_label(opts->label, "case");
-    const auto problem = io::paper_case_problem(l, opts->settings);
+    const auto problem = io::paper_case_problem(l, opts->settings);  // checked once
     if (opts->dry_run) {
-      fmt::print("{}", io::resolved_scenario_text(problem, fmt::format("case {}", l),
+      fmt::print("{}", io::resolved_scenario_text(problem.get(), fmt::format("case {}", l),
                                                   io::parse_overrides(opts->settings.overrides)));
       return 0;
     }
-    return solve_and_write(study::ValidatedProblem(problem), opts->out, global,
-                           fmt::format("awefarm case {}", l));
+    return solve_and_write(problem, opts->out, global, fmt::format("awefarm case {}", l));
   });
 }
 

@@ -156,12 +156,10 @@ struct PendingError {
 Result solve(const study::OrbitProblem& problem, std::optional<int> intervals,
              const study::NlpPoint* start, const py::object& progress) {
   study::OrbitProblem p = problem;
-  if (intervals) {
-    require(*intervals >= 4 && *intervals <= 2000, "intervals", *intervals, "must be in [4, 2000]");
-    p.ocp.n_intervals = *intervals;
-  }
+  const io::SolveSettings settings{intervals, std::nullopt};
+  settings.apply(p);
   if (start) p.start = *start;
-  const study::ValidatedProblem checked(p);  // the one check (p is kept for the result)
+  const study::ValidatedProblem checked = settings.check(p);  // the one check (p: the result's)
   PendingError pending;
   // Every IPOPT iteration: with the GIL re-acquired, Ctrl-C (PyErr_CheckSignals, main thread
   // only) and then the user's callback; either stops the solve (IPOPT User_Requested_Stop).
@@ -212,11 +210,10 @@ study::OrbitProblem paper_case(const std::string& label, int intervals, std::opt
             "must be in (0, 36000] [deg/s]");
     ps.omega_max = *omega_max_deg * kDeg;
   }
-  if (intervals != 0)
-    require(intervals >= 4 && intervals <= 2000, "intervals", intervals, "must be in [4, 2000]");
-  auto p = study::paper_case(label[0], ps, intervals);
-  p.validate();
-  return p;
+  auto p = study::paper_case(label[0], ps);
+  const io::SolveSettings settings{intervals != 0 ? std::optional<int>(intervals) : std::nullopt,
+                                   std::nullopt};
+  return settings.check(std::move(p)).get();  // the one check of the case's problem
 }
 
 py::object farm(const std::string& toml_text, const std::string& source, const py::dict& o,

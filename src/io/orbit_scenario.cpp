@@ -35,9 +35,9 @@ void positive(detail::TomlReader& t, const std::string& key, double v, const cha
 
 }  // namespace
 
-study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std::string& source,
-                                         const std::filesystem::path& base_dir,
-                                         const std::vector<ScenarioOverride>& overrides) {
+study::OrbitProblem read_orbit_scenario(const std::string& toml_text, const std::string& source,
+                                        const std::filesystem::path& base_dir,
+                                        const std::vector<ScenarioOverride>& overrides) {
   auto doc = detail::parse_toml(toml_text, source);
   detail::apply_overrides(doc, overrides);  // --set (scenario_overrides.cpp)
   detail::TomlReader root(doc, "");
@@ -252,13 +252,17 @@ study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std
   p.starts = sv.get_int("starts", p.starts);
   sv.finish();
   root.finish();
-
-  p.validate();  // every rule of the problem, with the scenario key names
-  return p;
+  return p;  // the problem's rules: study::ValidatedProblem (parse_orbit_scenario)
 }
 
-study::OrbitProblem load_orbit_scenario(const std::filesystem::path& path,
-                                        const std::vector<ScenarioOverride>& overrides) {
+study::OrbitProblem parse_orbit_scenario(const std::string& toml_text, const std::string& source,
+                                         const std::filesystem::path& base_dir,
+                                         const std::vector<ScenarioOverride>& overrides) {
+  return study::ValidatedProblem(read_orbit_scenario(toml_text, source, base_dir, overrides)).get();
+}
+
+study::OrbitProblem read_orbit_scenario_file(const std::filesystem::path& path,
+                                             const std::vector<ScenarioOverride>& overrides) {
   const std::string text = read_input_file(path, "scenario");
   // No silent default system: a file without [system] (e.g. a farm scenario, or an empty file)
   // is not an orbit scenario.
@@ -267,7 +271,28 @@ study::OrbitProblem load_orbit_scenario(const std::filesystem::path& path,
                      fmt::format("{} has no [system] table; an orbit scenario names its system "
                                  "(name, architecture, profile)",
                                  path.filename().string()));
-  return parse_orbit_scenario(text, path.string(), path.parent_path(), overrides);
+  return read_orbit_scenario(text, path.string(), path.parent_path(), overrides);
+}
+
+study::OrbitProblem load_orbit_scenario(const std::filesystem::path& path,
+                                        const std::vector<ScenarioOverride>& overrides) {
+  return study::ValidatedProblem(read_orbit_scenario_file(path, overrides)).get();
+}
+
+void SolveSettings::apply(study::OrbitProblem& problem) const {
+  if (intervals) problem.ocp.n_intervals = *intervals;
+  if (max_iter) problem.max_iter = *max_iter;
+}
+
+std::string SolveSettings::option_of(const std::string& field) const {
+  if (intervals && field == "ocp.n_intervals") return "intervals";
+  if (max_iter && field == "solver.max_iter") return "max_iter";
+  return "";
+}
+
+study::ValidatedProblem SolveSettings::check(study::OrbitProblem problem) const {
+  apply(problem);
+  return named([&] { return study::ValidatedProblem(std::move(problem)); });
 }
 
 nlohmann::json problem_to_json(const study::OrbitProblem& p) {

@@ -31,9 +31,9 @@ int run_pareto(const ParetoRequest& o) {
 
   // ---- everything is checked before anything is solved ----
   const auto overrides = parse_overrides(o.overrides);
-  auto problem = load_orbit_scenario(o.scenario, overrides);
-  detail::apply_solve_options(problem, o.intervals, o.max_iter);
-  problem.validate();
+  const study::ValidatedProblem checked = SolveSettings{o.intervals, o.max_iter}.check(
+      read_orbit_scenario_file(o.scenario, overrides));  // the scenario with the options, once
+  const study::OrbitProblem& problem = checked.get();
   if (!problem.system.options.flight_cylinder)
     throw InputError("model.flight_cylinder", "false",
                      "must be true for a Pareto sweep (the sweep fixes the cylinder radius R)");

@@ -358,16 +358,19 @@ int run_powercurve(const PowercurveRequest& o) {
       throw InputError("set", ov.text(),
                        "is set by powercurve at each point (use --wind-speeds, --fixed-radius, "
                        "--elevation or --design)");
-  auto problem = load_orbit_scenario(o.scenario, overrides);
-  detail::apply_solve_options(problem, o.intervals, o.max_iter);
+  // The scenario with the options; checked once, with the cylinder of the plan (plan_powercurve).
+  auto problem = read_orbit_scenario_file(o.scenario, overrides);
+  const SolveSettings settings{o.intervals, o.max_iter};
+  settings.apply(problem);
   require(o.jobs >= 0, "jobs", o.jobs, "must be >= 0 (0: number of cores)");
   if (o.out.empty()) throw InputError("out", "\"\"", "must name a folder");
   PowercurveCylinder cylinder{o.radius, o.fixed_radius, o.elevation_deg, std::nullopt,
                               o.design.string()};
   if (!o.design.empty()) cylinder.design = read_json(o.design);
   const std::string site_text = o.site.empty() ? std::string() : read_text(o.site);
-  PowercurvePlan plan =
-      plan_powercurve(problem, o.wind_speeds, cylinder, site_text, o.site.string());
+  PowercurvePlan plan = settings.named([&] {
+    return plan_powercurve(problem, o.wind_speeds, cylinder, site_text, o.site.string());
+  });
   const auto& speeds = plan.speeds;
   const std::size_t d0 = plan.design;
 

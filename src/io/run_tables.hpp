@@ -11,7 +11,6 @@
 
 #include "awefarm/core/error.hpp"
 #include "awefarm/io/runs.hpp"
-#include "awefarm/ocp/intervals.hpp"
 #include "awefarm/study/orbit.hpp"
 
 namespace awefarm::io::detail {
@@ -27,20 +26,6 @@ EngineOptions engine_options(const Request& o, std::string label) {
   eo.launcher = o.launcher;
   eo.label = std::move(label);
   return eo;
-}
-
-/// A batch command's grid and iteration options (`intervals`, `max_iter`) on its problem, each
-/// validated under its option key.
-inline void apply_solve_options(study::OrbitProblem& problem, std::optional<int> intervals,
-                                std::optional<int> max_iter) {
-  if (intervals) {
-    ocp::require_interval_count(*intervals, "intervals");
-    problem.ocp.n_intervals = *intervals;
-  }
-  if (max_iter) {
-    require(*max_iter >= 1, "max_iter", *max_iter, "must be >= 1");
-    problem.max_iter = *max_iter;
-  }
 }
 
 /// Leaves of a JSON object as (dotted key, value), in document order (arrays kept whole).

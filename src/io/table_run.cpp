@@ -62,10 +62,20 @@ study::OrbitProblem base_case(char label, const CaseSettings& s) {
             "must be in (0, 36000] [deg/s]");
     ps.omega_max = *s.omega_max_deg * std::numbers::pi / 180;
   }
-  if (s.intervals) ocp::require_interval_count(*s.intervals, "intervals");
-  auto p = study::paper_case(label, ps, s.intervals.value_or(0));
-  detail::apply_solve_options(p, std::nullopt, s.max_iter);  // the intervals: paper_case's grids
+  auto p = study::paper_case(label, ps);
+  SolveSettings{s.intervals, s.max_iter}.apply(p);  // checked with the problem
   return p;
+}
+
+/// The settings' grid and iteration options, for naming the problem check's errors; a key that
+/// an override (--set) also sets is the override's.
+SolveSettings solve_settings(const CaseSettings& s, const std::vector<ScenarioOverride>& ov) {
+  SolveSettings o{s.intervals, s.max_iter};
+  for (const auto& x : ov) {
+    if (x.key == "ocp.n_intervals") o.intervals.reset();
+    if (x.key == "solver.max_iter") o.max_iter.reset();
+  }
+  return o;
 }
 
 double rel(double ours, double paper) { return paper != 0 ? (ours - paper) / paper : 0.0; }
@@ -77,30 +87,31 @@ std::string paper_case_scenario(char label, const CaseSettings& s) {
          scenario_toml(base_case(label, s));
 }
 
-study::OrbitProblem paper_case_problem(char label, const CaseSettings& s) {
-  auto p = base_case(label, s);
-  if (s.overrides.empty()) {
-    p.validate();
-    return p;
-  }
-  return parse_orbit_scenario(paper_case_scenario(label, s), fmt::format("case {}", label), {},
-                              parse_overrides(s.overrides));
+study::ValidatedProblem paper_case_problem(char label, const CaseSettings& s) {
+  const auto ov = parse_overrides(s.overrides);
+  const SolveSettings named = solve_settings(s, ov);
+  if (ov.empty()) return named.named([&] { return study::ValidatedProblem(base_case(label, s)); });
+  return named.named([&] {
+    return study::ValidatedProblem(
+        read_orbit_scenario(paper_case_scenario(label, s), fmt::format("case {}", label), {}, ov));
+  });
 }
 
 int run_table(const TableRequest& o) {
   const auto labels = parse_case_labels(o.cases);
   // Everything is checked before anything runs or is written.
   std::map<char, std::string> scenario;
+  std::vector<study::ValidatedProblem> problems;  // each checked once
   for (char l : labels) {
-    (void)paper_case_problem(l, o.settings);
+    problems.push_back(paper_case_problem(l, o.settings));
     scenario[l] = paper_case_scenario(l, o.settings);
   }
   require(o.jobs >= 0, "jobs", o.jobs, "must be >= 0 (0: number of cores)");
   if (o.dry_run) {
     const auto ov = parse_overrides(o.settings.overrides);
-    for (char l : labels)
-      fmt::print("{}\n", resolved_scenario_text(paper_case_problem(l, o.settings),
-                                                fmt::format("case {}", l), ov));
+    for (std::size_t i = 0; i < labels.size(); ++i)
+      fmt::print("{}\n",
+                 resolved_scenario_text(problems[i].get(), fmt::format("case {}", labels[i]), ov));
     return 0;
   }
   if (fs::exists(o.out) && !fs::is_directory(o.out))
@@ -255,12 +266,14 @@ int run_table(const TableRequest& o) {
       const std::size_t end = csv_rows.find('\n', start);
       csv += csv_rows.substr(start, end - start);
       start = end + 1;
-      csv += "," + std::string(to_string(rec.outcome)) + "," + detail::csv_field(rec.detail);
+      // Appended piecewise (GCC 12 -Wrestrict misfires on "," + std::string here).
+      csv.append(",").append(to_string(rec.outcome)).append(",");
+      csv += detail::csv_field(rec.detail);
       for (const auto& k : check_keys) {
         json v;
         for (const auto& [kk, vv] : checks_of[i])
           if (kk == k) v = vv;
-        csv += "," + detail::csv_field(v);
+        csv.append(",").append(detail::csv_field(v));
       }
       csv += "\n";
       ++i;

@@ -13,6 +13,7 @@
 #include "awefarm/core/enum_names.hpp"
 #include "awefarm/core/error.hpp"
 #include "awefarm/model/flight_cylinder.hpp"
+#include "awefarm/ocp/intervals.hpp"
 
 namespace awefarm::ocp {
 
@@ -48,8 +49,7 @@ std::pair<double, double> path_constraint_bounds(const model::ConstraintInfo& c,
 }
 
 void OcpOptions::validate() const {
-  require(n_intervals >= 4 && n_intervals <= 2000, "ocp.n_intervals", n_intervals,
-          "must be in [4, 2000]");
+  require_interval_count(n_intervals, "ocp.n_intervals");
   require(degree >= 1 && degree <= Collocation::kMaxDegree, "ocp.degree", degree,
           "must be in [1, 9]");
   require(reel_out_fraction > 0 && reel_out_fraction < 1, "ocp.reel_out_fraction",

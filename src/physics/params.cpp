@@ -88,8 +88,8 @@ void WindParams::validate() const {
   constexpr std::string_view p = "wind";
   require(std::isfinite(u_ref) && u_ref >= 0.0, join(p, "u_ref"), u_ref, "must be >= 0");
   require_positive(z_ref, p, "z_ref");
-  require_finite(exp_ref, p, "exp_ref");
-  require(exp_ref >= 0.0 && exp_ref < 1.0, join(p, "exp_ref"), exp_ref, "must be in [0, 1)");
+  // Named by the scenario keys (docs/solve.md): exp_ref is wind.exponent.
+  require(exp_ref >= 0.0 && exp_ref < 1.0, join(p, "exponent"), exp_ref, "must be in [0, 1)");
   require_positive(z0, p, "z0");
   require(z_ref != z0, join(p, "z0"), z0, "must differ from z_ref (log law)");
   require_positive(eps_z, p, "eps_z");
@@ -145,10 +145,10 @@ void AircraftParams::validate() const {
 
 void TetherParams::validate() const {
   constexpr std::string_view p = "tether";
-  require_positive(rho, p, "rho");
+  require_positive(rho, p, "density");  // named by the scenario keys (docs/solve.md)
   require(std::isfinite(cd) && cd >= 0.0, join(p, "cd"), cd, "must be >= 0");
   require_positive(max_stress, p, "max_stress");
-  require_positive(stress_safety_factor, p, "stress_safety_factor");
+  require_positive(stress_safety_factor, p, "safety_factor");
   require(n_elements >= 1, join(p, "n_elements"), n_elements, "must be >= 1");
   require_positive(diameter, p, "diameter");
   require_positive(diameter_min, p, "diameter_min");

@@ -11,6 +11,7 @@
 
 #include "awefarm/core/error.hpp"
 #include "awefarm/model/model_functions.hpp"
+#include "awefarm/ocp/intervals.hpp"
 #include "orbit_build.hpp"
 
 namespace awefarm::study {
@@ -101,12 +102,24 @@ void OrbitProblem::validate() const {
             "ocp.fixed_elevation_deg", *fixed_elevation * 180 / std::numbers::pi,
             "must be in (0, 90)");
   require(max_iter >= 1, "solver.max_iter", max_iter, "must be >= 1");
-  require(coarse_intervals == 0 || (coarse_intervals >= 4 && coarse_intervals <= 2000),
-          "solver.coarse_intervals", coarse_intervals, "must be 0 (off) or in [4, 2000]");
+  require(coarse_intervals == 0 ||
+              (coarse_intervals >= ocp::kMinIntervals && coarse_intervals <= ocp::kMaxIntervals),
+          "solver.coarse_intervals", coarse_intervals,
+          fmt::format("must be 0 (off) or in [{}, {}]", ocp::kMinIntervals, ocp::kMaxIntervals));
   require(starts >= 1 && starts <= 16, "solver.starts", starts, "must be in [1, 16]");
   if (start && starts > 1)
     throw InputError("solver.starts", std::to_string(starts),
                      "must be 1 when the solve starts from a given solution point");
+  // Every start's guess (multistart_guess widens the cone and the speed and doubles windings).
+  for (int i = 1; i < starts; ++i) {
+    try {
+      multistart_guess(guess, i).validate();
+    } catch (const InputError& e) {
+      throw InputError(
+          "solver.starts", std::to_string(starts),
+          fmt::format("start {} gives {} = {}: {}", i + 1, e.field(), e.value(), e.rule()));
+    }
+  }
   check_physical_ranges(*this);
   // The guess and the fixed values inside their bounds.
   const auto& B = system.options.bounds;
@@ -142,19 +155,27 @@ void OrbitProblem::validate() const {
   if (G.radius > 0)
     require(G.radius >= B.radius_min, "guess.radius", G.radius,
             fmt::format("must be 0 (automatic) or >= bounds.radius_min ({:g} m)", B.radius_min));
-  if (fixed_radius)
+  if (fixed_radius) {
     require(*fixed_radius >= B.radius_min, "ocp.fixed_radius", *fixed_radius,
             fmt::format("must be >= bounds.radius_min ({:g} m)", B.radius_min));
+    require(O.flight_cylinder, "ocp.fixed_radius", *fixed_radius,
+            "needs the flight cylinder (model.flight_cylinder = true)");
+  }
   if (fixed_elevation)
     require(*fixed_elevation >= B.elevation_min && *fixed_elevation <= B.elevation_max,
             "ocp.fixed_elevation_deg", *fixed_elevation / kDeg,
             fmt::format("must be in [bounds.elevation_min_deg, bounds.elevation_max_deg] = "
                         "[{:g}, {:g}]",
                         B.elevation_min / kDeg, B.elevation_max / kDeg));
-  const int n_ro = static_cast<int>(std::lround(ocp.n_intervals * ocp.reel_out_fraction));
-  require(n_ro >= 1 && n_ro <= ocp.n_intervals - 1, "ocp.reel_out_fraction", ocp.reel_out_fraction,
-          fmt::format("must leave at least one interval to each phase (round({} * f) = {})",
-                      ocp.n_intervals, n_ro));
+  // Both phases on every grid the continuation solves on (the problem's, and the coarse grid of
+  // the mesh continuation).
+  for (const int n : {ocp.n_intervals, coarse_intervals}) {
+    if (n == 0 || n > ocp.n_intervals) continue;  // coarse_intervals: 0 or ≥ N is off
+    const int n_ro = static_cast<int>(std::lround(n * ocp.reel_out_fraction));
+    require(n_ro >= 1 && n_ro <= n - 1, "ocp.reel_out_fraction", ocp.reel_out_fraction,
+            fmt::format("must leave at least one interval to each phase (round({} * f) = {})", n,
+                        n_ro));
+  }
   require(ocp.threads <= 256, "ocp.threads", ocp.threads, "must be <= 256 (0: default)");
   require(max_iter <= 100000, "solver.max_iter", max_iter, "must be <= 100000");
 }

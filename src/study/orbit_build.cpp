@@ -10,8 +10,27 @@
 
 namespace awefarm::study::detail {
 
+namespace {
+
+/// The model, the transcriptions and the guesses are built from a problem that passed
+/// OrbitProblem::validate, which holds every rule that their own construction checks test
+/// (physics::upscale's arguments, SystemModel's parameters and scaling hints, PeriodicOcp's
+/// options and phases on each grid, circular_orbit_guess's guess for every start). Here those
+/// checks are invariants: one that fails is a rule missing from the problem check, an internal
+/// fault, not bad input.
+template <class F>
+auto part_of_checked_problem(F&& build) -> decltype(build()) {
+  try {
+    return build();
+  } catch (const InputError& e) {
+    throw InternalError(std::string("a rule missing from OrbitProblem::validate: ") + e.what());
+  }
+}
+
+}  // namespace
+
 OrbitBuild::OrbitBuild(const OrbitProblem& problem) : problem_(problem), params_(problem.system) {
-  params_.aircraft = problem_aircraft(problem);
+  params_.aircraft = part_of_checked_problem([&] { return problem_aircraft(problem); });
   const auto arch = model::Architecture::of(problem.architecture);
   // Scaling hints from the guess: tether lengths, loop period and airspeed of the circular orbit.
   model::ScalingHints hints = problem.hints;
@@ -20,9 +39,10 @@ OrbitBuild::OrbitBuild(const OrbitProblem& problem) : problem_(problem), params_
   hints.l_s = problem.guess.l_s;
   hints.loop_period = geo.period;
   hints.airspeed = std::hypot(problem.guess.groundspeed, params_.wind.u_ref);
-  model_ = std::make_unique<model::SystemModel>(arch, params_, hints);
+  model_ = part_of_checked_problem(
+      [&] { return std::make_unique<model::SystemModel>(arch, params_, hints); });
   fns_ = std::make_unique<model::ModelFunctions>(model::ModelFunctions::record(*model_));
-  nlp_ = std::make_unique<ocp::PeriodicOcp>(*model_, *fns_, problem.ocp);
+  nlp_ = transcription(problem.ocp.n_intervals);
   guess_ = problem.guess;
   if (!params_.options.averaged_induction) guess_.induction = 0.0;
   if (problem.fixed_radius) guess_.radius = *problem.fixed_radius;
@@ -32,7 +52,12 @@ OrbitBuild::OrbitBuild(const OrbitProblem& problem) : problem_(problem), params_
 std::unique_ptr<ocp::PeriodicOcp> OrbitBuild::transcription(int n_intervals) const {
   auto opt = problem_.ocp;
   opt.n_intervals = n_intervals;
-  return std::make_unique<ocp::PeriodicOcp>(*model_, *fns_, opt);
+  return part_of_checked_problem(
+      [&] { return std::make_unique<ocp::PeriodicOcp>(*model_, *fns_, opt); });
+}
+
+std::vector<double> OrbitBuild::circular_guess(const ocp::PeriodicOcp& o) const {
+  return part_of_checked_problem([&] { return circular_orbit_guess(o, guess_); });
 }
 
 void OrbitBuild::prepare(ocp::PeriodicOcp& o, std::vector<double> w0) const {
@@ -98,7 +123,7 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
 
   const int coarse_n = problem.coarse_intervals;
   if (!(coarse_n > 0 && coarse_n < problem.ocp.n_intervals)) {
-    build.prepare(nlp, circular_orbit_guess(nlp, build.guess()));
+    build.prepare(nlp, build.circular_guess(nlp));
     if (problem.schedule_hook) problem.schedule_hook(schedule);
     out.homotopy = solve_homotopy(nlp, schedule, progress);
     return out;
@@ -109,7 +134,7 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   // to it (tracking, the true model, phase fixing on, cylinder frozen), then the objective and
   // final stages (fine_grid_stages).
   coarse = build.transcription(coarse_n);
-  build.prepare(*coarse, circular_orbit_guess(*coarse, build.guess()));
+  build.prepare(*coarse, build.circular_guess(*coarse));
   // Average power: the fine objective stage from the coarse optimum's multipliers (AP2 fine
   // stages 66 → 35 iterations, the M-AWES AP2 scenario 55 → 36, the same optima); the power
   // density (R free, several local optima) keeps the tracked start (case B reached another

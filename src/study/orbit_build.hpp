@@ -13,8 +13,8 @@
 namespace awefarm::study::detail {
 
 /// Problem builder: the model, its tapes and the problem's transcription of one validated
-/// OrbitProblem, the guess it starts from, and how every transcription of it is prepared
-/// (initial point and fixed θ).
+/// OrbitProblem (their own construction checks are invariants here), the guess it starts from, and
+/// how every transcription of it is prepared (initial point and fixed θ).
 class OrbitBuild {
  public:
   explicit OrbitBuild(const OrbitProblem& problem);
@@ -33,6 +33,8 @@ class OrbitBuild {
 
   /// Another transcription of the same model (the coarse grid of the mesh continuation).
   std::unique_ptr<ocp::PeriodicOcp> transcription(int n_intervals) const;
+  /// The circular-orbit guess (guess()) on transcription `o`.
+  std::vector<double> circular_guess(const ocp::PeriodicOcp& o) const;
   /// Sets the initial point w0 (scaled) of `o` and fixes the θ that the problem holds.
   void prepare(ocp::PeriodicOcp& o, std::vector<double> w0) const;
 

@@ -91,7 +91,7 @@ TEST(ScenarioOverrides, PaperCasesSurviveTheTripThroughTheirScenarioText) {
   // An override on a paper case: the same problem but for that key.
   io::CaseSettings s;
   s.overrides = {"bounds.ddl_t_max=8"};
-  const auto p = io::paper_case_problem('B', s);
+  const auto p = io::paper_case_problem('B', s).get();
   EXPECT_EQ(p.system.options.bounds.ddl_t_max, 8.0);
   EXPECT_EQ(p.ocp.n_intervals, 40);
 }

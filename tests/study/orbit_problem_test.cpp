@@ -40,6 +40,45 @@ TEST(OrbitProblem, AHandBuiltProblemGetsEveryRuleOfTheScenarioParser) {
   EXPECT_EQ(failing_field(with([](OrbitProblem& p) { p.starts = 0; })), "solver.starts");
 }
 
+TEST(OrbitProblem, RulesThePartsBuiltFromItUsedToFindAreTheProblemCheck) {
+  // These were found only by the parts solve_orbit builds (the CLI, the transcription of the
+  // coarse grid, the guess of a later start), or not at all; they are problem rules now, so the
+  // parts' own checks are invariants in the solve (src/study/orbit_build.cpp).
+  // A fixed radius without the flight cylinder does not enter the model.
+  EXPECT_EQ(failing_field(with([](OrbitProblem& p) {
+              p.system.options.flight_cylinder = false;
+              p.fixed_radius = 30;
+            })),
+            "ocp.fixed_radius");
+  // Both phases on the coarse grid too: round(4 × 0.1) = 0 reel-out intervals, while the
+  // problem's 40 intervals have round(40 × 0.1) = 4.
+  const auto fraction = [](int coarse) {
+    return with([coarse](OrbitProblem& p) {
+      p.ocp.n_intervals = 40;
+      p.ocp.reel_out_fraction = 0.1;
+      p.coarse_intervals = coarse;
+    });
+  };
+  EXPECT_EQ(failing_field(fraction(0)), "<none>");
+  EXPECT_EQ(failing_field(fraction(4)), "ocp.reel_out_fraction");
+  EXPECT_EQ(failing_field(fraction(10)), "<none>");  // round(10 × 0.1) = 1
+  // Every start's guess: start 4 (the third multistart pattern) doubles the windings, 6 → 12,
+  // beyond the guess's 10; starts 2 and 3 keep them.
+  const auto starts = [](int n) {
+    return with([n](OrbitProblem& p) {
+      p.guess.windings = 6;
+      p.starts = n;
+    });
+  };
+  EXPECT_EQ(failing_field(starts(3)), "<none>");
+  EXPECT_EQ(failing_field(starts(4)), "solver.starts");
+  // The physics parts' rules name the scenario keys, not the struct fields (exp_ref, rho).
+  EXPECT_EQ(failing_field(with([](OrbitProblem& p) { p.system.wind.exp_ref = 1.5; })),
+            "wind.exponent");
+  EXPECT_EQ(failing_field(with([](OrbitProblem& p) { p.system.tether.rho = -1; })),
+            "tether.density");
+}
+
 TEST(OrbitProblem, SolveOrbitChecksBeforeBuilding) {
   const auto p = with([](OrbitProblem& q) { q.guess.l_t = 1400; });
   try {

@@ -33,8 +33,10 @@ std::vector<char> parse_case_labels(const std::string& text);
 /// The scenario text of case `label` with the settings applied (every key explicit, --set not
 /// yet applied). @throws InputError for an invalid setting.
 std::string paper_case_scenario(char label, const CaseSettings& settings);
-/// The validated problem of case `label` with the settings and overrides applied.
-study::OrbitProblem paper_case_problem(char label, const CaseSettings& settings);
+/// The problem of case `label` with the settings and overrides applied, checked once
+/// (study::ValidatedProblem; an error on the grid or the iteration limit that `intervals` or
+/// `max_iter` set names that setting).
+study::ValidatedProblem paper_case_problem(char label, const CaseSettings& settings);
 
 struct TableRequest {
   std::string cases = "A,B,C,D,E";
