@@ -11,7 +11,6 @@ endif()
 
 option(BUILD_TESTING "Build the GoogleTest suite" ON)
 option(BUILD_BENCHMARKS "Build the benchmarks in bench/" ON)
-option(BUILD_EXAMPLES "Build the examples in examples/" ON)
 option(AWEFARM_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AWEFARM_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; implies coverage instrumentation)" OFF)
 
@@ -74,8 +73,8 @@ endif()
 # --- the library: one static library per layer, data flows one way ---
 # core -> ad -> physics -> model -> {ocp, sim} -> solver -> study -> io. physics (plain templates
 # on double or ad::Var) and ad are independent; model uses both. sim (IDAS simulation of the
-# model's DAE) is a sibling of ocp: nothing below io uses it. A layer links only what its sources
-# include.
+# model's DAE) is a sibling of ocp: of the layers above, only study uses it (the IDAS
+# verification of an optimum). A layer links only what its sources include.
 awefarm_add_layer(core PUBLIC_LIBS Eigen3::Eigen fmt::fmt Threads::Threads)
 awefarm_add_layer(ad DEPS core)
 awefarm_add_layer(physics DEPS core)
@@ -143,7 +142,4 @@ if(BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
 endif()
 if(AWEFARM_FUZZ)
   add_subdirectory(fuzz)
-endif()
-if(BUILD_EXAMPLES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/examples/CMakeLists.txt)
-  add_subdirectory(examples)
 endif()

@@ -20,7 +20,7 @@ jobs="$(nproc)"
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DAWEFARM_SANITIZE=ON -DAWEFARM_FUZZ=ON -DBUILD_BENCHMARKS=OFF -DBUILD_EXAMPLES=OFF -DAWEFARM_PYTHON=OFF \
+  -DAWEFARM_SANITIZE=ON -DAWEFARM_FUZZ=ON -DBUILD_BENCHMARKS=OFF -DAWEFARM_PYTHON=OFF \
   "${launcher[@]}" >&2
 default_tier="io_scenario_check_test|io_scenario_overrides_test|io_aircraft_file_test"
 default_tier+="|io_atomic_file_test|study_swept_area_test|study_circle_packing_test"

@@ -22,6 +22,7 @@
 #include <sstream>
 #include <thread>
 
+#include "awefarm/core/enum_names.hpp"
 #include "awefarm/core/error.hpp"
 #include "awefarm/io/orbit_io.hpp"
 #include "awefarm/io/output_dir.hpp"
@@ -31,32 +32,24 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-const char* to_string(RunOutcome o) {
-  switch (o) {
-    case RunOutcome::kConverged:
-      return "converged";
-    case RunOutcome::kFailed:
-      return "failed";
-    case RunOutcome::kError:
-      return "error";
-    case RunOutcome::kCrashed:
-      return "crashed";
-    case RunOutcome::kKilled:
-      return "killed";
-    case RunOutcome::kSkipped:
-      return "skipped";
-    case RunOutcome::kInterrupted:
-      return "interrupted";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumNames<RunOutcome, 7> kOutcomes{{{RunOutcome::kConverged, "converged"},
+                                              {RunOutcome::kFailed, "failed"},
+                                              {RunOutcome::kError, "error"},
+                                              {RunOutcome::kCrashed, "crashed"},
+                                              {RunOutcome::kKilled, "killed"},
+                                              {RunOutcome::kSkipped, "skipped"},
+                                              {RunOutcome::kInterrupted, "interrupted"}}};
+}  // namespace
+
+const char* to_string(RunOutcome o) { return enum_name(kOutcomes, o).data(); }
 
 namespace {
 
+/// A recorded outcome (an interrupted run is recorded as none of them).
 std::optional<RunOutcome> outcome_from_string(const std::string& s) {
-  for (auto o : {RunOutcome::kConverged, RunOutcome::kFailed, RunOutcome::kError,
-                 RunOutcome::kCrashed, RunOutcome::kKilled, RunOutcome::kSkipped})
-    if (s == to_string(o)) return o;
+  for (const auto& [o, name] : kOutcomes)
+    if (o != RunOutcome::kInterrupted && s == name) return o;
   return std::nullopt;
 }
 

@@ -194,7 +194,8 @@ int run_table(const TableRequest& o) {
                    T = s["period_s"];
       // Independent check: PD = ρ_circle P̄/(π R²) from the reported numbers (the objective of the
       // paper's OCP, Sec. IV-C).
-      const double rho = sol["problem"]["ocp"].value("packing_density", 0.7);
+      const double rho =
+          sol["problem"]["ocp"].value("packing_density", model::kPaperPackingDensity);
       const double pd_check = model::power_density(p * 1e3, R, rho);
       row["ours"] = {{"a", a},
                      {"R_m", R},

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "awefarm/core/enum_names.hpp"
 #include "awefarm/core/error.hpp"
 
 namespace awefarm::ocp {
@@ -121,21 +122,15 @@ void gauss_legendre(int n, Eigen::VectorXd& x, Eigen::VectorXd& w) {
   w = 2.0 * eig.eigenvectors().row(0).transpose().array().square();
 }
 
-std::string to_string(CollocationScheme scheme) {
-  switch (scheme) {
-    case CollocationScheme::kRadau:
-      return "radau";
-    case CollocationScheme::kLegendre:
-      return "legendre";
-  }
-  AWEFARM_DEMAND(false);
-  return {};
-}
+namespace {
+constexpr EnumNames<CollocationScheme, 2> kSchemes{
+    {{CollocationScheme::kRadau, "radau"}, {CollocationScheme::kLegendre, "legendre"}}};
+}  // namespace
+
+std::string to_string(CollocationScheme scheme) { return std::string(enum_name(kSchemes, scheme)); }
 
 CollocationScheme collocation_scheme_from_string(std::string_view name) {
-  if (name == "radau") return CollocationScheme::kRadau;
-  if (name == "legendre") return CollocationScheme::kLegendre;
-  throw InputError("collocation.scheme", std::string(name), "must be 'radau' or 'legendre'");
+  return enum_from_name(kSchemes, name, "collocation.scheme");
 }
 
 Collocation::Collocation(int degree, CollocationScheme scheme) : degree_(degree), scheme_(scheme) {

@@ -58,20 +58,20 @@ std::vector<double> circular_orbit_guess(const ocp::PeriodicOcp& ocp,
   std::vector<double> w(ocp.num_variables(), 0.0);
   auto set = [&](int idx, double si) { w[idx] = si / sc[idx]; };
   // θ
-  auto set_theta = [&](const std::string& name, double v) {
-    if (L.theta.contains(name)) set(ocp.idx_theta(name), v);
+  auto set_theta = [&](int offset, double v) {  // offset −1: not in this architecture's θ
+    if (offset >= 0) set(ocp.idx_theta(offset), v);
   };
-  set_theta("diam_t", p.diam_t);
-  set_theta("diam_s", p.diam_s);
-  set_theta("l_s", p.l_s);
-  set_theta("a", p.induction);
+  set_theta(o.diam_t, p.diam_t);
+  set_theta(o.diam_s, p.diam_s);
+  set_theta(o.l_s, p.l_s);
+  set_theta(o.a, p.induction);
   const double margin = m.params().aircraft.b_ref;
   const double R0 = p.radius > 0 ? p.radius : 1.3 * (geo.r0 + margin) / std::sin(be) + margin;
-  set_theta("ell_radius", R0);
-  set_theta("ell_elevation", be);
+  set_theta(o.radius, R0);
+  set_theta(o.elevation, be);
   // No-overlap half-plane (paper eq. (13)): kite 2 sweeps ŷ ≤ 0 during reel-out for the
   // clockwise orbit, so φ0 = s π/2 makes ẑ cos φ0 − ŷ sin φ0 = −s ŷ ≥ 0.
-  set_theta("ell_theta", s * std::numbers::pi / 2);
+  set_theta(o.phi0, s * std::numbers::pi / 2);
   set(ocp.idx_t_phase(0), t_ro);
   set(ocp.idx_t_phase(1), t_ri);
 

@@ -5,30 +5,23 @@
 #include <limits>
 #include <set>
 
+#include "awefarm/core/enum_names.hpp"
 #include "awefarm/core/error.hpp"
 #include "awefarm/study/paper_cases.hpp"
 
 namespace awefarm::study {
 
+namespace {
+constexpr EnumNames<DesignKind, 3> kDesignKinds{{{DesignKind::kFull, "full"},
+                                                 {DesignKind::kOneAtATime, "one_at_a_time"},
+                                                 {DesignKind::kPoints, "points"}}};
+}  // namespace
+
 DesignKind design_kind_from_string(const std::string& text, const std::string& field) {
-  if (text == "full") return DesignKind::kFull;
-  if (text == "one_at_a_time") return DesignKind::kOneAtATime;
-  if (text == "points") return DesignKind::kPoints;
-  throw InputError(field, "\"" + text + "\"",
-                   "must be one of \"full\" (factorial), \"one_at_a_time\", \"points\"");
+  return enum_from_name(kDesignKinds, text, field);
 }
 
-const char* to_string(DesignKind kind) {
-  switch (kind) {
-    case DesignKind::kFull:
-      return "full";
-    case DesignKind::kOneAtATime:
-      return "one_at_a_time";
-    case DesignKind::kPoints:
-      return "points";
-  }
-  return "?";
-}
+const char* to_string(DesignKind kind) { return enum_name(kDesignKinds, kind).data(); }
 
 double design_size(DesignKind kind, const std::vector<Factor>& factors, std::size_t given) {
   if (kind == DesignKind::kPoints) return static_cast<double>(given);

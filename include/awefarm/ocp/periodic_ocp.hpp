@@ -29,6 +29,7 @@
 #include <utility>
 #include <vector>
 
+#include "awefarm/model/flight_cylinder.hpp"
 #include "awefarm/model/model_functions.hpp"
 #include "awefarm/model/system_model.hpp"
 #include "awefarm/ocp/collocation.hpp"
@@ -45,9 +46,9 @@ struct OcpOptions {
   int degree = 4;                  ///< Radau degree d (paper: 4)
   double reel_out_fraction = 0.5;  ///< n_ro = round(N f): "half a loop" (paper Sec. IV-B)
   ObjectiveKind objective = ObjectiveKind::power_density;
-  double packing_density = 0.7;   ///< ρ_circle (paper eq. (1), (15))
-  double phase_time_min = 0.05;   ///< lower bound of T_ro and T_ri [s]
-  double phase_time_max = 200.0;  ///< upper bound of T_ro and T_ri [s]
+  double packing_density = model::kPaperPackingDensity;  ///< ρ_circle (paper eq. (1), (15))
+  double phase_time_min = 0.05;                          ///< lower bound of T_ro and T_ri [s]
+  double phase_time_max = 200.0;                         ///< upper bound of T_ro and T_ri [s]
   /// OpenMP threads for the point evaluations (0: all cores). Default 1: the evaluations take
   /// ~5 % of a solve, and idle OpenMP workers spin against MUMPS; parallel solves (table cases,
   /// sweep points) use the cores better.

@@ -32,8 +32,8 @@ struct NlpPoint {
 struct OrbitProblem {
   std::string name = "orbit";
   model::ArchitectureKind architecture = model::ArchitectureKind::single;  ///< S- or M-AWES
-  double span = 5.5;                     ///< wing span b [m]; mass/inertia upscaled (paper eq. (6))
-  double upscaling_exponent = 2.4;       ///< κ
+  double span = 5.5;  ///< wing span b [m]; mass/inertia upscaled (paper eq. (6))
+  double upscaling_exponent = physics::kUpscalingExponent;  ///< κ (paper eq. (7))
   std::optional<double> reference_mass;  ///< m_ref [kg]; default the aircraft file's (36.5)
   model::SystemParams system;  ///< aircraft (reference), tether, atmosphere, wind, options
   model::ScalingHints hints;
