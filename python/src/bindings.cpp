@@ -44,7 +44,8 @@ constexpr double kDeg = std::numbers::pi / 180;
 /// A solved orbit with the problem it solves (what the io writers need).
 struct Result {
   study::OrbitSolution solution;
-  study::OrbitProblem problem;
+  study::ValidatedProblem checked;  ///< the problem it solves (checked once, before the solve)
+  const study::OrbitProblem& problem() const { return checked.get(); }
 };
 
 /// The status of a solve: Solve_Succeeded, or the IPOPT status of the stage that failed.
@@ -107,7 +108,7 @@ py::object grid_arrays(const Result& r) {
 
 /// solution.json of the result without the grid's value columns (those come as arrays).
 json document_without_columns(const Result& r) {
-  json doc = io::to_json(r.solution, r.problem);
+  json doc = io::to_json(r.solution, r.problem());
   if (doc["grid"].is_object())
     for (const char* k : {"time", "phase", "x", "z", "u", "outputs"}) doc["grid"].erase(k);
   return doc;
@@ -118,13 +119,13 @@ json document_without_columns(const Result& r) {
 std::vector<std::string> save_result(const Result& r, const std::string& dir, bool figures) {
   io::OutputDir out(dir);
   const auto& sol = r.solution;
-  io::write_text(out.stage("solution.json"), io::to_json(sol, r.problem).dump(1) + "\n");
+  io::write_text(out.stage("solution.json"), io::to_json(sol, r.problem()).dump(1) + "\n");
   if (sol.succeeded) {
     io::write_text(out.stage("trajectory.csv"), io::trajectory_csv(sol));
     io::write_text(out.stage("nlp_point.json"),
-                   io::nlp_point_to_json(sol.final_point, r.problem).dump() + "\n");
+                   io::nlp_point_to_json(sol.final_point, r.problem()).dump() + "\n");
     if (figures) {
-      for (const auto& f : io::orbit_figure(sol, r.problem).save(out.staging() / "orbit"))
+      for (const auto& f : io::orbit_figure(sol, r.problem()).save(out.staging() / "orbit"))
         out.add(f);
       for (const auto& f : io::timeseries_figure(sol).save(out.staging() / "timeseries"))
         out.add(f);
@@ -153,13 +154,17 @@ struct PendingError {
   }
 };
 
-Result solve(const study::OrbitProblem& problem, std::optional<int> intervals,
+Result solve(const study::ValidatedProblem& problem, std::optional<int> intervals,
              const study::NlpPoint* start, const py::object& progress) {
-  study::OrbitProblem p = problem;
-  const io::SolveSettings settings{intervals, std::nullopt};
-  settings.apply(p);
-  if (start) p.start = *start;
-  const study::ValidatedProblem checked = settings.check(p);  // the one check (p: the result's)
+  // A Problem is checked when it is made (parse_scenario, load_scenario, paper_case): only a
+  // problem changed here (intervals, start point) is a new one to check.
+  std::optional<study::ValidatedProblem> changed;
+  if (intervals || start) {
+    study::OrbitProblem p = problem.get();
+    if (start) p.start = *start;
+    changed = io::SolveSettings{intervals, std::nullopt}.check(std::move(p));
+  }
+  const study::ValidatedProblem& checked = changed ? *changed : problem;
   PendingError pending;
   // Every IPOPT iteration: with the GIL re-acquired, Ctrl-C (PyErr_CheckSignals, main thread
   // only) and then the user's callback; either stops the solve (IPOPT User_Requested_Stop).
@@ -184,19 +189,18 @@ Result solve(const study::OrbitProblem& problem, std::optional<int> intervals,
       return false;
     }
   };
-  Result res;
+  study::OrbitSolution solution;
   {
     py::gil_scoped_release release;
-    res.solution = study::solve_orbit(checked, callback);
+    solution = study::solve_orbit(checked, callback);
   }
   if (pending) pending.raise();
-  p.start.reset();  // the echo of the problem needs no copy of the start point
-  res.problem = std::move(p);
-  return res;
+  return Result{std::move(solution), checked.without_start()};
 }
 
-study::OrbitProblem paper_case(const std::string& label, int intervals, std::optional<double> u_ref,
-                               std::optional<double> omega_max_deg, bool acceleration_limit) {
+study::ValidatedProblem paper_case(const std::string& label, int intervals,
+                                   std::optional<double> u_ref, std::optional<double> omega_max_deg,
+                                   bool acceleration_limit) {
   if (label.size() != 1)
     throw InputError("case", label, "must be one of A, B, C, D, E (paper Table I)");
   study::PaperSettings ps;
@@ -213,7 +217,7 @@ study::OrbitProblem paper_case(const std::string& label, int intervals, std::opt
   auto p = study::paper_case(label[0], ps);
   const io::SolveSettings settings{intervals != 0 ? std::optional<int>(intervals) : std::nullopt,
                                    std::nullopt};
-  return settings.check(std::move(p)).get();  // the one check of the case's problem
+  return settings.check(std::move(p));  // the one check of the case's problem
 }
 
 py::object farm(const std::string& toml_text, const std::string& source, const py::dict& o,
@@ -315,13 +319,16 @@ PYBIND11_MODULE(_core, m) {
   m.attr("__version__") = AWEFARM_VERSION;
   py::register_local_exception_translator(&translate);
 
-  py::class_<study::OrbitProblem>(m, "Problem", "A validated orbit problem (study::OrbitProblem).")
-      .def_property_readonly("name", [](const study::OrbitProblem& p) { return p.name; })
+  py::class_<study::ValidatedProblem>(m, "Problem",
+                                      "A checked orbit problem (study::ValidatedProblem).")
+      .def_property_readonly("name", [](const study::ValidatedProblem& p) { return p->name; })
       .def(
-          "to_dict", [](const study::OrbitProblem& p) { return json_to_py(scenario_json(p)); },
+          "to_dict",
+          [](const study::ValidatedProblem& p) { return json_to_py(scenario_json(p.get())); },
           "The problem in the scenario file's layout (every key, angles in degrees).")
       .def(
-          "echo", [](const study::OrbitProblem& p) { return json_to_py(io::problem_to_json(p)); },
+          "echo",
+          [](const study::ValidatedProblem& p) { return json_to_py(io::problem_to_json(p.get())); },
           "The problem as solution.json echoes it (io::problem_to_json).");
 
   py::class_<study::NlpPoint>(m, "NlpPoint", "A solved NLP point to start other solves from.")
@@ -337,7 +344,7 @@ PYBIND11_MODULE(_core, m) {
           "solution.json without the grid's columns (see grid()).")
       .def("grid", &grid_arrays, "time, phase and the x, z, u, outputs blocks as numpy arrays.")
       .def("json_text",
-           [](const Result& r) { return io::to_json(r.solution, r.problem).dump(1) + "\n"; })
+           [](const Result& r) { return io::to_json(r.solution, r.problem()).dump(1) + "\n"; })
       .def("save", &save_result, py::arg("dir"), py::arg("figures") = true,
            py::call_guard<py::gil_scoped_release>(),
            "Writes the files of `awefarm solve --out dir`; returns their paths.")
@@ -350,21 +357,24 @@ PYBIND11_MODULE(_core, m) {
           "pareto_point",
           [](const Result& r, bool seed) {
             const auto pt =
-                io::pareto_point_from_solution(io::to_json(r.solution, r.problem), seed);
+                io::pareto_point_from_solution(io::to_json(r.solution, r.problem()), seed);
             return json_to_py(io::pareto_to_json({pt})[0]);
           },
           py::arg("seed"), "The point of a Pareto front (one row of pareto.json's points).")
-      .def_property_readonly("problem", [](const Result& r) { return r.problem; });
+      .def_property_readonly("problem", [](const Result& r) { return r.checked; });
 
   m.def(
       "parse_scenario",
       [](const py::object& d, const std::string& source, const std::string& base_dir) {
-        return io::parse_orbit_scenario(dict_to_toml(d), source, base_dir);
+        return study::ValidatedProblem(io::read_orbit_scenario(dict_to_toml(d), source, base_dir));
       },
       py::arg("data"), py::arg("source") = "scenario", py::arg("base_dir") = "",
       "A scenario dict (file layout) through the scenario file reader and its validation.");
   m.def(
-      "load_scenario", [](const std::string& path) { return io::load_orbit_scenario(path); },
+      "load_scenario",
+      [](const std::string& path) {
+        return study::ValidatedProblem(io::read_orbit_scenario_file(path));
+      },
       py::arg("path"));
   m.def(
       "to_toml", [](const py::object& d) { return dict_to_toml(d); }, py::arg("data"),
@@ -449,12 +459,12 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("design_operating", &study::CurveSchedule::design_operating);
   m.def(
       "powercurve_plan",
-      [](const study::OrbitProblem& problem, const std::string& wind_speeds,
+      [](const study::ValidatedProblem& problem, const std::string& wind_speeds,
          const std::string& radius, std::optional<double> fixed_radius,
          std::optional<double> elevation_deg, const py::object& design,
          const std::string& design_name, const std::string& site_text,
          const std::string& site_source) {
-        study::OrbitProblem p = problem;
+        study::OrbitProblem p = problem.get();  // the plan fixes the cylinder and checks it
         io::PowercurveCylinder c{radius, fixed_radius, elevation_deg, std::nullopt, design_name};
         if (!design.is_none()) c.design = py_to_json(design);
         return io::plan_powercurve(p, wind_speeds, c, site_text, site_source);

@@ -318,6 +318,12 @@ ValidatedProblem::ValidatedProblem(OrbitProblem problem) : problem_(std::move(pr
   problem_.validate();
 }
 
+ValidatedProblem ValidatedProblem::without_start() const {
+  OrbitProblem p = problem_;
+  p.start.reset();
+  return ValidatedProblem(std::move(p), Checked{});
+}
+
 OrbitSolution solve_orbit(const OrbitProblem& problem, OrbitProgress progress) {
   return solve_orbit(ValidatedProblem(problem), std::move(progress));
 }

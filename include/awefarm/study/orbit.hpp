@@ -78,8 +78,13 @@ class ValidatedProblem {
   explicit ValidatedProblem(OrbitProblem problem);
   const OrbitProblem& get() const { return problem_; }
   const OrbitProblem* operator->() const { return &problem_; }
+  /// The same problem without its start point (no rule needs one, so it is still valid; the
+  /// echo of a solved problem keeps no copy of the point it started from).
+  ValidatedProblem without_start() const;
 
  private:
+  struct Checked {};
+  ValidatedProblem(OrbitProblem problem, Checked) : problem_(std::move(problem)) {}
   OrbitProblem problem_;
 };
 
