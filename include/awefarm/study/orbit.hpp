@@ -32,8 +32,8 @@ struct NlpPoint {
 struct OrbitProblem {
   std::string name = "orbit";
   model::ArchitectureKind architecture = model::ArchitectureKind::single;  ///< S- or M-AWES
-  double span = 5.5;                     ///< wing span b [m]; mass/inertia upscaled (paper eq. (6))
-  double upscaling_exponent = 2.4;       ///< κ
+  double span = 5.5;  ///< wing span b [m]; mass/inertia upscaled (paper eq. (6))
+  double upscaling_exponent = physics::kUpscalingExponent;  ///< κ (paper eq. (7))
   std::optional<double> reference_mass;  ///< m_ref [kg]; default the aircraft file's (36.5)
   model::SystemParams system;  ///< aircraft (reference), tether, atmosphere, wind, options
   model::ScalingHints hints;
@@ -78,8 +78,13 @@ class ValidatedProblem {
   explicit ValidatedProblem(OrbitProblem problem);
   const OrbitProblem& get() const { return problem_; }
   const OrbitProblem* operator->() const { return &problem_; }
+  /// The same problem without its start point (no rule needs one, so it is still valid; the
+  /// echo of a solved problem keeps no copy of the point it started from).
+  ValidatedProblem without_start() const;
 
  private:
+  struct Checked {};
+  ValidatedProblem(OrbitProblem problem, Checked) : problem_(std::move(problem)) {}
   OrbitProblem problem_;
 };
 
