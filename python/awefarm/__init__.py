@@ -115,6 +115,11 @@ def _integer(field: str, value: Any, lo: int, hi: int | None = None) -> int:
     return int(value)
 
 
+def _intervals(value: Any) -> int:
+    """The interval count of a transcription, by the library's rule (ocp::require_interval_count)."""
+    return _integer("intervals", value, _core.MIN_INTERVALS, _core.MAX_INTERVALS)
+
+
 def _number(field: str, value: Any) -> float:
     ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(
         value, (bool, np.bool_))
@@ -347,7 +352,7 @@ def paper_case(label: str, *, intervals: int | None = None, u_ref: float | None 
     if not isinstance(label, str):
         raise InputError(f"case = {label!r}: must be one of A, B, C, D, E (paper Table I)",
                          "case", repr(label), "must be one of A, B, C, D, E (paper Table I)")
-    n = 0 if intervals is None else _integer("intervals", intervals, 4, 2000)
+    n = 0 if intervals is None else _intervals(intervals)
     problem = _core.paper_case(label.strip().upper(), n,
                                None if u_ref is None else _number("u_ref", u_ref),
                                None if omega_max_deg is None else _number("omega_max_deg",
@@ -778,7 +783,7 @@ def solve(scenario: Scenario | PathLike | Mapping[str, Any], *, intervals: int |
     sc = _as_scenario(scenario)
     if progress is not None and not callable(progress):
         raise TypeError("progress must be callable (stage, iteration, objective, inf_pr, inf_du)")
-    n = None if intervals is None else _integer("intervals", intervals, 4, 2000)
+    n = None if intervals is None else _intervals(intervals)
     result = _core.solve(sc._problem, n, _start_of(start), progress)
     return Solution._from_result(result)
 
@@ -941,7 +946,7 @@ def pareto(scenario: Scenario | PathLike | Mapping[str, Any], *,
     """
     sc = _as_scenario(scenario).copy()
     if intervals is not None:
-        sc.set("ocp.n_intervals", _integer("intervals", intervals, 4, 2000))
+        sc.set("ocp.n_intervals", _intervals(intervals))
     if max_iter is not None:
         sc.set("solver.max_iter", _integer("max_iter", max_iter, 1))
     full = sc.to_dict(full=True)
@@ -1081,7 +1086,7 @@ def powercurve(scenario: Scenario | PathLike | Mapping[str, Any], *, wind_speeds
     """
     sc = _as_scenario(scenario).copy()
     if intervals is not None:
-        sc.set("ocp.n_intervals", _integer("intervals", intervals, 4, 2000))
+        sc.set("ocp.n_intervals", _intervals(intervals))
     if max_iter is not None:
         sc.set("solver.max_iter", _integer("max_iter", max_iter, 1))
     if design is not None and not isinstance(design, Solution):

@@ -23,6 +23,7 @@
 #include "awefarm/io/pareto_io.hpp"
 #include "awefarm/io/powercurve_run.hpp"
 #include "awefarm/io/simulate_scenario.hpp"
+#include "awefarm/ocp/intervals.hpp"
 #include "awefarm/sim/simulator.hpp"
 #include "awefarm/solver/ipopt_solver.hpp"
 #include "awefarm/study/farm_study.hpp"
@@ -317,6 +318,10 @@ PYBIND11_MODULE(_core, m) {
   using namespace awefarm::python;
   m.doc() = "awefarm's C++ library (extension module; use the package `awefarm`).";
   m.attr("__version__") = AWEFARM_VERSION;
+  // The interval-count rule of the transcription (ocp::require_interval_count), for the
+  // package's argument checks.
+  m.attr("MIN_INTERVALS") = ocp::kMinIntervals;
+  m.attr("MAX_INTERVALS") = ocp::kMaxIntervals;
   py::register_local_exception_translator(&translate);
 
   py::class_<study::ValidatedProblem>(m, "Problem",
