@@ -5,6 +5,8 @@ from typing import Any, Callable, Optional
 import numpy as np
 
 __version__: str
+MIN_INTERVALS: int  # the interval-count rule of the transcription (ocp::kMinIntervals)
+MAX_INTERVALS: int  # (ocp::kMaxIntervals)
 
 class Problem:
     """A validated orbit problem (study::OrbitProblem)."""
