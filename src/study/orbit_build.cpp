@@ -139,13 +139,18 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   // stages 66 → 35 iterations, the M-AWES AP2 scenario 55 → 36, the same optima); the power
   // density (R free, several local optima) keeps the tracked start (case B reached another
   // optimum from the multipliers; docs/solver.md).
-  auto fine_stages = fine_grid_stages(
-      schedule, problem.ocp.objective == ocp::ObjectiveKind::average_power ? FineStart::multipliers
-                                                                           : FineStart::tracked);
+  // The other start is the retry when the first loses the orbit (below).
+  const FineStart start = problem.ocp.objective == ocp::ObjectiveKind::average_power
+                              ? FineStart::multipliers
+                              : FineStart::tracked;
+  auto fine_stages = fine_grid_stages(schedule, start);
+  auto retry_stages = fine_grid_stages(
+      schedule, start == FineStart::tracked ? FineStart::multipliers : FineStart::tracked);
   for (auto& s : schedule) s.grid = StageGrid::coarse;
   if (problem.schedule_hook) {
     problem.schedule_hook(schedule);
     problem.schedule_hook(fine_stages);
+    problem.schedule_hook(retry_stages);
   }
   out.solved_on = coarse.get();
   out.homotopy = solve_homotopy(*coarse, schedule, progress);
@@ -166,22 +171,19 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
       warm.z_u = std::move(duals.z_u);
     }
   }
-  const std::vector<double> resampled = nlp.initial_point_ref();
   auto fine = solve_homotopy(nlp, fine_stages, progress, &warm);
   // A fine-grid optimum that lost the coarse orbit: the objective (−power or −PD, negative at a
   // power-producing orbit) ended above half the coarse optimum's. Measured: case D with the
   // anticollision distance 3.3 b, 10 → 40 intervals, left the coarse orbit (PD 9.1) within ten
   // iterations of the tracked start and converged to R = 2056 m, PD 0.00; from the coarse
   // optimum's multipliers the same stages reach PD 9.15 (docs/solver.md, "Mesh continuation").
-  // Then the fine stages are solved again from the other start and the better optimum is kept.
+  // Then the fine stages are solved again from the other start (warm: the resampled point and
+  // the coarse multipliers) and the better optimum is kept.
   const double coarse_objective = out.homotopy.last.objective;
   const bool lost_orbit =
       fine.succeeded && coarse_objective < 0 && fine.last.objective > 0.5 * coarse_objective;
-  if (lost_orbit && problem.ocp.objective != ocp::ObjectiveKind::average_power) {
-    auto retry_stages = fine_grid_stages(schedule, FineStart::multipliers);
-    for (auto& st : retry_stages) st.grid = StageGrid::problem;
-    if (problem.schedule_hook) problem.schedule_hook(retry_stages);
-    build.prepare(nlp, resampled);
+  if (lost_orbit) {
+    build.prepare(nlp, warm.w);
     auto retry = solve_homotopy(nlp, retry_stages, progress, &warm);
     for (auto& rep : retry.stages) rep.name = "retry " + rep.name;
     fine.stages.insert(fine.stages.end(), retry.stages.begin(), retry.stages.end());
