@@ -11,6 +11,12 @@
 namespace awefarm::study {
 
 namespace {
+/// The five warm-start pushes of `s` (bounds, slacks, multipliers) set to `push`.
+void set_warm_start_push(solver::IpoptSettings& s, double push) {
+  s.warm_start_bound_push = s.warm_start_bound_frac = push;
+  s.warm_start_slack_bound_push = s.warm_start_slack_bound_frac = push;
+  s.warm_start_mult_bound_push = push;
+}
 constexpr EnumNames<StageId, 6> kStageNames{{{StageId::tracking, "tracking"},
                                              {StageId::fictitious, "fictitious"},
                                              {StageId::power, "power"},
@@ -119,6 +125,21 @@ std::vector<HomotopyStage> default_schedule(int max_iter, ocp::ObjectiveKind obj
   return s;
 }
 
+std::vector<HomotopyStage> coarse_grid_stages(std::vector<HomotopyStage> schedule) {
+  for (auto& st : schedule) {
+    st.grid = StageGrid::coarse;
+    // The power and objective stages start from the optimum of another problem (the tracking,
+    // then the power at a frozen cylinder), whose active bounds they leave: their warm start
+    // pushed 1e-3 off the bounds instead of IPOPT's 1e-9, which keeps it there, so that the
+    // stages crawl with steps cut by the fraction-to-the-boundary rule. Case B: power 118 → 51,
+    // objective 181 → 67 iterations at the same coarse optimum (docs/solver.md, "Speed (issue
+    // 12)", round 9). Not on the single-grid homotopy: there the objective stage of a small
+    // case A ran away to R → 7e6 m with it.
+    if (st.id == StageId::power || st.id == StageId::objective) set_warm_start_push(st.ipopt, 1e-3);
+  }
+  return schedule;
+}
+
 std::vector<HomotopyStage> final_stages(const std::vector<HomotopyStage>& schedule) {
   auto out = schedule;
   std::erase_if(out, [](const HomotopyStage& s) {
@@ -139,6 +160,19 @@ void fine_grid_workspace(std::vector<HomotopyStage>& fine) {
     if (st.fallback) st.fallback->int_options["mumps_mem_percent"] = 80;
   }
 }
+
+/// MUMPS pivot tolerance 1e-4 (IPOPT's default 1e-6) on the fine objective and final stages,
+/// with the stage's own settings as the fallback if a stage fails: fewer inertia corrections
+/// and refinement solves per iteration (case D's fine objective stage 206 → 36 iterations, 3.6 →
+/// 1.3 factorisations per iteration), the same optima on the paper cases (docs/solver.md, "Speed
+/// (issue 12)", round 9). Not on the tracking stage before them, which decides their start.
+void fine_grid_pivots(std::vector<HomotopyStage>& fine) {
+  for (auto& st : fine) {
+    if (st.id != StageId::objective && st.id != StageId::final_solve) continue;
+    st.fallback = st.ipopt;
+    st.ipopt.double_options["mumps_pivtol"] = 1e-4;
+  }
+}
 }  // namespace
 
 std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& schedule,
@@ -150,6 +184,7 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
     AWEFARM_DEMAND(!fine.empty());
     fine.front().ipopt.warm_start = true;
     fine.front().ipopt.mu_init = 1e-2;
+    fine_grid_pivots(fine);
     fine_grid_workspace(fine);
     return fine;
   }
@@ -171,6 +206,11 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
   // objective, not to this tracking problem.
   track.ipopt.warm_start = false;
   track.ipopt.mu_init = 1e-2;
+  // Converged to the final tolerance: the tracked orbit is the unique start of the objective
+  // stage whatever the coarse path (with the loose 1e-4 two coarse paths to the same coarse
+  // optimum sent case B's fine objective stage to two optima, PD 9.5382 and 9.5342).
+  track.ipopt.tol = 1e-8;
+  track.ipopt.acceptable_iter = 0;
   auto fine = final_stages(schedule);
   AWEFARM_DEMAND(!fine.empty());
   // The objective stage starts from the tracked orbit alone: the tracking stage's multipliers
@@ -181,6 +221,7 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
   // lose its orbit (round 8): not the default.
   fine.front().ipopt.warm_start = false;
   fine.front().ipopt.mu_init = 1e-2;
+  fine_grid_pivots(fine);
   fine.insert(fine.begin(), track);
   fine_grid_workspace(fine);
   return fine;

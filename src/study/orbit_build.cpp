@@ -146,7 +146,7 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   auto fine_stages = fine_grid_stages(schedule, start);
   auto retry_stages = fine_grid_stages(
       schedule, start == FineStart::tracked ? FineStart::multipliers : FineStart::tracked);
-  for (auto& s : schedule) s.grid = StageGrid::coarse;
+  schedule = coarse_grid_stages(std::move(schedule));
   // The problem's IPOPT overrides win over the fine grid's own settings too.
   for (auto& s : fine_stages) problem.ipopt.apply(s);
   for (auto& s : retry_stages) problem.ipopt.apply(s);

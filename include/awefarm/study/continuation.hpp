@@ -156,6 +156,10 @@ bool lost_orbit(double coarse_objective, double fine_objective);
 HomotopyResult solve_fine_attempts(StageSequence& first, StageSequence& retry,
                                    double coarse_objective);
 
+/// The schedule on the coarse grid of the mesh continuation: `schedule` with grid `coarse`, the
+/// power and objective stages warm-started 1e-3 off their bounds (IPOPT's default 1e-9).
+std::vector<HomotopyStage> coarse_grid_stages(std::vector<HomotopyStage> schedule);
+
 /// The schedule of a solve started from a solution: the objective and final stages only.
 std::vector<HomotopyStage> final_stages(const std::vector<HomotopyStage>& schedule);
 
