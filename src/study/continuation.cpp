@@ -161,14 +161,14 @@ void fine_grid_workspace(std::vector<HomotopyStage>& fine) {
   }
 }
 
-/// MUMPS pivot tolerance 1e-4 (IPOPT's default 1e-6) on the fine objective and final stages,
-/// with the stage's own settings as the fallback if a stage fails: fewer inertia corrections
-/// and refinement solves per iteration (case D's fine objective stage 206 → 36 iterations, 3.6 →
-/// 1.3 factorisations per iteration), the same optima on the paper cases (docs/solver.md, "Speed
-/// (issue 12)", round 9). Not on the tracking stage before them, which decides their start.
+/// MUMPS pivot tolerance 1e-4 (IPOPT's default 1e-6) on every fine stage, with the stage's own
+/// settings as the fallback if a stage fails: fewer inertia corrections and refinement solves
+/// per iteration (case D's fine objective stage 206 → 36 iterations and 3.6 → 1.3
+/// factorisations per iteration; case E's tracking stage 56 → 18 factorisations), the same
+/// optima on the paper cases (docs/solver.md, "Speed (issue 12)", round 9). On the coarse grid
+/// it sent case A's objective stage to the iteration limit.
 void fine_grid_pivots(std::vector<HomotopyStage>& fine) {
   for (auto& st : fine) {
-    if (st.id != StageId::objective && st.id != StageId::final_solve) continue;
     st.fallback = st.ipopt;
     st.ipopt.double_options["mumps_pivtol"] = 1e-4;
   }
@@ -221,8 +221,8 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
   // lose its orbit (round 8): not the default.
   fine.front().ipopt.warm_start = false;
   fine.front().ipopt.mu_init = 1e-2;
-  fine_grid_pivots(fine);
   fine.insert(fine.begin(), track);
+  fine_grid_pivots(fine);
   fine_grid_workspace(fine);
   return fine;
 }

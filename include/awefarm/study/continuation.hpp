@@ -177,8 +177,10 @@ enum class FineStart {
 };
 
 /// The fine-grid schedule of the mesh continuation: the start of `start`, then the objective
-/// and final stages; MUMPS's workspace 80 % above its estimate on every fine stage (the
-/// schedule's 20 % made IPOPT repeat two factorisations per stage; identical iterates).
+/// and final stages (the tracking stage of `tracked` converged to 1e-8); on every fine stage
+/// MUMPS's workspace 80 % above its estimate (the schedule's 20 % made IPOPT repeat two
+/// factorisations per stage; identical iterates) and its pivot tolerance 1e-4, with the
+/// stage's settings before that as the fallback if the stage fails.
 std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& schedule,
                                             FineStart start = FineStart::tracked);
 
