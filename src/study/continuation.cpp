@@ -1,6 +1,7 @@
 #include "awefarm/study/continuation.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -173,6 +174,14 @@ void fine_grid_pivots(std::vector<HomotopyStage>& fine) {
     st.ipopt.double_options["mumps_pivtol"] = 1e-4;
   }
 }
+
+/// The fine objective stage stops at the degenerate orbit if its run watches for it (the first
+/// attempt of the mesh continuation): the awebox-HEAD scenario's first attempt spent 272
+/// iterations there, 159 of them after its tenth iterate at it (docs/solver.md, round 9).
+void fine_grid_watch(std::vector<HomotopyStage>& fine) {
+  for (auto& st : fine)
+    if (st.id == StageId::objective) st.stop_when_lost = true;
+}
 }  // namespace
 
 std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& schedule,
@@ -185,6 +194,7 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
     fine.front().ipopt.warm_start = true;
     fine.front().ipopt.mu_init = 1e-2;
     fine_grid_pivots(fine);
+    fine_grid_watch(fine);
     fine_grid_workspace(fine);
     return fine;
   }
@@ -223,6 +233,7 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
   fine.front().ipopt.mu_init = 1e-2;
   fine.insert(fine.begin(), track);
   fine_grid_pivots(fine);
+  fine_grid_watch(fine);
   fine_grid_workspace(fine);
   return fine;
 }
@@ -270,6 +281,16 @@ void HomotopyRun::run_through(std::optional<StageId> until) {
     const std::string name = st.name();
     solver::ProgressCallback cb;
     if (progress_) cb = [&](const solver::IterationInfo& it) { return progress_(name, it); };
+    int degenerate = 0;
+    if (st.stop_when_lost && lost_reference_) {
+      cb = [&, reference = *lost_reference_](const solver::IterationInfo& it) {
+        if (near_degenerate_orbit(reference, it) && ++degenerate >= kDegenerateIterations) {
+          result_.stopped_lost = true;
+          return false;
+        }
+        return progress_ ? progress_(name, it) : true;
+      };
+    }
     // The multipliers of the schedule's start (with the current primal point), if asked for.
     solver::WarmStart mixed;
     const bool use_start_duals = st.start_duals && start_ && !start_->lambda.empty() && have_warm_;
@@ -315,6 +336,11 @@ bool lost_orbit(double coarse_objective, double fine_objective) {
   return coarse_objective < 0 && fine_objective > 0.5 * coarse_objective;
 }
 
+bool near_degenerate_orbit(double coarse_objective, const solver::IterationInfo& it) {
+  return coarse_objective < 0 && it.inf_pr <= 1e-2 &&
+         std::abs(it.objective) <= 0.05 * std::abs(coarse_objective);
+}
+
 HomotopyResult solve_fine_attempts(StageSequence& first, StageSequence& retry,
                                    double coarse_objective) {
   HomotopyResult out;
@@ -329,6 +355,7 @@ HomotopyResult solve_fine_attempts(StageSequence& first, StageSequence& retry,
     }
   };
   auto lost = [&](const StageSequence& s) {
+    if (s.result().stopped_lost) return true;
     return !s.result().stages.empty() && !s.failed() &&
            lost_orbit(coarse_objective, s.result().last.objective);
   };
@@ -337,10 +364,13 @@ HomotopyResult solve_fine_attempts(StageSequence& first, StageSequence& retry,
   StageSequence* kept = &first;
   if (lost(first)) {
     run(retry, StageId::objective);
-    if (!retry.failed() && retry.result().last.objective < first.result().last.objective)
+    // A first attempt stopped at the degenerate orbit cannot be resumed.
+    const bool first_resumable = !first.failed();
+    if (!first_resumable ||
+        (!retry.failed() && retry.result().last.objective < first.result().last.objective))
       kept = &retry;
     run(*kept, std::nullopt);
-    if (kept == &retry && retry.failed()) {
+    if (kept == &retry && retry.failed() && first_resumable) {
       kept = &first;
       run(first, std::nullopt);
     }

@@ -183,6 +183,7 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   // The retry is the other start from the same resampled point and coarse multipliers.
   HomotopyRun first(nlp, fine_stages, progress, &warm);
   HomotopyRun retry(nlp, retry_stages, progress, &warm);
+  first.watch_lost_orbit(out.homotopy.last.objective);
   auto fine = solve_fine_attempts(first, retry, out.homotopy.last.objective);
   if (!fine.last.w.empty()) nlp.set_initial_point(fine.last.w);  // the kept attempt's point
   out.solved_on = &nlp;

@@ -18,6 +18,7 @@ struct Scripted {
   StageId id;
   double objective;
   bool succeeds = true;
+  bool stopped_lost = false;  ///< stopped at the degenerate orbit (fails, stopped_lost set)
 };
 
 /// A StageSequence that plays a script (the contract of StageSequence::run_through) and counts
@@ -36,6 +37,11 @@ class FakeSequence : public StageSequence {
       result_.stages.push_back(rep);
       result_.last.objective = s.objective;
       result_.last.w = {s.objective};  // identifies the point a result comes from
+      if (s.stopped_lost) {
+        result_.stages.back().succeeded = false;
+        result_.stopped_lost = true;
+        return;
+      }
       if (!s.succeeds) return;
       if (until && s.id == *until) break;
     }
@@ -76,6 +82,47 @@ TEST(LostOrbit, IsAnObjectiveAboveHalfTheCoarseOne) {
   // No power-producing coarse orbit: nothing to lose.
   EXPECT_FALSE(lost_orbit(0.0, 1.0));
   EXPECT_FALSE(lost_orbit(2.0, 5.0));
+}
+
+solver::IterationInfo iterate(double objective, double inf_pr) {
+  solver::IterationInfo it;
+  it.objective = objective;
+  it.inf_pr = inf_pr;
+  return it;
+}
+
+TEST(LostOrbit, InTheStageIsANearlyFeasibleIterateWithAnObjectiveNearZero) {
+  EXPECT_TRUE(near_degenerate_orbit(-9.0, iterate(0.3, 1e-3)));
+  EXPECT_TRUE(near_degenerate_orbit(-9.0, iterate(-0.4, 1e-2)));
+  EXPECT_FALSE(near_degenerate_orbit(-9.0, iterate(0.5, 1e-3)));  // 5.6 % of |−9|
+  EXPECT_FALSE(near_degenerate_orbit(-9.0, iterate(0.1, 2e-2)));  // not nearly feasible
+  // Case E's fine objective stage passes a feasible point with objective +6.7 (a strongly
+  // power-consuming orbit, not the degenerate one) on its way to its optimum.
+  EXPECT_FALSE(near_degenerate_orbit(-2.4, iterate(6.7, 4e-6)));
+  EXPECT_FALSE(near_degenerate_orbit(0.0, iterate(0.0, 0.0)));  // nothing to lose
+}
+
+TEST(FineAttempts, AnAttemptStoppedAtTheDegenerateOrbitIsRetried) {
+  auto first = FakeSequence({{StageId::resampled, 0.5},
+                             {StageId::objective, 0.01, false, /*stopped_lost=*/true},
+                             {StageId::final_solve, 0.0}});
+  auto retry = multipliers(-9.1, -9.15);
+  const auto r = solve_fine_attempts(first, retry, kCoarse);
+  EXPECT_EQ(names(r),
+            (std::vector<std::string>{"resampled", "objective", "retry objective", "retry final"}));
+  EXPECT_TRUE(r.succeeded);
+  EXPECT_EQ(r.last.objective, -9.15);
+}
+
+TEST(FineAttempts, AStoppedAttemptIsNotResumedWhenTheRetryFails) {
+  auto first = FakeSequence({{StageId::resampled, 0.5},
+                             {StageId::objective, 0.01, false, /*stopped_lost=*/true},
+                             {StageId::final_solve, 0.0}});
+  auto retry = multipliers(-9.1, -9.15, /*obj_ok=*/false);
+  const auto r = solve_fine_attempts(first, retry, kCoarse);
+  EXPECT_EQ(names(r), (std::vector<std::string>{"resampled", "objective", "retry objective"}));
+  EXPECT_FALSE(r.succeeded);
+  EXPECT_EQ(r.last.w, std::vector<double>{-9.1});  // the retry's failed solve is the result
 }
 
 TEST(FineAttempts, AnAttemptThatKeepsTheOrbitRunsAloneToItsEnd) {

@@ -51,6 +51,11 @@ struct HomotopyStage {
   /// the previous stage's; the primal point is still the previous stage's. Needs
   /// ipopt.warm_start and a start with multipliers (else the previous stage's are used).
   bool start_duals = false;
+  /// Stop this stage once its iterates have reached the degenerate orbit (near_degenerate_orbit
+  /// in kDegenerateIterations iterations) if its run watches for a lost orbit
+  /// (HomotopyRun::watch_lost_orbit); the stage then ends with User_Requested_Stop and the run's
+  /// HomotopyResult::stopped_lost set.
+  bool stop_when_lost = false;
   /// The name in reports and progress: to_string(id), prefixed "coarse " on the coarse grid.
   std::string name() const;
 };
@@ -61,6 +66,8 @@ struct HomotopyResult {
   bool succeeded = false;  ///< every stage succeeded, the last one with Solve_Succeeded
   std::vector<StageReport> stages;
   solver::SolveResult last;  ///< the last solve (failed or not)
+  /// The last stage was stopped at the degenerate orbit (HomotopyStage::stop_when_lost).
+  bool stopped_lost = false;
   int total_iterations() const;
   double total_time() const;
 };
@@ -126,8 +133,11 @@ class HomotopyRun : public StageSequence {
   void run_through(std::optional<StageId> until) override;
   const HomotopyResult& result() const override { return result_; }
   std::size_t size() const override { return schedule_.size(); }
+  /// The stages with stop_when_lost stop at the degenerate orbit of `coarse_objective`'s problem.
+  void watch_lost_orbit(double coarse_objective) { lost_reference_ = coarse_objective; }
 
  private:
+  std::optional<double> lost_reference_;
   ocp::PeriodicOcp& ocp_;
   std::vector<HomotopyStage> schedule_;
   StageProgress progress_;
@@ -145,14 +155,25 @@ class HomotopyRun : public StageSequence {
 /// ≥ 0 (no power-producing reference to lose).
 bool lost_orbit(double coarse_objective, double fine_objective);
 
+/// The in-stage form of lost_orbit: a nearly feasible iterate (inf_pr ≤ 1e-2) whose objective
+/// is within 5 % of the coarse optimum's magnitude from zero sits at the degenerate orbit.
+/// Never true for a coarse objective ≥ 0.
+bool near_degenerate_orbit(double coarse_objective, const solver::IterationInfo& it);
+/// Iterations at the degenerate orbit (not necessarily consecutive) after which a watched stage
+/// stops. Measured (docs/solver.md, round 9): the paper cases' attempts that kept their orbit
+/// had none; the lost ones reached 10 after 72–151 of their 286–917 iterations.
+inline constexpr int kDegenerateIterations = 10;
+
 /// The fine grid of the mesh continuation with its retry (docs/solver.md, "Mesh continuation"):
 /// `first` runs through its objective stage; if that kept the orbit (lost_orbit against
-/// `coarse_objective`), it runs to its end. If its objective stage lost the orbit, or its end
-/// did, `retry` (the other fine start, from the same resampled point) runs through its
-/// objective stage, and of the two the attempt with the better (lower) objective so far is
-/// run to its end, so a lost attempt does not spend its final stage; if the retry then fails,
-/// the first attempt is finished instead. Reported: the stages in the order they ran, the
-/// retry's prefixed "retry "; `last` and `succeeded` are the finished attempt's.
+/// `coarse_objective`), it runs to its end. If its objective stage lost the orbit (or was
+/// stopped at the degenerate orbit, HomotopyResult::stopped_lost), or its end did, `retry`
+/// (the other fine start, from the same resampled point) runs through its objective stage, and
+/// of the two the attempt with the better (lower) objective so far is run to its end, so a lost
+/// attempt does not spend its final stage; if the retry then fails, the first attempt is
+/// finished instead (unless it was stopped: then the retry's failure is the result). Reported: the
+/// stages in the order they ran, the retry's prefixed "retry "; `last` and `succeeded` are the
+/// finished attempt's.
 HomotopyResult solve_fine_attempts(StageSequence& first, StageSequence& retry,
                                    double coarse_objective);
 
