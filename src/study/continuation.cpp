@@ -130,9 +130,9 @@ std::vector<HomotopyStage> coarse_grid_stages(std::vector<HomotopyStage> schedul
   for (auto& st : schedule) {
     st.grid = StageGrid::coarse;
     // The power and objective stages start from the optimum of another problem (the tracking,
-    // then the power at a frozen cylinder), whose active bounds they leave: their warm start
-    // pushed 1e-3 off the bounds instead of IPOPT's 1e-9, which keeps it there, so that the
-    // stages crawl with steps cut by the fraction-to-the-boundary rule. Case B: power 118 → 51,
+    // then the power at a frozen cylinder) and leave its active bounds. Their warm start is
+    // pushed 1e-3 off the bounds: with IPOPT's 1e-9 the iterates stay on them and the stages
+    // crawl with steps cut by the fraction-to-the-boundary rule. Case B: power 118 → 51,
     // objective 181 → 67 iterations at the same coarse optimum (docs/solver.md, "Speed (issue
     // 12)", round 9). Not on the single-grid homotopy: there the objective stage of a small
     // case A ran away to R → 7e6 m with it.
@@ -164,7 +164,7 @@ void fine_grid_workspace(std::vector<HomotopyStage>& fine) {
 
 /// MUMPS pivot tolerance 1e-4 (IPOPT's default 1e-6) on every fine stage, with the stage's own
 /// settings as the fallback if a stage fails: fewer inertia corrections and refinement solves
-/// per iteration (case D's fine objective stage 206 → 36 iterations and 3.6 → 1.3
+/// per iteration (case D's fine objective stage 206 → 40 iterations and 3.6 → 1.25
 /// factorisations per iteration; case E's tracking stage 56 → 18 factorisations), the same
 /// optima on the paper cases (docs/solver.md, "Speed (issue 12)", round 9). On the coarse grid
 /// it sent case A's objective stage to the iteration limit.

@@ -161,7 +161,7 @@ bool lost_orbit(double coarse_objective, double fine_objective);
 bool near_degenerate_orbit(double coarse_objective, const solver::IterationInfo& it);
 /// Iterations at the degenerate orbit (not necessarily consecutive) after which a watched stage
 /// stops. Measured (docs/solver.md, round 9): the paper cases' attempts that kept their orbit
-/// had none; the lost ones reached 10 after 72–151 of their 286–917 iterations.
+/// had none; the lost ones reached 10 after 72–151 of their 273–917 iterations.
 inline constexpr int kDegenerateIterations = 10;
 
 /// The fine grid of the mesh continuation with its retry (docs/solver.md, "Mesh continuation"):
