@@ -174,14 +174,6 @@ void fine_grid_pivots(std::vector<HomotopyStage>& fine) {
     st.ipopt.double_options["mumps_pivtol"] = 1e-4;
   }
 }
-
-/// The fine objective stage stops at the degenerate orbit if its run watches for it (the first
-/// attempt of the mesh continuation): the awebox-HEAD scenario's first attempt spent 272
-/// iterations there, 159 of them after its tenth iterate at it (docs/solver.md, round 9).
-void fine_grid_watch(std::vector<HomotopyStage>& fine) {
-  for (auto& st : fine)
-    if (st.id == StageId::objective) st.stop_when_lost = true;
-}
 }  // namespace
 
 std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& schedule,
@@ -194,7 +186,6 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
     fine.front().ipopt.warm_start = true;
     fine.front().ipopt.mu_init = 1e-2;
     fine_grid_pivots(fine);
-    fine_grid_watch(fine);
     fine_grid_workspace(fine);
     return fine;
   }
@@ -233,7 +224,6 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
   fine.front().ipopt.mu_init = 1e-2;
   fine.insert(fine.begin(), track);
   fine_grid_pivots(fine);
-  fine_grid_watch(fine);
   fine_grid_workspace(fine);
   return fine;
 }
@@ -282,7 +272,7 @@ void HomotopyRun::run_through(std::optional<StageId> until) {
     solver::ProgressCallback cb;
     if (progress_) cb = [&](const solver::IterationInfo& it) { return progress_(name, it); };
     int degenerate = 0;
-    if (st.stop_when_lost && lost_reference_) {
+    if (lost_reference_ && st.id == StageId::objective) {
       cb = [&, reference = *lost_reference_](const solver::IterationInfo& it) {
         if (near_degenerate_orbit(reference, it) && ++degenerate >= kDegenerateIterations) {
           result_.stopped_lost = true;

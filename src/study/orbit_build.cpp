@@ -183,6 +183,9 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   // The retry is the other start from the same resampled point and coarse multipliers.
   HomotopyRun first(nlp, fine_stages, progress, &warm);
   HomotopyRun retry(nlp, retry_stages, progress, &warm);
+  // The first attempt's objective stage stops at the degenerate orbit (the awebox-HEAD
+  // scenario's spent 272 iterations there, 159 of them after its tenth iterate at it;
+  // docs/solver.md, round 9); the retry runs to its end.
   first.watch_lost_orbit(out.homotopy.last.objective);
   auto fine = solve_fine_attempts(first, retry, out.homotopy.last.objective);
   if (!fine.last.w.empty()) nlp.set_initial_point(fine.last.w);  // the kept attempt's point

@@ -51,11 +51,6 @@ struct HomotopyStage {
   /// the previous stage's; the primal point is still the previous stage's. Needs
   /// ipopt.warm_start and a start with multipliers (else the previous stage's are used).
   bool start_duals = false;
-  /// Stop this stage once its iterates have reached the degenerate orbit (near_degenerate_orbit
-  /// in kDegenerateIterations iterations) if its run watches for a lost orbit
-  /// (HomotopyRun::watch_lost_orbit); the stage then ends with User_Requested_Stop and the run's
-  /// HomotopyResult::stopped_lost set.
-  bool stop_when_lost = false;
   /// The name in reports and progress: to_string(id), prefixed "coarse " on the coarse grid.
   std::string name() const;
 };
@@ -66,7 +61,7 @@ struct HomotopyResult {
   bool succeeded = false;  ///< every stage succeeded, the last one with Solve_Succeeded
   std::vector<StageReport> stages;
   solver::SolveResult last;  ///< the last solve (failed or not)
-  /// The last stage was stopped at the degenerate orbit (HomotopyStage::stop_when_lost).
+  /// The last stage was stopped at the degenerate orbit (HomotopyRun::watch_lost_orbit).
   bool stopped_lost = false;
   int total_iterations() const;
   double total_time() const;
@@ -133,7 +128,9 @@ class HomotopyRun : public StageSequence {
   void run_through(std::optional<StageId> until) override;
   const HomotopyResult& result() const override { return result_; }
   std::size_t size() const override { return schedule_.size(); }
-  /// The stages with stop_when_lost stop at the degenerate orbit of `coarse_objective`'s problem.
+  /// The objective stage stops once its iterates have reached the degenerate orbit of
+  /// `coarse_objective`'s problem (near_degenerate_orbit in kDegenerateIterations iterations):
+  /// it ends with User_Requested_Stop and HomotopyResult::stopped_lost set.
   void watch_lost_orbit(double coarse_objective) { lost_reference_ = coarse_objective; }
 
  private:
