@@ -6,9 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "ocp/test_problems.hpp"
 
 namespace awefarm::study {
 namespace {
@@ -205,6 +208,56 @@ TEST(FineAttempts, ASchedulePausedAtItsLastStageIsFinished) {
   EXPECT_EQ(names(r), (std::vector<std::string>{"resampled", "objective"}));
   EXPECT_TRUE(r.succeeded);
   EXPECT_TRUE(first.finished());
+}
+
+// The barrier cap of the fine stages (docs/solver.md, "Speed (issue 12)", round 10): every
+// fine-grid stage of both starts carries it, the coarse ones do not.
+TEST(BarrierCap, IsOnEveryFineStageAndOnNoCoarseOne) {
+  const auto schedule = default_schedule(3000, ocp::ObjectiveKind::power_density);
+  for (const FineStart start : {FineStart::tracked, FineStart::multipliers}) {
+    const auto fine = fine_grid_stages(schedule, start);
+    ASSERT_FALSE(fine.empty());
+    for (const auto& st : fine) EXPECT_TRUE(st.cap_barrier) << st.name();
+  }
+  for (const auto& st : coarse_grid_stages(schedule)) EXPECT_FALSE(st.cap_barrier) << st.name();
+}
+
+TEST(BarrierCap, SetsMuMaxToTheStagesMuInitUnlessTheSettingsNameOne) {
+  HomotopyStage st;
+  st.ipopt.mu_init = 1e-2;
+  EXPECT_FALSE(barrier_capped(st, st.ipopt).double_options.contains("mu_max"));
+  st.cap_barrier = true;
+  EXPECT_EQ(barrier_capped(st, st.ipopt).double_options.at("mu_max"), 1e-2);
+  solver::IpoptSettings fallback = st.ipopt;
+  fallback.mu_init = 1e-4;  // a fallback is capped at its own mu_init
+  EXPECT_EQ(barrier_capped(st, fallback).double_options.at("mu_max"), 1e-4);
+  st.ipopt.double_options["mu_max"] = 5.0;
+  EXPECT_EQ(barrier_capped(st, st.ipopt).double_options.at("mu_max"), 5.0);
+}
+
+// IPOPT honours the cap: a primal-only start with the adaptive μ rule and mu_init 1e-3 (bound
+// multipliers started at IPOPT's 1, the fine tracking stage's situation) raises μ above mu_init
+// without it, and never with it.
+TEST(BarrierCap, KeepsIpoptsAdaptiveMuAtOrBelowMuInit) {
+  HomotopyStage st;
+  st.ipopt.mu_strategy = solver::MuStrategy::adaptive;
+  st.ipopt.mu_init = 1e-3;
+  st.ipopt.warm_start = false;
+  const auto largest_mu = [](const solver::SolveResult& r) {
+    double m = 0;
+    for (std::size_t i = 1; i < r.history.size(); ++i) m = std::max(m, r.history[i].mu);
+    return m;
+  };
+  test::Hs071 free_mu;
+  const auto r0 = solver::solve(free_mu, barrier_capped(st, st.ipopt));
+  ASSERT_TRUE(r0.succeeded()) << r0.brief_report();
+  EXPECT_GT(largest_mu(r0), 1e-3);
+  st.cap_barrier = true;
+  test::Hs071 capped;
+  const auto r1 = solver::solve(capped, barrier_capped(st, st.ipopt));
+  ASSERT_TRUE(r1.succeeded()) << r1.brief_report();
+  EXPECT_LE(largest_mu(r1), 1e-3 * (1 + 1e-12));
+  EXPECT_NEAR(r1.objective, r0.objective, 1e-6);
 }
 
 }  // namespace

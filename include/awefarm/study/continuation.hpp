@@ -51,6 +51,10 @@ struct HomotopyStage {
   /// the previous stage's; the primal point is still the previous stage's. Needs
   /// ipopt.warm_start and a start with multipliers (else the previous stage's are used).
   bool start_duals = false;
+  /// IPOPT's adaptive barrier parameter never above the stage's mu_init (barrier_capped): for
+  /// the stages that start at the optimum of another stage (all but the first tracking stage
+  /// from the initial guess).
+  bool cap_barrier = false;
   /// The name in reports and progress: to_string(id), prefixed "coarse " on the coarse grid.
   std::string name() const;
 };
@@ -66,6 +70,14 @@ struct HomotopyResult {
   int total_iterations() const;
   double total_time() const;
 };
+
+/// The settings a stage is solved with (its own or its fallback `s`): with
+/// HomotopyStage::cap_barrier, IPOPT's adaptive barrier parameter never above the stage's
+/// mu_init (mu_max = mu_init) unless the settings name mu_max themselves. Such a stage starts at
+/// the optimum of another; with IPOPT's default bound multipliers z = 1 the adaptive rule chose
+/// μ ≈ 1.25 on case A's fine tracking stage (mu_init 1e-2) and drove the iterate away from its
+/// start (79 iterations instead of 22). HomotopyRun solves every stage and fallback through it.
+solver::IpoptSettings barrier_capped(const HomotopyStage& stage, solver::IpoptSettings s);
 
 /// IPOPT options by type, applied to every stage on top of the schedule's settings.
 struct IpoptOverrides {
