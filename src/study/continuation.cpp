@@ -198,6 +198,11 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
     AWEFARM_DEMAND(!fine.empty());
     fine.front().ipopt.warm_start = true;
     fine.front().ipopt.mu_init = 1e-2;
+    // It starts at the optimum of another grid and leaves its active bounds: pushed 1e-3 off
+    // them, as the coarse power and objective stages (coarse_grid_stages). The awebox-HEAD
+    // scenario's retry 59 → 27 iterations, M-AWES AP2 167 → 159, AP2 114 → 128, the same optima
+    // (docs/solver.md, "Speed (issue 12)", round 10).
+    set_warm_start_push(fine.front().ipopt, 1e-3);
     fine_grid_pivots(fine);
     fine_grid_workspace(fine);
     fine_grid_barrier(fine);
