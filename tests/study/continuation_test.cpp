@@ -2,6 +2,8 @@
 // stage sequences: which stages run, in which order, and which attempt's optimum is kept. A
 // lost attempt must not run its final stage (issue 12: case D's lost first attempt spent 275
 // iterations there). The real sequence (HomotopyRun) on an orbit: tests/study/orbit_test.cpp.
+// Below them: the barrier cap of the fine stages (HomotopyStage::cap_barrier) on the schedule
+// and in IPOPT.
 #include "awefarm/study/continuation.hpp"
 
 #include <gtest/gtest.h>

@@ -51,9 +51,9 @@ struct HomotopyStage {
   /// the previous stage's; the primal point is still the previous stage's. Needs
   /// ipopt.warm_start and a start with multipliers (else the previous stage's are used).
   bool start_duals = false;
-  /// IPOPT's adaptive barrier parameter never above the stage's mu_init (barrier_capped): for
-  /// the stages that start at the optimum of another stage (all but the first tracking stage
-  /// from the initial guess).
+  /// IPOPT's adaptive barrier parameter never above the stage's mu_init (barrier_capped). Set
+  /// by fine_grid_stages on every fine-grid stage, which all start at the resampled coarse
+  /// optimum; not on the coarse stages (docs/solver.md, "Speed (issue 12)", round 10).
   bool cap_barrier = false;
   /// The name in reports and progress: to_string(id), prefixed "coarse " on the coarse grid.
   std::string name() const;
