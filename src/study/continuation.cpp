@@ -163,16 +163,20 @@ void fine_grid_workspace(std::vector<HomotopyStage>& fine) {
 }
 
 /// The fine grid's stages start at the resampled coarse optimum: IPOPT's adaptive barrier
-/// parameter capped at each stage's mu_init (HomotopyStage::cap_barrier). Without the cap,
-/// case A's tracking stage (mu_init 1e-2, bound multipliers started at IPOPT's 1) ran at
-/// μ ≈ 1.25 for 35 iterations and left its start (inf_pr 0.2 → 50): 79 iterations, 22 with it;
-/// case E's objective stage reached μ = 0.5 (63 → 48 iterations). Same optima on the paper
-/// cases and the awebox-HEAD scenario (docs/solver.md, "Speed (issue 12)", round 10). On the
-/// coarse stages it is not set: the cap also narrows the adaptive rule's search for μ, which
-/// changed case A's fictitious stage and sent its objective stage to R → 4e6 m, and moved the
-/// awebox-HEAD scenario's coarse orbit (PD −0.8 %).
+/// parameter capped at each stage's mu_init (mu_max = mu_init, on the stage and its fallback;
+/// the problem's IPOPT overrides are applied after this and win). Without the cap, case A's
+/// tracking stage (mu_init 1e-2, bound multipliers started at IPOPT's 1) ran at μ ≈ 1.25 for 35
+/// iterations and left its start (inf_pr 0.2 → 50): 79 iterations, 22 with it; case E's
+/// objective stage reached μ = 0.5 (63 → 48 iterations). Same optima on the paper cases and the
+/// awebox-HEAD scenario (docs/solver.md, "Speed (issue 12)", round 10). Not on the coarse
+/// stages: the cap also narrows the adaptive rule's search for μ, which changed case A's
+/// fictitious stage and sent its objective stage to R → 4e6 m, and moved the awebox-HEAD
+/// scenario's coarse orbit (PD −0.8 %).
 void fine_grid_barrier(std::vector<HomotopyStage>& fine) {
-  for (auto& st : fine) st.cap_barrier = true;
+  for (auto& st : fine) {
+    st.ipopt.double_options["mu_max"] = st.ipopt.mu_init;
+    if (st.fallback) st.fallback->double_options["mu_max"] = st.fallback->mu_init;
+  }
 }
 
 /// MUMPS pivot tolerance 1e-4 (IPOPT's default 1e-6) on every fine stage, with the stage's own
@@ -186,6 +190,14 @@ void fine_grid_pivots(std::vector<HomotopyStage>& fine) {
     st.fallback = st.ipopt;
     st.ipopt.double_options["mumps_pivtol"] = 1e-4;
   }
+}
+
+/// The settings every fine-grid stage gets, whichever the start: the pivots (whose fallback is
+/// the stage's settings so far), then the workspace and the barrier cap on both.
+void fine_grid_settings(std::vector<HomotopyStage>& fine) {
+  fine_grid_pivots(fine);
+  fine_grid_workspace(fine);
+  fine_grid_barrier(fine);
 }
 }  // namespace
 
@@ -203,9 +215,7 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
     // scenario's retry 59 → 27 iterations, M-AWES AP2 167 → 159, AP2 114 → 128, the same optima
     // (docs/solver.md, "Speed (issue 12)", round 10).
     set_warm_start_push(fine.front().ipopt, 1e-3);
-    fine_grid_pivots(fine);
-    fine_grid_workspace(fine);
-    fine_grid_barrier(fine);
+    fine_grid_settings(fine);
     return fine;
   }
   // Without the tracking stage the fine objective stage of case A (20 → 100 intervals) wandered
@@ -242,9 +252,7 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
   fine.front().ipopt.warm_start = false;
   fine.front().ipopt.mu_init = 1e-2;
   fine.insert(fine.begin(), track);
-  fine_grid_pivots(fine);
-  fine_grid_workspace(fine);
-  fine_grid_barrier(fine);
+  fine_grid_settings(fine);
   return fine;
 }
 
@@ -274,11 +282,6 @@ HomotopyRun::HomotopyRun(ocp::PeriodicOcp& ocp, std::vector<HomotopyStage> sched
     warm_ = *start;
     have_warm_ = true;
   }
-}
-
-solver::IpoptSettings barrier_capped(const HomotopyStage& stage, solver::IpoptSettings s) {
-  if (stage.cap_barrier) s.double_options.try_emplace("mu_max", s.mu_init);
-  return s;
 }
 
 void HomotopyRun::run_through(std::optional<StageId> until) {
@@ -315,13 +318,12 @@ void HomotopyRun::run_through(std::optional<StageId> until) {
     }
     const solver::WarmStart* stage_warm = use_start_duals ? &mixed : &warm_;
     solver::SolveResult r =
-        solver::solve(ocp_, barrier_capped(st, st.ipopt),
-                      have_warm_ && st.ipopt.warm_start ? stage_warm : nullptr, cb);
+        solver::solve(ocp_, st.ipopt, have_warm_ && st.ipopt.warm_start ? stage_warm : nullptr, cb);
     StageReport rep = solver::stage_report(name, r, st.allow_acceptable);
     if (!rep.succeeded && st.fallback && r.status != solver::SolveStatus::kUserRequestedStop) {
       // The fast attempt failed: the same stage from the same start with the safe settings.
       const StageReport first = rep;
-      r = solver::solve(ocp_, barrier_capped(st, *st.fallback),
+      r = solver::solve(ocp_, *st.fallback,
                         have_warm_ && st.fallback->warm_start ? stage_warm : nullptr, cb);
       rep = solver::stage_report(name, r, st.allow_acceptable);
       rep.attempts = 2;

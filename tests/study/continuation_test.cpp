@@ -2,8 +2,8 @@
 // stage sequences: which stages run, in which order, and which attempt's optimum is kept. A
 // lost attempt must not run its final stage (issue 12: case D's lost first attempt spent 275
 // iterations there). The real sequence (HomotopyRun) on an orbit: tests/study/orbit_test.cpp.
-// Below them: the barrier cap of the fine stages (HomotopyStage::cap_barrier) on the schedule
-// and in IPOPT.
+// Below them: the barrier cap of the fine stages (mu_max = mu_init) on the schedule and in
+// IPOPT.
 #include "awefarm/study/continuation.hpp"
 
 #include <gtest/gtest.h>
@@ -213,50 +213,56 @@ TEST(FineAttempts, ASchedulePausedAtItsLastStageIsFinished) {
 }
 
 // The barrier cap of the fine stages (docs/solver.md, "Speed (issue 12)", round 10): every
-// fine-grid stage of both starts carries it, the coarse ones do not.
-TEST(BarrierCap, IsOnEveryFineStageAndOnNoCoarseOne) {
+// fine-grid stage of both starts, and its fallback, has mu_max = its own mu_init; no coarse
+// stage has a mu_max.
+TEST(BarrierCap, IsOnEveryFineStageAndItsFallbackAndOnNoCoarseOne) {
   const auto schedule = default_schedule(3000, ocp::ObjectiveKind::power_density);
   for (const FineStart start : {FineStart::tracked, FineStart::multipliers}) {
     const auto fine = fine_grid_stages(schedule, start);
     ASSERT_FALSE(fine.empty());
-    for (const auto& st : fine) EXPECT_TRUE(st.cap_barrier) << st.name();
+    for (const auto& st : fine) {
+      ASSERT_TRUE(st.ipopt.double_options.contains("mu_max")) << st.name();
+      EXPECT_EQ(st.ipopt.double_options.at("mu_max"), st.ipopt.mu_init) << st.name();
+      ASSERT_TRUE(st.fallback) << st.name();
+      ASSERT_TRUE(st.fallback->double_options.contains("mu_max")) << st.name();
+      EXPECT_EQ(st.fallback->double_options.at("mu_max"), st.fallback->mu_init) << st.name();
+    }
   }
-  for (const auto& st : coarse_grid_stages(schedule)) EXPECT_FALSE(st.cap_barrier) << st.name();
+  for (const auto& st : coarse_grid_stages(schedule))
+    EXPECT_FALSE(st.ipopt.double_options.contains("mu_max")) << st.name();
 }
 
-TEST(BarrierCap, SetsMuMaxToTheStagesMuInitUnlessTheSettingsNameOne) {
-  HomotopyStage st;
-  st.ipopt.mu_init = 1e-2;
-  EXPECT_FALSE(barrier_capped(st, st.ipopt).double_options.contains("mu_max"));
-  st.cap_barrier = true;
-  EXPECT_EQ(barrier_capped(st, st.ipopt).double_options.at("mu_max"), 1e-2);
-  solver::IpoptSettings fallback = st.ipopt;
-  fallback.mu_init = 1e-4;  // a fallback is capped at its own mu_init
-  EXPECT_EQ(barrier_capped(st, fallback).double_options.at("mu_max"), 1e-4);
-  st.ipopt.double_options["mu_max"] = 5.0;
-  EXPECT_EQ(barrier_capped(st, st.ipopt).double_options.at("mu_max"), 5.0);
+TEST(BarrierCap, AProblemsOwnMuMaxWins) {
+  auto fine = fine_grid_stages(default_schedule(3000, ocp::ObjectiveKind::power_density));
+  IpoptOverrides overrides;
+  overrides.double_options["mu_max"] = 5.0;
+  for (auto& st : fine) {
+    overrides.apply(st);  // as the orbit problem applies its IPOPT overrides (orbit_build.cpp)
+    EXPECT_EQ(st.ipopt.double_options.at("mu_max"), 5.0) << st.name();
+    EXPECT_EQ(st.fallback->double_options.at("mu_max"), 5.0) << st.name();
+  }
 }
 
 // IPOPT honours the cap: a primal-only start with the adaptive μ rule and mu_init 1e-3 (bound
 // multipliers started at IPOPT's 1, the fine tracking stage's situation) raises μ above mu_init
 // without it, and never with it.
 TEST(BarrierCap, KeepsIpoptsAdaptiveMuAtOrBelowMuInit) {
-  HomotopyStage st;
-  st.ipopt.mu_strategy = solver::MuStrategy::adaptive;
-  st.ipopt.mu_init = 1e-3;
-  st.ipopt.warm_start = false;
+  solver::IpoptSettings s;
+  s.mu_strategy = solver::MuStrategy::adaptive;
+  s.mu_init = 1e-3;
+  s.warm_start = false;
   const auto largest_mu = [](const solver::SolveResult& r) {
     double m = 0;
     for (std::size_t i = 1; i < r.history.size(); ++i) m = std::max(m, r.history[i].mu);
     return m;
   };
   test::Hs071 free_mu;
-  const auto r0 = solver::solve(free_mu, barrier_capped(st, st.ipopt));
+  const auto r0 = solver::solve(free_mu, s);
   ASSERT_TRUE(r0.succeeded()) << r0.brief_report();
   EXPECT_GT(largest_mu(r0), 1e-3);
-  st.cap_barrier = true;
+  s.double_options["mu_max"] = s.mu_init;  // the fine stages' cap
   test::Hs071 capped;
-  const auto r1 = solver::solve(capped, barrier_capped(st, st.ipopt));
+  const auto r1 = solver::solve(capped, s);
   ASSERT_TRUE(r1.succeeded()) << r1.brief_report();
   EXPECT_LE(largest_mu(r1), 1e-3 * (1 + 1e-12));
   EXPECT_NEAR(r1.objective, r0.objective, 1e-6);

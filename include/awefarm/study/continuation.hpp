@@ -51,10 +51,6 @@ struct HomotopyStage {
   /// the previous stage's; the primal point is still the previous stage's. Needs
   /// ipopt.warm_start and a start with multipliers (else the previous stage's are used).
   bool start_duals = false;
-  /// IPOPT's adaptive barrier parameter never above the stage's mu_init (barrier_capped). Set
-  /// by fine_grid_stages on every fine-grid stage, which all start at the resampled coarse
-  /// optimum; not on the coarse stages (docs/solver.md, "Speed (issue 12)", round 10).
-  bool cap_barrier = false;
   /// The name in reports and progress: to_string(id), prefixed "coarse " on the coarse grid.
   std::string name() const;
 };
@@ -70,14 +66,6 @@ struct HomotopyResult {
   int total_iterations() const;
   double total_time() const;
 };
-
-/// The settings a stage is solved with (its own or its fallback `s`): with
-/// HomotopyStage::cap_barrier, IPOPT's adaptive barrier parameter never above the stage's
-/// mu_init (mu_max = mu_init) unless the settings name mu_max themselves. Such a stage starts at
-/// the optimum of another; with IPOPT's default bound multipliers z = 1 the adaptive rule chose
-/// μ ≈ 1.25 on case A's fine tracking stage (mu_init 1e-2) and drove the iterate away from its
-/// start (79 iterations instead of 22). HomotopyRun solves every stage and fallback through it.
-solver::IpoptSettings barrier_capped(const HomotopyStage& stage, solver::IpoptSettings s);
 
 /// IPOPT options by type, applied to every stage on top of the schedule's settings.
 struct IpoptOverrides {
@@ -210,7 +198,9 @@ enum class FineStart {
 /// and final stages (the tracking stage of `tracked` converged to 1e-8); on every fine stage
 /// MUMPS's workspace 80 % above its estimate (the schedule's 20 % made IPOPT repeat two
 /// factorisations per stage; identical iterates) and its pivot tolerance 1e-4, with the
-/// stage's settings before that as the fallback if the stage fails.
+/// stage's settings before that as the fallback if the stage fails; on the stage and its
+/// fallback IPOPT's barrier parameter capped at their mu_init (mu_max = mu_init; docs/solver.md,
+/// "Speed (issue 12)", round 10).
 std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& schedule,
                                             FineStart start = FineStart::tracked);
 
