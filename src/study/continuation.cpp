@@ -179,16 +179,19 @@ void fine_grid_barrier(std::vector<HomotopyStage>& fine) {
   }
 }
 
-/// MUMPS pivot tolerance 1e-4 (IPOPT's default 1e-6) on every fine stage, with the stage's own
-/// settings as the fallback if a stage fails: fewer inertia corrections and refinement solves
-/// per iteration (case D's fine objective stage 206 → 40 iterations and 3.6 → 1.25
-/// factorisations per iteration; case E's tracking stage 56 → 18 factorisations), the same
-/// optima on the paper cases (docs/solver.md, "Speed (issue 12)", round 9). On the coarse grid
-/// it sent case A's objective stage to the iteration limit.
+/// MUMPS pivot tolerance 1e-3 (IPOPT's default 1e-6) on every fine stage, with the stage's own
+/// settings as the fallback if a stage fails. Round 9 raised it to 1e-4: fewer inertia
+/// corrections and refinement solves per iteration (case D's fine objective stage 206 → 40
+/// iterations and 3.6 → 1.25 factorisations per iteration; case E's tracking stage 56 → 18
+/// factorisations). Round 11 raised it to 1e-3: a factorisation's solve is then accurate enough
+/// for fewer refinement solves (case B's fine objective stage 6.5 → 3.2 solves per iteration, the
+/// same iterations), the same optima on the paper cases, AP2, M-AWES AP2 and the awebox-HEAD
+/// scenario (docs/solver.md, "Speed (issue 12)", rounds 9 and 11). On the coarse grid either
+/// tolerance sends case A's objective stage to R → ∞.
 void fine_grid_pivots(std::vector<HomotopyStage>& fine) {
   for (auto& st : fine) {
     st.fallback = st.ipopt;
-    st.ipopt.double_options["mumps_pivtol"] = 1e-4;
+    st.ipopt.double_options["mumps_pivtol"] = 1e-3;
   }
 }
 
