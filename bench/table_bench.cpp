@@ -2,6 +2,8 @@
 // `awefarm table` poses them), the AP2 orbit and the awebox-HEAD scenario, and reports per
 // homotopy stage the IPOPT iterations, MUMPS factorisations and solves per iteration (IPOPT's
 // inertia corrections and iterative refinement), iterations with a Hessian regularisation,
+// MUMPS's floating-point operations per factorisation and their ratio to its analysis's
+// estimate (> 1: delayed pivots; docs/solver.md, "The KKT matrices and their factorisation"),
 // ms per iteration and wall time (--json: also every iteration's record); per problem the wall time
 // (median of --reps) and the optimum.
 //
@@ -192,9 +194,9 @@ int main(int argc, char** argv) {
                    ? fmt::format(", mesh continuation from {}", problem.coarse_intervals)
                    : std::string(", cold"),
                problem.ocp.degree, sol.succeeded ? "converged" : "FAILED");
-    fmt::print("  {:<18} {:<26} {:>5} {:>8} {:>7} {:>6} {:>7} {:>6} {:>8} {:>5}\n", "stage",
-               "status", "iter", "wall[s]", "ms/it", "fac/it", "ms/fac", "sol/it", "cb ms/it",
-               "reg");
+    fmt::print("  {:<18} {:<26} {:>5} {:>8} {:>7} {:>6} {:>7} {:>6} {:>8} {:>5} {:>8} {:>6}\n",
+               "stage", "status", "iter", "wall[s]", "ms/it", "fac/it", "ms/fac", "sol/it",
+               "cb ms/it", "reg", "Mflop/f", "x est");
     nlohmann::json stages = nlohmann::json::array();
     int iters = 0;
     for (std::size_t k = 0; k < sol.homotopy.stages.size(); ++k) {
@@ -202,11 +204,16 @@ int main(int argc, char** argv) {
       const double n = std::max(1, s.iterations);
       const int reg = k < regularised.back().size() ? regularised.back()[k] : 0;
       fmt::print(
-          "  {:<18} {:<26} {:>5} {:>8.2f} {:>7.1f} {:>6.2f} {:>7.1f} {:>6.1f} {:>8.1f} {:>5}\n",
+          "  {:<18} {:<26} {:>5} {:>8.2f} {:>7.1f} {:>6.2f} {:>7.1f} {:>6.1f} {:>8.1f} {:>5} "
+          "{:>8.1f} {:>6.2f}\n",
           s.name, s.status_name, s.iterations, s.wall_time, 1e3 * s.wall_time / n,
           s.factorizations / n,
           s.factorizations ? 1e3 * s.factorization_time / s.factorizations : 0.0,
-          s.linear_solves / n, 1e3 * s.callback_time / n, reg);
+          s.linear_solves / n, 1e3 * s.callback_time / n, reg,
+          s.factorizations ? 1e-6 * s.factorization_flops / s.factorizations : 0.0,
+          s.estimated_factorization_flops > 0
+              ? s.factorization_flops / s.estimated_factorization_flops
+              : 0.0);
       iters += s.iterations;
       stages.push_back({{"name", s.name},
                         {"status", s.status_name},
@@ -217,6 +224,9 @@ int main(int argc, char** argv) {
                         {"factorization_s", s.factorization_time},
                         {"linear_solves", s.linear_solves},
                         {"linear_solve_s", s.linear_solve_time},
+                        {"factorization_flops", s.factorization_flops},
+                        {"estimated_factorization_flops", s.estimated_factorization_flops},
+                        {"delayed_pivots", s.delayed_pivots},
                         {"regularised_iterations", reg},
                         {"attempts", s.attempts},
                         {"history", k < history.size() ? history[k] : nlohmann::json()}});

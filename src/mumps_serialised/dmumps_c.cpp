@@ -7,11 +7,13 @@
 // dmumps_c. An executable that links this object defines dmumps_c itself and exports it
 // (libipopt.so references it), so libipopt binds to this definition, which forwards to the real one
 // (the next definition, in libdmumps_seq) under a process-wide mutex and counts factorisations and
-// solves per thread. Only the linear-algebra calls are serialised; NLP callbacks of concurrent
-// solves still run in parallel. Without this object, solver::solve() serialises whole IPOPT runs
-// instead and reports no MUMPS counts (solver::mumps_calls_serialised() says which is in effect).
+// solves per thread, with each factorisation's operations and delayed pivots (INFOG, RINFOG). Only
+// the linear-algebra calls are serialised; NLP callbacks of concurrent solves still run in
+// parallel. Without this object, solver::solve() serialises whole IPOPT runs instead and reports no
+// MUMPS counts (solver::mumps_calls_serialised() says which is in effect).
 
 #include <dlfcn.h>
+#include <dmumps_c.h>
 
 #include <chrono>
 #include <mutex>
@@ -19,20 +21,24 @@
 #include "awefarm/core/error.hpp"
 #include "solver/mumps_hooks.hpp"
 
-extern "C" void dmumps_c(void* id) {
-  using DmumpsC = void (*)(void*);
+extern "C" void dmumps_c(DMUMPS_STRUC_C* id) {
+  using DmumpsC = void (*)(DMUMPS_STRUC_C*);
   static const DmumpsC real = reinterpret_cast<DmumpsC>(dlsym(RTLD_NEXT, "dmumps_c"));
   AWEFARM_DEMAND(real != nullptr);
-  // DMUMPS_STRUC_C begins with MUMPS_INT sym, par, job (dmumps_c.h); job 2 = numerical
-  // factorisation, 3 = solve (IPOPT calls the phases separately).
-  const int job = static_cast<const int*>(id)[2];
+  // job 2 = numerical factorisation, 3 = solve (IPOPT calls the phases separately).
+  const int job = id->job;
   const auto t0 = std::chrono::steady_clock::now();
+  awefarm::solver::detail::FactorisationStats stats;
   {
     std::lock_guard<std::mutex> lock(awefarm::solver::detail::mumps_mutex());
     real(id);
+    // RINFOG(3), RINFOG(1), INFOG(13) (MUMPS's 1-based names); INFOG(1) < 0: the factorisation
+    // failed (IPOPT enlarges the workspace and calls again), nothing to count.
+    if (job == 2 && id->infog[0] >= 0)
+      stats = {id->rinfog[2], id->rinfog[0], static_cast<long>(id->infog[12])};
   }
   awefarm::solver::detail::count_mumps_call(
-      job, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      job, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), stats);
 }
 
 /// The address of the dmumps_c above; the adapter declares it weak, so its presence tells that

@@ -43,6 +43,8 @@ std::mutex& fallback_solve_mutex() {
 struct MumpsCounters {
   int factorizations = 0, solves = 0;
   double factorization_time = 0, solve_time = 0;
+  double flops = 0, estimated_flops = 0;
+  long delayed_pivots = 0;
 };
 thread_local MumpsCounters mumps_counters;
 }  // namespace
@@ -52,10 +54,13 @@ std::mutex& mumps_mutex() {
   static std::mutex m;
   return m;
 }
-void count_mumps_call(int job, double seconds) {
+void count_mumps_call(int job, double seconds, const FactorisationStats& stats) {
   if (job == 2) {
     ++mumps_counters.factorizations;
     mumps_counters.factorization_time += seconds;
+    mumps_counters.flops += stats.flops;
+    mumps_counters.estimated_flops += stats.estimated_flops;
+    mumps_counters.delayed_pivots += stats.delayed_pivots;
   } else if (job == 3) {
     ++mumps_counters.solves;
     mumps_counters.solve_time += seconds;
@@ -439,6 +444,9 @@ SolveResult solve(ocp::Nlp& nlp, const IpoptSettings& settings, const WarmStart*
   result.linear_solves = mumps_counters.solves;
   result.factorization_time = mumps_counters.factorization_time;
   result.linear_solve_time = mumps_counters.solve_time;
+  result.factorization_flops = mumps_counters.flops;
+  result.estimated_factorization_flops = mumps_counters.estimated_flops;
+  result.delayed_pivots = mumps_counters.delayed_pivots;
   if (tnlp_raw->error()) std::rethrow_exception(tnlp_raw->error());
 
   result.status = map_status(status);

@@ -140,6 +140,9 @@ StageReport stage_report(const std::string& name, const SolveResult& r, bool all
   rep.factorization_time = r.factorization_time;
   rep.linear_solves = r.linear_solves;
   rep.linear_solve_time = r.linear_solve_time;
+  rep.factorization_flops = r.factorization_flops;
+  rep.estimated_factorization_flops = r.estimated_factorization_flops;
+  rep.delayed_pivots = r.delayed_pivots;
   rep.objective = r.objective;
   rep.primal_infeasibility = r.primal_infeasibility;
   rep.dual_infeasibility = r.dual_infeasibility;

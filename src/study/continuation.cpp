@@ -337,6 +337,9 @@ void HomotopyRun::run_through(std::optional<StageId> until) {
       rep.factorization_time += first.factorization_time;
       rep.linear_solves += first.linear_solves;
       rep.linear_solve_time += first.linear_solve_time;
+      rep.factorization_flops += first.factorization_flops;
+      rep.estimated_factorization_flops += first.estimated_factorization_flops;
+      rep.delayed_pivots += first.delayed_pivots;
     }
     result_.stages.push_back(rep);
     const bool ok = rep.succeeded;

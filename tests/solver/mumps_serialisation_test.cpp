@@ -31,9 +31,24 @@ TEST(MumpsSerialisation, MumpsWorkIsCountedOnlyWithTheOptIn) {
     EXPECT_GE(r.factorizations, r.iterations);
     EXPECT_GE(r.linear_solves, r.factorizations);
     EXPECT_GT(r.factorization_time, 0.0);
+    // MUMPS's operation counts: HS071's small KKT matrix needs no delayed pivot, so the
+    // factorisations do exactly what the analysis estimated; the collocation problem's equality
+    // rows have zero diagonals, MUMPS delays some of them to parent fronts and does more.
+    EXPECT_EQ(r.delayed_pivots, 0);
+    EXPECT_GT(r.factorization_flops, 0.0);
+    EXPECT_EQ(r.factorization_flops, r.estimated_factorization_flops);
+    test::OscillatorOcp::Options o;
+    o.n_intervals = 10;
+    test::OscillatorOcp osc(o);
+    const SolveResult q = solve(osc, IpoptSettings{});
+    ASSERT_TRUE(q.succeeded());
+    EXPECT_GT(q.delayed_pivots, 0);
+    EXPECT_GT(q.factorization_flops, q.estimated_factorization_flops);
   } else {
     EXPECT_EQ(r.factorizations, 0);
     EXPECT_EQ(r.linear_solves, 0);
+    EXPECT_EQ(r.factorization_flops, 0.0);
+    EXPECT_EQ(r.delayed_pivots, 0);
   }
 }
 

@@ -154,6 +154,11 @@ struct SolveResult {
   /// factorisations than iterations are IPOPT's inertia corrections.
   int factorizations = 0, linear_solves = 0;
   double factorization_time = 0.0, linear_solve_time = 0.0;
+  /// Over those factorisations (same source): MUMPS's floating-point operations, its analysis's
+  /// estimate of them (which assumes that no pivot is delayed) and the pivots it delayed to a
+  /// parent front (docs/solver.md, "The KKT matrices and their factorisation").
+  double factorization_flops = 0.0, estimated_factorization_flops = 0.0;
+  long delayed_pivots = 0;
   /// Worst violated constraint max(g_lb − g, g − g_ub) at w (index −1 if none is violated).
   int worst_constraint = -1;
   std::string worst_constraint_name;        ///< Nlp::constraint_name(worst_constraint)
@@ -178,10 +183,13 @@ struct StageReport {
   bool succeeded = false;
   int iterations = 0;
   double wall_time = 0, callback_time = 0;
-  int factorizations = 0;         ///< MUMPS factorisations (SolveResult::factorizations)
-  double factorization_time = 0;  ///< their wall time [s]
-  int linear_solves = 0;          ///< MUMPS triangular solves
-  double linear_solve_time = 0;   ///< their wall time [s]
+  int factorizations = 0;                    ///< MUMPS factorisations (SolveResult::factorizations)
+  double factorization_time = 0;             ///< their wall time [s]
+  int linear_solves = 0;                     ///< MUMPS triangular solves
+  double linear_solve_time = 0;              ///< their wall time [s]
+  double factorization_flops = 0;            ///< SolveResult::factorization_flops
+  double estimated_factorization_flops = 0;  ///< SolveResult::estimated_factorization_flops
+  long delayed_pivots = 0;                   ///< SolveResult::delayed_pivots
   double objective = 0, primal_infeasibility = 0, dual_infeasibility = 0;
   std::string worst_constraint;  ///< where it failed (if it failed)
   double worst_violation = 0;
