@@ -186,8 +186,8 @@ void fine_grid_barrier(std::vector<HomotopyStage>& fine) {
 /// factorisations). Round 11 raised it to 1e-3: a factorisation's solve is then accurate enough
 /// for fewer refinement solves (case B's fine objective stage 6.5 → 3.2 solves per iteration, the
 /// same iterations), the same optima on the paper cases, AP2, M-AWES AP2 and the awebox-HEAD
-/// scenario (docs/solver.md, "Speed (issue 12)", rounds 9 and 11). On the coarse grid either
-/// tolerance sends case A's objective stage to R → ∞.
+/// scenario (docs/solver.md, "Speed (issue 12)", rounds 9 and 11). On the coarse grid 1e-4 sent
+/// case A's objective stage to its iteration limit, 1e-3 and 1e-2 to R → 5e6 m.
 void fine_grid_pivots(std::vector<HomotopyStage>& fine) {
   for (auto& st : fine) {
     st.fallback = st.ipopt;
