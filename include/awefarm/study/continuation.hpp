@@ -197,10 +197,11 @@ enum class FineStart {
 /// The fine-grid schedule of the mesh continuation: the start of `start`, then the objective
 /// and final stages (the tracking stage of `tracked` converged to 1e-8); on every fine stage
 /// MUMPS's workspace 80 % above its estimate (the schedule's 20 % made IPOPT repeat two
-/// factorisations per stage; identical iterates) and its pivot tolerance 1e-4, with the
+/// factorisations per stage; identical iterates) and its pivot tolerance 1e-3, with the
 /// stage's settings before that as the fallback if the stage fails; on the stage and its
-/// fallback IPOPT's barrier parameter capped at their mu_init (mu_max = mu_init; docs/solver.md,
-/// "Speed (issue 12)", round 10).
+/// fallback IPOPT's barrier parameter capped at their mu_init (mu_max = mu_init). The objective
+/// stage of `multipliers` is warm-started 1e-3 off its bounds (docs/solver.md, "Speed (issue
+/// 12)", rounds 10 and 11).
 std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& schedule,
                                             FineStart start = FineStart::tracked);
 
