@@ -45,3 +45,9 @@ add_executable(table_bench table_bench.cpp)
 target_link_libraries(table_bench PRIVATE awefarm::awefarm awefarm::mumps_serialised)
 target_compile_definitions(table_bench PRIVATE AWEFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(table_bench PRIVATE -Wall -Wextra -Wpedantic)
+
+# The homotopy from a generated family of initial guesses on coarse grids: the share that reaches
+# a verified optimum, the failures per stage, the spread of the optima (issue 27, docs/solver.md).
+add_executable(guess_robustness guess_robustness.cpp)
+target_link_libraries(guess_robustness PRIVATE awefarm::awefarm)
+target_compile_options(guess_robustness PRIVATE -Wall -Wextra -Wpedantic)
