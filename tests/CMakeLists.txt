@@ -71,3 +71,13 @@ if(AWEFARM_MPI)
     endif()
   endforeach()
 endif()
+
+# The docs point at things that exist (tests/docs/check_docs.py): every `file:function` of
+# docs/equations.md names a file and a definition in it; every Markdown link and #anchor of
+# README.md, CONTRIBUTING.md and docs/ resolves; every docs file named anywhere exists.
+if(Python3_Interpreter_FOUND OR EXISTS "${Python3_EXECUTABLE}")
+  set(_check_docs ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py)
+  add_test(NAME docs_equations_index
+           COMMAND ${Python3_EXECUTABLE} ${_check_docs} equations ${PROJECT_SOURCE_DIR})
+  add_test(NAME docs_links COMMAND ${Python3_EXECUTABLE} ${_check_docs} links ${PROJECT_SOURCE_DIR})
+endif()
