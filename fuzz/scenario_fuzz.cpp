@@ -1,7 +1,7 @@
 // libFuzzer target over the scenario parsers (orbit, farm, simulate) through the
 // validation-only entry point io::check_scenario: no model, transcription or NLP is built.
 // Any input must end in success or awefarm::InputError; every other exception, a crash or a
-// sanitizer report is a finding. Corpus: the shipped scenarios/*.toml (scripts/fuzz.sh).
+// sanitizer report is a finding. Corpus: the shipped scenarios/*.toml (run by scripts/sanitize.sh).
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>

@@ -848,7 +848,7 @@ def _table_row(label: str, paper: Mapping[str, Any], sol: Solution) -> dict[str,
         s = sol.summary or {}
         a, r, pd = s["induction_factor"], s["radius_m"], s["power_density_W_per_m2"]
         p = s["average_power_W"] / 1e3
-        # Independent check: PD = ρ_circle P̄/(π R²) from the reported numbers (paper eq. (15)).
+        # Independent check: PD = ρ_circle P̄/(π R²) from the reported numbers (paper Sec. IV-C).
         rho = sol.problem["ocp"]["packing_density"]
         pd_check = rho * p * 1e3 / (math.pi * r * r)
         row["ours"] = {"a": a, "R_m": r, "PD_MW_per_km2": pd, "P_kW": p,

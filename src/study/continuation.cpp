@@ -133,9 +133,9 @@ std::vector<HomotopyStage> coarse_grid_stages(std::vector<HomotopyStage> schedul
     // then the power at a frozen cylinder) and leave its active bounds. Their warm start is
     // pushed 1e-3 off the bounds: with IPOPT's 1e-9 the iterates stay on them and the stages
     // crawl with steps cut by the fraction-to-the-boundary rule. Case B: power 118 → 51,
-    // objective 181 → 67 iterations at the same coarse optimum (docs/solver.md, "Speed (issue
-    // 12)", round 9). Not on the single-grid homotopy: there the objective stage of a small
-    // case A ran away to R → 7e6 m with it.
+    // objective 181 → 67 iterations at the same coarse optimum (docs/solver.md, "Coarse-grid
+    // settings"). Not on the single-grid homotopy: there the objective stage of a small case A
+    // ran away to R → 7e6 m with it.
     if (st.id == StageId::power || st.id == StageId::objective) set_warm_start_push(st.ipopt, 1e-3);
   }
   return schedule;
@@ -153,8 +153,8 @@ namespace {
 /// MUMPS workspace on the fine grid: 80 % above MUMPS's estimate instead of the schedule's 20 %
 /// (IPOPT had to double the 20 % twice in every fine stage, repeating a factorisation each
 /// time). Measured on the paper grids: identical iterates, fine factorisations A 80 → 77,
-/// C 81 → 78 per solve (docs/solver.md, "Speed (issue 12)", round 7). An override of the
-/// problem's (IpoptOverrides) is applied after this.
+/// C 81 → 78 per solve (docs/solver.md, "Fine-grid settings"). An override of the problem's
+/// (IpoptOverrides) is applied after this.
 void fine_grid_workspace(std::vector<HomotopyStage>& fine) {
   for (auto& st : fine) {
     st.ipopt.int_options["mumps_mem_percent"] = 80;
@@ -168,10 +168,9 @@ void fine_grid_workspace(std::vector<HomotopyStage>& fine) {
 /// tracking stage (mu_init 1e-2, bound multipliers started at IPOPT's 1) ran at μ ≈ 1.25 for 35
 /// iterations and left its start (inf_pr 0.2 → 50): 79 iterations, 22 with it; case E's
 /// objective stage reached μ = 0.5 (63 → 48 iterations). Same optima on the paper cases and the
-/// awebox-HEAD scenario (docs/solver.md, "Speed (issue 12)", round 10). Not on the coarse
-/// stages: the cap also narrows the adaptive rule's search for μ, which changed case A's
-/// fictitious stage and sent its objective stage to R → 4e6 m, and moved the awebox-HEAD
-/// scenario's coarse orbit (PD −0.8 %).
+/// awebox-HEAD scenario (docs/solver.md, "Fine-grid settings"). Not on the coarse stages: the cap
+/// also narrows the adaptive rule's search for μ, which changed case A's fictitious stage and sent
+/// its objective stage to R → 4e6 m, and moved the awebox-HEAD scenario's coarse orbit (PD −0.8 %).
 void fine_grid_barrier(std::vector<HomotopyStage>& fine) {
   for (auto& st : fine) {
     st.ipopt.double_options["mu_max"] = st.ipopt.mu_init;
@@ -180,14 +179,13 @@ void fine_grid_barrier(std::vector<HomotopyStage>& fine) {
 }
 
 /// MUMPS pivot tolerance 1e-3 (IPOPT's default 1e-6) on every fine stage, with the stage's own
-/// settings as the fallback if a stage fails. Round 9 raised it to 1e-4: fewer inertia
-/// corrections and refinement solves per iteration (case D's fine objective stage 206 → 40
-/// iterations and 3.6 → 1.25 factorisations per iteration; case E's tracking stage 56 → 18
-/// factorisations). Round 11 raised it to 1e-3: a factorisation's solve is then accurate enough
-/// for fewer refinement solves (case B's fine objective stage 6.5 → 3.2 solves per iteration, the
-/// same iterations), the same optima on the paper cases, AP2, M-AWES AP2 and the awebox-HEAD
-/// scenario (docs/solver.md, "Speed (issue 12)", rounds 9 and 11). On the coarse grid 1e-4 sent
-/// case A's objective stage to its iteration limit, 1e-3 and 1e-2 to R → 5e6 m.
+/// settings as the fallback if a stage fails. Larger pivots give fewer inertia corrections
+/// (against 1e-6: case D's fine objective stage 206 → 40 iterations, 3.6 → 1.25 factorisations
+/// per iteration) and more accurate factors, so fewer refinement solves (against 1e-4: case B's
+/// fine objective stage 6.5 → 3.2 solves per iteration at the same iterations); the same optima
+/// on the paper cases, AP2, M-AWES AP2 and the awebox-HEAD scenario (docs/solver.md, "Fine-grid
+/// settings"). On the coarse grid 1e-4 sent case A's objective stage to its iteration limit,
+/// 1e-3 and 1e-2 to R → 5e6 m.
 void fine_grid_pivots(std::vector<HomotopyStage>& fine) {
   for (auto& st : fine) {
     st.fallback = st.ipopt;
@@ -216,7 +214,7 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
     // It starts at the optimum of another grid and leaves its active bounds: pushed 1e-3 off
     // them, as the coarse power and objective stages (coarse_grid_stages). The awebox-HEAD
     // scenario's retry 59 → 27 iterations, M-AWES AP2 167 → 159, AP2 114 → 128, the same optima
-    // (docs/solver.md, "Speed (issue 12)", round 10).
+    // (docs/solver.md, "Fine-grid settings").
     set_warm_start_push(fine.front().ipopt, 1e-3);
     fine_grid_settings(fine);
     return fine;
@@ -249,9 +247,9 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
   // The objective stage starts from the tracked orbit alone: the tracking stage's multipliers
   // belong to another objective (with them case B's fine objective stage took 282 + 149
   // iterations instead of 54 + 21). The coarse optimum's multipliers pushed off their bounds by
-  // 1e-3 (docs/solver.md, "Speed (issue 12)", round 7) saved iterations with the tether safety
-  // factor 3, but with the reading's 10 they cost B 5 iterations and 4e-4 of its PD and make D
-  // lose its orbit (round 8): not the default.
+  // 1e-3 saved iterations with the tether safety factor 3, but with the reading's 10 they cost B
+  // 5 iterations and 4e-4 of its PD and make D lose its orbit: not the default (docs/solver.md,
+  // "Mesh continuation"; the measurements in docs/notes/solver-rounds.md).
   fine.front().ipopt.warm_start = false;
   fine.front().ipopt.mu_init = 1e-2;
   fine.insert(fine.begin(), track);

@@ -324,15 +324,15 @@ OrbitSolution solve_one(const OrbitProblem& problem, const OrbitProgress& progre
 
 CircularOrbitParams multistart_guess(const CircularOrbitParams& base, int i) {
   if (i <= 0) return base;
-  // (cone, groundspeed, windings) of the six starts of one round: the sign of the cone and of the
+  // (cone, groundspeed, windings) of each group of six starts: the sign of the cone and of the
   // groundspeed change, and the loops per cycle.
   struct Pattern {
     int cone, speed, windings;
   };
-  constexpr Pattern kRound[6] = {{-1, +1, 1}, {+1, -1, 1}, {0, 0, 2},
-                                 {-1, -1, 2}, {+1, +1, 2}, {+1, +1, 1}};
-  const auto& pat = kRound[(i - 1) % 6];
-  const double amplitude = 1 + (i - 1) / 6;  // round 1, 2, 3: wider steps
+  constexpr Pattern kPatterns[6] = {{-1, +1, 1}, {+1, -1, 1}, {0, 0, 2},
+                                    {-1, -1, 2}, {+1, +1, 2}, {+1, +1, 1}};
+  const auto& pat = kPatterns[(i - 1) % 6];
+  const double amplitude = 1 + (i - 1) / 6;  // starts 1–6, 7–12, 13–16: wider steps
   auto g = base;
   g.cone = std::clamp(base.cone * (1 + 0.25 * amplitude * pat.cone), 1 * kDeg, 80 * kDeg);
   g.groundspeed = base.groundspeed * (1 + 0.2 * amplitude * pat.speed);

@@ -179,13 +179,13 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   // Measured: case D with the anticollision distance 3.3 b, 10 → 40 intervals, left the coarse
   // orbit (PD 9.1) within ten iterations of the tracked start's objective stage and converged to
   // R = 2056 m, PD 0.00 (248 iterations; its final stage then took 275 more); from the coarse
-  // optimum's multipliers the same stages reach PD 9.15 (docs/solver.md, "Mesh continuation").
+  // optimum's multipliers the same stages reach PD 9.15 (docs/solver.md, "Lost orbit and retry").
   // The retry is the other start from the same resampled point and coarse multipliers.
   HomotopyRun first(nlp, fine_stages, progress, &warm);
   HomotopyRun retry(nlp, retry_stages, progress, &warm);
   // The first attempt's objective stage stops at the degenerate orbit (the awebox-HEAD
   // scenario's spent 272 iterations there, 159 of them after its tenth iterate at it;
-  // docs/solver.md, round 9); the retry runs to its end.
+  // docs/solver.md, "Lost orbit and retry"); the retry runs to its end.
   first.watch_lost_orbit(out.homotopy.last.objective);
   auto fine = solve_fine_attempts(first, retry, out.homotopy.last.objective);
   if (!fine.last.w.empty()) nlp.set_initial_point(fine.last.w);  // the kept attempt's point

@@ -212,7 +212,7 @@ TEST(FineAttempts, ASchedulePausedAtItsLastStageIsFinished) {
   EXPECT_TRUE(first.finished());
 }
 
-// The barrier cap of the fine stages (docs/solver.md, "Speed (issue 12)", round 10): every
+// The barrier cap of the fine stages (docs/solver.md, "Fine-grid settings"): every
 // fine-grid stage of both starts, and its fallback, has mu_max = its own mu_init; no coarse
 // stage has a mu_max.
 TEST(BarrierCap, IsOnEveryFineStageAndItsFallbackAndOnNoCoarseOne) {

@@ -153,7 +153,7 @@ TEST(OrbitMultiStart, GuessesFollowTheDocumentedRule) {
   EXPECT_EQ(g0.cone, base.cone);
   EXPECT_EQ(g0.groundspeed, base.groundspeed);
   EXPECT_EQ(g0.windings, 1);
-  const auto g1 = multistart_guess(base, 1);  // (−, +, 1), round 1
+  const auto g1 = multistart_guess(base, 1);  // (−, +, 1), first group of six
   EXPECT_NEAR(g1.cone, 15 * kDeg, 1e-12);
   EXPECT_NEAR(g1.groundspeed, 36, 1e-12);
   EXPECT_EQ(g1.windings, 1);
@@ -161,10 +161,10 @@ TEST(OrbitMultiStart, GuessesFollowTheDocumentedRule) {
   EXPECT_NEAR(g3.cone, 20 * kDeg, 1e-12);
   EXPECT_NEAR(g3.groundspeed, 30, 1e-12);
   EXPECT_EQ(g3.windings, 2);
-  const auto g7 = multistart_guess(base, 7);  // (−, +, 1), round 2: steps doubled
+  const auto g7 = multistart_guess(base, 7);  // (−, +, 1), second group: steps doubled
   EXPECT_NEAR(g7.cone, 10 * kDeg, 1e-12);
   EXPECT_NEAR(g7.groundspeed, 42, 1e-12);
-  base.cone = 70 * kDeg;  // (+) round 1 would give 87.5°: clamped to 80°
+  base.cone = 70 * kDeg;  // (+) the first group would give 87.5°: clamped to 80°
   EXPECT_NEAR(multistart_guess(base, 2).cone, 80 * kDeg, 1e-12);
   EXPECT_EQ(g1.l_t, base.l_t);  // everything else is the base's
 }

@@ -1,7 +1,7 @@
 #pragma once
 /// @file figure.hpp
 /// A retained-mode description of a multi-panel figure, rendered by PLplot (cairo drivers) to
-/// SVG, PNG and PDF. Study and CLI code build a Figure; only src/io/figure.cpp sees PLplot.
+/// SVG, PNG and PDF. The figure functions of io build a Figure; only src/io/figure.cpp sees PLplot.
 
 #include <array>
 #include <filesystem>

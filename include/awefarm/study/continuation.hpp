@@ -157,11 +157,11 @@ bool lost_orbit(double coarse_objective, double fine_objective);
 /// Never true for a coarse objective ≥ 0.
 bool near_degenerate_orbit(double coarse_objective, const solver::IterationInfo& it);
 /// Iterations at the degenerate orbit (not necessarily consecutive) after which a watched stage
-/// stops. Measured (docs/solver.md, round 9): the paper cases' attempts that kept their orbit
-/// had none; the lost ones reached 10 after 72–151 of their 273–917 iterations.
+/// stops. Measured (docs/solver.md, "Lost orbit and retry"): the paper cases' attempts that kept
+/// their orbit had none; the lost ones reached 10 after 72–151 of their 273–917 iterations.
 inline constexpr int kDegenerateIterations = 10;
 
-/// The fine grid of the mesh continuation with its retry (docs/solver.md, "Mesh continuation"):
+/// The fine grid of the mesh continuation with its retry (docs/solver.md, "Lost orbit and retry"):
 /// `first` runs through its objective stage; if that kept the orbit (lost_orbit against
 /// `coarse_objective`), it runs to its end. If its objective stage lost the orbit (or was
 /// stopped at the degenerate orbit, HomotopyResult::stopped_lost), or its end did, `retry`
@@ -200,8 +200,8 @@ enum class FineStart {
 /// factorisations per stage; identical iterates) and its pivot tolerance 1e-3, with the
 /// stage's settings before that as the fallback if the stage fails; on the stage and its
 /// fallback IPOPT's barrier parameter capped at their mu_init (mu_max = mu_init). The objective
-/// stage of `multipliers` is warm-started 1e-3 off its bounds (docs/solver.md, "Speed (issue
-/// 12)", rounds 10 and 11).
+/// stage of `multipliers` is warm-started 1e-3 off its bounds (docs/solver.md, "Fine-grid
+/// settings").
 std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& schedule,
                                             FineStart start = FineStart::tracked);
 
