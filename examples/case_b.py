@@ -5,7 +5,9 @@ compare two wind speeds (docs/python.md).
     PYTHONPATH=build/python /usr/bin/python3 examples/case_b.py --intervals 10 --out case_b_py
 
 Needs matplotlib (Debian: apt-get install python3-matplotlib). The paper's grid is
-``--intervals 40`` (about 1-2 minutes per solve on 2 cores); 10 intervals take seconds.
+``--intervals 40`` (about 20 s of CPU time per solve; docs/solver.md, "Measured figures"); 20
+intervals take about 13 s. On 10 the mesh continuation is off (its coarse grid is 10 intervals),
+so a solve takes about as long as on 40 (23 s; docs/tutorial.md).
 The same steps, cell by cell: examples/case_b.ipynb.
 """
 
