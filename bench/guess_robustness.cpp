@@ -144,8 +144,9 @@ int main(int argc, char** argv) {
       from = std::atoi(r.substr(0, c).c_str());
       to = c == std::string::npos ? from : std::atoi(r.substr(c + 1).c_str());
     } else {
-      fmt::print(stderr, "usage: guess_robustness [--intervals N] [--only FROM:TO] [--json FILE] "
-                         "[--max-iter N] [--list] [--simulate]\n");
+      fmt::print(stderr,
+                 "usage: guess_robustness [--intervals N] [--only FROM:TO] [--json FILE] "
+                 "[--max-iter N] [--list] [--simulate]\n");
       return 2;
     }
   }
@@ -180,14 +181,14 @@ int main(int argc, char** argv) {
       ++n;
     }
   }
-  fmt::print("guess family: {} guesses on {} problems ({} Halton points skipped: a bound broken), "
-             "{} intervals, max_iter {} per stage\n",
-             family.size(), specs.size(), skipped, intervals, max_iter);
+  fmt::print(
+      "guess family: {} guesses on {} problems ({} Halton points skipped: a bound broken), "
+      "{} intervals, max_iter {} per stage\n",
+      family.size(), specs.size(), skipped, intervals, max_iter);
   if (list) {
     for (std::size_t i = 0; i < family.size(); ++i)
       fmt::print("{:3d} {:<30} r0 {:5.1f} m cone {:4.1f} deg v {:4.1f} m/s\n", i,
-                 specs[family[i].problem].name(), family[i].r0, family[i].cone / kDeg,
-                 family[i].v);
+                 specs[family[i].problem].name(), family[i].r0, family[i].cone / kDeg, family[i].v);
     return 0;
   }
   nlohmann::json doc = nlohmann::json::array();
@@ -235,10 +236,10 @@ int main(int argc, char** argv) {
       }
       if (!ok) o.failed_stage = "verification";
     }
-    fmt::print("{:3d} {:<30} r0 {:5.1f} m cone {:4.1f} deg v {:4.1f} m/s: {:<13} {:5d} it {:6.1f} s",
-               i, spec.name(), o.r0, o.cone / kDeg, o.v,
-               o.verified ? "verified" : (o.succeeded ? "unverified" : "FAILED"), o.iterations,
-               o.wall);
+    fmt::print(
+        "{:3d} {:<30} r0 {:5.1f} m cone {:4.1f} deg v {:4.1f} m/s: {:<13} {:5d} it {:6.1f} s", i,
+        spec.name(), o.r0, o.cone / kDeg, o.v,
+        o.verified ? "verified" : (o.succeeded ? "unverified" : "FAILED"), o.iterations, o.wall);
     if (o.succeeded)
       fmt::print("  {} {:.6g}, P {:.4g} kW{}", spec.pd ? "PD" : "P", spec.pd ? o.merit : o.power,
                  o.power / 1e3, spec.pd ? fmt::format(", R {:.4g} m", o.radius) : "");

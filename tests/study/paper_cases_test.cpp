@@ -26,6 +26,20 @@ TEST(PaperCases, TableValuesAndIdentity) {
   EXPECT_EQ(paper_case('B').ocp.n_intervals, 40);
   EXPECT_EQ(paper_case('A').ocp.n_intervals, 100);
   EXPECT_EQ(paper_case('D').span, 26.0);
+  // Every value the paper's Sec. IV-A states is the default of every case (docs/paper.md): tether
+  // stress safety factor 3, 100 m above the ground, l_t <= 700 m, 0 <= a <= 0.5, and the angle
+  // between tether and the aircraft's up axis below 90° (its "roll and pitch < 90°").
+  for (const auto& r : paper_table()) {
+    const auto p = paper_case(r.label);
+    const auto& b = p.system.options.bounds;
+    EXPECT_EQ(p.system.tether.stress_safety_factor, 3.0) << r.label;
+    EXPECT_TRUE(p.system.options.tether_stress) << r.label;
+    EXPECT_EQ(b.z_min, 100.0) << r.label;
+    EXPECT_EQ(b.l_t_max, 700.0) << r.label;
+    EXPECT_EQ(b.a_min, 0.0) << r.label;
+    EXPECT_EQ(b.a_max, 0.5) << r.label;
+    EXPECT_DOUBLE_EQ(b.rotation_max_angle, std::numbers::pi / 2) << r.label;
+  }
 }
 
 TEST(PaperCases, CaseBCoarseConvergesToItsRegressionValues) {
@@ -68,14 +82,14 @@ TEST(PaperCases, CaseBCoarseConvergesToItsRegressionValues) {
   std::printf("2 R_z = %.2f m, anticollision distance %.2f m\n", 2 * axes.z, f * problem.span);
   EXPECT_GE(2 * axes.z, f * problem.span * (1 - 1e-6));
   // Regression values measured at commit time with the reading of docs/paper.md (u_ref 7 m/s, no
-  // 12 g limit, anticollision 3.3 b, kite-tether induction force, tether safety factor 10;
-  // tolerances: local-optimum paths on other machines): PD 9.39 MW/km², P̄ 13.51 kW,
-  // R 17.91 m, a 0.169, θe 44.9°.
-  EXPECT_NEAR(sol.power_density, 9.39, 0.05 * 9.39);
-  EXPECT_NEAR(sol.average_power / 1e3, 13.51, 0.05 * 13.51);
-  EXPECT_NEAR(sol.radius, 17.91, 0.03 * 17.91);
-  EXPECT_NEAR(sol.induction, 0.169, 0.01);
-  EXPECT_NEAR(sol.elevation * 180 / std::numbers::pi, 44.9, 2.0);
+  // 12 g limit, anticollision 3.3 b, kite-tether induction force, the paper's tether safety
+  // factor 3; tolerances: local-optimum paths on other machines): PD 10.70 MW/km², P̄ 15.04 kW,
+  // R 17.7 m, a 0.175, θe 45.7° (361 iterations; docs/paper.md, Stage 3 gives the same point).
+  EXPECT_NEAR(sol.power_density, 10.70, 0.05 * 10.70);
+  EXPECT_NEAR(sol.average_power / 1e3, 15.04, 0.05 * 15.04);
+  EXPECT_NEAR(sol.radius, 17.7, 0.03 * 17.7);
+  EXPECT_NEAR(sol.induction, 0.175, 0.01);
+  EXPECT_NEAR(sol.elevation * 180 / std::numbers::pi, 45.7, 2.0);
 }
 
 }  // namespace

@@ -49,12 +49,11 @@ struct PaperSettings {
   /// The induction balance's force: the sum of the kite-tether tensions (the paper-era awebox
   /// code) instead of the main-tether tension of the paper's text.
   bool kite_tether_force = true;
-  /// Tether stress safety factor SF (stress ≤ σ_max / SF on every segment): 10, the paper-era
-  /// awebox default, instead of the 3 of the paper's text. Case E, the paper's point at a given
-  /// radius, gives the paper's P̄, PD and a within 1 % with 10 and +19 % P̄ with 3; A–E
-  /// together are closest to Table I between 5 and 10 (docs/paper.md, "Stage 4: the tether
-  /// stress safety factor").
-  double tether_safety_factor = 10.0;
+  /// Tether stress safety factor SF (stress ≤ σ_max / SF on every segment): 3, the value the
+  /// paper states (Sec. IV-A). The paper-era awebox default of 10 is the named alternative
+  /// reading (`--set tether.safety_factor=10`; docs/paper.md, "Stage 4: the tether stress
+  /// safety factor").
+  double tether_safety_factor = 3.0;
   /// Body angular-rate bound per axis [rad/s]; default: the paper profile's ±360 °/s (awebox's
   /// ±50 °/s cannot fly case B's R ≈ 18 m loops; docs/paper.md).
   std::optional<double> omega_max;
