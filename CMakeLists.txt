@@ -71,7 +71,8 @@ if(AWEFARM_PYTHON)
 endif()
 
 # --- the library: one static library per layer, data flows one way ---
-# core -> ad -> physics -> model -> {ocp, sim} -> solver -> study -> io. physics (plain templates
+# core -> ad -> physics -> model -> {ocp, sim} -> solver -> study -> io -> {plot, runs} ->
+# drivers. physics (plain templates
 # on double or ad::Var) and ad are independent; model uses both. sim (IDAS simulation of the
 # model's DAE) is a sibling of ocp: of the layers above, only study uses it (the IDAS
 # verification of an optimum). A layer links only what its sources include.
@@ -85,8 +86,16 @@ awefarm_add_layer(sim DEPS model PRIVATE_LIBS SUNDIALS::idas SUNDIALS::sunlinsol
 awefarm_add_layer(ocp DEPS model)
 awefarm_add_layer(solver DEPS ocp PRIVATE_LIBS PkgConfig::IPOPT)
 awefarm_add_layer(study DEPS solver sim)  # sim: the IDAS verification of an optimum
-awefarm_add_layer(io DEPS study PUBLIC_LIBS nlohmann_json::nlohmann_json
-                  PRIVATE_LIBS PkgConfig::TOMLPLUSPLUS PkgConfig::PLPLOT)
+# Above study, four layers (docs/runs.md, CONTRIBUTING.md "Layers"): io reads and writes files
+# (scenarios, aircraft files, JSON/CSV results; no rendering, no processes); plot draws the
+# figures and the report (the only PLplot link); runs starts and watches child processes (the run
+# engine and its backends); drivers are the workflows (table, pareto, powercurve, study, and
+# solve-one-orbit-to-a-folder) that the CLI and the Python package call.
+awefarm_add_layer(io DEPS study sim model physics core PUBLIC_LIBS nlohmann_json::nlohmann_json
+                  PRIVATE_LIBS PkgConfig::TOMLPLUSPLUS)
+awefarm_add_layer(plot DEPS io study model core PRIVATE_LIBS PkgConfig::PLPLOT)
+awefarm_add_layer(runs DEPS io core PUBLIC_LIBS nlohmann_json::nlohmann_json)
+awefarm_add_layer(drivers DEPS runs plot io study model core)
 
 # Opt-in for executables that run IPOPT solves on several threads: awefarm::mumps_serialised
 # defines MUMPS's C entry point dmumps_c for the whole process and forwards every call to the real
@@ -103,7 +112,7 @@ add_library(awefarm::mumps_serialised ALIAS awefarm_mumps_serialised)
 target_link_libraries(awefarm_ocp PUBLIC OpenMP::OpenMP_CXX)
 
 add_library(awefarm INTERFACE)
-target_link_libraries(awefarm INTERFACE awefarm_io)
+target_link_libraries(awefarm INTERFACE awefarm_drivers)
 add_library(awefarm::awefarm ALIAS awefarm)
 
 add_subdirectory(apps/awefarm)

@@ -1,5 +1,5 @@
 // Scheduling overhead of the run engine (docs/runs.md), per backend: N trivial runs (a shell
-// script that writes solution.json and exits) through io::RunEngine, against the same N scripts
+// script that writes solution.json and exits) through runs::RunEngine, against the same N scripts
 // started and waited for directly (fork/exec + waitpid, no engine). Local backend at 1 and 2
 // jobs; MPI backend (when built) with 1 and 2 worker ranks: this program runs itself as the
 // driver under `mpirun -n 2|3 awefarm-mpi runs_bench --mpi-driver N`. The difference per run is
@@ -16,8 +16,8 @@
 #include <fstream>
 #include <vector>
 
-#include "awefarm/io/mpi_backend.hpp"
-#include "awefarm/io/runs.hpp"
+#include "awefarm/runs/engine.hpp"
+#include "awefarm/runs/mpi_backend.hpp"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -32,20 +32,20 @@ void write_fake(const fs::path& fake) {
 
 /// The best of 3 passes of n trivial runs through an engine [s per run].
 double engine_time(const fs::path& dir, const std::string& name, const fs::path& fake, int n,
-                   int jobs, std::shared_ptr<awefarm::io::RunLauncher> launcher) {
+                   int jobs, std::shared_ptr<awefarm::runs::RunLauncher> launcher) {
   double best = 1e300;
   for (int rep = 0; rep < 3; ++rep) {
     const fs::path root = dir / fmt::format("{}_{}", name, rep);
-    awefarm::io::EngineOptions o;
+    awefarm::runs::EngineOptions o;
     o.jobs = jobs;
     o.quiet = true;
     o.executable = fake.string();
     o.launcher = launcher;
     const auto t0 = Clock::now();
     {
-      awefarm::io::RunEngine e(root, o);
+      awefarm::runs::RunEngine e(root, o);
       for (int i = 0; i < n; ++i) {
-        awefarm::io::RunSpec s;
+        awefarm::runs::RunSpec s;
         s.id = fmt::format("runs/p{:04d}", i);
         s.scenario_text = "trivial\n";
         e.add(std::move(s));
@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
   if (argc > 3 && std::strcmp(argv[1], "--mpi-driver") == 0) {
     const int n = std::atoi(argv[2]);
     const fs::path dir = argv[3];
-    const auto launcher = awefarm::io::mpi_launcher({});
+    const auto launcher = awefarm::runs::mpi_launcher({});
     const double t = engine_time(dir, fmt::format("mpi_{}", launcher->slots()),
                                  dir / "trivial_solve.sh", n, 0, launcher);
     fmt::print("{:.6f}\n", t);

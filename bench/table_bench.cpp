@@ -33,8 +33,8 @@
 #include <string>
 #include <vector>
 
+#include "awefarm/drivers/table_run.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
-#include "awefarm/io/table_run.hpp"
 #include "awefarm/study/orbit.hpp"
 
 namespace {

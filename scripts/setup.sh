@@ -12,7 +12,7 @@ packages=(
   libgtest-dev
   clang-format
   python3-dev python3-numpy python3-pytest pybind11-dev
-  libpng-dev chromium  # headless rendering test of the HTML report (tests/io/report_render_test.cpp)
+  libpng-dev chromium  # headless rendering test of the HTML report (tests/plot/report_render_test.cpp)
   clang libclang-rt-14-dev libomp-dev
   libopenmpi-dev openmpi-bin  # the run engine's MPI backend, awefarm-mpi (docs/runs.md "Backends")
 )

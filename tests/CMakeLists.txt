@@ -34,10 +34,13 @@ foreach(_t IN LISTS _tests)
 endforeach()
 
 # Tests that use a layer beside their own link it explicitly (a layer links only what its own
-# sources include): the AD checks of the physics templates, and the IDAS re-integration of a
-# solved orbit.
+# sources include): the AD checks of the physics templates, the IDAS re-integration of a
+# solved orbit, and the io tests that draw.
 target_link_libraries(physics_derivatives_test PRIVATE awefarm_ad)
 target_link_libraries(study_orbit_test PRIVATE awefarm_sim)
+# io tests that draw: a figure written atomically, the orbit figure of a synthetic solution.
+target_link_libraries(io_atomic_file_test PRIVATE awefarm_plot)
+target_link_libraries(io_orbit_scenario_test PRIVATE awefarm_plot)
 
 # The MUMPS serialisation test once more, with the opt-in awefarm::mumps_serialised
 # (docs/solver.md "Threads"); the plain build above checks the default path.
@@ -54,16 +57,16 @@ file(WRITE ${CMAKE_BINARY_DIR}/unit_test_targets.txt "${_unit_lines}\n")
 # PNGs with libpng.
 find_program(AWEFARM_CHROMIUM NAMES chromium chromium-browser)
 find_package(PNG REQUIRED)
-if(TARGET io_report_render_test)
-  target_link_libraries(io_report_render_test PRIVATE PNG::PNG)
-  target_compile_definitions(io_report_render_test PRIVATE
+if(TARGET plot_report_render_test)
+  target_link_libraries(plot_report_render_test PRIVATE PNG::PNG)
+  target_compile_definitions(plot_report_render_test PRIVATE
                              AWEFARM_CHROMIUM="$<$<BOOL:${AWEFARM_CHROMIUM}>:${AWEFARM_CHROMIUM}>")
 endif()
 
 # The MPI backend (docs/runs.md "Backends"): its tests run awefarm-mpi under mpirun; without the
 # feature they skip.
 if(AWEFARM_MPI)
-  foreach(_t io_mpi_backend_test apps_cli_mpi_test apps_cli_mpi_study_test)
+  foreach(_t runs_mpi_backend_test apps_cli_mpi_test apps_cli_mpi_study_test)
     if(TARGET ${_t})
       add_dependencies(${_t} awefarm_mpi)
       target_compile_definitions(${_t} PRIVATE AWEFARM_MPI_LAUNCHER="$<TARGET_FILE:awefarm_mpi>"

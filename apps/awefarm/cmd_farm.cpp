@@ -9,6 +9,7 @@
 
 #include "awefarm/io/farm_io.hpp"
 #include "awefarm/io/output_dir.hpp"
+#include "awefarm/plot/farm_figure.hpp"
 #include "commands.hpp"
 
 namespace awefarm::cli {
@@ -64,7 +65,7 @@ int run_farm(const FarmOptions& o, const GlobalOptions& g, const char* title) {
   std::fflush(stdout);
   io::write_text(out.stage("farm.json"), io::farm_json(result) + "\n");
   if (!g.quiet) fmt::print(stderr, "[farm] drawing the farm figure\n");
-  for (const auto& f : io::farm_figure(result).save(out.staging() / "farm")) out.add(f);
+  for (const auto& f : plot::farm_figure(result).save(out.staging() / "farm")) out.add(f);
   const auto files = out.commit();
   fmt::print("  files                   ");
   for (const auto& f : files) fmt::print(" {}", f.string());

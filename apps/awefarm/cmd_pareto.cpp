@@ -1,10 +1,10 @@
 // `awefarm pareto scenario.toml`: the Pareto front of power density against power per wing
-// area (paper Sec. V-B; docs/pareto.md). Argument parsing only; the sweep is io::run_pareto
-// (src/io/pareto_run.cpp) on the run engine.
+// area (paper Sec. V-B; docs/pareto.md). Argument parsing only; the sweep is drivers::run_pareto
+// (src/drivers/pareto_run.cpp) on the run engine.
 #include <CLI/CLI.hpp>
 #include <memory>
 
-#include "awefarm/io/pareto_run.hpp"
+#include "awefarm/drivers/pareto_run.hpp"
 #include "commands.hpp"
 
 namespace awefarm::cli {
@@ -12,7 +12,7 @@ namespace awefarm::cli {
 Command* add_pareto_command(CLI::App& app, const GlobalOptions& global) {
   auto* sub = app.add_subcommand(
       "pareto", "Pareto front of power density vs power per wing area (paper Sec. V-B)");
-  auto opts = std::make_shared<io::ParetoRequest>();
+  auto opts = std::make_shared<drivers::ParetoRequest>();
   sub->add_option("scenario", opts->scenario,
                   "orbit scenario with the flight cylinder and the PD objective")
       ->required()
@@ -33,7 +33,7 @@ Command* add_pareto_command(CLI::App& app, const GlobalOptions& global) {
   return register_command(sub, [opts, mpi, &global] {
     opts->quiet = global.quiet;
     opts->launcher = batch_launcher(*mpi, opts->jobs, global);
-    return io::run_pareto(*opts);
+    return drivers::run_pareto(*opts);
   });
 }
 

@@ -1,10 +1,10 @@
 // `awefarm powercurve scenario.toml --wind-speeds FROM:TO:STEP`: the orbit re-optimised at each
 // wind speed, annual energy per unit and per km² (docs/powercurve.md). Argument parsing only; the
-// sweep is io::run_powercurve (src/io/powercurve_run.cpp) on the run engine.
+// sweep is drivers::run_powercurve (src/drivers/powercurve_run.cpp) on the run engine.
 #include <CLI/CLI.hpp>
 #include <memory>
 
-#include "awefarm/io/powercurve_run.hpp"
+#include "awefarm/drivers/powercurve_run.hpp"
 #include "commands.hpp"
 
 namespace awefarm::cli {
@@ -12,7 +12,7 @@ namespace awefarm::cli {
 Command* add_powercurve_command(CLI::App& app, const GlobalOptions& global) {
   auto* sub = app.add_subcommand(
       "powercurve", "power curve of a unit over wind speed and its annual energy per km²");
-  auto opts = std::make_shared<io::PowercurveRequest>();
+  auto opts = std::make_shared<drivers::PowercurveRequest>();
   sub->add_option("scenario", opts->scenario, "orbit scenario with the flight cylinder")
       ->required()
       ->check(CLI::ExistingFile);
@@ -43,7 +43,7 @@ Command* add_powercurve_command(CLI::App& app, const GlobalOptions& global) {
   return register_command(sub, [opts, mpi, &global] {
     opts->quiet = global.quiet;
     opts->launcher = batch_launcher(*mpi, opts->jobs, global);
-    return io::run_powercurve(*opts);
+    return drivers::run_powercurve(*opts);
   });
 }
 

@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "awefarm/core/error.hpp"
-#include "awefarm/io/report.hpp"
+#include "awefarm/plot/report.hpp"
 #include "commands.hpp"
 
 namespace awefarm::cli {
@@ -26,7 +26,7 @@ Command* add_report_command(CLI::App& app, const GlobalOptions& global) {
   return register_command(sub, [dir, farm, &global] {
     if (farm->size() > 1) throw InputError("--farm-case", *farm, "must be one letter A-E");
     if (!global.quiet) fmt::print(stderr, "[report] collecting results in {}\n", *dir);
-    const auto r = io::write_report(*dir, farm->empty() ? 0 : (*farm)[0]);
+    const auto r = plot::write_report(*dir, farm->empty() ? 0 : (*farm)[0]);
     fmt::print(
         "awefarm report: {} table(s), {} case(s), {} sweep(s), {} study(ies), {} power curve(s) "
         "-> {} ({} figure files in report_figures/)\n",

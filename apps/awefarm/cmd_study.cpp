@@ -1,9 +1,9 @@
 // `awefarm study STUDY.toml`: a design study over scenario keys (docs/study.md). Argument
-// parsing only; the study is io::run_study (src/io/study_run.cpp) on the run engine.
+// parsing only; the study is drivers::run_study (src/drivers/study_run.cpp) on the run engine.
 #include <CLI/CLI.hpp>
 #include <memory>
 
-#include "awefarm/io/study_run.hpp"
+#include "awefarm/drivers/study_run.hpp"
 #include "commands.hpp"
 
 namespace awefarm::cli {
@@ -13,7 +13,7 @@ Command* add_study_command(CLI::App& app, const GlobalOptions& global) {
       "study",
       "a design study: factors (scenario keys with levels) over a scenario or the "
       "paper cases, full factorial, one at a time or given points (docs/study.md)");
-  auto opts = std::make_shared<io::StudyRequest>();
+  auto opts = std::make_shared<drivers::StudyRequest>();
   sub->add_option("study", opts->study_file,
                   "study file (TOML: [study], [base], [factors], [[points]])")
       ->required();
@@ -30,7 +30,7 @@ Command* add_study_command(CLI::App& app, const GlobalOptions& global) {
   return register_command(sub, [opts, mpi, &global] {
     opts->quiet = global.quiet;
     opts->launcher = batch_launcher(*mpi, opts->jobs, global);
-    return io::run_study(*opts);
+    return drivers::run_study(*opts);
   });
 }
 

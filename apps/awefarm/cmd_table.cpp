@@ -1,13 +1,14 @@
 // `awefarm case L` (one case of the paper's Table I), `awefarm table` (all of them, side by
 // side with the published values) and `awefarm run` (the README's main job): argument parsing
-// only; the work is io::paper_case_problem / io::run_table (src/io/table_run.cpp).
+// only; the work is io::paper_case_problem, drivers::solve_to_folder and drivers::run_table.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
 #include <memory>
 
-#include "awefarm/io/scenario_overrides.hpp"
-#include "awefarm/io/table_run.hpp"
+#include "awefarm/drivers/solve_folder.hpp"
+#include "awefarm/drivers/table_run.hpp"
+#include "awefarm/io/scenario_text.hpp"
 #include "commands.hpp"
 
 namespace awefarm::cli {
@@ -33,7 +34,7 @@ struct CaseOptions {
   bool dry_run = false;
 };
 
-void add_table_options(CLI::App* sub, io::TableRequest& o) {
+void add_table_options(CLI::App* sub, drivers::TableRequest& o) {
   sub->add_option("--cases", o.cases, "comma-separated labels, each once (default A,B,C,D,E)");
   sub->add_option("-o,--out", o.out, "output folder (table.json, table.csv, case_*/)")
       ->capture_default_str();
@@ -61,21 +62,23 @@ Command* add_case_command(CLI::App& app, const GlobalOptions& global) {
                                                   io::parse_overrides(opts->settings.overrides)));
       return 0;
     }
-    return solve_and_write(problem, opts->out, global, fmt::format("awefarm case {}", l));
+    return drivers::solve_to_folder(problem, opts->out,
+                                    {fmt::format("awefarm case {}", l), global.quiet})
+        .exit_code;
   });
 }
 
 Command* add_table_command(CLI::App& app, const GlobalOptions& global) {
   auto* sub =
       app.add_subcommand("table", "the paper's Table I: cases A-E beside the published values");
-  auto opts = std::make_shared<io::TableRequest>();
+  auto opts = std::make_shared<drivers::TableRequest>();
   add_table_options(sub, *opts);
   auto mpi = std::make_shared<bool>(false);
   add_mpi_option(sub, *mpi);
   return register_command(sub, [opts, mpi, &global] {
     opts->quiet = global.quiet;
     opts->launcher = batch_launcher(*mpi, opts->jobs, global);
-    return io::run_table(*opts);
+    return drivers::run_table(*opts);
   });
 }
 
@@ -84,7 +87,7 @@ Command* add_run_command(CLI::App& app, const GlobalOptions& global) {
       "run",
       "the main job: the paper's case B (PD-optimal M-AWES, b = 5.5 m) on the paper's grid, "
       "beside the published values (same as `table --cases B`)");
-  auto opts = std::make_shared<io::TableRequest>();
+  auto opts = std::make_shared<drivers::TableRequest>();
   opts->cases = "B";
   opts->out = "awefarm-out/run";
   add_table_options(sub, *opts);
@@ -93,7 +96,7 @@ Command* add_run_command(CLI::App& app, const GlobalOptions& global) {
   return register_command(sub, [opts, mpi, &global] {
     opts->quiet = global.quiet;
     opts->launcher = batch_launcher(*mpi, opts->jobs, global);
-    return io::run_table(*opts);
+    return drivers::run_table(*opts);
   });
 }
 

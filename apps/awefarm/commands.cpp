@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "awefarm/core/error.hpp"
-#include "awefarm/io/mpi_backend.hpp"
+#include "awefarm/runs/mpi_backend.hpp"
 
 namespace awefarm::cli {
 namespace {
@@ -27,9 +27,9 @@ void add_mpi_option(CLI::App* sub, bool& mpi) {
                 "ranks 1..N-1 solve one run each; needs awefarm-mpi, docs/runs.md)");
 }
 
-std::shared_ptr<io::RunLauncher> batch_launcher(bool mpi, int jobs, const GlobalOptions& g) {
+std::shared_ptr<runs::RunLauncher> batch_launcher(bool mpi, int jobs, const GlobalOptions& g) {
   if (!mpi) return nullptr;
-  auto launcher = io::mpi_launcher(g.argv);  // outside awefarm-mpi: execs it, never returns
+  auto launcher = runs::mpi_launcher(g.argv);  // outside awefarm-mpi: execs it, never returns
   if (jobs != 0)
     throw InputError("--jobs", std::to_string(jobs),
                      "cannot be combined with --mpi (one run per worker rank: mpirun -n N runs "

@@ -10,13 +10,9 @@ namespace CLI {
 class App;
 }  // namespace CLI
 
-namespace awefarm::io {
+namespace awefarm::runs {
 class RunLauncher;
-}  // namespace awefarm::io
-
-namespace awefarm::study {
-class ValidatedProblem;
-}  // namespace awefarm::study
+}  // namespace awefarm::runs
 
 namespace awefarm::cli {
 
@@ -36,11 +32,6 @@ Command* add_farm_command(CLI::App& app, const GlobalOptions& global);
 Command* add_simulate_command(CLI::App& app, const GlobalOptions& global);
 Command* add_solve_command(CLI::App& app, const GlobalOptions& global);
 
-/// Solves `problem` with progress on stderr (unless quiet), writes solution.json (always),
-/// trajectory.csv and figures (on success) to `out_dir`, prints the summary; returns 0 on
-/// success and 3 on a solver failure (cmd_solve.cpp).
-int solve_and_write(const study::ValidatedProblem& problem, const std::string& out_dir,
-                    const GlobalOptions& g, const std::string& title);
 Command* add_case_command(CLI::App& app, const GlobalOptions& global);
 Command* add_table_command(CLI::App& app, const GlobalOptions& global);
 
@@ -59,7 +50,7 @@ void add_mpi_option(CLI::App* sub, bool& mpi);
 /// The run engine's launcher for a batch command: nullptr (the local backend) without --mpi;
 /// with it the MPI relay (this process first becomes awefarm-mpi under mpirun, which starts the
 /// command again as the driver). @throws InputError for --mpi with --jobs.
-std::shared_ptr<io::RunLauncher> batch_launcher(bool mpi, int jobs, const GlobalOptions& g);
+std::shared_ptr<runs::RunLauncher> batch_launcher(bool mpi, int jobs, const GlobalOptions& g);
 
 /// Runs the parsed sub-command; returns the exit code.
 int dispatch(CLI::App& app, const GlobalOptions& global);

@@ -6,7 +6,7 @@
 //   mpirun -n N awefarm-mpi /path/to/awefarm study STUDY.toml --out DIR --mpi
 //
 // Rank 0 starts the awefarm command (its arguments) as a child, the driver, in its own process
-// group, with a socket named by AWEFARM_MPI_FD (protocol: include/awefarm/io/mpi_backend.hpp),
+// group, with a socket named by AWEFARM_MPI_FD (protocol: include/awefarm/runs/mpi_backend.hpp),
 // and relays: runs to free worker ranks 1..N-1 (one run each), their wait statuses back, signals
 // to them. A worker starts each run as its own child (PR_SET_PDEATHSIG = SIGKILL: a run never
 // outlives its rank) with stdout and stderr into the run's log. Both sides send a heartbeat every
@@ -129,7 +129,7 @@ struct Child {
   int pidfd;
 };
 
-/// Starts `argv` with stdout and stderr into `log` (the local backend's way, src/io/runs.cpp).
+/// Starts `argv` with stdout and stderr into `log` (the local backend's way, src/runs/engine.cpp).
 pid_t spawn(const std::vector<std::string>& args, const std::string& log_s) {
   std::vector<std::string> a = args;
   std::vector<char*> argv;

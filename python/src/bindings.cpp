@@ -16,14 +16,16 @@
 #include <vector>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/drivers/powercurve_run.hpp"
 #include "awefarm/io/farm_io.hpp"
 #include "awefarm/io/orbit_io.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
 #include "awefarm/io/output_dir.hpp"
 #include "awefarm/io/pareto_io.hpp"
-#include "awefarm/io/powercurve_run.hpp"
 #include "awefarm/io/simulate_scenario.hpp"
 #include "awefarm/ocp/intervals.hpp"
+#include "awefarm/plot/farm_figure.hpp"
+#include "awefarm/plot/orbit_figures.hpp"
 #include "awefarm/sim/simulator.hpp"
 #include "awefarm/solver/ipopt_solver.hpp"
 #include "awefarm/study/farm_study.hpp"
@@ -126,9 +128,9 @@ std::vector<std::string> save_result(const Result& r, const std::string& dir, bo
     io::write_text(out.stage("nlp_point.json"),
                    io::nlp_point_to_json(sol.final_point, r.problem()).dump() + "\n");
     if (figures) {
-      for (const auto& f : io::orbit_figure(sol, r.problem()).save(out.staging() / "orbit"))
+      for (const auto& f : plot::orbit_figure(sol, r.problem()).save(out.staging() / "orbit"))
         out.add(f);
-      for (const auto& f : io::timeseries_figure(sol).save(out.staging() / "timeseries"))
+      for (const auto& f : plot::timeseries_figure(sol).save(out.staging() / "timeseries"))
         out.add(f);
     }
   }
@@ -248,7 +250,7 @@ py::object farm(const std::string& toml_text, const std::string& source, const p
     io::OutputDir out(out_dir);
     io::write_text(out.stage("farm.json"), text + "\n");
     if (figures)
-      for (const auto& f : io::farm_figure(result).save(out.staging() / "farm")) out.add(f);
+      for (const auto& f : plot::farm_figure(result).save(out.staging() / "farm")) out.add(f);
     out.commit();
   }
   return json_to_py(doc);
@@ -435,18 +437,18 @@ PYBIND11_MODULE(_core, m) {
             io::pareto_to_json({io::pareto_point_from_solution(py_to_json(doc), seed)})[0]);
       },
       py::arg("document"), py::arg("seed"), "The Pareto point of a solution.json document.");
-  py::class_<io::PowercurvePlan>(m, "PowercurvePlan",
-                                 "A power curve's checked settings (io::plan_powercurve).")
-      .def_readonly("speeds", &io::PowercurvePlan::speeds)
-      .def_readonly("design", &io::PowercurvePlan::design)
-      .def_readonly("fixed_mode", &io::PowercurvePlan::fixed_mode)
-      .def_readonly("radius", &io::PowercurvePlan::radius)
-      .def_readwrite("elevation_deg", &io::PowercurvePlan::elevation_deg)
-      .def("point_keys", &io::PowercurvePlan::point_keys, py::arg("index"),
+  py::class_<drivers::PowercurvePlan>(
+      m, "PowercurvePlan", "A power curve's checked settings (drivers::plan_powercurve).")
+      .def_readonly("speeds", &drivers::PowercurvePlan::speeds)
+      .def_readonly("design", &drivers::PowercurvePlan::design)
+      .def_readonly("fixed_mode", &drivers::PowercurvePlan::fixed_mode)
+      .def_readonly("radius", &drivers::PowercurvePlan::radius)
+      .def_readwrite("elevation_deg", &drivers::PowercurvePlan::elevation_deg)
+      .def("point_keys", &drivers::PowercurvePlan::point_keys, py::arg("index"),
            "The scenario keys of one point: wind.u_ref (and the fixed cylinder).")
-      .def("two_step", &io::PowercurvePlan::two_step, py::arg("neighbour"),
+      .def("two_step", &drivers::PowercurvePlan::two_step, py::arg("neighbour"),
            "Whether a point warm-started from `neighbour` is first solved on its cylinder.")
-      .def("start_keys", &io::PowercurvePlan::start_keys, py::arg("index"), py::arg("radius"),
+      .def("start_keys", &drivers::PowercurvePlan::start_keys, py::arg("index"), py::arg("radius"),
            py::arg("elevation_deg"), "The keys of a two-step point's first step.");
   py::class_<study::CurveSchedule>(m, "CurveSchedule",
                                    "The order a power curve is solved in (study::CurveSchedule).")
@@ -471,17 +473,18 @@ PYBIND11_MODULE(_core, m) {
          const std::string& design_name, const std::string& site_text,
          const std::string& site_source) {
         study::OrbitProblem p = problem.get();  // the plan fixes the cylinder and checks it
-        io::PowercurveCylinder c{radius, fixed_radius, elevation_deg, std::nullopt, design_name};
+        drivers::PowercurveCylinder c{radius, fixed_radius, elevation_deg, std::nullopt,
+                                      design_name};
         if (!design.is_none()) c.design = py_to_json(design);
-        return io::plan_powercurve(p, wind_speeds, c, site_text, site_source);
+        return drivers::plan_powercurve(p, wind_speeds, c, site_text, site_source);
       },
       py::arg("problem"), py::arg("wind_speeds"), py::arg("radius"), py::arg("fixed_radius"),
       py::arg("elevation_deg"), py::arg("design"), py::arg("design_name"), py::arg("site_text"),
       py::arg("site_source"));
   m.def(
       "powercurve_document",
-      [](const io::PowercurvePlan& plan, const py::list& solutions, const std::string& scenario,
-         const std::vector<std::string>& overrides) {
+      [](const drivers::PowercurvePlan& plan, const py::list& solutions,
+         const std::string& scenario, const std::vector<std::string>& overrides) {
         if (solutions.size() != plan.speeds.size())
           throw InputError("solutions", std::to_string(solutions.size()),
                            "must hold one entry per wind speed");
@@ -489,8 +492,8 @@ PYBIND11_MODULE(_core, m) {
         for (std::size_t i = 0; i < points.size(); ++i)
           if (!solutions[i].is_none())
             points[i] =
-                io::powercurve_point_from_solution(py_to_json(solutions[i]), plan.speeds[i]);
-        return json_to_py(io::powercurve_document(plan, points, scenario, overrides));
+                drivers::powercurve_point_from_solution(py_to_json(solutions[i]), plan.speeds[i]);
+        return json_to_py(drivers::powercurve_document(plan, points, scenario, overrides));
       },
       py::arg("plan"), py::arg("solutions"), py::arg("scenario"), py::arg("overrides"),
       "powercurve.json's document from one solution.json document (or None) per speed.");
@@ -498,7 +501,7 @@ PYBIND11_MODULE(_core, m) {
       "write_powercurve_files",
       [](const py::object& doc, const std::string& out, bool figures) {
         std::vector<std::string> paths;
-        for (const auto& f : io::write_powercurve_files(py_to_json(doc), out, figures))
+        for (const auto& f : drivers::write_powercurve_files(py_to_json(doc), out, figures))
           paths.push_back(f.string());
         return paths;
       },

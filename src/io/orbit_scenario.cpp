@@ -11,7 +11,7 @@
 #include "awefarm/io/aircraft_file.hpp"
 #include "awefarm/io/atomic_file.hpp"
 #include "awefarm/physics/params.hpp"
-#include "scenario_overrides.hpp"
+#include "toml_overrides.hpp"
 #include "toml_reader.hpp"
 
 namespace awefarm::io {

@@ -16,13 +16,14 @@ double get(const json& o, const char* key) {
   return o.is_object() && o.contains(key) && o[key].is_number() ? o[key].get<double>() : 0.0;
 }
 
-std::vector<study::ParetoPoint> sorted(std::vector<study::ParetoPoint> p) {
+}  // namespace
+
+std::vector<study::ParetoPoint> sorted_by_radius(std::vector<study::ParetoPoint> p) {
   std::stable_sort(p.begin(), p.end(), [](const auto& a, const auto& b) {
     return a.radius != b.radius ? a.radius < b.radius : a.seed > b.seed;
   });
   return p;
 }
-}  // namespace
 
 study::ParetoPoint pareto_point_from_solution(const json& sol, bool seed) {
   study::ParetoPoint p;
@@ -54,7 +55,7 @@ study::ParetoPoint pareto_point_from_solution(const json& sol, bool seed) {
 
 json pareto_to_json(const std::vector<study::ParetoPoint>& points) {
   json rows = json::array();
-  for (const auto& p : sorted(points))
+  for (const auto& p : sorted_by_radius(points))
     rows.push_back({{"radius_m", p.radius},
                     {"seed", p.seed},
                     {"converged", p.converged},
@@ -92,53 +93,13 @@ std::string pareto_csv(const std::vector<study::ParetoPoint>& points) {
   std::string csv =
       "R_m,seed,status,PD_MW_per_km2,P_S_kW_per_m2,P_kW,theta_e_deg,a,max_ellipse_ratio,"
       "iterations,solve_time_s\n";
-  for (const auto& p : sorted(points))
+  for (const auto& p : sorted_by_radius(points))
     csv +=
         fmt::format("{:.4f},{},{},{:.5f},{:.5f},{:.4f},{:.3f},{:.5f},{:.5f},{},{:.2f}\n", p.radius,
                     p.seed ? 1 : 0, p.converged ? "converged" : p.status, p.power_density,
                     p.power_per_wing_area / 1e3, p.average_power / 1e3, p.elevation_deg,
                     p.induction, p.max_ellipse_ratio, p.iterations, p.solve_time);
   return csv;
-}
-
-Figure pareto_figure(const std::vector<ParetoFront>& fronts,
-                     const std::vector<MarkedPoint>& marks) {
-  Figure fig(kColumnWidthIn, 3.2);
-  Panel& p = fig.panel(0, 0);
-  const Color palette[] = {colors::kBlue,   colors::kOrange, colors::kGreen,
-                           colors::kPurple, colors::kRed,    colors::kGrey};
-  double xmax = 0, ymax = 0;
-  int ci = 0;
-  for (const auto& f : fronts) {
-    std::vector<double> x, y;
-    for (const auto& pt : sorted(f.points))
-      if (pt.converged) {
-        x.push_back(pt.power_per_wing_area / 1e3);
-        y.push_back(pt.power_density);
-      }
-    const Color c = palette[ci++ % 6];
-    if (!x.empty()) {
-      p.line(x, y, c, 2.0, LineStyle::kSolid, f.label);
-      p.markers(x, y, c);
-      xmax = std::max(xmax, *std::max_element(x.begin(), x.end()));
-      ymax = std::max(ymax, *std::max_element(y.begin(), y.end()));
-    }
-  }
-  for (const auto& m : marks) {
-    xmax = std::max(xmax, m.power_per_wing_area / 1e3);
-    ymax = std::max(ymax, m.power_density);
-  }
-  if (xmax <= 0) xmax = 1;
-  if (ymax <= 0) ymax = 1;
-  for (const auto& m : marks) {
-    p.markers({m.power_per_wing_area / 1e3}, {m.power_density}, colors::kBlack);
-    p.text(m.power_per_wing_area / 1e3 + 0.012 * xmax, m.power_density + 0.02 * ymax, m.label,
-           colors::kBlack, 0.0);
-  }
-  p.set_limits(0, 1.1 * xmax, 0, 1.12 * ymax);
-  p.set_labels("power per wing area P_S [kW/m²]", "power density PD [MW/km²]",
-               "Pareto front (paper Fig. 4)");  // fits the column (docs/figures.md)
-  return fig;
 }
 
 }  // namespace awefarm::io

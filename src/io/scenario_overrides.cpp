@@ -9,27 +9,10 @@
 #include <sstream>
 
 #include "awefarm/core/error.hpp"
-#include "awefarm/io/orbit_scenario.hpp"
-#include "scenario_overrides.hpp"
+#include "toml_overrides.hpp"
 
 namespace awefarm::io {
 namespace {
-
-/// Printable, bounded echo of user text (control characters escaped, at most 80 characters).
-std::string shown(const std::string& s) {
-  std::string out;
-  for (unsigned char c : s) {
-    if (out.size() > 80) {
-      out += "...";
-      break;
-    }
-    if (c < 0x20 || c == 0x7f)
-      out += fmt::format("\\x{:02x}", c);
-    else
-      out += static_cast<char>(c);
-  }
-  return out;
-}
 
 bool valid_segment(const std::string& s) {
   if (s.empty()) return false;
@@ -58,7 +41,7 @@ std::vector<std::string> split_key(const std::string& key) {
 ScenarioOverride parse_override(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos)
-    throw InputError("set", shown(text),
+    throw InputError("set", detail::shown(text),
                      "must be KEY=VALUE with a dotted scenario key (e.g. bounds.ddl_t_max=8)");
   ScenarioOverride o;
   o.key = text.substr(0, eq);
@@ -70,13 +53,13 @@ ScenarioOverride parse_override(const std::string& text) {
   const auto parts = split_key(o.key);
   for (const auto& p : parts)
     if (!valid_segment(p))
-      throw InputError("set", shown(text),
+      throw InputError("set", detail::shown(text),
                        "KEY must be a dotted scenario key of letters, digits, '_' and '-' (e.g. "
                        "model.acceleration_limit)");
   if (parts.size() < 2)
-    throw InputError("set", shown(text),
+    throw InputError("set", detail::shown(text),
                      "KEY must name a table and a key (e.g. wind.u_ref), as in the scenario file");
-  if (o.value.empty()) throw InputError("set", shown(text), "VALUE must not be empty");
+  if (o.value.empty()) throw InputError("set", detail::shown(text), "VALUE must not be empty");
   return o;
 }
 
@@ -86,13 +69,28 @@ std::vector<ScenarioOverride> parse_overrides(const std::vector<std::string>& te
   for (const auto& t : texts) {
     auto o = parse_override(t);
     if (!keys.insert(o.key).second)
-      throw InputError("set", shown(t), fmt::format("sets {} a second time", o.key));
+      throw InputError("set", detail::shown(t), fmt::format("sets {} a second time", o.key));
     out.push_back(std::move(o));
   }
   return out;
 }
 
 namespace detail {
+
+std::string shown(const std::string& s) {
+  std::string out;
+  for (unsigned char c : s) {
+    if (out.size() > 80) {
+      out += "...";
+      break;
+    }
+    if (c < 0x20 || c == 0x7f)
+      out += fmt::format("\\x{:02x}", c);
+    else
+      out += static_cast<char>(c);
+  }
+  return out;
+}
 
 void apply_overrides(toml::table& doc, const std::vector<ScenarioOverride>& overrides) {
   for (const auto& o : overrides) {
@@ -120,7 +118,8 @@ void apply_overrides(toml::table& doc, const std::vector<ScenarioOverride>& over
         n = t->get(parts[i]);
       }
       if (!n->is_table())
-        throw InputError("set", shown(o.text()), fmt::format("{} is a value, not a table", path));
+        throw InputError("set", detail::shown(o.text()),
+                         fmt::format("{} is a value, not a table", path));
       t = n->as_table();
     }
     toml::node* v = parsed.get("v");
@@ -129,60 +128,5 @@ void apply_overrides(toml::table& doc, const std::vector<ScenarioOverride>& over
 }
 
 }  // namespace detail
-
-std::string scenario_toml(const study::OrbitProblem& p) {
-  using nlohmann::json;
-  const json doc = problem_to_json(p);
-  if (p.system.aircraft.name != study::OrbitProblem{}.system.aircraft.name)
-    throw InternalError("scenario_toml: only problems with the built-in aircraft (got '" +
-                        p.system.aircraft.name + "')");
-  if (!p.ipopt.empty() || p.start)
-    throw InternalError("scenario_toml: IPOPT options and start points have no scenario keys");
-  std::string out;
-  for (const char* table :
-       {"system", "aircraft", "wind", "tether", "model", "bounds", "ocp", "guess", "solver"}) {
-    out += fmt::format("[{}]\n", table);
-    for (const auto& [key, v] : doc.at(table).items()) {
-      if (std::string(table) == "aircraft" && (key == "name" || key == "reference_span_m"))
-        continue;
-      if (v.is_null()) continue;
-      std::string text;
-      if (v.is_boolean()) {
-        text = v.get<bool>() ? "true" : "false";
-      } else if (v.is_number_integer() || v.is_number_unsigned()) {
-        text = v.dump();
-      } else if (v.is_number_float()) {
-        const double x = v.get<double>();
-        if (!std::isfinite(x))
-          throw InputError(std::string(table) + "." + key, fmt::format("{}", x),
-                           "must be a finite number");
-        text = fmt::format("{}", x);
-        if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
-      } else if (v.is_string()) {
-        text = v.dump();
-      } else {
-        throw InternalError("scenario_toml: unexpected value of " + std::string(table) + "." + key);
-      }
-      out += fmt::format("{} = {}\n", key, text);
-    }
-    out += "\n";
-  }
-  return out;
-}
-
-std::string resolved_scenario_text(const study::OrbitProblem& problem, const std::string& source,
-                                   const std::vector<ScenarioOverride>& overrides) {
-  std::string head = fmt::format("# awefarm check: the resolved problem of {}\n", source);
-  for (const auto& o : overrides) head += fmt::format("#   --set {}\n", shown(o.text()));
-  head +=
-      "# (every key explicit; the scenario's own values, defaults and overrides applied; "
-      "validated, not solved)\n\n";
-  // A problem with an aircraft file: its keys in JSON layout (scenario_toml needs the built-in
-  // aircraft); otherwise the TOML that solves the same problem.
-  if (problem.system.aircraft.name != study::OrbitProblem{}.system.aircraft.name || problem.start ||
-      !problem.ipopt.empty())
-    return head + problem_to_json(problem).dump(2) + "\n";
-  return head + scenario_toml(problem);
-}
 
 }  // namespace awefarm::io

@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "apps/cli_test_util.hpp"
-#include "io/report_fixture.hpp"
+#include "plot/report_fixture.hpp"
 
 namespace awefarm::testing {
 namespace {

@@ -16,8 +16,8 @@
 #include <string>
 
 #include "awefarm/core/error.hpp"
-#include "awefarm/io/figure.hpp"
 #include "awefarm/io/output_dir.hpp"
+#include "awefarm/plot/figure.hpp"
 #include "temp_dir.hpp"
 
 namespace {
@@ -144,7 +144,7 @@ TEST_F(AtomicFile, WriteTextOfOutputDirIsAtomicToo) {
 TEST_F(AtomicFile, TruncatedFigureIsNotCalledComplete) {
   // PLplot writes through its own FILE* and does not report the failed writes: Figure::save must
   // notice the incomplete file itself.
-  awefarm::io::Figure fig(awefarm::io::kColumnWidthIn, 2.6);
+  awefarm::plot::Figure fig(awefarm::plot::kColumnWidthIn, 2.6);
   auto& p = fig.panel(0, 0);
   p.set_limits(0, 1, 0, 1);
   std::vector<double> x, y;
@@ -159,9 +159,9 @@ TEST_F(AtomicFile, TruncatedFigureIsNotCalledComplete) {
   std::uintmax_t smallest = UINTMAX_MAX;
   for (const auto& f : fine) smallest = std::min(smallest, fs::file_size(f));
   ASSERT_GT(smallest, 2048u);
-  for (auto format : {awefarm::io::ImageFormat::kSvg, awefarm::io::ImageFormat::kPng,
-                      awefarm::io::ImageFormat::kPdf}) {
-    const auto stem = dir_ / ("cut_" + awefarm::io::extension(format));
+  for (auto format : {awefarm::plot::ImageFormat::kSvg, awefarm::plot::ImageFormat::kPng,
+                      awefarm::plot::ImageFormat::kPdf}) {
+    const auto stem = dir_ / ("cut_" + awefarm::plot::extension(format));
     const int rc = with_file_size_limit(smallest / 2, [&] {
       try {
         (void)fig.save(stem, {format});
@@ -170,9 +170,9 @@ TEST_F(AtomicFile, TruncatedFigureIsNotCalledComplete) {
       }
       return 1;  // a truncated figure reported as written
     });
-    EXPECT_EQ(rc, 0) << awefarm::io::extension(format);
+    EXPECT_EQ(rc, 0) << awefarm::plot::extension(format);
     auto path = stem;
-    path += "." + awefarm::io::extension(format);
+    path += "." + awefarm::plot::extension(format);
     EXPECT_FALSE(fs::exists(path)) << path;
   }
   EXPECT_EQ(entries(), 3);  // only the three complete figures; no temporaries

@@ -13,6 +13,7 @@
 
 #include "awefarm/core/error.hpp"
 #include "awefarm/io/orbit_io.hpp"
+#include "awefarm/plot/orbit_figures.hpp"
 #include "awefarm/study/paper_cases.hpp"
 #include "temp_dir.hpp"
 
@@ -382,11 +383,12 @@ TEST(OrbitIo, FailedSolveIsReportedAsSuch) {
 TEST(OrbitIo, FiguresShowPathsPhasesAndTheEllipseBoundary) {
   auto p = parse_orbit_scenario("");  // flight cylinder on, paper margin
   const auto s = synthetic_solution(true);
-  auto fig = awefarm::io::orbit_figure(s, p);
+  auto fig = awefarm::plot::orbit_figure(s, p);
   const double b = awefarm::study::problem_aircraft(p).b_ref;
   bool boundary = false;
   for (const auto& prim : fig.panel(0, 2).prims())
-    if (prim.kind == awefarm::io::Panel::Prim::kEllipse && std::abs(prim.a - (60 - b / 2)) < 1e-9) {
+    if (prim.kind == awefarm::plot::Panel::Prim::kEllipse &&
+        std::abs(prim.a - (60 - b / 2)) < 1e-9) {
       EXPECT_NEAR(prim.b, 60 * std::sin(35 * kDeg) - b / 2, 1e-9);
       boundary = true;
     }
@@ -394,19 +396,19 @@ TEST(OrbitIo, FiguresShowPathsPhasesAndTheEllipseBoundary) {
   // Reel-out and reel-in paths in the side view, in different colours.
   int blue = 0, orange = 0;
   for (const auto& prim : fig.panel(0, 0).prims()) {
-    if (prim.kind != awefarm::io::Panel::Prim::kLine) continue;
-    if (prim.color.b == awefarm::io::colors::kBlue.b &&
-        prim.color.r == awefarm::io::colors::kBlue.r)
+    if (prim.kind != awefarm::plot::Panel::Prim::kLine) continue;
+    if (prim.color.b == awefarm::plot::colors::kBlue.b &&
+        prim.color.r == awefarm::plot::colors::kBlue.r)
       ++blue;
-    if (prim.color.r == awefarm::io::colors::kOrange.r &&
-        prim.color.g == awefarm::io::colors::kOrange.g)
+    if (prim.color.r == awefarm::plot::colors::kOrange.r &&
+        prim.color.g == awefarm::plot::colors::kOrange.g)
       ++orange;
   }
   EXPECT_GE(blue, 1);
   EXPECT_GE(orange, 1);
   p.system.options.flight_cylinder = false;
-  EXPECT_EQ(awefarm::io::orbit_figure(s, p).cols(), 2);  // two panels only
-  auto ts = awefarm::io::timeseries_figure(s);
+  EXPECT_EQ(awefarm::plot::orbit_figure(s, p).cols(), 2);  // two panels only
+  auto ts = awefarm::plot::timeseries_figure(s);
   EXPECT_EQ(ts.panel(3, 0).xlabel_, "time [s] (reel-out shaded)");
   // Rendered by PLplot (the folder is cleared first, not last, so the images can be looked at).
   namespace fs = std::filesystem;
@@ -414,9 +416,9 @@ TEST(OrbitIo, FiguresShowPathsPhasesAndTheEllipseBoundary) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   p.system.options.flight_cylinder = true;
-  for (const auto& f : awefarm::io::orbit_figure(s, p).save(dir / "orbit"))
+  for (const auto& f : awefarm::plot::orbit_figure(s, p).save(dir / "orbit"))
     EXPECT_GT(fs::file_size(f), 1000u);
-  for (const auto& f : ts.save(dir / "timeseries", {awefarm::io::ImageFormat::kPng}))
+  for (const auto& f : ts.save(dir / "timeseries", {awefarm::plot::ImageFormat::kPng}))
     EXPECT_GT(fs::file_size(f), 1000u);
 }
 

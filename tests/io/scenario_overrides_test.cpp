@@ -9,8 +9,8 @@
 #include <numbers>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/drivers/table_run.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
-#include "awefarm/io/table_run.hpp"
 #include "awefarm/study/paper_cases.hpp"
 
 namespace {

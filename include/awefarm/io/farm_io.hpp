@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <string>
 
-#include "awefarm/io/figure.hpp"
 #include "awefarm/study/farm_study.hpp"
 
 namespace awefarm::io {
@@ -24,7 +23,5 @@ study::FarmStudyInput load_farm_scenario(const std::filesystem::path& path);
 std::string farm_json(const study::FarmStudyResult& r);
 /// A short human-readable table of the result.
 std::string farm_summary(const study::FarmStudyResult& r);
-/// Top and side view of the farm like paper Fig. 1.
-Figure farm_figure(const study::FarmStudyResult& r);
 
 }  // namespace awefarm::io

@@ -7,7 +7,6 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "awefarm/io/figure.hpp"
 #include "awefarm/study/orbit.hpp"
 #include "awefarm/study/verification.hpp"
 
@@ -19,6 +18,7 @@ namespace awefarm::io {
 /// failed solve `succeeded` is false and `note` says that the values are the last iterate of
 /// the failed stage, not an optimum. `verification` (study/verification.hpp) goes into
 /// checks.verification, with checks.verified (true, false, or null if it did not run) beside it.
+/// A multi-start solve adds `starts`: every start, the best marked (docs/solve.md).
 nlohmann::json to_json(const study::OrbitSolution& solution, const study::OrbitProblem& problem,
                        const study::OrbitVerification* verification = nullptr);
 /// checks.verification of solution.json: every number of the IDAS re-simulation, the tolerances
@@ -43,17 +43,5 @@ std::string trajectory_csv(const study::OrbitSolution& solution);
 /// ("IDAS verification PASSED/FAILED ...").
 std::string orbit_summary(const study::OrbitSolution& solution, const study::OrbitProblem& problem,
                           const study::OrbitVerification* verification = nullptr);
-
-/// Side view x–z and front view y–z of every node's path (reel-out and reel-in in different
-/// colours) with the tether at t = 0; with the flight cylinder, also the ellipse-frame view ŷ–ẑ
-/// with the ellipse boundary of paper eqs. (11)–(15) (solution's R and θe, margin option).
-/// The solution must have a grid (AWEFARM_DEMAND).
-Figure orbit_figure(const study::OrbitSolution& solution, const study::OrbitProblem& problem);
-
-/// Power, tether force(s), l_t and l̇_t over one period, the reel-out phase shaded. With the
-/// collocation `degree` d (> 0), power and forces (algebraic: they jump where the piecewise-
-/// constant controls switch) are drawn per interval, through its d points, never across an
-/// interval boundary. The solution must have a grid (AWEFARM_DEMAND).
-Figure timeseries_figure(const study::OrbitSolution& solution, int degree = 0);
 
 }  // namespace awefarm::io

@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "awefarm/io/figure.hpp"
 #include "awefarm/study/pareto.hpp"
 
 namespace awefarm::io {
@@ -20,22 +19,10 @@ study::ParetoPoint pareto_point_from_solution(const nlohmann::json& solution, bo
 nlohmann::json pareto_to_json(const std::vector<study::ParetoPoint>& points);
 /// One point of pareto_to_json's array read back (units converted to SI).
 study::ParetoPoint pareto_point_from_json(const nlohmann::json& row);
+/// The points sorted by radius, the seed first among equal radii (the CSV's and the figure's
+/// order).
+std::vector<study::ParetoPoint> sorted_by_radius(std::vector<study::ParetoPoint> points);
 /// One row per point: R, seed, status, PD, P̄_S, P̄, θe, a, ellipse ratio, iterations, time.
 std::string pareto_csv(const std::vector<study::ParetoPoint>& points);
-
-/// One front of the figure.
-struct ParetoFront {
-  std::string label;
-  std::vector<study::ParetoPoint> points;
-};
-/// A labelled point (e.g. a Table I case) drawn on top of the fronts.
-struct MarkedPoint {
-  std::string label;
-  double power_per_wing_area = 0, power_density = 0;  ///< [W/m²], [W/m²]
-};
-/// Paper Fig. 4: PD [MW/km²] against P̄_S [kW/m²], one line per front (converged points only),
-/// marked points labelled.
-Figure pareto_figure(const std::vector<ParetoFront>& fronts,
-                     const std::vector<MarkedPoint>& marks = {});
 
 }  // namespace awefarm::io

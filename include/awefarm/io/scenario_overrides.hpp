@@ -9,8 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "awefarm/study/orbit.hpp"
-
 namespace awefarm::io {
 
 struct ScenarioOverride {
@@ -23,14 +21,5 @@ struct ScenarioOverride {
 ScenarioOverride parse_override(const std::string& text);
 /// Every text parsed; a key given twice is refused (InputError naming it).
 std::vector<ScenarioOverride> parse_overrides(const std::vector<std::string>& texts);
-
-/// Scenario text that parse_orbit_scenario() reads back into the same problem (every key
-/// written explicitly): how a problem built in code (the paper cases) becomes a scenario file
-/// for a run folder and takes --set overrides. Needs the built-in aircraft (no aircraft.data).
-std::string scenario_toml(const study::OrbitProblem& problem);
-
-/// The resolved problem as scenario TOML with a comment header: `awefarm check` / --dry-run.
-std::string resolved_scenario_text(const study::OrbitProblem& problem, const std::string& source,
-                                   const std::vector<ScenarioOverride>& overrides);
 
 }  // namespace awefarm::io

@@ -1,0 +1,264 @@
+// Layout of plot::Figure (issue 11 item 14): legends never intersect the data box (they get a band
+// above it), tick labels never collide, and algebraic series of the time-series figure are drawn
+// per collocation interval. The boxes are the ones the renderer used (Figure::layouts() after
+// save(); the legend's size is PLplot's own, from pllegend).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "awefarm/io/orbit_io.hpp"
+#include "awefarm/io/pareto_io.hpp"
+#include "awefarm/plot/figure.hpp"
+#include "awefarm/plot/orbit_figures.hpp"
+#include "awefarm/plot/pareto_figure.hpp"
+#include "png_size.hpp"
+#include "temp_dir.hpp"
+
+namespace awefarm::plot {
+namespace {
+namespace fs = std::filesystem;
+
+bool intersects(const std::array<double, 4>& a, const std::array<double, 4>& b) {
+  return a[0] < b[1] && b[0] < a[1] && a[2] < b[3] && b[2] < a[3];
+}
+
+fs::path temp(const std::string& stem) {
+  const auto dir = awefarm::testing::temp_dir("awefarm_figure_layout_test");
+  fs::create_directories(dir);
+  return dir / stem;
+}
+
+void expect_legends_clear(const Figure& fig, const std::string& what) {
+  ASSERT_FALSE(fig.layouts().empty()) << what;
+  for (std::size_t i = 0; i < fig.layouts().size(); ++i) {
+    const auto& L = fig.layouts()[i];
+    EXPECT_LT(L.data[0], L.data[1]) << what << " panel " << i;
+    EXPECT_LT(L.data[2], L.data[3]) << what << " panel " << i;
+    // The title (estimated width) stays on the panel's share of the figure.
+    EXPECT_GE(L.title_span[0], -1e-6) << what << " panel " << i << ": title too long";
+    EXPECT_LE(L.title_span[1], 1 + 1e-6) << what << " panel " << i << ": title too long";
+    if (L.legend_entries == 0) continue;
+    const auto& g = L.legend;
+    EXPECT_GT(g[1] - g[0], 0) << what << " panel " << i << ": legend not drawn";
+    EXPECT_GT(g[3] - g[2], 0) << what << " panel " << i;
+    EXPECT_FALSE(intersects(g, L.data))
+        << what << " panel " << i << ": legend [" << g[0] << ", " << g[1] << "] x [" << g[2] << ", "
+        << g[3] << "] covers the data box [" << L.data[0] << ", " << L.data[1] << "] x ["
+        << L.data[2] << ", " << L.data[3] << "]";
+    // Inside the panel's share of the figure (not on a neighbour).
+    EXPECT_GE(g[0], -1e-6) << what << " panel " << i;
+    EXPECT_LE(g[1], 1 + 1e-6) << what << " panel " << i;
+    EXPECT_LE(g[3], 1 + 1e-6) << what << " panel " << i;
+  }
+}
+
+TEST(FigureLayout, LegendsOfEveryShapeStayOffTheDataBox) {
+  // Equal-aspect panels (the orbit views) and wide ones, with 1 to 6 legend entries; the data
+  // fill the whole box, so a legend inside it would cover data.
+  Figure fig(kTextWidthIn, 3.4, 1, 3);
+  for (int c = 0; c < 3; ++c) {
+    auto& p = fig.panel(0, c);
+    p.set_limits(-30, 30, -20, 20 + 20 * c, c != 1);
+    p.set_labels("y [m]", "z [m]", "panel " + std::to_string(c));
+    for (int e = 0; e < 2 * c + 1; ++e)
+      p.line({-30, 30}, {-20.0 + e, 20.0 - e}, colors::kBlue, 1.0, LineStyle::kSolid,
+             "entry " + std::to_string(e) + (c == 2 ? ", a longer legend text" : ""));
+  }
+  fig.save(temp("shapes"), {ImageFormat::kPng});
+  expect_legends_clear(fig, "shapes");
+  EXPECT_EQ(fig.layouts()[2].legend_entries, 5);
+  EXPECT_GE(fig.layouts()[2].legend_rows * fig.layouts()[2].legend_columns, 5);
+}
+
+TEST(FigureLayout, TickStepsLeaveRoomForEveryLabel) {
+  EXPECT_DOUBLE_EQ(nice_tick_step(450, 10), 50);
+  EXPECT_DOUBLE_EQ(nice_tick_step(450, 4), 200);
+  EXPECT_DOUBLE_EQ(nice_tick_step(1, 6), 0.2);
+  // The side view of case B: x from −40 to 450 m in a 40 mm wide box with 3 mm characters.
+  // PLplot's automatic step (100) gives "0 100 200 300 400": 5 labels of 3 characters need
+  // 5 × (3 × 0.62 + 1) × 3 mm = 43 mm > 40 mm, so they ran together.
+  Panel p;
+  p.set_limits(-40, 450, 0, 600, false);
+  LayoutMetrics m;
+  m.vsta = {0.2, 0.6, 0.2, 0.8};  // 40 mm of a 100 mm subpage
+  m.width_mm = 100;
+  m.height_mm = 100;
+  m.char_mm = 3;
+  const auto L = compute_layout(p, m);
+  EXPECT_DOUBLE_EQ(L.x_tick, 200);  // "0 200 400"
+  m.vsta = {0.1, 0.9, 0.2, 0.8};    // 80 mm: room for a label every 100 m
+  EXPECT_DOUBLE_EQ(compute_layout(p, m).x_tick, 100);
+}
+
+/// A solution on 3 intervals of degree 2 with a power that jumps at every interval start.
+study::OrbitSolution stepped_solution() {
+  study::OrbitSolution s;
+  s.succeeded = true;
+  s.period = 3;
+  s.t_ro = 1.5;
+  s.average_power = 1000;
+  s.x_names = {"l_t", "dl_t"};
+  s.output_names = {"tension10", "power"};
+  s.output_units = {"N", "W"};
+  const double tau[] = {1.0 / 3, 1.0};  // Radau, d = 2
+  for (int k = 0; k < 3; ++k)
+    for (double t : tau) {
+      s.time.push_back(k + t);
+      s.phase.push_back(k + t <= 1.5 ? 0 : 1);
+      s.x.push_back({400 + k + t, 1.0});
+      s.outputs.push_back({1000.0 * (k + 1) + 100 * t, 2000.0 * (k + 1) - 300 * t});
+    }
+  return s;
+}
+
+TEST(FigureLayout, TimeseriesDrawsAlgebraicSeriesPerIntervalAndKeepsLegendsClear) {
+  const auto s = stepped_solution();
+  auto fig = timeseries_figure(s, 2);
+  // Power panel: one line per interval through its 2 points; none spans a boundary.
+  int lines = 0;
+  for (const auto& q : fig.panel(0, 0).prims())
+    if (q.kind == Panel::Prim::kLine && q.x.size() == 2 && q.x[0] > 0) {
+      ++lines;
+      EXPECT_EQ(std::floor(q.x[0] - 1e-9), std::floor(q.x[1] - 1e-9)) << "line across a boundary";
+    }
+  EXPECT_EQ(lines, 3);
+  // States (l_t) stay one line through the periodic node and every point.
+  bool l_t_line = false;
+  for (const auto& q : fig.panel(2, 0).prims())
+    if (q.kind == Panel::Prim::kLine && q.x.size() == s.time.size() + 1) l_t_line = true;
+  EXPECT_TRUE(l_t_line);
+  fig.save(temp("timeseries"), {ImageFormat::kPng});
+  expect_legends_clear(fig, "timeseries");
+  // Without the degree (unknown grid) the series are joined as before.
+  auto joined = timeseries_figure(s);
+  int power_lines = 0;
+  for (const auto& q : joined.panel(0, 0).prims())
+    if (q.kind == Panel::Prim::kLine && q.x.size() == s.time.size()) ++power_lines;
+  EXPECT_EQ(power_lines, 1);
+}
+
+/// What an SVG written by the cairo driver says about its text: the page width [pt] (the root's
+/// width="…pt") and, per font (glyph ids "glyph<font>-<glyph>"), the tallest glyph outline: the
+/// glyphs are paths in page units, so at the nominal print size their heights are in points.
+/// Rotated text (the y-axis labels) is a font of its own with rotated outlines, told apart by
+/// its glyphs being placed one above the other: its glyphs' height is their x extent.
+struct SvgText {
+  double width_pt = 0;
+  std::map<int, double> tallest;
+};
+SvgText svg_text(const fs::path& path) {
+  std::ifstream in(path);
+  const std::string s((std::istreambuf_iterator<char>(in)), {});
+  SvgText t;
+  const auto root = s.find("<svg");
+  const auto w = s.find("width=\"", root);
+  if (root == std::string::npos || w == std::string::npos) return t;
+  char* end = nullptr;
+  t.width_pt = std::strtod(s.c_str() + w + 7, &end);
+  if (std::string_view(end, 2) != "pt") t.width_pt = 0;
+  // Drawing units per point: the viewBox's width over the page's.
+  const auto vb = s.find("viewBox=\"", root);
+  double box[4] = {};
+  std::istringstream(s.substr(vb + 9, 64)) >> box[0] >> box[1] >> box[2] >> box[3];
+  const double units = t.width_pt > 0 && box[2] > 0 ? box[2] / t.width_pt : 1;
+  std::map<int, std::vector<std::array<double, 2>>> extents;  // per font: {x, y} extents
+  for (auto at = s.find("id=\"glyph"); at != std::string::npos; at = s.find("id=\"glyph", at + 1)) {
+    const int font = std::atoi(s.c_str() + at + 9);
+    const auto d = s.find(" d=\"", at), close = s.find("</symbol>", at);
+    if (d == std::string::npos || d > close) continue;
+    // Absolute commands only (M, L, C, Z): every number pair is a point.
+    std::istringstream outline(s.substr(d + 4, s.find('"', d + 4) - d - 4));
+    std::string tok;
+    std::vector<double> v;
+    while (outline >> tok)
+      if (std::isdigit(static_cast<unsigned char>(tok.back()))) v.push_back(std::stod(tok));
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (std::size_t i = 0; i + 1 < v.size(); i += 2) {
+      x0 = std::min(x0, v[i]), x1 = std::max(x1, v[i]);
+      y0 = std::min(y0, v[i + 1]), y1 = std::max(y1, v[i + 1]);
+    }
+    if (x1 > x0) extents[font].push_back({x1 - x0, y1 - y0});
+  }
+  // Orientation: successive glyphs of a font further apart in y than in x are vertical text.
+  std::map<int, int> vertical;
+  std::map<int, std::array<double, 2>> last;
+  for (auto at = s.find("<use xlink:href=\"#glyph"); at != std::string::npos;
+       at = s.find("<use xlink:href=\"#glyph", at + 1)) {
+    const int font = std::atoi(s.c_str() + at + 23);
+    const auto xa = s.find(" x=\"", at), ya = s.find(" y=\"", at);
+    const std::array<double, 2> pos{std::atof(s.c_str() + xa + 4), std::atof(s.c_str() + ya + 4)};
+    if (last.count(font)) {
+      const double dx = std::abs(pos[0] - last[font][0]), dy = std::abs(pos[1] - last[font][1]);
+      if (dx > 0 || dy > 0) vertical[font] += dy > dx ? 1 : -1;
+    }
+    last[font] = pos;
+  }
+  // Fonts of fewer than 3 glyphs are the markers (symbols drawn as text), not text.
+  for (const auto& [font, list] : extents)
+    if (list.size() >= 3)
+      for (const auto& e : list)
+        t.tallest[font] = std::max(t.tallest[font], (vertical[font] > 0 ? e[0] : e[1]) / units);
+  return t;
+}
+
+TEST(FigureLayout, TextIsTheTargetSizeWhenPrintedAtTheNominalWidth) {
+  // Issue 11 item 14: fonts readable at the paper's column width. A figure printed at its
+  // nominal width (kColumnWidthIn or kTextWidthIn) has kFontPt text. Checked in the SVG itself:
+  // its page is the nominal size in points, and the tallest glyph of every font, a digit,
+  // capital or bracket (0.73–0.93 em in DejaVu Sans), is 0.72–1.0 kFontPt high. The PNG has
+  // kPngDpi pixels per inch; PLplot's own character height gives the same size. The stacked
+  // time series keeps data boxes of at least 0.9 in (scaling text up inside a fixed page had
+  // shrunk them to a quarter).
+  Figure grid(kTextWidthIn, 4.8, 2, 2);
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 2; ++c) {
+      auto& p = grid.panel(r, c);
+      p.set_limits(0, 1000, -0.5, 0.5);
+      p.set_labels("x [m]", "y [-]", "panel " + std::to_string(2 * r + c));
+      p.line({0, 1000}, {-0.4, 0.4}, colors::kBlue, 1.6, LineStyle::kSolid, "a line");
+    }
+  const auto series = timeseries_figure(stepped_solution(), 2);
+  // A Pareto front of 3 points and two marked cases (a one-column figure).
+  ParetoFront front{"case A, R from 40 m", {}};
+  for (int i = 0; i < 3; ++i) {
+    study::ParetoPoint pt;
+    pt.radius = 40.0 + 10 * i;
+    pt.converged = true;
+    pt.power_density = 0.3 - 0.05 * i;
+    pt.power_per_wing_area = 300.0 + 100 * i;
+    front.points.push_back(pt);
+  }
+  const auto pareto = pareto_figure({front}, {{"A", 350, 0.28}, {"B", 420, 0.2}});
+  for (const Figure* fig : {static_cast<const Figure*>(&grid), &series, &pareto}) {
+    const std::string what = fig == &grid ? "grid" : fig == &series ? "timeseries" : "pareto";
+    const auto stem = temp("size_" + what);
+    fig->save(stem, {ImageFormat::kPng, ImageFormat::kSvg});  // the SVG last
+    const double nominal_pt = fig->width_in() * 72;
+    const auto [w, h] = awefarm::testing::png_size(stem.string() + ".png");
+    EXPECT_EQ(w, std::lround(fig->width_in() * kPngDpi)) << what;
+    EXPECT_EQ(h, std::lround(fig->height_in() * kPngDpi)) << what;
+    const auto text = svg_text(stem.string() + ".svg");
+    EXPECT_NEAR(text.width_pt, nominal_pt, 0.5) << what;
+    expect_legends_clear(*fig, what);
+    ASSERT_FALSE(text.tallest.empty()) << what << ": no glyphs in the SVG";
+    for (const auto& [font, tallest] : text.tallest) {
+      EXPECT_GE(tallest, 0.72 * kFontPt) << what << " font " << font;
+      EXPECT_LE(tallest, 1.0 * kFontPt) << what << " font " << font;
+    }
+    EXPECT_NEAR(fig->rendered_font_size() / fig->rendered_page_width() * nominal_pt, kFontPt, 0.05)
+        << what;
+    if (fig == &series)
+      for (const auto& L : fig->layouts())
+        EXPECT_GE((L.data_page[3] - L.data_page[2]) * fig->height_in(), 0.9) << what;
+  }
+}
+
+}  // namespace
+}  // namespace awefarm::plot
