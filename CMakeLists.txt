@@ -99,6 +99,14 @@ target_include_directories(awefarm_mumps_serialised PRIVATE ${PROJECT_SOURCE_DIR
 target_compile_options(awefarm_mumps_serialised PRIVATE -Wall -Wextra -Wpedantic)
 add_library(awefarm::mumps_serialised ALIAS awefarm_mumps_serialised)
 
+# A linear solver of the project behind HSL's MA27 interface (docs/solver.md, "A linear solver of
+# our own behind MA27"): a shared library that IPOPT's HSL loader opens by path
+# (solver.hsl_library); nothing links it.
+find_package(LAPACK REQUIRED)
+add_library(awefarm_ma27 SHARED src/kkt_ma27/ma27.cpp)
+target_link_libraries(awefarm_ma27 PRIVATE LAPACK::LAPACK)
+target_compile_options(awefarm_ma27 PRIVATE -Wall -Wextra -Wpedantic)
+
 # Point evaluations of the transcription run in parallel (OpenMP, part of GCC).
 target_link_libraries(awefarm_ocp PUBLIC OpenMP::OpenMP_CXX)
 

@@ -47,6 +47,10 @@ target_link_libraries(solver_mumps_serialisation_optin_test PRIVATE awefarm::mum
 target_compile_definitions(solver_mumps_serialisation_optin_test PRIVATE
                            AWEFARM_EXPECT_MUMPS_SERIALISED=1)
 list(APPEND _unit_targets solver_mumps_serialisation_optin_test)
+# The HSL path of the adapter through the project's own MA27 library (src/kkt_ma27).
+add_dependencies(solver_hsl_ma27_test awefarm_ma27)
+target_compile_definitions(solver_hsl_ma27_test PRIVATE
+                           AWEFARM_MA27_LIBRARY="$<TARGET_FILE:awefarm_ma27>")
 list(JOIN _unit_targets "\n" _unit_lines)
 file(WRITE ${CMAKE_BINARY_DIR}/unit_test_targets.txt "${_unit_lines}\n")
 

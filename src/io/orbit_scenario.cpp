@@ -203,6 +203,10 @@ study::OrbitProblem read_orbit_scenario(const std::string& toml_text, const std:
   p.max_iter = sv.get_int("max_iter", p.max_iter);
   p.coarse_intervals = sv.get_int("coarse_intervals", p.coarse_intervals);
   p.starts = sv.get_int("starts", p.starts);
+  if (sv.has("linear_solver"))
+    p.ipopt.linear_solver = solver::linear_solver_from_string(sv.get_string("linear_solver", ""),
+                                                              sv.path_of("linear_solver"));
+  p.ipopt.hsl_library = sv.get_string("hsl_library", p.ipopt.hsl_library);
   sv.finish();
   root.finish();
   return p;  // the problem's rules: study::ValidatedProblem (parse_orbit_scenario)
@@ -256,6 +260,11 @@ nlohmann::json problem_to_json(const study::OrbitProblem& p) {
   const auto& T = p.system.tether;
   const auto& C = p.ocp;
   const auto& G = p.guess;
+  json solver_keys{{"max_iter", p.max_iter},
+                   {"coarse_intervals", p.coarse_intervals},
+                   {"linear_solver", std::string(solver::to_string(p.ipopt.linear_solver.value_or(
+                                         solver::LinearSolver::mumps)))}};
+  if (!p.ipopt.hsl_library.empty()) solver_keys["hsl_library"] = p.ipopt.hsl_library;
   json aircraft{{"name", p.system.aircraft.name},
                 {"reference_span_m", p.system.aircraft.b_ref},
                 {"span", p.span},
@@ -348,7 +357,7 @@ nlohmann::json problem_to_json(const study::OrbitProblem& p) {
                 {"induction", G.induction},
                 {"diam_t", G.diam_t},
                 {"diam_s", G.diam_s}}},
-              {"solver", {{"max_iter", p.max_iter}, {"coarse_intervals", p.coarse_intervals}}}};
+              {"solver", solver_keys}};
 }
 
 }  // namespace awefarm::io

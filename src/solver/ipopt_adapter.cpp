@@ -1,6 +1,7 @@
 // The only file of awefarm that includes IPOPT headers (CONTRIBUTING.md "Layers"): a TNLP
 // adapter around ocp::Nlp, option handling and result extraction. Contract: docs/solver.md.
 
+#include <coin/HSLLoader.h>
 #include <dlfcn.h>
 #include <fmt/format.h>
 
@@ -392,6 +393,27 @@ void apply_settings(Ipopt::OptionsList& o, const IpoptSettings& s, bool use_dual
   for (const auto& [k, v] : s.double_options) set_option(o, k, v);
 }
 
+/// Hands the HSL library `path` (hsl_library_for) to IPOPT's linear-solver loader, once per
+/// process: IPOPT 3.11.9 has no option for the library's name and, when the solver's routines
+/// are not loaded yet, loads "libhsl.so" itself (IpAlgBuilder.cpp). Loaded here by path, the
+/// routines are in place and IPOPT's loader is not asked again. The loader keeps one library
+/// for the whole process, so a second, different one is refused.
+void load_hsl_library(const std::string& path) {
+  static std::mutex m;
+  static std::string loaded;
+  std::lock_guard<std::mutex> lock(m);
+  if (loaded == path) return;
+  if (!loaded.empty())
+    throw InputError(
+        "ipopt.hsl_library", "\"" + path + "\"",
+        "IPOPT's loader keeps one HSL library per process, and " + loaded + " is loaded");
+  char msg[512] = {0};
+  if (LSL_loadHSL(path.c_str(), msg, sizeof msg) != 0)
+    throw InputError("ipopt.hsl_library", "\"" + path + "\"",
+                     std::string("cannot be loaded by IPOPT's HSL loader: ") + msg);
+  loaded = path;
+}
+
 void check_warm_start(const WarmStart& warm, int n, int m, bool& has_duals) {
   auto size_rule = [](std::size_t expected) { return "expected size " + std::to_string(expected); };
   if (warm.w.size() != static_cast<std::size_t>(n))
@@ -412,6 +434,8 @@ void check_warm_start(const WarmStart& warm, int n, int m, bool& has_duals) {
 SolveResult solve(ocp::Nlp& nlp, const IpoptSettings& settings, const WarmStart* warm,
                   ProgressCallback progress) {
   settings.validate();
+  // An HSL solver's library is found and checked before IPOPT starts (InputError naming it).
+  const std::string hsl = hsl_library_for(settings.linear_solver, settings.hsl_library);
   single_threaded_blas();
   const int n = nlp.num_variables(), m = nlp.num_constraints();
   bool has_duals = false;
@@ -426,8 +450,11 @@ SolveResult solve(ocp::Nlp& nlp, const IpoptSettings& settings, const WarmStart*
   // job -2): a teardown concurrent with another run double-freed inside MUMPS (found by ASan,
   // and a segfault of ConcurrentSolvesOnSeparateProblemsAgree). Declared before `app` so that
   // `app` is destroyed inside the lock on every path, exceptions included.
+  // An HSL solver's solves are serialised whole as well: MA27 keeps state in COMMON blocks, and
+  // nothing is known about the thread safety of a user's HSL build.
   std::unique_lock<std::mutex> whole_solve_lock(fallback_solve_mutex(), std::defer_lock);
-  if (!mumps_calls_serialised()) whole_solve_lock.lock();
+  if (!mumps_calls_serialised() || !hsl.empty()) whole_solve_lock.lock();
+  if (!hsl.empty()) load_hsl_library(hsl);
   // Own application per call (thread-safety); no console journal unless output is wanted.
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
       new Ipopt::IpoptApplication(/*create_console_out=*/settings.print_level > 0);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <string>
 #include <string_view>
 
 #include "awefarm/core/enum_names.hpp"
@@ -77,6 +78,9 @@ void IpoptSettings::validate() const {
   require(warm_start_mult_bound_push > 0, "ipopt.warm_start_mult_bound_push",
           warm_start_mult_bound_push, "must be > 0");
   require(bound_relax_factor >= 0, "ipopt.bound_relax_factor", bound_relax_factor, "must be >= 0");
+  if (linear_solver != LinearSolver::mumps && !is_hsl_solver(linear_solver))
+    throw InputError("ipopt.linear_solver", "\"" + std::string(to_string(linear_solver)) + "\"",
+                     "not offered: must be one of mumps, ma27, ma57, ma86, ma97");
 }
 
 std::string to_string(SolveStatus status) {

@@ -46,6 +46,8 @@ double HomotopyResult::total_time() const {
 
 void IpoptOverrides::apply(solver::IpoptSettings& s) const {
   if (print_level) s.print_level = *print_level;
+  if (linear_solver) s.linear_solver = *linear_solver;
+  if (!hsl_library.empty()) s.hsl_library = hsl_library;
   for (const auto& [k, v] : int_options) s.int_options[k] = v;
   for (const auto& [k, v] : double_options) s.double_options[k] = v;
   for (const auto& [k, v] : string_options) s.string_options[k] = v;

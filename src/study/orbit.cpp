@@ -210,6 +210,14 @@ void OrbitProblem::validate() const {
   }
   require(ocp.threads <= 256, "ocp.threads", ocp.threads, "must be <= 256 (0: default)");
   require(max_iter <= 100000, "solver.max_iter", max_iter, "must be <= 100000");
+  // The linear solver's library, found and its routines looked up now (docs/solver.md, "HSL
+  // linear solvers"), so that a missing HSL is rejected before anything is built or written.
+  const auto linear_solver = ipopt.linear_solver.value_or(solver::LinearSolver::mumps);
+  if (!ipopt.hsl_library.empty() && !solver::is_hsl_solver(linear_solver))
+    throw InputError("solver.hsl_library", "\"" + ipopt.hsl_library + "\"",
+                     "needs an HSL solver.linear_solver (ma27, ma57, ma86 or ma97)");
+  solver::hsl_library_for(linear_solver, ipopt.hsl_library, "solver.linear_solver",
+                          "solver.hsl_library");
 }
 
 physics::AircraftParams problem_aircraft(const OrbitProblem& p) {

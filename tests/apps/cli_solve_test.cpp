@@ -161,6 +161,9 @@ TEST_F(CliSolve, BadInputExitsTwoAndWritesNothing) {
       {"cross_field", "[guess]\nl_t = 5\n", "", "guess.l_t = 5: must be in [bounds.l_t_min"},
       {"bad_override", "", "--intervals 2", "--intervals = 2: must be in [4, 2000]"},
       {"bad_max_iter", "", "--max-iter 0", "--max-iter = 0: must be >= 1"},
+      // An HSL solver without its library: refused before the solve (docs/solver.md).
+      {"hsl_missing", "", "--set solver.linear_solver=ma57 --set solver.hsl_library=/no/libhsl.so",
+       "solver.hsl_library = \"/no/libhsl.so\": cannot be loaded as the HSL library for ma57"},
   };
   for (const auto& c : cases) {
     const auto s =

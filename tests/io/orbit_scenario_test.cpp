@@ -247,6 +247,15 @@ TEST(OrbitScenario, EchoUsesTheScenarioKeys) {
   EXPECT_EQ(j["wind"]["exponent"].get<double>(), p.system.wind.exp_ref);
 }
 
+TEST(OrbitScenario, TheLinearSolverIsReadEchoedAndMumpsByDefault) {
+  EXPECT_FALSE(parse_orbit_scenario("").ipopt.linear_solver.has_value());
+  EXPECT_EQ(awefarm::io::problem_to_json(parse_orbit_scenario(""))["solver"]["linear_solver"],
+            "mumps");
+  const auto p = parse_orbit_scenario("[solver]\nlinear_solver = \"mumps\"\n");
+  ASSERT_TRUE(p.ipopt.linear_solver.has_value());
+  EXPECT_EQ(*p.ipopt.linear_solver, awefarm::solver::LinearSolver::mumps);
+}
+
 struct BadCase {
   const char* toml;
   const char* message;  // expected part of the error message
@@ -283,6 +292,19 @@ TEST(OrbitScenario, BadInputNamesFieldValueAndRule) {
       {"[ocp]\nreel_out_fraction = 0.01\n",
        "ocp.reel_out_fraction = 0.01: must leave at least one"},
       {"[solver]\nmax_iter = 0\n", "solver.max_iter = 0: must be >= 1"},
+      {"[solver]\nlinear_solver = \"superlu\"\n",
+       "solver.linear_solver = \"superlu\": must be one of \"mumps\", \"ma27\""},
+      {"[solver]\nlinear_solver = \"ma77\"\n",
+       "solver.linear_solver = \"ma77\": not offered: must be one of mumps, ma27, ma57, ma86, "
+       "ma97"},
+      {"[solver]\nlinear_solver = \"ma57\"\nhsl_library = \"/nonexistent/libhsl.so\"\n",
+       "solver.hsl_library = \"/nonexistent/libhsl.so\": cannot be loaded as the HSL library for "
+       "ma57"},
+      {"[solver]\nlinear_solver = \"ma27\"\nhsl_library = \"libm.so.6\"\n",
+       "solver.linear_solver = \"ma27\": needs HSL's MA27, but libm.so.6 does not define its "
+       "routine ma27id"},
+      {"[solver]\nhsl_library = \"libm.so.6\"\n",
+       "solver.hsl_library = \"libm.so.6\": needs an HSL solver.linear_solver"},
       {"[ocp\nn_intervals = 4\n", "TOML syntax error"},
       {"ocp = 3\n", "ocp = 3: must be a table"},
   };

@@ -3,10 +3,13 @@
 
 #include "awefarm/solver/ipopt_solver.hpp"
 
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "awefarm/core/error.hpp"
@@ -255,6 +258,83 @@ TEST(IpoptSolver, ExtraOptionsArePassedAndUnknownOnesRejected) {
   IpoptSettings bad_value;
   bad_value.string_options["mu_oracle"] = "telepathy";
   EXPECT_THROW(solve(nlp, bad_value), InputError);
+}
+
+// HSL solvers come from the user's library (docs/solver.md, "HSL linear solvers"); when it is
+// missing or lacks the solver's routines, the solve is refused before IPOPT starts, naming the
+// library (IPOPT's own loader would print a message and exit the process at the first call).
+TEST(IpoptSolver, AnHslSolverWithoutItsLibraryIsAnInputErrorNamingTheLibrary) {
+  // Not offered: IPOPT's other loaders and solvers.
+  for (const auto s : {LinearSolver::ma77, LinearSolver::pardiso, LinearSolver::wsmp}) {
+    IpoptSettings bad;
+    bad.linear_solver = s;
+    EXPECT_THROW(bad.validate(), InputError) << to_string(s);
+  }
+  EXPECT_EQ(hsl_library_for(LinearSolver::mumps, ""), "");
+  EXPECT_TRUE(is_hsl_solver(LinearSolver::ma57));
+  EXPECT_FALSE(is_hsl_solver(LinearSolver::mumps));
+
+  // A path that does not exist: the library key, with the path and the loader's reason.
+  const std::string missing = "/nonexistent/awefarm-test/libhsl.so";
+  try {
+    hsl_library_for(LinearSolver::ma57, missing, "solver.linear_solver", "solver.hsl_library");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "solver.hsl_library");
+    EXPECT_EQ(e.value(), "\"" + missing + "\"");
+    EXPECT_NE(e.rule().find("cannot be loaded"), std::string::npos) << e.rule();
+    EXPECT_NE(e.rule().find("No such file"), std::string::npos) << e.rule();
+  }
+  // A library that loads but is not HSL (the C maths library): the solver key, naming the
+  // library and the first routine IPOPT would call, for each solver.
+  const std::pair<LinearSolver, const char*> first_routine[] = {
+      {LinearSolver::ma27, "ma27id"},
+      {LinearSolver::ma57, "ma57id"},
+      {LinearSolver::ma86, "ma86_default_control_d"},
+      {LinearSolver::ma97, "ma97_default_control_d"}};
+  for (const auto& [s, routine] : first_routine) {
+    try {
+      hsl_library_for(s, "libm.so.6", "solver.linear_solver", "solver.hsl_library");
+      FAIL() << to_string(s);
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "solver.linear_solver");
+      EXPECT_EQ(e.value(), "\"" + std::string(to_string(s)) + "\"");
+      EXPECT_NE(e.rule().find("libm.so.6 does not define its routine " + std::string(routine)),
+                std::string::npos)
+          << e.rule();
+    }
+  }
+  // solve() checks before IPOPT runs: no iteration, an InputError under IPOPT's keys.
+  test::Hs071 nlp;
+  IpoptSettings s;
+  s.linear_solver = LinearSolver::ma27;
+  s.hsl_library = missing;
+  try {
+    solve(nlp, s);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "ipopt.hsl_library");
+  }
+}
+
+// The standard search (no library given): libhsl.so, then libcoinhsl.so. Where neither is
+// installed (this project's build machine), the error names both and the key to set.
+TEST(IpoptSolver, TheStandardHslSearchNamesBothLibrariesWhenNeitherIsInstalled) {
+  for (const char* n : {"libhsl.so", "libcoinhsl.so"})
+    if (void* h = dlopen(n, RTLD_LAZY | RTLD_LOCAL)) {
+      dlclose(h);
+      GTEST_SKIP() << n << " is installed here";
+    }
+  try {
+    hsl_library_for(LinearSolver::ma97, "");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "ipopt.linear_solver");
+    EXPECT_EQ(e.value(), "\"ma97\"");
+    EXPECT_NE(e.rule().find("needs HSL's MA97 from libhsl.so or libcoinhsl.so"), std::string::npos)
+        << e.rule();
+    EXPECT_NE(e.rule().find("set ipopt.hsl_library = PATH"), std::string::npos) << e.rule();
+  }
 }
 
 }  // namespace

@@ -38,6 +38,22 @@ TEST(OrbitProblem, AHandBuiltProblemGetsEveryRuleOfTheScenarioParser) {
   EXPECT_EQ(failing_field(with([](OrbitProblem& p) { p.system.wind.u_ref = 1000; })), "wind.u_ref");
   // A rule of a part, named by its scenario key.
   EXPECT_EQ(failing_field(with([](OrbitProblem& p) { p.starts = 0; })), "solver.starts");
+  // The linear solver's library is part of the check (docs/solver.md, "HSL linear solvers").
+  EXPECT_EQ(failing_field(with([](OrbitProblem& p) {
+              p.ipopt.linear_solver = solver::LinearSolver::ma57;
+              p.ipopt.hsl_library = "/nonexistent/libhsl.so";
+            })),
+            "solver.hsl_library");
+  EXPECT_EQ(failing_field(with([](OrbitProblem& p) {
+              p.ipopt.linear_solver = solver::LinearSolver::ma86;
+              p.ipopt.hsl_library = "libm.so.6";  // loads, but is no HSL
+            })),
+            "solver.linear_solver");
+  EXPECT_EQ(failing_field(with([](OrbitProblem& p) { p.ipopt.hsl_library = "libm.so.6"; })),
+            "solver.hsl_library");
+  EXPECT_EQ(failing_field(
+                with([](OrbitProblem& p) { p.ipopt.linear_solver = solver::LinearSolver::mumps; })),
+            "<none>");
 }
 
 TEST(OrbitProblem, RulesThePartsBuiltFromItUsedToFindAreTheProblemCheck) {

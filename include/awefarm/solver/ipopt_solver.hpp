@@ -41,8 +41,12 @@ struct IpoptSettings {
   double acceptable_constr_viol_tol = 1e-2;  ///< acceptable_constr_viol_tol
   double acceptable_dual_inf_tol = 1e10;     ///< acceptable_dual_inf_tol
   double acceptable_compl_inf_tol = 1e-2;    ///< acceptable_compl_inf_tol
-  /// linear_solver (Debian's build has only mumps)
+  /// linear_solver: mumps (Debian's build), or an HSL solver (ma27, ma57, ma86, ma97) from the
+  /// user's HSL library (hsl_library_for; docs/solver.md "HSL linear solvers")
   LinearSolver linear_solver = LinearSolver::mumps;
+  /// The HSL library for an HSL linear_solver (a path or a name for dlopen); empty: libhsl.so,
+  /// then libcoinhsl.so, by the dynamic loader's search. Unused with mumps.
+  std::string hsl_library;
   MuStrategy mu_strategy = MuStrategy::monotone;  ///< mu_strategy
   double mu_init = 0.1;                           ///< mu_init (use ~1e-8 for warm starts)
   double mu_target = 0.0;                         ///< mu_target (awebox's hippo stages use 1e-2)
@@ -67,6 +71,22 @@ struct IpoptSettings {
   /// Throws InputError("ipopt.<field>", value, rule) for the first invalid field.
   void validate() const;
 };
+
+/// True for the HSL solvers awefarm offers through IPOPT's loader: ma27, ma57, ma86, ma97.
+bool is_hsl_solver(LinearSolver s);
+
+/// The shared library that provides `solver` (docs/solver.md, "HSL linear solvers"): "" for
+/// mumps; for an HSL solver `hsl_library`, or if that is empty the first of libhsl.so and
+/// libcoinhsl.so that the dynamic loader finds. The library is opened (dlopen) and every routine
+/// IPOPT calls for that solver looked up (dlsym); nothing in it is run. solve() calls this before
+/// IPOPT starts; a problem's validate() calls it to reject the input before anything is built.
+/// @throws InputError(solver_key, "\"name\"", rule) when no library is found or it lacks a
+///   routine (the rule names the library and the routine), or for a solver awefarm does not
+///   offer (ma77, pardiso, wsmp); InputError(library_key, path, rule) when the given library
+///   cannot be loaded.
+std::string hsl_library_for(LinearSolver solver, const std::string& hsl_library,
+                            std::string_view solver_key = "ipopt.linear_solver",
+                            std::string_view library_key = "ipopt.hsl_library");
 
 /// Outcome of solve(), IPOPT's ApplicationReturnStatus one to one.
 enum class SolveStatus {

@@ -70,11 +70,16 @@ struct HomotopyResult {
 /// IPOPT options by type, applied to every stage on top of the schedule's settings.
 struct IpoptOverrides {
   std::optional<int> print_level;  ///< IPOPT's console output (0: none)
+  /// The linear solver of every stage (scenario key solver.linear_solver; unset: MUMPS, the
+  /// schedule's) and its HSL library (solver.hsl_library; empty: the standard search).
+  std::optional<solver::LinearSolver> linear_solver;
+  std::string hsl_library;
   std::map<std::string, int> int_options;
   std::map<std::string, double> double_options;
   std::map<std::string, std::string> string_options;
   bool empty() const {
-    return !print_level && int_options.empty() && double_options.empty() && string_options.empty();
+    return !print_level && !linear_solver && hsl_library.empty() && int_options.empty() &&
+           double_options.empty() && string_options.empty();
   }
   void apply(solver::IpoptSettings& s) const;
   /// Applies to the stage's settings and to its fallback settings.
