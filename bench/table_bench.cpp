@@ -20,12 +20,18 @@
 //           (1: remove the stage), fast_pivtol (this mumps_pivtol, the settings so far as the
 //           fallback on failure), or any IPOPT option (VALUE with a letter: string option; with
 //           '.', 'e': number; else int).
+//   --linear-solver NAME [--hsl-library PATH]: solver.linear_solver / solver.hsl_library of every
+//           target (docs/solver.md, "HSL linear solvers"; e.g. ma27 with build/libawefarm_ma27.so).
+//   --dump-kkt DIR [--dump-every K] [--dump-max M]: every K-th MUMPS factorisation's KKT matrix
+//           (at most M, default 1 and 200) written to DIR/kkt_NNNNN.bin with MUMPS's negative
+//           pivots and factorisation time, the stage in the name (bench/kkt_bench reads them).
 // Default: B ap2. Run with OPENBLAS_NUM_THREADS=1 and state the machine load.
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -37,7 +43,40 @@
 #include "awefarm/io/table_run.hpp"
 #include "awefarm/study/orbit.hpp"
 
+/// The serialised dmumps_c's observer of factorisations (src/mumps_serialised/dmumps_c.cpp).
+extern "C" void awefarm_observe_factorisations(void (*)(int, long, const int*, const int*,
+                                                        const double*, int, double));
+
 namespace {
+
+/// --dump-kkt: the current stage (set by the progress callback, same thread as MUMPS's calls).
+struct KktDump {
+  std::string dir, stage;
+  int every = 1, max = 200, seen = 0, written = 0;
+};
+KktDump kkt_dump;
+
+/// Writes one factorised KKT matrix: "AWKKT001", n (int32), nz (int64), negative pivots (int32),
+/// seconds (double), irn[nz], jcn[nz] (int32, 1-based), a[nz] (double).
+void dump_kkt(int n, long nz, const int* irn, const int* jcn, const double* a, int negative,
+              double seconds) {
+  auto& d = kkt_dump;
+  if (d.written >= d.max || d.seen++ % d.every != 0) return;
+  std::string stage = d.stage;
+  std::replace(stage.begin(), stage.end(), ' ', '_');
+  const std::string file = fmt::format("{}/kkt_{:05d}_{}.bin", d.dir, d.seen - 1, stage);
+  std::ofstream out(file, std::ios::binary);
+  const std::int64_t nz64 = nz;
+  out.write("AWKKT001", 8);
+  out.write(reinterpret_cast<const char*>(&n), sizeof n);
+  out.write(reinterpret_cast<const char*>(&nz64), sizeof nz64);
+  out.write(reinterpret_cast<const char*>(&negative), sizeof negative);
+  out.write(reinterpret_cast<const char*>(&seconds), sizeof seconds);
+  out.write(reinterpret_cast<const char*>(irn), static_cast<std::streamsize>(nz * sizeof(int)));
+  out.write(reinterpret_cast<const char*>(jcn), static_cast<std::streamsize>(nz * sizeof(int)));
+  out.write(reinterpret_cast<const char*>(a), static_cast<std::streamsize>(nz * sizeof(double)));
+  ++d.written;
+}
 
 using awefarm::study::HomotopyStage;
 using awefarm::study::StageGrid;
@@ -134,7 +173,7 @@ int main(int argc, char** argv) {
   int reps = 1;
   bool cold = false;
   int intervals = 0, coarse_n = -1;  // --intervals N, --coarse N (0: off): another grid
-  std::string json_file;
+  std::string json_file, linear_solver, hsl_library;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--reps" && i + 1 < argc)
@@ -147,12 +186,23 @@ int main(int argc, char** argv) {
       coarse_n = std::atoi(argv[++i]);
     else if (a == "--json" && i + 1 < argc)
       json_file = argv[++i];
+    else if (a == "--linear-solver" && i + 1 < argc)
+      linear_solver = argv[++i];
+    else if (a == "--hsl-library" && i + 1 < argc)
+      hsl_library = argv[++i];
+    else if (a == "--dump-kkt" && i + 1 < argc)
+      kkt_dump.dir = argv[++i];
+    else if (a == "--dump-every" && i + 1 < argc)
+      kkt_dump.every = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--dump-max" && i + 1 < argc)
+      kkt_dump.max = std::atoi(argv[++i]);
     else if (a == "--set" && i + 1 < argc)
       settings.push_back(parse_setting(argv[++i]));
     else
       targets.push_back(a);
   }
   if (targets.empty()) targets = {"B", "ap2"};
+  if (!kkt_dump.dir.empty()) awefarm_observe_factorisations(&dump_kkt);
   nlohmann::json doc = nlohmann::json::array();
   bool all_ok = true;
   for (const auto& t : targets) {
@@ -160,6 +210,10 @@ int main(int argc, char** argv) {
     if (intervals > 0) problem.ocp.n_intervals = intervals;
     if (coarse_n >= 0) problem.coarse_intervals = coarse_n;
     if (cold) problem.coarse_intervals = 0;
+    if (!linear_solver.empty())
+      problem.ipopt.linear_solver =
+          awefarm::solver::linear_solver_from_string(linear_solver, "--linear-solver");
+    if (!hsl_library.empty()) problem.ipopt.hsl_library = hsl_library;
     if (!settings.empty())
       problem.schedule_hook = [&](std::vector<HomotopyStage>& s) { apply_settings(settings, s); };
     std::vector<double> walls;
@@ -174,6 +228,7 @@ int main(int argc, char** argv) {
                                                    const awefarm::solver::IterationInfo& it) {
         if (st != cur) {
           cur = st;
+          kkt_dump.stage = st;
           reg.push_back(0);
           history.push_back(nlohmann::json::array());
         }

@@ -21,6 +21,17 @@
 #include "awefarm/core/error.hpp"
 #include "solver/mumps_hooks.hpp"
 
+/// Benchmarks only (bench/kkt_bench's dumps through table_bench --dump-kkt): called after every
+/// successful numerical factorisation, under the mutex, with the KKT matrix IPOPT handed to MUMPS
+/// (1-based triplets of one triangle, duplicates to be summed), MUMPS's count of negative
+/// pivots (INFOG(12): the number of negative eigenvalues) and the factorisation's seconds.
+using KktObserver = void (*)(int n, long nz, const int* irn, const int* jcn, const double* a,
+                             int negative_pivots, double seconds);
+namespace {
+KktObserver kkt_observer = nullptr;
+}
+extern "C" void awefarm_observe_factorisations(KktObserver observer) { kkt_observer = observer; }
+
 extern "C" void dmumps_c(DMUMPS_STRUC_C* id) {
   using DmumpsC = void (*)(DMUMPS_STRUC_C*);
   static const DmumpsC real = reinterpret_cast<DmumpsC>(dlsym(RTLD_NEXT, "dmumps_c"));
@@ -34,8 +45,13 @@ extern "C" void dmumps_c(DMUMPS_STRUC_C* id) {
     real(id);
     // RINFOG(3), RINFOG(1), INFOG(13) (MUMPS's 1-based names); INFOG(1) < 0: the factorisation
     // failed (IPOPT enlarges the workspace and calls again), nothing to count.
-    if (job == 2 && id->infog[0] >= 0)
+    if (job == 2 && id->infog[0] >= 0) {
       stats = {id->rinfog[2], id->rinfog[0], static_cast<long>(id->infog[12])};
+      if (kkt_observer != nullptr)
+        kkt_observer(id->n, id->nnz > 0 ? static_cast<long>(id->nnz) : static_cast<long>(id->nz),
+                     id->irn, id->jcn, id->a, id->infog[11],
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
   }
   awefarm::solver::detail::count_mumps_call(
       job, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), stats);
