@@ -13,6 +13,7 @@
 
 #include "awefarm/core/error.hpp"
 #include "awefarm/io/orbit_io.hpp"
+#include "awefarm/io/scenario_overrides.hpp"
 #include "awefarm/study/paper_cases.hpp"
 #include "temp_dir.hpp"
 
@@ -254,6 +255,10 @@ TEST(OrbitScenario, TheLinearSolverIsReadEchoedAndMumpsByDefault) {
   const auto p = parse_orbit_scenario("[solver]\nlinear_solver = \"mumps\"\n");
   ASSERT_TRUE(p.ipopt.linear_solver.has_value());
   EXPECT_EQ(*p.ipopt.linear_solver, awefarm::solver::LinearSolver::mumps);
+  // The resolved scenario (awefarm check) carries the key and reads back to the same choice.
+  const std::string text = awefarm::io::scenario_toml(p);
+  EXPECT_NE(text.find("linear_solver = \"mumps\""), std::string::npos) << text;
+  EXPECT_EQ(parse_orbit_scenario(text).ipopt.linear_solver, awefarm::solver::LinearSolver::mumps);
 }
 
 struct BadCase {

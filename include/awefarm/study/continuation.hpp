@@ -77,9 +77,10 @@ struct IpoptOverrides {
   std::map<std::string, int> int_options;
   std::map<std::string, double> double_options;
   std::map<std::string, std::string> string_options;
+  /// No IPOPT option beyond the scenario's keys (linear_solver and hsl_library are scenario keys,
+  /// solver.linear_solver and solver.hsl_library, and do not count).
   bool empty() const {
-    return !print_level && !linear_solver && hsl_library.empty() && int_options.empty() &&
-           double_options.empty() && string_options.empty();
+    return !print_level && int_options.empty() && double_options.empty() && string_options.empty();
   }
   void apply(solver::IpoptSettings& s) const;
   /// Applies to the stage's settings and to its fallback settings.
