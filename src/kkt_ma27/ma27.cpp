@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 extern "C" {
@@ -42,25 +43,36 @@ long long real_space(int n, int nz) { return static_cast<long long>(nz) + 1LL * 
 long long integer_space(int n) { return kHeader + static_cast<long long>(n); }
 
 /// Eigenvalue signs of the block-diagonal D of dsytrf (1×1 and 2×2 blocks; ipiv < 0 marks a 2×2
-/// block over two rows): by Sylvester's law of inertia the signs of A's eigenvalues. A pivot
-/// below `zero` in magnitude counts as a zero eigenvalue.
-void inertia(int n, const double* f, const int* ipiv, double zero, int& negative, int& zeros) {
+/// block over two rows): by Sylvester's law of inertia the signs of A's eigenvalues. A pivot is a
+/// zero eigenvalue when its magnitude is at most max(cntl3, n·ε·r), r the largest |a_ij| in the
+/// original rows it came from (dsytrf's interchanges followed): a scale of its own rows, not the
+/// whole matrix's, because a KKT matrix near an optimum mixes entries of 1e10 (active bounds) with
+/// legitimate pivots of 1e-8.
+void inertia(int n, const double* f, const int* ipiv, const std::vector<double>& row_max,
+             double cntl3, int& negative, int& zeros) {
   negative = zeros = 0;
+  std::vector<int> perm(n);
+  for (int i = 0; i < n; ++i) perm[i] = i;
+  const double eps_n = std::numeric_limits<double>::epsilon() * n;
   for (int k = 0; k < n;) {
     const double a = f[k + static_cast<std::size_t>(k) * n];
     if (ipiv[k] > 0) {
-      if (std::abs(a) <= zero)
+      std::swap(perm[k], perm[ipiv[k] - 1]);
+      const double zero = std::max(cntl3, eps_n * row_max[perm[k]]);
+      if (!(std::abs(a) > zero))
         ++zeros;
       else if (a < 0)
         ++negative;
       k += 1;
     } else {
+      std::swap(perm[k + 1], perm[-ipiv[k] - 1]);
+      const double zero = std::max(cntl3, eps_n * std::max(row_max[perm[k]], row_max[perm[k + 1]]));
       const double b = f[k + 1 + static_cast<std::size_t>(k) * n];
       const double c = f[k + 1 + static_cast<std::size_t>(k + 1) * n];
       // Eigenvalues of [a b; b c]: mean ± radius.
       const double mean = 0.5 * (a + c), radius = std::hypot(0.5 * (a - c), b);
       for (const double l : {mean - radius, mean + radius}) {
-        if (std::abs(l) <= zero)
+        if (!(std::abs(l) > zero))
           ++zeros;
         else if (l < 0)
           ++negative;
@@ -80,7 +92,7 @@ void ma27id_(int* icntl, double* cntl) {
   icntl[1] = 6;
   cntl[0] = 0.1;  // pivot tolerance (Bunch–Kaufman uses its own, (1 + √17)/8)
   cntl[1] = 1.0;
-  cntl[2] = 0.0;  // |pivot| ≤ cntl[2]·max|a_ij| counts as zero (0: the default of kZeroPivot)
+  cntl[2] = 0.0;  // a pivot of magnitude <= cntl[2] is zero (also below n·ε·its rows' scale)
 }
 
 void ma27ad_(int* n, int* nz, const int* irn, const int* icn, int* /*iw*/, int* /*liw*/,
@@ -121,14 +133,18 @@ void ma27bd_(int* n, int* nz, const int* irn, const int* icn, double* a, int* la
   }
   double* f = a + NZ;  // column-major, lower triangle used
   std::fill(f, f + static_cast<std::size_t>(N) * N, 0.0);
-  double amax = 0;
   for (int k = 0; k < NZ; ++k) {
     int i = irn[k] - 1, j = icn[k] - 1;
     if (i < j) std::swap(i, j);
     f[i + static_cast<std::size_t>(j) * N] += a[k];
   }
-  for (std::size_t k = 0; k < static_cast<std::size_t>(N) * N; ++k)
-    amax = std::max(amax, std::abs(f[k]));
+  std::vector<double> row_max(N, 0.0);  // largest |a_ij| of each row (both triangles)
+  for (int j = 0; j < N; ++j)
+    for (int i = j; i < N; ++i) {
+      const double v = std::abs(f[i + static_cast<std::size_t>(j) * N]);
+      row_max[i] = std::max(row_max[i], v);
+      row_max[j] = std::max(row_max[j], v);
+    }
   int* ipiv = iw + kHeader;
   int lwork = -1, lapack_info = 0;
   double query = 0;
@@ -140,11 +156,9 @@ void ma27bd_(int* n, int* nz, const int* irn, const int* icn, double* a, int* la
     info[0] = -1;
     return;
   }
-  // A pivot this small relative to the matrix is a zero eigenvalue (a rank-deficient Jacobian:
-  // IPOPT then perturbs the constraint block by δ_c).
-  const double zero = std::max(cntl[2], 1e-14 * static_cast<double>(N)) * std::max(amax, 1e-300);
+  // Zero pivots (a rank-deficient Jacobian: IPOPT then perturbs the constraint block by δ_c).
   int negative = 0, zeros = 0;
-  inertia(N, f, ipiv, zero, negative, zeros);
+  inertia(N, f, ipiv, row_max, cntl[2], negative, zeros);
   iw[0] = kMagic;
   iw[1] = N;
   iw[2] = NZ;
