@@ -105,6 +105,7 @@ add_library(awefarm::mumps_serialised ALIAS awefarm_mumps_serialised)
 find_package(LAPACK REQUIRED)
 add_library(awefarm_ma27 SHARED src/kkt_ma27/ma27.cpp)
 target_link_libraries(awefarm_ma27 PRIVATE LAPACK::LAPACK)
+target_include_directories(awefarm_ma27 PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(awefarm_ma27 PRIVATE -Wall -Wextra -Wpedantic)
 
 # Point evaluations of the transcription run in parallel (OpenMP, part of GCC).

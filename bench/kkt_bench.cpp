@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include "kkt_ma27/ma27.hpp"
+
 namespace {
 
 struct Kkt {
@@ -145,21 +147,14 @@ Outcome run_mumps(Kkt& k, double pivtol, int reps, const std::vector<double>& b)
   return o;
 }
 
-using Ma27ad = void (*)(int*, int*, const int*, const int*, int*, int*, int*, int*, int*, int*,
-                        int*, double*, int*, double*);
-using Ma27bd = void (*)(int*, int*, const int*, const int*, double*, int*, int*, int*, int*, int*,
-                        int*, int*, int*, double*, int*);
-using Ma27cd = void (*)(int*, double*, int*, int*, int*, double*, int*, double*, int*, int*, int*,
-                        double*);
-using Ma27id = void (*)(int*, double*);
-
 /// The MA27 library the way IPOPT calls it (analysis, factorisation with the workspace it asks
 /// for, solve).
 Outcome run_ma27(void* lib, Kkt& k, int reps, const std::vector<double>& b) {
-  auto id = reinterpret_cast<Ma27id>(dlsym(lib, "ma27id_"));
-  auto ad = reinterpret_cast<Ma27ad>(dlsym(lib, "ma27ad_"));
-  auto bd = reinterpret_cast<Ma27bd>(dlsym(lib, "ma27bd_"));
-  auto cd = reinterpret_cast<Ma27cd>(dlsym(lib, "ma27cd_"));
+  using namespace awefarm::ma27;
+  auto id = reinterpret_cast<Id>(dlsym(lib, "ma27id_"));
+  auto ad = reinterpret_cast<Ad>(dlsym(lib, "ma27ad_"));
+  auto bd = reinterpret_cast<Bd>(dlsym(lib, "ma27bd_"));
+  auto cd = reinterpret_cast<Cd>(dlsym(lib, "ma27cd_"));
   Outcome o;
   if (!id || !ad || !bd || !cd) return o;
   int icntl[30], info[20], n = k.n, nz = static_cast<int>(k.nz), nsteps = 0, iflag = 0;

@@ -49,6 +49,7 @@ target_compile_definitions(solver_mumps_serialisation_optin_test PRIVATE
 list(APPEND _unit_targets solver_mumps_serialisation_optin_test)
 # The HSL path of the adapter through the project's own MA27 library (src/kkt_ma27).
 add_dependencies(solver_hsl_ma27_test awefarm_ma27)
+target_include_directories(solver_hsl_ma27_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(solver_hsl_ma27_test PRIVATE
                            AWEFARM_MA27_LIBRARY="$<TARGET_FILE:awefarm_ma27>")
 list(JOIN _unit_targets "\n" _unit_lines)

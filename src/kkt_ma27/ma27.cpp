@@ -20,10 +20,13 @@
 // entries in A, the pivots and the sizes in IW. No global state: calls on different arrays may
 // run concurrently.
 
+#include "kkt_ma27/ma27.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 extern "C" {
@@ -182,3 +185,9 @@ void ma27cd_(int* n, double* a, int* /*la*/, int* iw, int* /*liw*/, double* /*w*
 }
 
 }  // extern "C"
+
+// The definitions have the interface's types (src/kkt_ma27/ma27.hpp).
+static_assert(std::is_same_v<decltype(&ma27id_), awefarm::ma27::Id>);
+static_assert(std::is_same_v<decltype(&ma27ad_), awefarm::ma27::Ad>);
+static_assert(std::is_same_v<decltype(&ma27bd_), awefarm::ma27::Bd>);
+static_assert(std::is_same_v<decltype(&ma27cd_), awefarm::ma27::Cd>);

@@ -15,35 +15,23 @@
 
 #include "awefarm/core/error.hpp"
 #include "awefarm/solver/ipopt_solver.hpp"
+#include "kkt_ma27/ma27.hpp"
 #include "ocp/test_problems.hpp"
 
 namespace awefarm::solver {
 namespace {
 
-using Ma27id = void (*)(int*, double*);
-using Ma27ad = void (*)(int*, int*, const int*, const int*, int*, int*, int*, int*, int*, int*,
-                        int*, double*, int*, double*);
-using Ma27bd = void (*)(int*, int*, const int*, const int*, double*, int*, int*, int*, int*, int*,
-                        int*, int*, int*, double*, int*);
-using Ma27cd = void (*)(int*, double*, int*, int*, int*, double*, int*, double*, int*, int*, int*,
-                        double*);
-
-struct Ma27 {
-  Ma27id id = nullptr;
-  Ma27ad ad = nullptr;
-  Ma27bd bd = nullptr;
-  Ma27cd cd = nullptr;
-};
+using Ma27 = ma27::Routines;
 
 Ma27 load() {
   void* h = dlopen(AWEFARM_MA27_LIBRARY, RTLD_NOW | RTLD_LOCAL);
   EXPECT_NE(h, nullptr) << dlerror();
   Ma27 m;
   if (h == nullptr) return m;
-  m.id = reinterpret_cast<Ma27id>(dlsym(h, "ma27id_"));
-  m.ad = reinterpret_cast<Ma27ad>(dlsym(h, "ma27ad_"));
-  m.bd = reinterpret_cast<Ma27bd>(dlsym(h, "ma27bd_"));
-  m.cd = reinterpret_cast<Ma27cd>(dlsym(h, "ma27cd_"));
+  m.id = reinterpret_cast<ma27::Id>(dlsym(h, "ma27id_"));
+  m.ad = reinterpret_cast<ma27::Ad>(dlsym(h, "ma27ad_"));
+  m.bd = reinterpret_cast<ma27::Bd>(dlsym(h, "ma27bd_"));
+  m.cd = reinterpret_cast<ma27::Cd>(dlsym(h, "ma27cd_"));
   return m;
 }
 
@@ -74,7 +62,7 @@ std::vector<double> with_eigenvalues(const std::vector<double>& lambda, std::mt1
 
 TEST(OwnMa27, InertiaAndSolutionOfIndefiniteMatricesAsIpoptCallsThem) {
   const Ma27 m = load();
-  ASSERT_TRUE(m.id && m.ad && m.bd && m.cd);
+  ASSERT_TRUE(m.complete());
   std::mt19937 rng(7);
   // A KKT-like spectrum: 5 positive, 4 negative eigenvalues of mixed magnitudes.
   const std::vector<double> lambda = {3.0, -2.0, 1e-3, -5e2, 7.0, -0.4, 2e2, 0.9, -11.0};
