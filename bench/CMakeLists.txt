@@ -49,7 +49,7 @@ target_compile_options(table_bench PRIVATE -Wall -Wextra -Wpedantic)
 # The KKT matrices dumped by table_bench --dump-kkt, factorised by MUMPS (IPOPT's settings) and
 # by the project's MA27 library (issue 30, docs/solver.md "A linear solver of our own behind MA27").
 add_executable(kkt_bench kkt_bench.cpp)
-target_link_libraries(kkt_bench PRIVATE fmt::fmt dmumps_seq ${CMAKE_DL_LIBS})
+target_link_libraries(kkt_bench PRIVATE fmt::fmt dmumps_seq LAPACK::LAPACK ${CMAKE_DL_LIBS})
 add_dependencies(kkt_bench awefarm_ma27)
 target_include_directories(kkt_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(kkt_bench PRIVATE AWEFARM_MA27_LIBRARY="$<TARGET_FILE:awefarm_ma27>")

@@ -4,11 +4,13 @@
 // and solve time, the negative eigenvalues each reports (IPOPT's inertia test), the residual of a
 // solve, MUMPS's operations and the dense operations n³/3.
 //
-//   kkt_bench [--ma27 LIB] [--dense-max N] [--pivtol X] [--reps R] FILE...
+//   kkt_bench [--ma27 LIB] [--dense-max N] [--pivtol X] [--reps R] [--block M B N] FILE...
 //   FILE: dumps of table_bench --dump-kkt DIR (DIR/kkt_NNNNN_<stage>.bin).
 //   --ma27: the MA27 library (default: the build's libawefarm_ma27.so); --dense-max: the largest
 //   n it is run on (default 4000); --pivtol: MUMPS's CNTL(1) (IPOPT's mumps_pivtol, default 1e-6;
 //   the fine stages use 1e-3); --reps: factorisations per matrix and solver (median time).
+//   --block M B N: times the dense kernels of an interval-level block elimination (an interval
+//   block of order M, B border columns, N intervals; docs/notes/kkt-factorisation.md).
 // Run with OPENBLAS_NUM_THREADS=1 and state the machine load.
 #include <dlfcn.h>
 #include <dmumps_c.h>
@@ -21,11 +23,22 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "kkt_ma27/ma27.hpp"
+
+extern "C" {
+void dsytrf_(const char*, const int*, double*, const int*, int*, double*, const int*, int*,
+             std::size_t);
+void dsytrs_(const char*, const int*, const int*, const double*, const int*, const int*, double*,
+             const int*, int*, std::size_t);
+void dgemm_(const char*, const char*, const int*, const int*, const int*, const double*,
+            const double*, const int*, const double*, const int*, const double*, double*,
+            const int*, std::size_t, std::size_t);
+}
 
 namespace {
 
@@ -195,6 +208,51 @@ Outcome run_ma27(void* lib, Kkt& k, int reps, const std::vector<double>& b) {
   return o;
 }
 
+/// The dense kernels of an interval-level block elimination, timed on this machine: per interval
+/// a KKT-like block of order m (first half a positive definite Hessian part, second half zero
+/// diagonal, coupled by a random Jacobian), its Bunch–Kaufman factorisation (dsytrf), the solve
+/// for its b border columns (dsytrs) and the Schur complement update A_Bk·Y (dgemm); repeated
+/// `reps` times, median. Prints ms and operations per interval and for `intervals` intervals.
+void block_kernels(int m, int b, int intervals, int reps) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g;
+  const int h = m / 2;
+  std::vector<double> a0(static_cast<std::size_t>(m) * m, 0.0),
+      border(static_cast<std::size_t>(m) * b);
+  for (int j = 0; j < h; ++j) a0[j + static_cast<std::size_t>(j) * m] = 1.0 + std::abs(g(rng));
+  for (int j = 0; j < h; ++j)
+    for (int i = h; i < m; ++i)
+      if (std::uniform_real_distribution<double>(0, 1)(rng) < 0.1)
+        a0[i + static_cast<std::size_t>(j) * m] = g(rng);
+  for (auto& x : border) x = g(rng);
+  std::vector<double> tf, ts, tg;
+  for (int r = 0; r < reps; ++r) {
+    auto a = a0;
+    auto y = border;
+    std::vector<int> ipiv(m);
+    int lwork = 64 * m, info = 0;
+    std::vector<double> work(lwork), c(static_cast<std::size_t>(b) * b);
+    auto t0 = std::chrono::steady_clock::now();
+    dsytrf_("L", &m, a.data(), &m, ipiv.data(), work.data(), &lwork, &info, 1);
+    tf.push_back(seconds_since(t0));
+    t0 = std::chrono::steady_clock::now();
+    dsytrs_("L", &m, &b, a.data(), &m, ipiv.data(), y.data(), &m, &info, 1);
+    ts.push_back(seconds_since(t0));
+    const double one = 1, zero = 0;
+    t0 = std::chrono::steady_clock::now();
+    dgemm_("T", "N", &b, &b, &m, &one, border.data(), &m, y.data(), &m, &zero, c.data(), &b, 1, 1);
+    tg.push_back(seconds_since(t0));
+  }
+  const double ops = std::pow(m, 3) / 3 + 2.0 * m * m * b + 2.0 * m * b * b;
+  const double t = median(tf) + median(ts) + median(tg);
+  fmt::print(
+      "interval block m = {}, border b = {}: dsytrf {:.2f} ms, dsytrs ({} columns) {:.2f} ms, "
+      "dgemm {:.2f} ms; {:.3g} operations, {:.2f} Gflop/s; {} intervals: {:.1f} ms, {:.3g} "
+      "operations\n",
+      m, b, 1e3 * median(tf), b, 1e3 * median(ts), 1e3 * median(tg), ops, 1e-9 * ops / t, intervals,
+      1e3 * t * intervals, ops * intervals);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -202,6 +260,7 @@ int main(int argc, char** argv) {
   int dense_max = 4000, reps = 1;
   double pivtol = 1e-6;
   std::vector<std::string> files;
+  std::vector<int> block;  // --block M B N
   for (int i = 1; i < argc; ++i) {
     const std::string s = argv[i];
     if (s == "--ma27" && i + 1 < argc)
@@ -212,9 +271,14 @@ int main(int argc, char** argv) {
       pivtol = std::atof(argv[++i]);
     else if (s == "--reps" && i + 1 < argc)
       reps = std::max(1, std::atoi(argv[++i]));
-    else
+    else if (s == "--block" && i + 3 < argc) {
+      block = {std::atoi(argv[i + 1]), std::atoi(argv[i + 2]), std::atoi(argv[i + 3])};
+      i += 3;
+    } else
       files.push_back(s);
   }
+  if (!block.empty()) block_kernels(block[0], block[1], block[2], reps);
+  if (files.empty()) return 0;
   void* lib = dlopen(ma27.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (lib == nullptr) fmt::print(stderr, "kkt_bench: {}: {}\n", ma27, dlerror());
   fmt::print("{:<44} {:>6} {:>8} {:>6} | {:>6} {:>8} {:>7} {:>7} {:>8} | {:>6} {:>8} {:>7} {:>8}\n",
