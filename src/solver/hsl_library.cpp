@@ -126,7 +126,7 @@ std::string hsl_library_for(LinearSolver solver, const std::string& hsl_library,
         library = std::string(n);
         break;
       }
-      errors += fmt::format("{}{}: {}", errors.empty() ? "" : "; ", n, e);
+      errors += fmt::format("{}{}", errors.empty() ? "" : "; ", e);  // dlerror names the file
     }
     if (handle == nullptr)
       throw InputError(std::string(solver_key), "\"" + name + "\"",
