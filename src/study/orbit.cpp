@@ -210,6 +210,14 @@ void OrbitProblem::validate() const {
   }
   require(ocp.threads <= 256, "ocp.threads", ocp.threads, "must be <= 256 (0: default)");
   require(max_iter <= 100000, "solver.max_iter", max_iter, "must be <= 100000");
+  // The linear solver's library, found and its routines looked up now (docs/solver.md, "HSL
+  // linear solvers"), so that a missing HSL is rejected before anything is built or written.
+  const auto linear_solver = ipopt.linear_solver.value_or(solver::LinearSolver::mumps);
+  if (!ipopt.hsl_library.empty() && !solver::is_hsl_solver(linear_solver))
+    throw InputError("solver.hsl_library", "\"" + ipopt.hsl_library + "\"",
+                     "needs an HSL solver.linear_solver (ma27, ma57, ma86 or ma97)");
+  solver::hsl_library_for(linear_solver, ipopt.hsl_library, "solver.linear_solver",
+                          "solver.hsl_library");
 }
 
 physics::AircraftParams problem_aircraft(const OrbitProblem& p) {
@@ -324,15 +332,15 @@ OrbitSolution solve_one(const OrbitProblem& problem, const OrbitProgress& progre
 
 CircularOrbitParams multistart_guess(const CircularOrbitParams& base, int i) {
   if (i <= 0) return base;
-  // (cone, groundspeed, windings) of the six starts of one round: the sign of the cone and of the
+  // (cone, groundspeed, windings) of each group of six starts: the sign of the cone and of the
   // groundspeed change, and the loops per cycle.
   struct Pattern {
     int cone, speed, windings;
   };
-  constexpr Pattern kRound[6] = {{-1, +1, 1}, {+1, -1, 1}, {0, 0, 2},
-                                 {-1, -1, 2}, {+1, +1, 2}, {+1, +1, 1}};
-  const auto& pat = kRound[(i - 1) % 6];
-  const double amplitude = 1 + (i - 1) / 6;  // round 1, 2, 3: wider steps
+  constexpr Pattern kPatterns[6] = {{-1, +1, 1}, {+1, -1, 1}, {0, 0, 2},
+                                    {-1, -1, 2}, {+1, +1, 2}, {+1, +1, 1}};
+  const auto& pat = kPatterns[(i - 1) % 6];
+  const double amplitude = 1 + (i - 1) / 6;  // starts 1–6, 7–12, 13–16: wider steps
   auto g = base;
   g.cone = std::clamp(base.cone * (1 + 0.25 * amplitude * pat.cone), 1 * kDeg, 80 * kDeg);
   g.groundspeed = base.groundspeed * (1 + 0.2 * amplitude * pat.speed);

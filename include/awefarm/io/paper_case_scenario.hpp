@@ -1,7 +1,7 @@
 #pragma once
 /// @file paper_case_scenario.hpp
 /// A paper case (Table I, A–E) as a problem and as scenario text, with the settings of
-/// `awefarm case`, `table`, `run` and a paper-case study applied (docs/table.md).
+/// `awefarm case`, `table`, `run` and a paper-case study applied (docs/paper.md).
 /// study::paper_case (study/paper_cases.hpp) builds a case's problem in code; this is how the
 /// CLI's knobs for the cases (--intervals, --max-iter, --u-ref, --omega-max,
 /// --no-acceleration-limit, then --set) reach it, and how a run folder of the table or of a
