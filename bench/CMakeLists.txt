@@ -46,6 +46,15 @@ target_link_libraries(table_bench PRIVATE awefarm::awefarm awefarm::mumps_serial
 target_compile_definitions(table_bench PRIVATE AWEFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(table_bench PRIVATE -Wall -Wextra -Wpedantic)
 
+# The KKT matrices dumped by table_bench --dump-kkt, factorised by MUMPS (IPOPT's settings) and
+# by the project's MA27 library (issue 30, docs/solver.md "A linear solver of our own behind MA27").
+add_executable(kkt_bench kkt_bench.cpp)
+target_link_libraries(kkt_bench PRIVATE fmt::fmt dmumps_seq LAPACK::LAPACK ${CMAKE_DL_LIBS})
+add_dependencies(kkt_bench awefarm_ma27)
+target_include_directories(kkt_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(kkt_bench PRIVATE AWEFARM_MA27_LIBRARY="$<TARGET_FILE:awefarm_ma27>")
+target_compile_options(kkt_bench PRIVATE -Wall -Wextra -Wpedantic)
+
 # The homotopy from a generated family of initial guesses on coarse grids: the share that reaches
 # a verified optimum, the failures per stage, the spread of the optima (issue 27, docs/solver.md).
 add_executable(guess_robustness guess_robustness.cpp)
