@@ -7,6 +7,7 @@ file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cp
 # Measured (ctest -j2, 2 shared cores): cli_table 169 s, paper_cases 129 s, orbit 104 + 69 s,
 # cli_pareto 100 s, dynamics 85 s (an IDAS run of the dual kite), cli_solve 22 s.
 set(_slow_tests
+    apps/cli_envelope_test.cpp
     apps/cli_mpi_study_test.cpp
     apps/cli_pareto_test.cpp
     apps/cli_powercurve_test.cpp

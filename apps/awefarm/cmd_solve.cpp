@@ -145,6 +145,7 @@ int solve_and_write(const study::ValidatedProblem& checked, const std::string& o
   // error), the result of the solve is not lost.
   fmt::print("{}\n{}", title, io::orbit_summary(sol, problem, &verification));
   std::fflush(stdout);
+  io::print_warnings(doc["warnings"]);  // results, not progress: also with --quiet
   io::write_text(out.stage("solution.json"), doc.dump(1) + "\n");
   if (sol.succeeded) {
     io::write_text(out.stage("trajectory.csv"), io::trajectory_csv(sol));

@@ -1,15 +1,18 @@
 // awefarm command-line interface: a thin layer over the library (never calls IPOPT itself).
-// Exit codes: 0 success, 2 bad input (nothing written), 3 solver failure, 1 internal error or a
-// file that could not be written (with the OS error).
+// Exit codes (awefarm/core/exit_codes.hpp): 0 success, 2 bad input (nothing written), 3 solver
+// failure, 4 an output that could not be written (with the OS error), 1 an internal error.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <system_error>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/core/exit_codes.hpp"
+#include "awefarm/io/atomic_file.hpp"
 #include "commands.hpp"
 
 #ifndef AWEFARM_VERSION
@@ -25,6 +28,41 @@ std::string parsed_command(CLI::App& app) {
   return "";
 }
 
+/// CLI11's "Could not convert: --intervals = 4.5" as `--intervals = 4.5: must be an integer`
+/// (field = value: rule), the rule from the option's type; any other conversion message as it is.
+std::string conversion_message(CLI::App& app, const std::string& msg) {
+  const std::string prefix = "Could not convert: ";
+  const auto eq = msg.find(" = ");
+  if (msg.rfind(prefix, 0) != 0 || eq == std::string::npos) return "not a valid value: " + msg;
+  const std::string name = msg.substr(prefix.size(), eq - prefix.size());
+  const std::string value = msg.substr(eq + 3);
+  std::string type;
+  for (auto* sub : app.get_subcommands())
+    if (const auto* opt = sub->get_option_no_throw(name)) type = opt->get_type_name();
+  if (type.empty())
+    if (const auto* opt = app.get_option_no_throw(name)) type = opt->get_type_name();
+  const std::string rule = type == "INT"     ? "must be an integer"
+                           : type == "UINT"  ? "must be an integer >= 0"
+                           : type == "FLOAT" ? "must be a number"
+                                             : "is not a valid value";
+  return name + " = " + value + ": " + rule;
+}
+
+/// Every option given with an empty value (`--intervals ""`, `--cases ""`, a positional "") is
+/// refused before anything runs: `--out` must name a folder, every other value must not be empty.
+void refuse_empty_values(CLI::App& app) {
+  for (auto* sub : app.get_subcommands())
+    for (const auto* opt : sub->get_options()) {
+      if (opt->count() == 0 || opt->get_type_size() == 0) continue;  // not given, or a flag
+      for (const auto& v : opt->results())
+        if (v.empty()) {
+          const std::string name = opt->get_name();
+          throw awefarm::InputError(name, "\"\"",
+                                    name == "--out" ? "must name a folder" : "must not be empty");
+        }
+    }
+}
+
 /// A CLI11 parse error as a plain sentence: which argument, what was wrong, where the options are
 /// listed. Arguments are escaped and truncated (awefarm::printable).
 int report_parse_error(CLI::App& app, const CLI::ParseError& e) {
@@ -38,7 +76,7 @@ int report_parse_error(CLI::App& app, const CLI::ParseError& e) {
   } else if (dynamic_cast<const CLI::RequiredError*>(&e)) {
     msg = "missing argument: " + msg;
   } else if (dynamic_cast<const CLI::ConversionError*>(&e)) {
-    msg = "not a number of the right kind: " + msg;
+    msg = conversion_message(app, msg);
   }
   const std::string cmd = parsed_command(app);
   std::cerr << "awefarm: error: " << awefarm::printable(msg, 300) << "\n"
@@ -100,12 +138,9 @@ int main(int argc, char** argv) {
     return report_parse_error(app, e);
   }
   try {
-    // An empty --out would write into the current folder under no name: refused for every
-    // command before anything runs.
-    for (const auto* sub : app.get_subcommands())
-      if (const auto* out = sub->get_option_no_throw("--out"); out && out->count() > 0)
-        for (const auto& v : out->results())
-          if (v.empty()) throw awefarm::InputError("--out", "\"\"", "must name a folder");
+    // An empty --out would write into the current folder under no name, an empty number or list
+    // would be read as its default: refused for every command before anything runs.
+    refuse_empty_values(app);
     return awefarm::cli::dispatch(app, global);
   } catch (const awefarm::InputError& e) {
     std::cerr << "awefarm: error: " << input_error_message(app, e) << "\n";
@@ -113,9 +148,14 @@ int main(int argc, char** argv) {
   } catch (const awefarm::SolverError& e) {
     std::cerr << "awefarm: solver failure (" << e.status() << "): " << e.what() << "\n";
     return 3;
-  } catch (const std::system_error& e) {  // a file that could not be written (io::WriteError)
-    std::cerr << "awefarm: error: " << awefarm::printable(e.what(), 600) << "\n";
-    return 1;
+  } catch (const awefarm::io::WriteError& e) {  // an output that could not be written
+    std::cerr << "awefarm: error: could not write the output: " << awefarm::printable(e.what(), 600)
+              << "\n";
+    return awefarm::kExitWriteError;
+  } catch (const std::filesystem::filesystem_error& e) {  // a folder that could not be made
+    std::cerr << "awefarm: error: could not write the output: " << awefarm::printable(e.what(), 600)
+              << "\n";
+    return awefarm::kExitWriteError;
   } catch (const std::exception& e) {
     std::cerr << "awefarm: internal error: " << awefarm::printable(e.what(), 600) << "\n";
     return 1;

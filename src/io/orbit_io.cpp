@@ -13,6 +13,7 @@
 #include "awefarm/io/atomic_file.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
 #include "awefarm/model/flight_cylinder.hpp"
+#include "awefarm/study/envelope.hpp"
 #include "plot_util.hpp"
 
 namespace awefarm::io {
@@ -47,6 +48,8 @@ std::vector<double> output_column(const study::OrbitSolution& s, const std::stri
   for (const auto& row : s.outputs) v.push_back(row[i]);
   return v;
 }
+
+json opt_num(const std::optional<double>& v) { return v ? num(*v) : json(nullptr); }
 
 json named_columns(const std::vector<std::string>& names, const std::vector<std::string>& units,
                    const std::vector<std::vector<double>>& rows) {
@@ -224,7 +227,62 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
     doc["checks"] = nullptr;
     doc["grid"] = nullptr;
   }
+  const auto [entries, warnings] = envelope_to_json(s, problem);
+  doc["envelope"] = entries;
+  doc["warnings"] = warnings;
   return doc;
+}
+
+std::pair<json, json> envelope_to_json(const study::OrbitSolution& s,
+                                       const study::OrbitProblem& problem) {
+  const auto env = study::flight_envelope(problem, s);
+  json entries = json::array();
+  for (const auto& e : env.entries)
+    entries.push_back({{"quantity", e.quantity},
+                       {"label", e.label},
+                       {"unit", e.unit},
+                       {"where", e.where},
+                       {"min", opt_num(e.min)},
+                       {"max", opt_num(e.max)},
+                       {"lower", opt_num(e.lower)},
+                       {"upper", opt_num(e.upper)},
+                       {"limit_source", e.limit_source},
+                       {"imposed", e.imposed},
+                       {"active_share", num(e.active_share)},
+                       {"exceeded", e.exceeded}});
+  return {entries, warnings_to_json(env.warnings)};
+}
+
+json solution_warnings(const json& solution) {
+  if (!solution.is_object()) return json::array();
+  const auto it = solution.find("warnings");
+  if (it == solution.end() || !it->is_array()) return json::array();
+  json out = json::array();
+  for (const auto& w : *it)
+    if (w.is_object() && w.contains("message") && w["message"].is_string()) out.push_back(w);
+  return out;
+}
+
+std::vector<study::EnvelopeWarning> warnings_from_json(const json& warnings) {
+  std::vector<study::EnvelopeWarning> out;
+  if (!warnings.is_array()) return out;
+  for (const auto& w : warnings)
+    if (w.is_object() && w.contains("message") && w["message"].is_string())
+      out.push_back({w.value("quantity", ""), w.value("where", ""), w["message"]});
+  return out;
+}
+
+json warnings_to_json(const std::vector<study::EnvelopeWarning>& warnings) {
+  json out = json::array();
+  for (const auto& w : warnings)
+    out.push_back({{"quantity", w.quantity}, {"where", w.where}, {"message", w.message}});
+  return out;
+}
+
+void print_warnings(const json& warnings, const std::string& prefix) {
+  for (const auto& w : warnings)
+    if (w.is_object() && w.contains("message") && w["message"].is_string())
+      fmt::print(stderr, "warning: {}{}\n", prefix, w["message"].get<std::string>());
 }
 
 std::string solution_failure_text(const json& sol, const std::string& otherwise) {
@@ -303,6 +361,18 @@ std::string orbit_summary(const study::OrbitSolution& s, const study::OrbitProbl
           s.swept_area, 100 * s.swept_overlap_fraction);
     if (verification)
       o += fmt::format("  IDAS verification        {}\n", study::verification_brief(*verification));
+    const auto env = study::flight_envelope(p, s);
+    int imposed = 0, active = 0;
+    for (const auto& e : env.entries) {
+      imposed += e.imposed;
+      active += e.active_share > 0;
+    }
+    o += fmt::format(
+        "  envelope                 {} limits checked ({} imposed, {} of them active), {} "
+        "warning(s){}\n",
+        env.entries.size(), imposed, active, env.warnings.size(),
+        s.succeeded ? "" : " (not stated for a failed solve)");
+    for (const auto& w : env.warnings) o += fmt::format("    ! {}\n", w.message);
   }
   for (const auto& st : s.homotopy.stages)
     o += fmt::format("  stage {:<18} {:<30} {:>5} iterations {:>8.2f} s\n", st.name, st.status_name,
@@ -527,6 +597,9 @@ study::NlpPoint load_nlp_point(const std::filesystem::path& path) {
     p.lambda = doc.at("lambda").get<std::vector<double>>();
     p.z_l = doc.at("z_l").get<std::vector<double>>();
     p.z_u = doc.at("z_u").get<std::vector<double>>();
+    p.architecture = doc.at("architecture").get<std::string>();
+    p.n_intervals = doc.at("n_intervals").get<int>();
+    p.degree = doc.at("degree").get<int>();
   } catch (const json::exception& e) {
     throw InputError("start", path.string(),
                      std::string("has a missing or malformed vector: ") + e.what());
@@ -534,6 +607,9 @@ study::NlpPoint load_nlp_point(const std::filesystem::path& path) {
   if (p.w_si.empty() || p.scales.size() != p.w_si.size() || p.z_l.size() != p.w_si.size() ||
       p.z_u.size() != p.w_si.size())
     throw InputError("start", path.string(), "must have w_si, scales, z_l and z_u of one size > 0");
+  if (p.architecture.empty() || p.n_intervals < 1 || p.degree < 1)
+    throw InputError("start", path.string(),
+                     "must name its architecture and have n_intervals and degree >= 1");
   for (double v : p.scales)
     if (!(v > 0) || !std::isfinite(v))
       throw InputError("start", path.string(), "has a scale that is not > 0");

@@ -36,6 +36,7 @@ study::ParetoPoint pareto_point_from_solution(const json& sol, bool seed) {
     p.radius = sol["problem"]["ocp"]["fixed_radius"].get<double>();
   p.iterations = sol.value("total_iterations", 0);
   p.solve_time = sol.value("solve_time_s", 0.0);
+  p.warnings = warnings_from_json(solution_warnings(sol));
   if (p.converged) {
     const auto& s = sol["summary"];
     p.status = "converged";
@@ -67,7 +68,8 @@ json pareto_to_json(const std::vector<study::ParetoPoint>& points) {
                     {"max_ellipse_ratio", p.max_ellipse_ratio},
                     {"cylinder_inactive", p.converged && p.cylinder_inactive()},
                     {"iterations", p.iterations},
-                    {"solve_time_s", p.solve_time}});
+                    {"solve_time_s", p.solve_time},
+                    {"warnings", warnings_to_json(p.warnings)}});
   return rows;
 }
 
@@ -85,19 +87,20 @@ study::ParetoPoint pareto_point_from_json(const json& p) {
   pt.max_ellipse_ratio = p.value("max_ellipse_ratio", 0.0);
   pt.iterations = p.value("iterations", 0);
   pt.solve_time = p.value("solve_time_s", 0.0);
+  if (p.contains("warnings")) pt.warnings = warnings_from_json(p["warnings"]);
   return pt;
 }
 
 std::string pareto_csv(const std::vector<study::ParetoPoint>& points) {
   std::string csv =
       "R_m,seed,status,PD_MW_per_km2,P_S_kW_per_m2,P_kW,theta_e_deg,a,max_ellipse_ratio,"
-      "iterations,solve_time_s\n";
+      "iterations,solve_time_s,warnings\n";
   for (const auto& p : sorted(points))
-    csv +=
-        fmt::format("{:.4f},{},{},{:.5f},{:.5f},{:.4f},{:.3f},{:.5f},{:.5f},{},{:.2f}\n", p.radius,
-                    p.seed ? 1 : 0, p.converged ? "converged" : p.status, p.power_density,
-                    p.power_per_wing_area / 1e3, p.average_power / 1e3, p.elevation_deg,
-                    p.induction, p.max_ellipse_ratio, p.iterations, p.solve_time);
+    csv += fmt::format("{:.4f},{},{},{:.5f},{:.5f},{:.4f},{:.3f},{:.5f},{:.5f},{},{:.2f},{}\n",
+                       p.radius, p.seed ? 1 : 0, p.converged ? "converged" : p.status,
+                       p.power_density, p.power_per_wing_area / 1e3, p.average_power / 1e3,
+                       p.elevation_deg, p.induction, p.max_ellipse_ratio, p.iterations,
+                       p.solve_time, p.warnings.size());
   return csv;
 }
 

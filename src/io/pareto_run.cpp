@@ -45,6 +45,28 @@ int run_pareto(const ParetoRequest& o) {
     throw InputError("ocp.objective", ocp::to_string(problem.ocp.objective),
                      "must be \"power_density\" for a Pareto sweep");
   const auto spec = study::parse_radii(o.radii);
+  if (spec.kind == study::RadiiSpec::Kind::kList) {
+    // Every listed radius, whatever R* turns out to be: a valid fixed R with its own folder.
+    std::map<std::string, double> named;
+    for (const double r : study::sweep_radii(spec, 0.0)) {
+      const auto [it, fresh] = named.emplace(point_name(r), r);
+      if (!fresh)
+        throw InputError(
+            "radii", o.radii,
+            fmt::format("gives radii closer than the folder names' 1e-4 m ({:.17g} and "
+                        "{:.17g} m would share points/{})",
+                        it->second, r, it->first));
+      auto p = problem;
+      p.fixed_radius = r;
+      try {
+        p.validate();
+      } catch (const InputError& e) {
+        throw InputError(
+            "radii", o.radii,
+            fmt::format("gives R = {:g} m: {} = {}: {}", r, e.field(), e.value(), e.rule()));
+      }
+    }
+  }
   require(o.jobs >= 0, "jobs", o.jobs, "must be >= 0 (0: number of cores)");
   if (o.out.empty()) throw InputError("out", "\"\"", "must name a folder");
 

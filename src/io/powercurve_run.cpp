@@ -70,7 +70,28 @@ json point_to_json(const study::PowerCurvePoint& p) {
           {"max_reel_out_power_kW", nullable(p.max_reel_out_power / 1e3, c)},
           {"verified", p.verified ? json(*p.verified) : json(nullptr)},
           {"iterations", p.iterations},
-          {"solve_time_s", p.solve_time}};
+          {"solve_time_s", p.solve_time},
+          {"warnings", warnings_to_json(p.warnings)}};
+}
+
+/// The printed coverage line of the summary (docs/powercurve.md "Coverage").
+std::string coverage_sentence(const json& c) {
+  if (!c.is_object() || !c["u_min"].is_number()) return "coverage: the curve is empty";
+  const double below = c["share_hours_below"].get<double>(),
+               above = c["share_hours_above"].get<double>();
+  const auto q = c["quantiles_covered"];
+  const std::string range =
+      fmt::format("{:g}-{:g} m/s (resource quantiles {:.3f}-{:.3f})", c["u_min"].get<double>(),
+                  c["u_max"].get<double>(), q[0].get<double>(), q[1].get<double>());
+  if (c["annual_energy_is_lower_bound"].get<bool>())
+    return fmt::format(
+        "annual energy is a LOWER BOUND: {:.1f} % of the wind hours lie outside the curve's {} "
+        "({:.1f} % below, {:.1f} % above) and count as zero",
+        100 * (below + above), range, 100 * below, 100 * above);
+  return fmt::format(
+      "coverage: the curve spans {}; the {:.1f} % of hours outside it are below "
+      "cut-in or beyond the limit",
+      range, 100 * (below + above));
 }
 
 std::string csv_num(const json& v, const char* spec) {
@@ -98,6 +119,7 @@ study::PowerCurvePoint powercurve_point_from_solution(const json& sol, double u)
   p.iterations = sol.value("total_iterations", 0);
   p.solve_time = sol.value("solve_time_s", 0.0);
   p.converged = sol.value("succeeded", false) && sol["summary"].is_object();
+  p.warnings = warnings_from_json(solution_warnings(sol));
   if (!p.converged) {
     p.status = solution_failure_text(sol, "failed");
     return p;
@@ -152,6 +174,28 @@ PowercurvePlan plan_powercurve(study::OrbitProblem& problem, const std::string& 
   plan.name = problem.name;
   plan.wind_speeds = wind_speeds;
   plan.speeds = study::parse_wind_speeds(wind_speeds);
+  {
+    // Every speed a valid wind.u_ref with its own folder, before anything is solved.
+    std::map<std::string, double> named;
+    for (const double u : plan.speeds) {
+      const auto [it, fresh] = named.emplace(point_id(u), u);
+      if (!fresh)
+        throw InputError(
+            "wind_speeds", wind_speeds,
+            fmt::format("gives speeds closer than the folder names' 0.001 m/s ({:.17g} "
+                        "and {:.17g} m/s would share {})",
+                        it->second, u, it->first));
+      auto p = problem;
+      p.system.wind.u_ref = u;
+      try {
+        p.validate();
+      } catch (const InputError& e) {
+        throw InputError(
+            "wind_speeds", wind_speeds,
+            fmt::format("gives u_ref = {:g} m/s: {} = {}: {}", u, e.field(), e.value(), e.rule()));
+      }
+    }
+  }
   if (!c.radius.empty() && c.radius != "free")
     throw InputError("radius", c.radius, "must be \"free\" (or give --fixed-radius R)");
   const bool free_mode = c.radius == "free";
@@ -254,6 +298,30 @@ json powercurve_document(const PowercurvePlan& plan,
   const double energy_km2_MWh = plan.fixed_mode ? units * unit.energy / 1e6 : per_m2.energy;
   const double rated_pd = pd_curve.rated();  // [MW/km²]
 
+  // Coverage: the hours outside the curve count zero (docs/powercurve.md "Coverage").
+  bool no_orbit_below = false, no_orbit_above = false;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto r = points[i].region;
+    if (!attempted[i] || curve.empty() || r == study::CurveRegion::kOperating ||
+        r == study::CurveRegion::kRated)
+      continue;
+    no_orbit_below = no_orbit_below || points[i].wind_speed < curve.speeds().front();
+    no_orbit_above = no_orbit_above || points[i].wind_speed > curve.speeds().back();
+  }
+  const auto cov = study::curve_coverage(curve, plan.resource, no_orbit_below, no_orbit_above);
+  const json coverage{
+      {"u_min", curve.empty() ? json(nullptr) : json(cov.u_min)},
+      {"u_max", curve.empty() ? json(nullptr) : json(cov.u_max)},
+      {"share_hours_below", cov.share_hours_below},
+      {"share_hours_above", cov.share_hours_above},
+      {"share_hours_covered", cov.share_hours_covered},
+      {"quantiles_covered", {cov.quantile_min, cov.quantile_max}},
+      {"annual_energy_is_lower_bound", cov.annual_energy_is_lower_bound},
+      {"description",
+       "the curve's wind-speed range at the reference height and the resource's hours below, "
+       "inside and above it; hours outside the curve count zero, so the annual energy is a lower "
+       "bound when power might be possible there (no solved speed beyond the curve's end found "
+       "no orbit)"}};
   const study::GenericTurbine turbine;
   const auto turbine_norm = study::annual_energy(turbine.curve(1.0), plan.resource);
   const auto conv = study::conventional_farm_bound(plan.site.air_density, turbine.rated_speed,
@@ -306,6 +374,7 @@ json powercurve_document(const PowercurvePlan& plan,
         {"first_speed_m_per_s", curve.empty() ? json(nullptr) : json(curve.speeds().front())},
         {"last_speed_m_per_s", curve.empty() ? json(nullptr) : json(curve.speeds().back())}}},
       {"points", jpoints},
+      {"coverage", coverage},
       {"site",
        {{"resource", plan.site.wind.describe()},
         {"resource_height_m", plan.resource_height},
@@ -517,6 +586,7 @@ int run_powercurve(const PowercurveRequest& o) {
       an["capacity_factor"].get<double>(), an["units_per_km2"].get<int>(),
       an["energy_per_km2_MWh"].get<double>(), conv["rated_power_density_MW_per_km2"].get<double>(),
       conv["annual_energy_MWh_per_km2"].get<double>());
+  fmt::print("  {}\n", coverage_sentence(doc["coverage"]));
   fmt::print(
       "  files: {}/powercurve.json, powercurve.csv, powercurve.*, resource.*, points/ ({:.0f} s)\n",
       out.string(), elapsed());
@@ -528,12 +598,20 @@ std::string powercurve_csv(const json& doc) {
   std::string s =
       "wind_speed_m_per_s,region,status,P_kW,PD_MW_per_km2,a,theta_e_deg,R_m,period_s,"
       "max_tether_force_N,max_tether_stress_MPa,max_airspeed_m_per_s,max_reel_out_power_kW,"
-      "verified,iterations,solve_time_s\n";
+      "verified,iterations,solve_time_s,warnings,annual_energy_is_lower_bound,"
+      "share_hours_outside_curve\n";
+  const json cov = doc.value("coverage", json::object());
+  const std::string lower_bound =
+      cov.value("annual_energy_is_lower_bound", false) ? "true" : "false";
+  const std::string outside =
+      cov.contains("share_hours_covered") && cov["share_hours_covered"].is_number()
+          ? fmt::format("{:.6g}", 1 - cov["share_hours_covered"].get<double>())
+          : "";
   for (const auto& p : points) {
     std::string status = p["status"].get<std::string>();
     std::replace(status.begin(), status.end(), ',', ';');
     s += fmt::format(
-        "{:g},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.2f}\n",
+        "{:g},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.2f},{},{},{}\n",
         p["wind_speed_m_per_s"].get<double>(), p["region"].get<std::string>(), status,
         csv_num(p["average_power_kW"], "{:.6g}"), csv_num(p["power_density_MW_per_km2"], "{:.6g}"),
         csv_num(p["induction_factor"], "{:.6g}"), csv_num(p["elevation_deg"], "{:.6g}"),
@@ -541,7 +619,9 @@ std::string powercurve_csv(const json& doc) {
         csv_num(p["max_tether_force_N"], "{:.6g}"), csv_num(p["max_tether_stress_MPa"], "{:.6g}"),
         csv_num(p["max_airspeed_m_per_s"], "{:.6g}"), csv_num(p["max_reel_out_power_kW"], "{:.6g}"),
         p["verified"].is_boolean() ? (p["verified"].get<bool>() ? "true" : "false") : "",
-        p["iterations"].get<int>(), p["solve_time_s"].get<double>());
+        p["iterations"].get<int>(), p["solve_time_s"].get<double>(),
+        p.contains("warnings") && p["warnings"].is_array() ? p["warnings"].size() : 0, lower_bound,
+        outside);
   }
   return s;
 }

@@ -15,6 +15,7 @@
 #include "awefarm/io/paper_figures.hpp"
 #include "awefarm/io/pareto_io.hpp"
 #include "awefarm/io/powercurve_run.hpp"
+#include "awefarm/io/result_check.hpp"
 #include "awefarm/io/study_run.hpp"
 #include "awefarm/study/paper_cases.hpp"
 
@@ -110,6 +111,7 @@ json load_result(const fs::path& path, const std::string& what) {
   if (doc.is_discarded())
     throw InputError(path.string(), fs::exists(path) ? "not valid JSON" : "missing",
                      "must be " + what);
+  check_result_document(doc, path);  // schema and number types (io/result_check.hpp)
   return doc;
 }
 

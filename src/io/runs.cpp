@@ -24,6 +24,7 @@
 
 #include "awefarm/core/enum_names.hpp"
 #include "awefarm/core/error.hpp"
+#include "awefarm/core/exit_codes.hpp"
 #include "awefarm/io/orbit_io.hpp"
 #include "awefarm/io/output_dir.hpp"
 
@@ -528,7 +529,8 @@ void RunEngine::add(RunSpec spec) {
                        "was solved with another scenario, overrides or options; resume with the "
                        "same settings, or choose another folder");
     const auto outcome = outcome_from_string(meta.value("outcome", ""));
-    if (outcome && is_final(*outcome)) {
+    // A run whose output could not be written (a full disk) is solved again.
+    if (outcome && is_final(*outcome) && meta.value("exit_code", -1) != kExitWriteError) {
       RunRecord done = m.read_finished(rec.spec);
       const std::size_t i = m.records.size();
       m.records.push_back(std::move(done));

@@ -163,7 +163,16 @@ ValidatedSimulateScenario parse_simulate_scenario(const std::string& toml_text,
   } else if (kind == "table") {
     c.tabulated = true;
     c.times = ctl.get_double_array("times");
-    for (int k = 0; k < 4; ++k) *rows[k] = ctl.get_double_array(names[k]);
+    for (int k = 0; k < 4; ++k) {
+      // An absent row is zero throughout; a row written as [] is neither zero nor a row.
+      const bool given = ctl.has(names[k]);
+      *rows[k] = ctl.get_double_array(names[k]);
+      if (given && rows[k]->empty() && !c.times.empty())
+        throw InputError(ctl.path_of(names[k]), "[]",
+                         fmt::format("must have {} entries (one per controls.times entry; leave "
+                                     "the key out for zero)",
+                                     c.times.size()));
+    }
   } else {
     throw InputError(ctl.path_of("kind"), "\"" + kind + "\"",
                      "must be one of \"constant\", \"table\"");

@@ -13,6 +13,7 @@
 
 #include "awefarm/core/error.hpp"
 #include "awefarm/io/figure.hpp"
+#include "awefarm/io/orbit_io.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
 #include "awefarm/io/output_dir.hpp"
 #include "awefarm/io/runs.hpp"
@@ -27,6 +28,9 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
+
+/// Longest study.name [bytes]: below the 255 of a file-name component (NAME_MAX).
+constexpr std::size_t kMaxStudyNameBytes = 200;
 
 std::string toml_text(const toml::node& n) {
   if (const auto* d =
@@ -48,9 +52,9 @@ void leaves(const toml::table& t, const std::string& prefix,
   for (const auto& [k, v] : t) {
     const std::string key =
         prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-    if (const auto* sub = v.as_table())
+    if (const auto* sub = v.as_table(); sub && !sub->empty())
       leaves(*sub, key, out);
-    else
+    else  // a value, or an empty table {} (reported as not a list of values, never dropped)
       out.emplace_back(key, &v);
   }
 }
@@ -129,6 +133,11 @@ StudyPlan load_study(const fs::path& file, bool force) {
       plan.name.starts_with("."))
     throw InputError("study.name", "\"" + shown(plan.name) + "\"",
                      "must be a plain non-empty name");
+  // It names the default output folder: a file-name component has at most 255 bytes.
+  if (plan.name.size() > kMaxStudyNameBytes)
+    throw InputError("study.name", "\"" + shown(plan.name) + "\"",
+                     fmt::format("must be at most {} bytes (it names the output folder; it has {})",
+                                 kMaxStudyNameBytes, plan.name.size()));
   plan.design = study::design_kind_from_string(design, "study.design");
   // ---- [base] ----
   const toml::table* base = doc["base"].as_table();
@@ -541,6 +550,7 @@ int run_study(const StudyRequest& o) {
     row["iterations"] = sol.is_object() ? sol.value("total_iterations", json()) : json();
     row["solve_time_s"] = sol.is_object() ? sol.value("solve_time_s", json()) : json();
     row["checks"] = sol.is_object() ? sol.value("checks", json()) : json();
+    row["warnings"] = solution_warnings(sol);  // docs/envelope.md
     std::vector<std::pair<std::string, json>> flat;
     if (row["checks"].is_object()) detail::flatten(row["checks"], "", flat);
     for (const auto& [k, v] : flat) detail::add_key(check_keys, k);
@@ -567,10 +577,14 @@ int run_study(const StudyRequest& o) {
     for (const auto& [k, v] : plan.points[i].settings) pt["settings"][k] = cell_text(v);
     int n = 0, conv = 0;
     double dist = 0;
-    json cases = json::object();
+    json cases = json::object(), warnings = json::array();
     for (std::size_t j = 0; j < runs.size(); ++j) {
       if (runs[j]["point"].get<std::size_t>() != i + 1) continue;
       pt["runs_index"].push_back(j);
+      for (auto w : runs[j]["warnings"]) {
+        w["run"] = runs[j]["run"];
+        warnings.push_back(std::move(w));
+      }
       ++n;
       conv += runs[j]["outcome"] == "converged" ? 1 : 0;
       if (runs[j].contains("case")) {
@@ -582,6 +596,7 @@ int run_study(const StudyRequest& o) {
     }
     pt["runs"] = n;
     pt["converged"] = conv;
+    pt["warnings"] = warnings;
     if (!plan.cases.empty()) {
       pt["distance"] = std::isfinite(dist) ? json(dist) : json(nullptr);
       pt["cases"] = cases;
@@ -633,7 +648,7 @@ int run_study(const StudyRequest& o) {
   for (const auto& f : plan.factors) csv += "," + detail::csv_field(f.key);
   csv += ",outcome,detail";
   for (const auto& q : quantities()) csv += std::string(",") + q.column;
-  csv += ",iterations,solve_time_s,wall_time_s";
+  csv += ",iterations,solve_time_s,wall_time_s,warnings";
   if (!plan.cases.empty()) csv += ",distance_term";
   for (const auto& k : check_keys) csv += ",check." + k;
   csv += "\n";
@@ -646,7 +661,7 @@ int run_study(const StudyRequest& o) {
     csv += "," + r["outcome"].get<std::string>() + "," + detail::csv_field(r["detail"]);
     for (const auto& q : quantities()) csv += "," + detail::csv_field(r["quantities"][q.column]);
     csv += "," + detail::csv_field(r["iterations"]) + "," + detail::csv_field(r["solve_time_s"]) +
-           "," + detail::csv_field(r["wall_time_s"]);
+           "," + detail::csv_field(r["wall_time_s"]) + "," + std::to_string(r["warnings"].size());
     if (!plan.cases.empty()) csv += "," + detail::csv_field(r["distance_term"]);
     for (const auto& k : check_keys) {
       json v;

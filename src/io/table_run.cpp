@@ -10,6 +10,7 @@
 #include <set>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/io/orbit_io.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
 #include "awefarm/io/output_dir.hpp"
 #include "awefarm/io/runs.hpp"
@@ -30,21 +31,22 @@ char parse_case_label(const std::string& s, const std::string& field) {
 
 std::vector<char> parse_case_labels(const std::string& text) {
   std::vector<char> labels;
-  std::string cur;
-  for (char c : text + ",") {
-    if (c == ',') {
-      if (!cur.empty()) {
-        const char l = parse_case_label(cur, "cases");
-        for (char o : labels)
-          if (o == l) throw InputError("cases", text, fmt::format("lists case {} twice", l));
-        labels.push_back(l);
-      }
-      cur.clear();
-    } else if (c != ' ') {
-      cur += c;
-    }
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    // Exactly "A,B,C": no empty entry (A,,B or a trailing comma), no spaces.
+    if (item.empty())
+      throw InputError("cases", text, "must be labels separated by single commas (A,B,C)");
+    if (item.find_first_of(" \t") != std::string::npos)
+      throw InputError("cases", text, "must be labels separated by commas without spaces (A,B,C)");
+    const char l = parse_case_label(item, "cases");
+    for (char o : labels)
+      if (o == l) throw InputError("cases", text, fmt::format("lists case {} twice", l));
+    labels.push_back(l);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
   }
-  if (labels.empty()) throw InputError("cases", text, "must list at least one of A-E");
   return labels;
 }
 
@@ -150,6 +152,7 @@ int run_table(const TableRequest& o) {
   std::vector<std::string> check_keys;
   std::vector<std::vector<std::pair<std::string, json>>> checks_of;
   std::string csv_rows;
+  std::vector<std::size_t> warning_counts;  // per row, for the CSV's warnings column
   std::string table = fmt::format("{:<5}{:<8}{:>6}  {:<10}{:>14}{:>16}{:>16}{:>18}{:>8}{:>8}\n",
                                   "case", "system", "b[m]", "status", "a (paper)", "R[m] (paper)",
                                   "PD (paper)", "P[kW] (paper)", "th_e", "T[s]");
@@ -182,6 +185,10 @@ int run_table(const TableRequest& o) {
     // Every check of the solution, whatever it holds (grid checks, simulation checks, ...).
     const json checks = sol.is_object() && sol.contains("checks") ? sol["checks"] : json(nullptr);
     row["checks"] = checks;
+    const json warnings = solution_warnings(sol);  // docs/envelope.md
+    row["warnings"] = warnings;
+    warning_counts.push_back(warnings.size());
+    print_warnings(warnings, fmt::format("case {}: ", l));
     std::vector<std::pair<std::string, json>> flat;
     if (checks.is_object()) detail::flatten(checks, "", flat);
     for (const auto& [k, v] : flat) detail::add_key(check_keys, k);
@@ -213,9 +220,10 @@ int run_table(const TableRequest& o) {
       table += fmt::format(
           "{:<5}{:<8}{:>6.1f}  {:<10}{:>6.3f} ({:>4.2f}){:>8.1f} ({:>5.1f}){:>8.2f} "
           "({:>4.1f}){:>9.2f} "
-          "({:>6.1f}){:>8.1f}{:>8.2f}{}\n",
+          "({:>6.1f}){:>8.1f}{:>8.2f}{}{}\n",
           l, pr.system, pr.span, status, a, pr.induction, R, pr.radius, pd, pr.power_density, p,
-          pr.power_kw, th, T, rec.resumed ? "  (resumed)" : "");
+          pr.power_kw, th, T, rec.resumed ? "  (resumed)" : "",
+          warnings.empty() ? "" : fmt::format("  ! {} warning(s)", warnings.size()));
       const auto& ck = sol["checks"];
       // A check that was not computed is null in solution.json (e.g. the bounded swept-area
       // check of an absurd orbit): shown as nan, never a crash.
@@ -258,7 +266,7 @@ int run_table(const TableRequest& o) {
   // CSV: the fixed columns, then outcome and detail, then every check key seen in any case.
   std::string csv =
       "case,system,b_m,status,a,a_paper,R_m,R_paper_m,PD_MW_per_km2,PD_paper,P_kW,P_paper_kW,"
-      "theta_e_deg,period_s,iterations,solve_time_s,max_path_violation,outcome,detail";
+      "theta_e_deg,period_s,iterations,solve_time_s,max_path_violation,outcome,detail,warnings";
   for (const auto& k : check_keys) csv += ",check." + k;
   csv += "\n";
   {
@@ -270,6 +278,7 @@ int run_table(const TableRequest& o) {
       // Appended piecewise (GCC 12 -Wrestrict misfires on "," + std::string here).
       csv.append(",").append(to_string(rec.outcome)).append(",");
       csv += detail::csv_field(rec.detail);
+      csv.append(",").append(std::to_string(warning_counts[i]));
       for (const auto& k : check_keys) {
         json v;
         for (const auto& [kk, vv] : checks_of[i])

@@ -139,6 +139,21 @@ void OrbitProblem::validate() const {
           "solver.coarse_intervals", coarse_intervals,
           fmt::format("must be 0 (off) or in [{}, {}]", ocp::kMinIntervals, ocp::kMaxIntervals));
   require(starts >= 1 && starts <= 16, "solver.starts", starts, "must be in [1, 16]");
+  if (start) {
+    // The point's structure, where recorded (nlp_point.json, a solve's final point).
+    const auto refuse = [](const char* what, const std::string& got, const std::string& want) {
+      throw InputError(
+          "start", fmt::format("{} {}", what, got),
+          fmt::format("must be the problem's {} {} (a point of the same structure)", what, want));
+    };
+    const std::string arch(model::to_string(architecture));
+    if (!start->architecture.empty() && start->architecture != arch)
+      refuse("architecture", start->architecture, arch);
+    if (start->n_intervals != 0 && start->n_intervals != ocp.n_intervals)
+      refuse("n_intervals", std::to_string(start->n_intervals), std::to_string(ocp.n_intervals));
+    if (start->degree != 0 && start->degree != ocp.degree)
+      refuse("degree", std::to_string(start->degree), std::to_string(ocp.degree));
+  }
   if (start && starts > 1)
     throw InputError("solver.starts", std::to_string(starts),
                      "must be 1 when the solve starts from a given solution point");
@@ -272,6 +287,7 @@ void sample_solution(const detail::OrbitBuild& build, const ocp::PeriodicOcp& on
       sol.time.push_back(onlp.time(k, j, sm.t_ro, sm.t_ri));
       sol.phase.push_back(k < onlp.n_reel_out() ? 0 : 1);
       sol.x.emplace_back(pt.begin() + L.off_x(), pt.begin() + L.off_x() + L.x.size());
+      sol.xdot.emplace_back(pt.begin() + L.off_xdot(), pt.begin() + L.off_xdot() + L.x.size());
       sol.z.emplace_back(pt.begin() + L.off_z(), pt.begin() + L.off_z() + L.z.size());
       sol.u.emplace_back(pt.begin() + L.off_u(), pt.begin() + L.off_u() + L.u.size());
       model.outputs(pt.data(), out.data());
@@ -314,6 +330,9 @@ OrbitSolution solve_one(const OrbitProblem& problem, const OrbitProgress& progre
     fp.lambda = sol.homotopy.last.lambda;
     fp.z_l = sol.homotopy.last.z_l;
     fp.z_u = sol.homotopy.last.z_u;
+    fp.architecture = std::string(model::to_string(problem.architecture));
+    fp.n_intervals = onlp.options().n_intervals;
+    fp.degree = onlp.options().degree;
   }
   sample_solution(build, onlp, w, sol);
   detail::check_solution(build, onlp, w, sol);

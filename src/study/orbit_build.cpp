@@ -101,6 +101,11 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
                        fmt::format("must match this problem's {} NLP variables (same architecture, "
                                    "intervals, degree and options)",
                                    nlp.num_variables()));
+    if (!st.lambda.empty() && st.lambda.size() != static_cast<std::size_t>(nlp.num_constraints()))
+      throw InputError("start", fmt::format("{} constraint multipliers (lambda)", st.lambda.size()),
+                       fmt::format("must match this problem's {} NLP constraints (same "
+                                   "architecture, intervals, degree and options)",
+                                   nlp.num_constraints()));
     std::vector<double> w0(sc.size());
     for (std::size_t i = 0; i < sc.size(); ++i) w0[i] = st.w_si[i] / sc[i];
     build.prepare(nlp, std::move(w0));

@@ -221,6 +221,50 @@ double simpson(const PowerCurve& c, const W& w, double a, double b) {
 }
 }  // namespace
 
+CurveCoverage curve_coverage(const PowerCurve& curve, const WindResource& resource,
+                             bool no_orbit_below, bool no_orbit_above) {
+  resource.validate();
+  CurveCoverage c;
+  if (!curve.empty()) {
+    c.u_min = curve.speeds().front();
+    c.u_max = curve.speeds().back();
+  }
+  switch (resource.kind) {
+    case WindResourceKind::kCubicMean:
+      throw InputError("site.wind.kind", "\"cubic_mean\"",
+                       "must be \"weibull\" or \"table\" for annual energy (a single cubic-mean "
+                       "speed has no distribution)");
+    case WindResourceKind::kTable: {
+      double total = 0, below = 0, above = 0;
+      for (std::size_t i = 0; i < resource.speeds.size(); ++i) {
+        const double v = resource.speeds[i], f = resource.frequencies[i];
+        total += f;
+        if (curve.empty() || v < c.u_min)
+          below += f;
+        else if (v > c.u_max)
+          above += f;
+      }
+      c.share_hours_below = below / total;
+      c.share_hours_above = above / total;
+      c.quantile_min = c.share_hours_below;
+      c.quantile_max = 1 - c.share_hours_above;
+      break;
+    }
+    case WindResourceKind::kWeibull:
+      c.quantile_min =
+          curve.empty() ? 1 : weibull_cdf(c.u_min, resource.weibull_k, resource.weibull_a);
+      c.quantile_max =
+          curve.empty() ? 1 : weibull_cdf(c.u_max, resource.weibull_k, resource.weibull_a);
+      c.share_hours_below = c.quantile_min;
+      c.share_hours_above = 1 - c.quantile_max;
+      break;
+  }
+  c.share_hours_covered = std::max(0.0, 1 - c.share_hours_below - c.share_hours_above);
+  c.annual_energy_is_lower_bound =
+      (c.share_hours_below > 0 && !no_orbit_below) || (c.share_hours_above > 0 && !no_orbit_above);
+  return c;
+}
+
 AnnualEnergy annual_energy(const PowerCurve& curve, const WindResource& resource,
                            double bin_width) {
   resource.validate();

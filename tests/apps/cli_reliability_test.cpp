@@ -84,7 +84,7 @@ TEST_F(CliReliability, FarmOnAFullDiskFailsWithTheOsErrorAndWritesNothing) {
   const auto out = dir_ / "full";
   // farm.json (a few KiB) fits, the figures do not.
   const auto r = run_with_file_limit(16, "farm --quiet --out " + out.string());
-  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_EQ(r.exit_code, 4) << r.out;  // kExitWriteError: could not write the output
   EXPECT_NE(r.out.find("File too large"), std::string::npos) << r.out;  // strerror(EFBIG)
   EXPECT_NE(r.out.find("cannot write"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("eta_tot"), std::string::npos) << "the summary still reaches stdout\n"
@@ -121,7 +121,7 @@ groundspeed = 15
 )");
   const auto out = dir_ / "full";
   const auto r = run_with_file_limit(8, "solve --quiet " + s.string() + " --out " + out.string());
-  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_EQ(r.exit_code, 4) << r.out;  // kExitWriteError: could not write the output
   EXPECT_NE(r.out.find("File too large"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("solution.json"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("average power"), std::string::npos) << "summary lost\n" << r.out;

@@ -64,15 +64,24 @@ inline void write_synthetic_results(const std::filesystem::path& dir) {
     fs::create_directories(dir / ("case_" + l));
     std::ofstream(dir / ("case_" + l) / "solution.json")
         << synthetic_solution("case_" + l, 20.0 + 4 * i).dump();
-    rows.push_back({{"case", l},
-                    {"system", "S-AWES"},
-                    {"span_m", 5.5},
-                    {"succeeded", true},
-                    {"ours", {{"a", 0.02}, {"R_m", 20.0 + 4 * i}, {"PD_MW_per_km2", 8.0}}},
-                    {"paper", {{"a", 0.02}, {"R_m", 20.0}, {"PD_MW_per_km2", 8.0}}}});
+    rows.push_back(
+        {{"case", l},
+         {"system", "S-AWES"},
+         {"span_m", 5.5},
+         {"succeeded", true},
+         {"ours",
+          {{"a", 0.02},
+           {"R_m", 20.0 + 4 * i},
+           {"PD_MW_per_km2", 8.0},
+           {"P_kW", 13.0},
+           {"theta_e_deg", 50.0},
+           {"period_s", 3.0}}},
+         {"paper", {{"a", 0.02}, {"R_m", 20.0}, {"PD_MW_per_km2", 8.0}, {"P_kW", 11.0}}}});
   }
-  std::ofstream(dir / "table.json")
-      << json{{"settings", {{"intervals", 10}}}, {"rows", rows}}.dump();
+  std::ofstream(dir / "table.json") << json{
+      {"schema", "awefarm.table/1"},
+      {"settings", {{"intervals", 10}}},
+      {"rows", rows}}.dump();
   json pts = json::array();
   for (int r = 20; r <= 40; r += 4)
     pts.push_back({{"radius_m", r},
@@ -83,10 +92,15 @@ inline void write_synthetic_results(const std::filesystem::path& dir) {
                    {"average_power_kW", 13.0 + 0.5 * (r - 20)},
                    {"elevation_deg", 50.0},
                    {"induction_factor", 0.02},
+                   {"max_ellipse_ratio", 1.0},
+                   {"iterations", 100},
+                   {"solve_time_s", 1.0},
                    {"seed", r == 20}});
   fs::create_directories(dir / "sweep");
-  std::ofstream(dir / "sweep" / "pareto.json")
-      << json{{"name", "sweep"}, {"seed_radius_m", 20.0}, {"points", pts}}.dump();
+  std::ofstream(dir / "sweep" / "pareto.json") << json{
+      {"schema", "awefarm.pareto/1"}, {"name", "sweep"},
+      {"seed_radius_m", 20.0},        {"power_gain", 1.5},
+      {"power_density_loss", 1.2},    {"points", pts}}.dump();
 }
 
 }  // namespace awefarm::testing

@@ -126,7 +126,9 @@ TEST_F(Report, GarbageParetoJsonIsAnErrorNamingTheFile) {
 TEST_F(Report, FailedCaseWithoutSolutionIsReportedNotAnError) {
   // A case whose child never started has no solution.json: its row shows the failure.
   std::ofstream(dir_ / "table.json")
-      << R"j({"rows": [{"case": "B", "succeeded": false, "failure": "crashed (SIGKILL)"}]})j";
+      << R"j({"schema": "awefarm.table/1", "rows": [{"case": "B", "succeeded": false,
+             "paper": {"a": 0.21, "R_m": 18.4, "PD_MW_per_km2": 7.3, "P_kW": 11.0},
+             "failure": "crashed (SIGKILL)"}]})j";
   fs::remove_all(dir_ / "case_B");
   const auto r = write_report(dir_);
   EXPECT_EQ(r.cases, 0);

@@ -101,6 +101,51 @@ TEST(PowerCurve, TableResourceWeighsTheCurveAtItsSpeeds) {
   EXPECT_THROW((void)annual_energy(PowerCurve({6, 14}, {100, 500}), w), InputError);
 }
 
+TEST(PowerCurve, CoverageOfAWeibullResourceByItsDistributionFunction) {
+  // A curve over 7–8 m/s in Weibull(k = 2, A = 8): F(v) = 1 − exp(−(v/8)²), so the hours below
+  // are 1 − e^(−49/64) and above e^(−1); nothing beyond the curve was found to give no orbit, so
+  // the annual energy is a lower bound.
+  WindResource w;
+  w.kind = WindResourceKind::kWeibull;
+  w.weibull_k = 2.0;
+  w.weibull_a = 8.0;
+  const PowerCurve curve({7, 8}, {1000, 1200});
+  const auto c = curve_coverage(curve, w, false, false);
+  EXPECT_EQ(c.u_min, 7);
+  EXPECT_EQ(c.u_max, 8);
+  EXPECT_NEAR(c.share_hours_below, 1 - std::exp(-49.0 / 64), 1e-12);
+  EXPECT_NEAR(c.share_hours_above, std::exp(-1.0), 1e-12);
+  EXPECT_NEAR(c.share_hours_covered, std::exp(-49.0 / 64) - std::exp(-1.0), 1e-12);
+  EXPECT_NEAR(c.quantile_min, c.share_hours_below, 1e-15);
+  EXPECT_NEAR(c.quantile_max, 1 - std::exp(-1.0), 1e-12);
+  EXPECT_TRUE(c.annual_energy_is_lower_bound);
+  // The annual energy counts exactly the covered hours: a flat curve's mean power is P times the
+  // covered share (independent of the coverage code: annual_energy's own quadrature).
+  const auto flat = annual_energy(PowerCurve({7, 8}, {1000, 1000}), w);
+  EXPECT_NEAR(flat.mean_power, 1000 * c.share_hours_covered, 1e-6 * 1000);
+  // Solved speeds on both sides without an orbit: the zeros outside are the physics.
+  EXPECT_FALSE(curve_coverage(curve, w, true, true).annual_energy_is_lower_bound);
+  EXPECT_TRUE(curve_coverage(curve, w, true, false).annual_energy_is_lower_bound);
+}
+
+TEST(PowerCurve, CoverageOfATableResourceCountsItsBins) {
+  WindResource w;
+  w.kind = WindResourceKind::kTable;
+  w.speeds = {3, 7, 9, 12};
+  w.frequencies = {1, 2, 2, 5};
+  const auto c = curve_coverage(PowerCurve({5, 10}, {100, 500}), w, true, false);
+  EXPECT_NEAR(c.share_hours_below, 0.1, 1e-15);
+  EXPECT_NEAR(c.share_hours_above, 0.5, 1e-15);
+  EXPECT_NEAR(c.share_hours_covered, 0.4, 1e-15);
+  EXPECT_TRUE(c.annual_energy_is_lower_bound);  // the 12 m/s bin above: no orbit was ruled out
+  // A curve covering every bin is no lower bound, whatever was solved.
+  const auto all = curve_coverage(PowerCurve({3, 12}, {100, 500}), w, false, false);
+  EXPECT_NEAR(all.share_hours_covered, 1, 1e-15);
+  EXPECT_FALSE(all.annual_energy_is_lower_bound);
+  w.kind = WindResourceKind::kCubicMean;
+  EXPECT_THROW((void)curve_coverage(PowerCurve({6, 14}, {1, 1}), w, false, false), InputError);
+}
+
 PowerCurvePoint pt(double u, bool converged, double p, double peak = 0) {
   PowerCurvePoint x;
   x.wind_speed = u;

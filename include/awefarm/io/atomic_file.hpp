@@ -17,7 +17,8 @@
 namespace awefarm::io {
 
 /// A file that could not be written: `code()` is the OS error (errno), what() reads
-/// "cannot write <path>: <OS error text>". The CLI reports it with exit code 1.
+/// "cannot write <path>: <OS error text>". The CLI reports it with exit code 4
+/// (kExitWriteError).
 class WriteError : public std::system_error {
  public:
   WriteError(std::error_code ec, const std::filesystem::path& path, const std::string& what = {});

@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 #include "awefarm/io/figure.hpp"
+#include "awefarm/study/envelope.hpp"
 #include "awefarm/study/orbit.hpp"
 #include "awefarm/study/verification.hpp"
 
@@ -21,6 +23,21 @@ namespace awefarm::io {
 /// checks.verification, with checks.verified (true, false, or null if it did not run) beside it.
 nlohmann::json to_json(const study::OrbitSolution& solution, const study::OrbitProblem& problem,
                        const study::OrbitVerification* verification = nullptr);
+/// solution.json's "envelope" and "warnings" (study/envelope.hpp, docs/envelope.md): one object
+/// per envelope entry (null for a missing extreme or limit) and one {quantity, where, message}
+/// per warning. Part of to_json.
+std::pair<nlohmann::json, nlohmann::json> envelope_to_json(const study::OrbitSolution& solution,
+                                                           const study::OrbitProblem& problem);
+/// The "warnings" of a solution.json (each an object with a string "message"); an empty array
+/// for a document without them (written before the envelope existed) or a failure report.
+nlohmann::json solution_warnings(const nlohmann::json& solution);
+/// The {quantity, where, message} objects of a "warnings" array (others skipped) and back:
+/// how pareto, powercurve and study points carry their run's warnings.
+std::vector<study::EnvelopeWarning> warnings_from_json(const nlohmann::json& warnings);
+nlohmann::json warnings_to_json(const std::vector<study::EnvelopeWarning>& warnings);
+/// One stderr line `warning: <prefix><message>` per warning (docs/envelope.md). Warnings are
+/// results, not progress: --quiet does not silence them.
+void print_warnings(const nlohmann::json& warnings, const std::string& prefix = "");
 /// checks.verification of solution.json: every number of the IDAS re-simulation, the tolerances
 /// and the verdict.
 nlohmann::json verification_to_json(const study::OrbitVerification& v);

@@ -27,7 +27,7 @@ struct CaseSettings {
 /// A Table I label (A–E). @throws InputError(field, text, rule).
 char parse_case_label(const std::string& text, const std::string& field);
 /// "A,B,C" → labels in the given order. @throws InputError("--cases", ...) for an unknown label,
-/// an empty list or a label listed twice.
+/// an empty list or entry (A,,B, "B,"), a space (" B") or a label listed twice.
 std::vector<char> parse_case_labels(const std::string& text);
 
 /// The scenario text of case `label` with the settings applied (every key explicit, --set not

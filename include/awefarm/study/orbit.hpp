@@ -25,6 +25,10 @@ struct NlpPoint {
   std::vector<double> w_si;              ///< primal variables × their scales (SI units)
   std::vector<double> scales;            ///< the variable scales of the solve that produced it
   std::vector<double> lambda, z_l, z_u;  ///< IPOPT multipliers (used if the scales agree)
+  /// The structure of the problem that produced it ("" / 0: not recorded): a start point of
+  /// another architecture, grid or degree is refused (OrbitProblem::validate).
+  std::string architecture;
+  int n_intervals = 0, degree = 0;
   bool empty() const { return w_si.empty(); }
 };
 
@@ -121,6 +125,7 @@ struct OrbitSolution {
   std::vector<std::string> x_names, z_names, u_names, theta_names, output_names;
   std::vector<std::string> x_units, z_units, u_units, theta_units, output_units;
   std::vector<std::vector<double>> x, z, u, outputs;  ///< [point][component]
+  std::vector<std::vector<double>> xdot;              ///< ẋ at each point [point][component of x]
   std::vector<double> theta;
   std::vector<int> phase;  ///< 0 reel-out, 1 reel-in
   /// Max violation of the model constraints at the grid points (re-evaluated from the

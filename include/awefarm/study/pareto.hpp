@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "awefarm/study/envelope.hpp"
+
 namespace awefarm::study {
 
 /// `--radii` of `awefarm pareto`: "FROM:TO:STEP" (a list), "N" (a count) or "auto".
@@ -39,6 +41,8 @@ struct ParetoPoint {
   double max_ellipse_ratio = 0;    ///< < 1: the cylinder is inactive
   double solve_time = 0;           ///< [s]
   int iterations = 0;
+  /// The run's envelope warnings (solution.json "warnings", docs/envelope.md).
+  std::vector<EnvelopeWarning> warnings;
   bool cylinder_inactive(double tol = 1e-3) const { return max_ellipse_ratio < 1.0 - tol; }
 };
 

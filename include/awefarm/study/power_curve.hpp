@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "awefarm/physics/params.hpp"
+#include "awefarm/study/envelope.hpp"
 #include "awefarm/study/wind_resource.hpp"
 
 namespace awefarm::study {
@@ -94,6 +95,8 @@ struct PowerCurvePoint {
   std::optional<bool> verified;   ///< the IDAS verification (none: not run)
   int iterations = 0;
   double solve_time = 0;  ///< [s]
+  /// The run's envelope warnings (solution.json "warnings", docs/envelope.md).
+  std::vector<EnvelopeWarning> warnings;
 };
 
 /// Sets every point's region: converged with P̄ > 0 → operating (rated if `rated_power` > 0 and
@@ -146,6 +149,24 @@ struct AnnualEnergy {
 /// @throws InputError("site.wind.kind", ...) for a cubic-mean resource.
 AnnualEnergy annual_energy(const PowerCurve& curve, const WindResource& resource,
                            double bin_width = 1.0);
+
+/// How much of a resource a power curve covers (docs/powercurve.md "Coverage"): the curve is zero
+/// outside its knots, so the annual energy counts every wind hour outside them as zero.
+struct CurveCoverage {
+  double u_min = 0, u_max = 0;  ///< the curve's first and last knot [m/s] (0, 0: empty curve)
+  double share_hours_below = 0, share_hours_above = 0, share_hours_covered = 0;  ///< [-]
+  double quantile_min = 0, quantile_max = 0;  ///< resource CDF at u_min and u_max [-]
+  /// Hours outside the curve where power might be possible: below u_min unless a solved speed
+  /// below it found no orbit (below cut-in), above u_max unless a solved speed above it found none
+  /// (beyond the limit). The annual energy is then a lower bound.
+  bool annual_energy_is_lower_bound = false;
+};
+/// The coverage of `curve` in `resource` (Weibull: its CDF; table: the frequencies of the bin
+/// speeds below, inside and above [u_min, u_max]). `no_orbit_below` / `no_orbit_above`: a speed
+/// below the first / above the last knot was solved and gave no operating orbit.
+/// @throws InputError("site.wind.kind", ...) for a cubic-mean resource (no distribution).
+CurveCoverage curve_coverage(const PowerCurve& curve, const WindResource& resource,
+                             bool no_orbit_below, bool no_orbit_above);
 
 /// The ratio u∞(to_height) / u∞(from_height) of the wind profile `wind` (physics::wind_speed:
 /// the power law of the paper), used to carry a resource measured at one height to the
