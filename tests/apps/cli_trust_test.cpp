@@ -83,7 +83,7 @@ TEST_F(CliTrust, SweepPointsSharingAFolderNameAreRefusedBeforeSolving) {
 
 TEST_F(CliTrust, WindSpeedsBelowTheUrefMinimumAreRefusedInThePlan) {
   expect_refused("powercurve " + paper("paper_case_E.toml") + " --wind-speeds 0.05:0.05:1",
-                 "wind_speeds = 0.05:0.05:1: gives u_ref = 0.05 m/s: wind.u_ref = 0.05: must be "
+                 "--wind-speeds = 0.05:0.05:1: gives u_ref = 0.05 m/s: wind.u_ref = 0.05: must be "
                  "in [0.1, 100] [m/s]");
   // 1e-300 rounds to a folder speed of 0 (it reached the child as wind.u_ref = 0).
   expect_refused("powercurve " + paper("paper_case_E.toml") + " --wind-speeds 1e-300:1:1",
