@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <set>
@@ -72,26 +73,6 @@ json point_to_json(const study::PowerCurvePoint& p) {
           {"iterations", p.iterations},
           {"solve_time_s", p.solve_time},
           {"warnings", warnings_to_json(p.warnings)}};
-}
-
-/// The printed coverage line of the summary (docs/powercurve.md "Coverage").
-std::string coverage_sentence(const json& c) {
-  if (!c.is_object() || !c["u_min"].is_number()) return "coverage: the curve is empty";
-  const double below = c["share_hours_below"].get<double>(),
-               above = c["share_hours_above"].get<double>();
-  const auto q = c["quantiles_covered"];
-  const std::string range =
-      fmt::format("{:g}-{:g} m/s (resource quantiles {:.3f}-{:.3f})", c["u_min"].get<double>(),
-                  c["u_max"].get<double>(), q[0].get<double>(), q[1].get<double>());
-  if (c["annual_energy_is_lower_bound"].get<bool>())
-    return fmt::format(
-        "annual energy is a LOWER BOUND: {:.1f} % of the wind hours lie outside the curve's {} "
-        "({:.1f} % below, {:.1f} % above) and count as zero",
-        100 * (below + above), range, 100 * below, 100 * above);
-  return fmt::format(
-      "coverage: the curve spans {}; the {:.1f} % of hours outside it are below "
-      "cut-in or beyond the limit",
-      range, 100 * (below + above));
 }
 
 std::string csv_num(const json& v, const char* spec) {
@@ -591,6 +572,31 @@ int run_powercurve(const PowercurveRequest& o) {
       "  files: {}/powercurve.json, powercurve.csv, powercurve.*, resource.*, points/ ({:.0f} s)\n",
       out.string(), elapsed());
   return 0;
+}
+
+std::string coverage_sentence(const json& c) {
+  if (!c.is_object()) return "coverage: not stated (a powercurve.json written before it was)";
+  const auto number = [&c](const char* key, std::size_t i = 0) {
+    const auto it = c.find(key);
+    const json* v = it == c.end() ? nullptr : &*it;
+    if (v && v->is_array()) v = i < v->size() ? &(*v)[i] : nullptr;
+    return v && v->is_number() ? v->get<double>() : std::numeric_limits<double>::quiet_NaN();
+  };
+  if (!std::isfinite(number("u_min"))) return "coverage: the curve is empty";
+  const double below = number("share_hours_below"), above = number("share_hours_above");
+  const std::string range =
+      fmt::format("{:g}-{:g} m/s (resource quantiles {:.3f}-{:.3f})", number("u_min"),
+                  number("u_max"), number("quantiles_covered", 0), number("quantiles_covered", 1));
+  const auto lb = c.find("annual_energy_is_lower_bound");
+  if (lb != c.end() && *lb == true)
+    return fmt::format(
+        "annual energy is a LOWER BOUND: {:.1f} % of the wind hours lie outside the curve's {} "
+        "({:.1f} % below, {:.1f} % above) and count as zero",
+        100 * (below + above), range, 100 * below, 100 * above);
+  return fmt::format(
+      "coverage: the curve spans {}; the {:.1f} % of hours outside it are below "
+      "cut-in or beyond the limit",
+      range, 100 * (below + above));
 }
 
 std::string powercurve_csv(const json& doc) {

@@ -199,7 +199,7 @@ std::string powercurve_section(const fs::path& dir, const std::vector<fs::path>&
     html += fmt::format(
         "<h3>Power curve {} (<code>{}</code>, {} cylinder)</h3>\n<p>Site {}; per unit {} MWh/yr, "
         "capacity factor {}; {} units/km² give {} MWh/km²/yr; conventional farm (Sec. II) {} "
-        "MWh/km²/yr, at the same rated power density {} MWh/km²/yr.</p>\n"
+        "MWh/km²/yr, at the same rated power density {} MWh/km²/yr. {}.</p>\n"
         "<table><tr><th>u_ref [m/s]</th><th>region</th><th>P̄ [kW]</th><th>PD [MW/km²]</th>"
         "<th>a</th><th>θe [°]</th><th>R [m]</th><th>T [s]</th><th>F_t [kN]</th>"
         "<th>σ [MPa]</th><th>V_a [m/s]</th><th>verified</th><th>status</th></tr>\n",
@@ -210,7 +210,8 @@ std::string powercurve_section(const fs::path& dir, const std::vector<fs::path>&
         num(member(a, "capacity_factor"), "{:.3f}"), html_escape(member(a, "units_per_km2").dump()),
         num(member(a, "energy_per_km2_MWh"), "{:.0f}"),
         num(member(member(c, "sec2_farm"), "annual_energy_MWh_per_km2"), "{:.0f}"),
-        num(member(member(c, "same_rated_power_density"), "annual_energy_MWh_per_km2"), "{:.0f}"));
+        num(member(member(c, "same_rated_power_density"), "annual_energy_MWh_per_km2"), "{:.0f}"),
+        html_escape(coverage_sentence(member(doc, "coverage"))));
     for (const auto& p : doc["points"]) {
       const json ver = member(p, "verified");
       const json force = member(p, "max_tether_force_N");

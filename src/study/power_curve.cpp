@@ -29,6 +29,12 @@ double weibull_pdf(double v, double k, double a) {
 double weibull_cdf(double v, double k, double a) {
   return v <= 0 ? 0 : 1 - std::exp(-std::pow(v / a, k));
 }
+/// Annual energy needs a distribution: a single cubic-mean speed is refused.
+[[noreturn]] void refuse_cubic_mean() {
+  throw InputError("site.wind.kind", "\"cubic_mean\"",
+                   "must be \"weibull\" or \"table\" for annual energy (a single cubic-mean "
+                   "speed has no distribution)");
+}
 }  // namespace
 
 std::vector<double> parse_wind_speeds(const std::string& text) {
@@ -231,9 +237,7 @@ CurveCoverage curve_coverage(const PowerCurve& curve, const WindResource& resour
   }
   switch (resource.kind) {
     case WindResourceKind::kCubicMean:
-      throw InputError("site.wind.kind", "\"cubic_mean\"",
-                       "must be \"weibull\" or \"table\" for annual energy (a single cubic-mean "
-                       "speed has no distribution)");
+      refuse_cubic_mean();
     case WindResourceKind::kTable: {
       double total = 0, below = 0, above = 0;
       for (std::size_t i = 0; i < resource.speeds.size(); ++i) {
@@ -273,9 +277,7 @@ AnnualEnergy annual_energy(const PowerCurve& curve, const WindResource& resource
   out.rated = curve.rated();
   switch (resource.kind) {
     case WindResourceKind::kCubicMean:
-      throw InputError("site.wind.kind", "\"cubic_mean\"",
-                       "must be \"weibull\" or \"table\" for annual energy (a single cubic-mean "
-                       "speed has no distribution)");
+      refuse_cubic_mean();
     case WindResourceKind::kTable: {
       double total = 0;
       for (double f : resource.frequencies) total += f;

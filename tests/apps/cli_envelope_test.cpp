@@ -95,32 +95,7 @@ TEST_F(CliEnvelope, CoarseCaseBWarnsOfItsAirspeedInEveryOutput) {
 }
 
 TEST_F(CliEnvelope, StartPointWithTheWrongNumberOfMultipliersIsRefused) {
-  const auto s = write("small.toml", R"(
-[system]
-name = "small"
-[model]
-averaged_induction = false
-flight_cylinder = false
-no_overlap = false
-[bounds]
-ddl_t_max = 2.4
-dl_t_min = -15
-dl_t_max = 20
-[tether]
-diameter = 0.002
-[ocp]
-n_intervals = 8
-degree = 3
-objective = "average_power"
-phase_time_min = 5
-phase_time_max = 50
-fixed_tether_diameter = true
-[guess]
-l_t = 200
-elevation_deg = 45
-cone_deg = 15
-groundspeed = 15
-)");
+  const auto s = write("small.toml", awefarm::testing::kSmallOrbitScenario);
   const auto first = dir_ / "first";
   ASSERT_EQ(run_cli("solve -q " + s.string() + " --out " + first.string()).exit_code, 0);
   const json point = read(first / "nlp_point.json");

@@ -75,6 +75,19 @@ TEST_F(CliPowercurve, CaseEConvergesAtEverySpeedAndResumesAfterAKill) {
   EXPECT_LT(an["capacity_factor"].get<double>(), 1);
   EXPECT_NEAR(an["energy_per_km2_MWh"].get<double>(),
               an["units_per_km2"].get<int>() * an["energy_per_unit_MWh"].get<double>(), 1e-6);
+  // Coverage (docs/powercurve.md): the curve ends at its first and last solved speed, the
+  // resource's hours split into below + covered + above; no speed beyond the curve was found to
+  // give no orbit, so hours outside it make the annual energy a lower bound, and the summary
+  // says so.
+  const auto& cov = doc["coverage"];
+  EXPECT_EQ(cov["u_min"].get<double>(), pts[0]["wind_speed_m_per_s"].get<double>());
+  EXPECT_EQ(cov["u_max"].get<double>(), pts[2]["wind_speed_m_per_s"].get<double>());
+  EXPECT_NEAR(cov["share_hours_below"].get<double>() + cov["share_hours_covered"].get<double>() +
+                  cov["share_hours_above"].get<double>(),
+              1.0, 1e-12);
+  EXPECT_GT(cov["share_hours_below"].get<double>(), 0);
+  EXPECT_TRUE(cov["annual_energy_is_lower_bound"].get<bool>());
+  EXPECT_NE(r.out.find("annual energy is a LOWER BOUND"), std::string::npos) << r.out;
   for (const char* f : {"powercurve.csv", "powercurve.svg", "powercurve.png", "resource.svg",
                         "resource.png", "powercurve_sweep.json"}) {
     ASSERT_TRUE(fs::exists(a / f)) << f;
@@ -85,6 +98,7 @@ TEST_F(CliPowercurve, CaseEConvergesAtEverySpeedAndResumesAfterAKill) {
   std::ifstream html(a / "report.html");
   const std::string page((std::istreambuf_iterator<char>(html)), {});
   EXPECT_NE(page.find("Power curve"), std::string::npos);
+  EXPECT_NE(page.find("annual energy is a LOWER BOUND"), std::string::npos);
   EXPECT_TRUE(fs::exists(a / "report_figures" / "powercurve_1.png"));
   const auto reference = power_of(a);
 

@@ -31,6 +31,35 @@ inline RunResult run_cli(const std::string& args) {
   return {WEXITSTATUS(status), out};
 }
 
+/// A small S-AWES power-optimal orbit (no induction, cylinder or no-overlap, 8 intervals of
+/// degree 3) that converges through the whole homotopy in a few seconds.
+inline constexpr const char* kSmallOrbitScenario = R"(
+[system]
+name = "small"
+[model]
+averaged_induction = false
+flight_cylinder = false
+no_overlap = false
+[bounds]
+ddl_t_max = 2.4
+dl_t_min = -15
+dl_t_max = 20
+[tether]
+diameter = 0.002
+[ocp]
+n_intervals = 8
+degree = 3
+objective = "average_power"
+phase_time_min = 5
+phase_time_max = 50
+fixed_tether_diameter = true
+[guess]
+l_t = 200
+elevation_deg = 45
+cone_deg = 15
+groundspeed = 15
+)";
+
 /// A fixture with a fresh temporary folder per test (named after the test) and a helper that
 /// writes scenario files into it.
 class TempDirTest : public ::testing::Test {

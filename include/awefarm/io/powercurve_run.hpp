@@ -104,6 +104,9 @@ nlohmann::json powercurve_document(const PowercurvePlan& plan,
 
 /// powercurve.csv of a document's points.
 std::string powercurve_csv(const nlohmann::json& doc);
+/// The coverage of the curve in one sentence (powercurve.json "coverage", docs/powercurve.md
+/// "Coverage"): "annual energy is a LOWER BOUND: …" or "coverage: the curve spans …".
+std::string coverage_sentence(const nlohmann::json& coverage);
 
 /// Writes powercurve.json, powercurve.csv and (`figures`) the powercurve.* and resource.* figures
 /// of `doc` into `out`, all or nothing (io::OutputDir); returns the paths.
