@@ -39,8 +39,8 @@
 #include <string>
 #include <vector>
 
+#include "awefarm/drivers/table_run.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
-#include "awefarm/io/table_run.hpp"
 #include "awefarm/study/orbit.hpp"
 
 /// The serialised dmumps_c's observer of factorisations (src/mumps_serialised/dmumps_c.cpp).
