@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/io/orbit_io.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
 #include "awefarm/io/output_dir.hpp"
 #include "awefarm/io/paper_case_scenario.hpp"
@@ -269,6 +270,7 @@ int run_study(const StudyRequest& o) {
     row["iterations"] = sol.is_object() ? sol.value("total_iterations", json()) : json();
     row["solve_time_s"] = sol.is_object() ? sol.value("solve_time_s", json()) : json();
     row["checks"] = sol.is_object() ? sol.value("checks", json()) : json();
+    row["warnings"] = io::solution_warnings(sol);  // docs/envelope.md
     std::vector<std::pair<std::string, json>> flat;
     if (row["checks"].is_object()) detail::flatten(row["checks"], "", flat);
     for (const auto& [k, v] : flat) detail::add_key(check_keys, k);
@@ -295,10 +297,14 @@ int run_study(const StudyRequest& o) {
     for (const auto& [k, v] : plan.points[i].settings) pt["settings"][k] = cell_text(v);
     int n = 0, conv = 0;
     double dist = 0;
-    json cases = json::object();
+    json cases = json::object(), warnings = json::array();
     for (std::size_t j = 0; j < runs.size(); ++j) {
       if (runs[j]["point"].get<std::size_t>() != i + 1) continue;
       pt["runs_index"].push_back(j);
+      for (auto w : runs[j]["warnings"]) {
+        w["run"] = runs[j]["run"];
+        warnings.push_back(std::move(w));
+      }
       ++n;
       conv += runs[j]["outcome"] == "converged" ? 1 : 0;
       if (runs[j].contains("case")) {
@@ -310,6 +316,7 @@ int run_study(const StudyRequest& o) {
     }
     pt["runs"] = n;
     pt["converged"] = conv;
+    pt["warnings"] = warnings;
     if (!plan.cases.empty()) {
       pt["distance"] = std::isfinite(dist) ? json(dist) : json(nullptr);
       pt["cases"] = cases;
@@ -361,7 +368,7 @@ int run_study(const StudyRequest& o) {
   for (const auto& f : plan.factors) csv += "," + detail::csv_field(f.key);
   csv += ",outcome,detail";
   for (const auto& q : quantities()) csv += std::string(",") + q.column;
-  csv += ",iterations,solve_time_s,wall_time_s";
+  csv += ",iterations,solve_time_s,wall_time_s,warnings";
   if (!plan.cases.empty()) csv += ",distance_term";
   for (const auto& k : check_keys) csv += ",check." + k;
   csv += "\n";
@@ -374,7 +381,7 @@ int run_study(const StudyRequest& o) {
     csv += "," + r["outcome"].get<std::string>() + "," + detail::csv_field(r["detail"]);
     for (const auto& q : quantities()) csv += "," + detail::csv_field(r["quantities"][q.column]);
     csv += "," + detail::csv_field(r["iterations"]) + "," + detail::csv_field(r["solve_time_s"]) +
-           "," + detail::csv_field(r["wall_time_s"]);
+           "," + detail::csv_field(r["wall_time_s"]) + "," + std::to_string(r["warnings"].size());
     if (!plan.cases.empty()) csv += "," + detail::csv_field(r["distance_term"]);
     for (const auto& k : check_keys) {
       json v;
