@@ -259,6 +259,19 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
   return fine;
 }
 
+std::vector<HomotopyStage> retry_grid_stages(const std::vector<HomotopyStage>& schedule,
+                                             FineStart first) {
+  if (first == FineStart::multipliers) return fine_grid_stages(schedule, FineStart::tracked);
+  auto retry = fine_grid_stages(schedule, FineStart::multipliers);
+  const solver::IpoptSettings ipopt_default;
+  for (auto& st : retry) {
+    if (st.id != StageId::objective) continue;
+    set_warm_start_push(st.ipopt, ipopt_default.warm_start_bound_push);
+    if (st.fallback) set_warm_start_push(*st.fallback, ipopt_default.warm_start_bound_push);
+  }
+  return retry;
+}
+
 HomotopyResult solve_homotopy(ocp::PeriodicOcp& ocp, const std::vector<HomotopyStage>& schedule,
                               StageProgress progress, const solver::WarmStart* start) {
   HomotopyRun run(ocp, schedule, std::move(progress), start);

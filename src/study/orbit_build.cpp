@@ -149,8 +149,7 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
                               ? FineStart::multipliers
                               : FineStart::tracked;
   auto fine_stages = fine_grid_stages(schedule, start);
-  auto retry_stages = fine_grid_stages(
-      schedule, start == FineStart::tracked ? FineStart::multipliers : FineStart::tracked);
+  auto retry_stages = retry_grid_stages(schedule, start);
   schedule = coarse_grid_stages(std::move(schedule));
   // The problem's IPOPT overrides win over the fine grid's own settings too.
   for (auto& s : fine_stages) problem.ipopt.apply(s);

@@ -211,4 +211,13 @@ enum class FineStart {
 std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& schedule,
                                             FineStart start = FineStart::tracked);
 
+/// The fine-grid schedule of the retry after a lost first attempt that started with `first`
+/// (solve_fine_attempts): fine_grid_stages of the other start, except that the multiplier
+/// start's objective stage keeps IPOPT's warm-start pushes (1e-9) as the retry. With the pushes
+/// of 1e-3 case D at tether safety factor 3 (its first attempt loses the orbit) needed 1103 +
+/// 157 retry iterations (Solved_To_Acceptable_Level, PD 9.14372); with 1e-9, 21 + 1 (PD
+/// 9.15142; docs/solver.md, "Lost orbit and retry").
+std::vector<HomotopyStage> retry_grid_stages(const std::vector<HomotopyStage>& schedule,
+                                             FineStart first);
+
 }  // namespace awefarm::study
