@@ -17,7 +17,8 @@
 // S-AWES, the secondary tethers of an M-AWES); a point whose guess breaks a bound
 // (OrbitProblem::validate, or the loop below bounds.z_min) is skipped and counted.
 //
-// Verified optimum: every stage succeeded, P̄ > 0, the path constraints and bounds re-evaluated
+// Verified optimum: every stage succeeded, P̄ > 0, for the PD the flight cylinder active (the
+// degenerate orbit R → ∞ is a KKT point too), the path constraints and bounds re-evaluated
 // from the grid within 1e-6, the objective and the induction relation re-evaluated by quadrature
 // within 1e-6. --simulate also re-integrates every interval with IDAS (study::verify_orbit) and
 // reports it, not counted: on these coarse grids the collocation error of an S-AWES orbit
@@ -223,6 +224,14 @@ int main(int argc, char** argv) {
           std::abs(sol.check_power_density - sol.power_density) > 1e-6 * sol.power_density) {
         ok = false;
         o.note = "PD quadrature";
+      }
+      // A PD optimum fills its cylinder (a smaller R would raise the PD): the ellipse row is
+      // active. The degenerate KKT point R → ∞, P̄ → 0 (docs/solver.md, "Lost orbit and retry")
+      // passes every other check.
+      if (ok && spec.pd && sol.max_ellipse_ratio < 1 - 1e-3) {
+        ok = false;
+        o.note = fmt::format("cylinder inactive (ellipse ratio {:.3g}, R {:.4g} m): degenerate",
+                             sol.max_ellipse_ratio, sol.radius);
       }
       if (ok && p.system.options.averaged_induction && sol.induction_residual > 1e-6) {
         ok = false;
