@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <string_view>
 
 #include "awefarm/core/error.hpp"
 #include "awefarm/io/atomic_file.hpp"
@@ -186,6 +187,28 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
                       {"worst_violation", num(st.worst_violation)},
                       {"attempts", st.attempts}});
   doc["stages"] = stages;
+  // Every IPOPT iteration per stage (docs/solve.md "solution.json"): the stage's name, the grid it
+  // ran on (the homotopy's coarse grid or the problem's) and its status.
+  json convergence = json::array();
+  for (const auto& st : s.homotopy.stages) {
+    std::string_view base = st.name;
+    if (base.starts_with("retry ")) base.remove_prefix(6);
+    json its = json::array();
+    for (const auto& it : st.history)
+      its.push_back({{"iter", it.iter},
+                     {"objective", num(it.objective)},
+                     {"inf_pr", num(it.inf_pr)},
+                     {"inf_du", num(it.inf_du)},
+                     {"mu", num(it.mu)},
+                     {"alpha_pr", num(it.alpha_pr)},
+                     {"restoration", it.restoration}});
+    convergence.push_back({{"stage", st.name},
+                           {"grid", base.starts_with("coarse ") ? "coarse" : "problem"},
+                           {"status", st.status_name},
+                           {"attempts", st.attempts},
+                           {"iterations", its}});
+  }
+  doc["convergence"] = convergence;
   doc["total_iterations"] = s.homotopy.total_iterations();
   doc["build_time_s"] = s.build_time;
   doc["solve_time_s"] = s.solve_time;

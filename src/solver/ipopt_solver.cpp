@@ -148,6 +148,7 @@ StageReport stage_report(const std::string& name, const SolveResult& r, bool all
   rep.dual_infeasibility = r.dual_infeasibility;
   rep.worst_constraint = r.worst_constraint_name;
   rep.worst_violation = r.worst_constraint_violation;
+  rep.history = r.history;
   return rep;
 }
 

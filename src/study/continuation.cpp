@@ -340,6 +340,7 @@ void HomotopyRun::run_through(std::optional<StageId> until) {
       rep.factorization_flops += first.factorization_flops;
       rep.estimated_factorization_flops += first.estimated_factorization_flops;
       rep.delayed_pivots += first.delayed_pivots;
+      rep.history.insert(rep.history.begin(), first.history.begin(), first.history.end());
     }
     result_.stages.push_back(rep);
     const bool ok = rep.succeeded;

@@ -197,6 +197,9 @@ struct StageReport {
   /// fallback settings (study::HomotopyStage::fallback); iterations, times and MUMPS counts are
   /// then the sums of both attempts, the status the second's.
   int attempts = 1;
+  /// Every iteration IPOPT reported to its intermediate callback (SolveResult::history), of both
+  /// attempts in the order they ran (each attempt starts again at iteration 0).
+  std::vector<IterationInfo> history;
 };
 
 /// The report of `result` under `name`; succeeded as SolveResult::succeeded(allow_acceptable).
