@@ -30,6 +30,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(AwefarmHelpers)
+include(GNUInstallDirs)
 
 # --- dependencies: Debian packages only (scripts/setup.sh installs them) ---
 find_package(Threads REQUIRED)
@@ -87,6 +88,30 @@ awefarm_add_layer(solver DEPS ocp PRIVATE_LIBS PkgConfig::IPOPT)
 awefarm_add_layer(study DEPS solver sim)  # sim: the IDAS verification of an optimum
 awefarm_add_layer(io DEPS study PUBLIC_LIBS nlohmann_json::nlohmann_json
                   PRIVATE_LIBS PkgConfig::TOMLPLUSPLUS PkgConfig::PLPLOT)
+
+# --- the results page of `awefarm report` (docs/figures.md, "The results page") ---
+# Its own script and style (src/plot/report.js, report.css) are compiled into the library; the
+# drawing library plotly.js (npm package plotly.js-dist-min, pinned in package.json and
+# package-lock.json, installed by scripts/setup.sh with npm ci into node_modules/) is read when a
+# page is written and inlined into it, from the path found here or, installed, from
+# share/awefarm/ beside the binary.
+set(_page_assets ${CMAKE_CURRENT_SOURCE_DIR}/src/plot/report.js
+                 ${CMAKE_CURRENT_SOURCE_DIR}/src/plot/report.css)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_page_assets})
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/src/plot/report.js AWEFARM_REPORT_JS)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/src/plot/report.css AWEFARM_REPORT_CSS)
+configure_file(cmake/report_assets.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.hpp
+               @ONLY)
+target_include_directories(awefarm_io PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+find_file(AWEFARM_PLOTLY_JS plotly.min.js
+          PATHS ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/plotly.js-dist-min NO_DEFAULT_PATH)
+if(AWEFARM_PLOTLY_JS)
+  target_compile_definitions(awefarm_io PRIVATE AWEFARM_PLOTLY_JS="${AWEFARM_PLOTLY_JS}")
+  install(FILES ${AWEFARM_PLOTLY_JS} DESTINATION ${CMAKE_INSTALL_DATADIR}/awefarm)
+else()
+  message(WARNING "plotly.min.js not found: run scripts/setup.sh (npm ci) and re-run cmake; "
+                  "awefarm report needs it")
+endif()
 
 # Opt-in for executables that run IPOPT solves on several threads: awefarm::mumps_serialised
 # defines MUMPS's C entry point dmumps_c for the whole process and forwards every call to the real

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs awefarm's dependencies (Debian packages only, idempotent: present packages are skipped)
-# and builds the project into build/ (clang, compiler-rt and libomp: the sanitizer and fuzz
+# Installs awefarm's dependencies (Debian packages, idempotent: present packages are skipped; the
+# results page's browser library plotly.js from npm, pinned by package-lock.json, into the
+# git-ignored node_modules/) and builds the project into build/ (clang, compiler-rt and libomp: the sanitizer and fuzz
 # stage, scripts/sanitize.sh). Used by scripts/run.sh, scripts/test.sh and .ci/run.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -13,6 +14,7 @@ packages=(
   clang-format
   python3-dev python3-numpy python3-pytest pybind11-dev
   libpng-dev chromium  # headless rendering test of the HTML report (tests/io/report_render_test.cpp)
+  nodejs npm  # npm ci of the results page's plotly.js (package.json; docs/figures.md)
   clang libclang-rt-14-dev libomp-dev
   libopenmpi-dev openmpi-bin  # the run engine's MPI backend, awefarm-mpi (docs/runs.md "Backends")
 )
@@ -28,6 +30,14 @@ if ((${#missing[@]})); then
   if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
   "${sudo_cmd[@]}" apt-get update -qq
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi
+# plotly.js for the results page of `awefarm report` (package.json pins the version, and
+# package-lock.json its checksum): npm ci when node_modules/ does not hold the pinned version.
+pinned="$(node -p "require('$here/package-lock.json').packages['node_modules/plotly.js-dist-min'].version")"
+installed="$(node -p "try { require('$here/node_modules/plotly.js-dist-min/package.json').version } catch (e) { '' }")"
+if [ "$pinned" != "$installed" ] || [ ! -f "$here/node_modules/plotly.js-dist-min/plotly.min.js" ]; then
+  echo "awefarm setup: npm ci (plotly.js-dist-min $pinned)" >&2
+  (cd "$here" && npm ci --ignore-scripts --no-audit --no-fund) >&2
 fi
 build="${AWEFARM_BUILD_DIR:-$here/build}"
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >&2

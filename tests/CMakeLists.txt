@@ -54,11 +54,14 @@ file(WRITE ${CMAKE_BINARY_DIR}/unit_test_targets.txt "${_unit_lines}\n")
 # PNGs with libpng.
 find_program(AWEFARM_CHROMIUM NAMES chromium chromium-browser)
 find_package(PNG REQUIRED)
-if(TARGET io_report_render_test)
-  target_link_libraries(io_report_render_test PRIVATE PNG::PNG)
-  target_compile_definitions(io_report_render_test PRIVATE
-                             AWEFARM_CHROMIUM="$<$<BOOL:${AWEFARM_CHROMIUM}>:${AWEFARM_CHROMIUM}>")
-endif()
+# The results page's test (tests/apps/cli_report_page_test.cpp) loads every kind of page in it.
+foreach(_t io_report_render_test apps_cli_report_page_test)
+  if(TARGET ${_t})
+    target_link_libraries(${_t} PRIVATE PNG::PNG)
+    target_compile_definitions(${_t} PRIVATE
+                               AWEFARM_CHROMIUM="$<$<BOOL:${AWEFARM_CHROMIUM}>:${AWEFARM_CHROMIUM}>")
+  endif()
+endforeach()
 
 # The MPI backend (docs/runs.md "Backends"): its tests run awefarm-mpi under mpirun; without the
 # feature they skip.

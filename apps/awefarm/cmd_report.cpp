@@ -1,5 +1,5 @@
-// `awefarm report DIR`: one HTML page (figures inlined) from a finished table, Pareto sweeps and
-// studies.
+// `awefarm report DIR`: one self-contained HTML page (interactive figures, print figures
+// inlined) from the results in DIR (docs/figures.md, "The results page").
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -12,14 +12,18 @@
 namespace awefarm::cli {
 
 Command* add_report_command(CLI::App& app, const GlobalOptions& global) {
-  auto* sub = app.add_subcommand("report",
-                                 "one HTML page from the results in DIR (table.json, pareto.json, "
-                                 "study.json; paper Figs. 1-4), "
-                                 "written "
-                                 "to DIR/report.html with its figures in DIR/report_figures/");
+  auto* sub =
+      app.add_subcommand("report",
+                         "one self-contained HTML page from the results in DIR (solution.json, "
+                         "table.json, pareto.json, powercurve.json, study.json, farm.json): "
+                         "3-D orbits, time series, limits, convergence, Table I verdicts, "
+                         "written to DIR/report.html with its print figures in "
+                         "DIR/report_figures/");
   auto dir = std::make_shared<std::string>();
   auto farm = std::make_shared<std::string>();
-  sub->add_option("dir", *dir, "folder with a finished table, Pareto sweeps and/or studies")
+  sub->add_option(
+         "dir", *dir,
+         "folder of results (a solve, case, table, pareto, powercurve, study or farm, or several)")
       ->required();
   sub->add_option("--farm-case", *farm,
                   "the case (A-E) whose unit d = 2R the farm figure uses (default B)");
@@ -28,9 +32,10 @@ Command* add_report_command(CLI::App& app, const GlobalOptions& global) {
     if (!global.quiet) fmt::print(stderr, "[report] collecting results in {}\n", *dir);
     const auto r = io::write_report(*dir, farm->empty() ? 0 : (*farm)[0]);
     fmt::print(
-        "awefarm report: {} table(s), {} case(s), {} sweep(s), {} study(ies), {} power curve(s) "
-        "-> {} ({} figure files in report_figures/)\n",
-        r.tables, r.cases, r.sweeps, r.studies, r.curves, r.html.string(), r.figures.size());
+        "awefarm report: {} solution(s), {} table(s), {} case(s), {} sweep(s), {} study(ies), {} "
+        "power curve(s), {} farm(s) -> {} ({} figure files in report_figures/)\n",
+        r.solutions, r.tables, r.cases, r.sweeps, r.studies, r.curves, r.farms, r.html.string(),
+        r.figures.size());
     return 0;
   });
 }

@@ -15,6 +15,7 @@
 #include "awefarm/io/paper_figures.hpp"
 #include "awefarm/io/pareto_io.hpp"
 #include "awefarm/io/powercurve_run.hpp"
+#include "awefarm/io/report_page.hpp"
 #include "awefarm/io/study_run.hpp"
 #include "awefarm/study/paper_cases.hpp"
 
@@ -140,7 +141,7 @@ std::string study_html(const fs::path& file, const json& doc, const fs::path& di
   const bool paper = !rows.empty() && rows.front().paper_cases;
   const std::string name = doc.value("name", file.parent_path().filename().string());
   std::string h = fmt::format(
-      "<h2>Study {} (<code>{}</code>)</h2>\n<p>{} design, {} point(s), {} run(s){}.</p>\n",
+      "<h3>Study {} (<code>{}</code>)</h3>\n<p>{} design, {} point(s), {} run(s){}.</p>\n",
       html_escape(name), html_escape(fs::relative(file, dir).string()),
       html_escape(doc.value("design", "?")), doc["points"].size(), doc["runs"].size(),
       paper ? "; points ordered by their distance to Table I (docs/paper.md)" : "");
@@ -195,7 +196,7 @@ std::string powercurve_section(const fs::path& dir, const std::vector<fs::path>&
                        "must be a powercurve.json written by awefarm powercurve");
     const json a = doc["annual"], c = member(doc, "conventional");
     html += fmt::format(
-        "<h3>Power curve {} (<code>{}</code>, {} cylinder)</h3>\n<p>Site {}; per unit {} MWh/yr, "
+        "<h4>Power curve {} (<code>{}</code>, {} cylinder)</h4>\n<p>Site {}; per unit {} MWh/yr, "
         "capacity factor {}; {} units/km² give {} MWh/km²/yr; conventional farm (Sec. II) {} "
         "MWh/km²/yr, at the same rated power density {} MWh/km²/yr.</p>\n"
         "<table><tr><th>u_ref [m/s]</th><th>region</th><th>P̄ [kW]</th><th>PD [MW/km²]</th>"
@@ -238,7 +239,7 @@ std::string powercurve_section(const fs::path& dir, const std::vector<fs::path>&
       throw InputError(f.string(), "malformed", std::string("cannot be drawn: ") + e.what());
     }
   }
-  return html.empty() ? html : "<h2>Power curves and annual energy</h2>\n" + html;
+  return html.empty() ? html : "<h3>Power curves and annual energy</h3>\n" + html;
 }
 }  // namespace
 
@@ -248,10 +249,26 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
   const auto sweeps = find(dir, "pareto.json");
   const auto studies = find(dir, "study.json");
   const auto curves = find(dir, "powercurve.json");
-  if (tables.empty() && sweeps.empty() && studies.empty() && curves.empty())
+  const auto farms = find(dir, "farm.json");
+  // Solutions of their own (solve, case, the table's cases): not the points of a sweep, a power
+  // curve or a study, which their own sections show.
+  std::vector<fs::path> solutions;
+  const fs::path top = fs::weakly_canonical(dir);
+  for (const auto& f : find(dir, "solution.json")) {
+    bool point = false;
+    for (fs::path p = fs::weakly_canonical(f).parent_path();; p = p.parent_path()) {
+      for (const char* doc : {"pareto.json", "powercurve.json", "study.json"})
+        point = point || fs::exists(p / doc);
+      if (point || p == top || !p.has_relative_path()) break;
+    }
+    if (!point) solutions.push_back(f);
+  }
+  if (tables.empty() && sweeps.empty() && studies.empty() && curves.empty() && farms.empty() &&
+      solutions.empty())
     throw InputError("DIR", dir.string(),
-                     "holds no table.json (awefarm table/run), pareto.json (awefarm pareto), "
-                     "study.json (awefarm study) or powercurve.json (awefarm powercurve)");
+                     "holds no solution.json (awefarm solve/case), table.json (awefarm table/run), "
+                     "pareto.json (awefarm pareto), study.json (awefarm study), powercurve.json "
+                     "(awefarm powercurve) or farm.json (awefarm farm)");
   ReportResult res;
   res.tables = static_cast<int>(tables.size());
   res.sweeps = static_cast<int>(sweeps.size());
@@ -332,12 +349,18 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
   std::string body;
   // ---- Table I ----
   if (!table.is_null()) {
-    body += "<h2>Table I: PD-optimal (A–D) and recommended (E) solutions</h2>\n";
+    body += "<h3>Table I: PD-optimal (A–D) and recommended (E) solutions</h3>\n";
+    // The table's settings as "key = value" (a string shown unquoted).
+    std::string settings_text;
+    if (const json st = member(table, "settings"); st.is_object())
+      for (const auto& [k, v] : st.items())
+        settings_text += (settings_text.empty() ? "" : ", ") + k + " = " +
+                         (v.is_string() ? v.get<std::string>() : v.dump());
+    if (settings_text.empty()) settings_text = "(defaults)";
     body += fmt::format(
-        "<p>From <code>{}</code>; settings: <code>{}</code>. Ours, with the paper's "
+        "<p>From <code>{}</code>; settings: {}. Ours, with the paper's "
         "published value below each number.</p>\n",
-        html_escape(fs::relative(tables.front(), dir).string()),
-        html_escape(table["settings"].dump()));
+        html_escape(fs::relative(tables.front(), dir).string()), html_escape(settings_text));
     body +=
         "<table><tr><th>case</th><th>system</th><th>b [m]</th><th>status</th><th>a</th>"
         "<th>R [m]</th><th>PD [MW/km²]</th><th>P̄ [kW]</th><th>θe [°]</th><th>T [s]</th>"
@@ -411,7 +434,7 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
     front.label = member(doc, "name").is_string() ? doc["name"].get<std::string>()
                                                   : f.parent_path().filename().string();
     sweep_html += fmt::format(
-        "<h3>Sweep {} (<code>{}</code>)</h3>\n<p>R* = {} m; P̄ gain ×{}, "
+        "<h4>Sweep {} (<code>{}</code>)</h4>\n<p>R* = {} m; P̄ gain ×{}, "
         "PD loss ×{}; trends: {}</p>\n<table><tr><th>R [m]</th><th>PD</th>"
         "<th>P̄_S [kW/m²]</th><th>P̄ [kW]</th><th>θe [°]</th><th>a</th>"
         "<th>status</th></tr>\n",
@@ -469,28 +492,122 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
   }
 
   const std::string curves_html = powercurve_section(dir, curves, save);
+
+  // ---- the interactive page's data (docs/figures.md, "The results page") ----
+  json data = json::object();
+  json sols = json::array();
+  for (const auto& f : solutions) {
+    const json sol = load_result(f, "a solution.json written by awefarm solve/case");
+    if (!sol.is_object() || sol.value("schema", "") != "awefarm.solution/1")
+      throw InputError(f.string(), "not schema awefarm.solution/1",
+                       "must be a solution.json written by awefarm solve/case");
+    const fs::path rel = fs::relative(f.parent_path(), dir);
+    const std::string label =
+        rel.empty() || rel == "." ? sol.value("name", "solution") : rel.generic_string();
+    try {
+      sols.push_back(solution_page_data(sol, label));
+    } catch (const json::exception& e) {
+      throw InputError(f.string(), "malformed", std::string("cannot be drawn: ") + e.what());
+    } catch (const InputError& e) {
+      throw InputError(f.string(), "malformed", std::string("cannot be drawn: ") + e.what());
+    }
+  }
+  data["solutions"] = sols;
+  res.solutions = static_cast<int>(sols.size());
+  if (!table.is_null()) {
+    json rows = json::array();
+    for (const auto& row : table["rows"]) {
+      json r = {{"case", member(row, "case")},
+                {"system", member(row, "system")},
+                {"succeeded", member(row, "succeeded")},
+                {"failure", member(row, "failure")},
+                {"verdicts", table_verdicts(row)}};
+      rows.push_back(r);
+    }
+    data["table"] = {{"rows", rows}};
+  }
+  json fronts_json = json::array();
+  for (const auto& f : sweeps) {
+    const json doc = load_result(f, "a pareto.json written by awefarm pareto");
+    fronts_json.push_back(
+        {{"label", member(doc, "name").is_string() ? doc["name"].get<std::string>()
+                                                   : f.parent_path().filename().string()},
+         {"points", doc["points"]}});
+  }
+  data["pareto"] = fronts_json;
+  json curves_json = json::array();
+  for (const auto& f : curves) {
+    const json doc = load_result(f, "a powercurve.json written by awefarm powercurve");
+    curves_json.push_back({{"name", member(doc, "name")},
+                           {"annual", member(doc, "annual")},
+                           {"coverage", member(doc, "coverage")},
+                           {"points", member(doc, "points")}});
+  }
+  data["powercurves"] = curves_json;
+  json studies_json = json::array();
+  for (const auto& [f, doc] : study_docs) {
+    json points = json::array();
+    for (const auto& r : study_summary_rows(doc))
+      points.push_back({{"point", r.point},
+                        {"outcome", r.outcome},
+                        {"distance", std::isfinite(r.distance) ? json(r.distance) : json(nullptr)},
+                        {"pd", std::isfinite(r.pd) ? json(r.pd) : json(nullptr)},
+                        {"settings", r.settings}});
+    studies_json.push_back({{"name", doc.value("name", f.parent_path().filename().string())},
+                            {"design", doc.value("design", "?")},
+                            {"points", points},
+                            {"main_effects", study_main_effects(doc)}});
+  }
+  data["studies"] = studies_json;
+  json farms_json = json::array();
+  for (const auto& f : farms) {
+    const json doc = load_result(f, "a farm.json written by awefarm farm");
+    try {
+      farms_json.push_back(
+          farm_page_data(doc, fs::relative(f.parent_path(), dir).generic_string()));
+    } catch (const json::exception& e) {
+      throw InputError(f.string(), "malformed",
+                       std::string("must be a farm.json written by awefarm farm: ") + e.what());
+    }
+  }
+  data["farms"] = farms_json;
+  res.farms = static_cast<int>(farms_json.size());
+
+  // ---- the page: the interactive part, then the tables, then the print figures ----
   std::string html =
-      "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>awefarm report</title>\n"
-      "<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;}"
-      "table{border-collapse:collapse;margin:1em 0;}td,th{border:1px solid #bbb;padding:3px 8px;"
-      "text-align:right;}th{background:#eee;}figure{margin:2em 0;}svg{max-width:100%;height:auto;}"
-      "i{color:#777;}</style></head><body>\n"
-      "<h1>awefarm report</h1>\n<p>Results in <code>" +
-      html_escape(fs::absolute(dir).string()) +
-      "</code>: vertical airborne-wind-energy farms after De Schutter, Harzer, Diehl. Paper values "
-      "in italics.</p>\n" +
-      body + farm_html;
-  if (!sweep_html.empty()) html += "<h2>Pareto sweeps (paper Sec. V-B)</h2>\n" + sweep_html;
-  for (const auto& [f, doc] : study_docs) html += study_html(f, doc, dir, figures);
-  html += curves_html;
+      "<h1>awefarm report</h1>\n<p>Results in <code>" + html_escape(fs::absolute(dir).string()) +
+      "</code>: vertical airborne-wind-energy farms after De Schutter, Harzer, Diehl. Paper "
+      "values in italics. Interactive figures: drag to rotate or zoom, hover for values; the "
+      "print figures (PLplot, as written to the result folders) follow the tables.</p>\n"
+      "<div id=\"interactive\"></div>\n";
+  std::string tables_html = body + farm_html;
+  if (!sweep_html.empty()) tables_html += "<h3>Pareto sweeps (paper Sec. V-B)</h3>\n" + sweep_html;
+  for (const auto& [f, doc] : study_docs) tables_html += study_html(f, doc, dir, figures);
+  tables_html += curves_html;
+  if (!tables_html.empty())
+    html += "<section id=\"tables\"><h2>Tables</h2>\n" + tables_html + "</section>\n";
+  // Print figures in the paper's order (Fig. 1 to 4), then the rest as found.
+  std::stable_sort(figures.begin(), figures.end(), [](const auto& a, const auto& b) {
+    const auto rank = [](const auto& f) {
+      const std::string stem = f.second.stem().string();
+      for (int k = 1; k <= 4; ++k)
+        if (stem.starts_with(fmt::format("fig{}_", k))) return k;
+      return 5;
+    };
+    return rank(a) < rank(b);
+  });
   // Every figure's ids get their own prefix: cairo numbers its glyphs and clip paths from 1 in
   // every file, and inlined SVGs share the page's id space (a later figure would otherwise
   // draw its text with the first figure's glyphs).
-  for (std::size_t k = 0; k < figures.size(); ++k)
-    html += fmt::format("<figure id=\"figure{}\">", k + 1) +
-            inline_svg(figures[k].second, fmt::format("f{}-", k + 1)) + "<figcaption>" +
-            html_escape(figures[k].first) + "</figcaption></figure>\n";
-  html += "</body></html>\n";
+  if (!figures.empty()) {
+    html += "<section id=\"print-figures\"><h2>Print figures</h2>\n";
+    for (std::size_t k = 0; k < figures.size(); ++k)
+      html += fmt::format("<figure id=\"figure{}\">", k + 1) +
+              inline_svg(figures[k].second, fmt::format("f{}-", k + 1)) + "<figcaption>" +
+              html_escape(figures[k].first) + "</figcaption></figure>\n";
+    html += "</section>\n";
+  }
+  html = interactive_page("awefarm report", html, data);
   write_text(out.stage("report.html"), html);
   out.add(fig_dir);
   out.commit();

@@ -73,6 +73,25 @@ const std::vector<Quantity>& quantities() {
   return q;
 }
 
+/// Mean of the quantity `column` over the runs of study.json's `runs` (of case `series`; "" for
+/// every run) whose setting `key` is `level` (cell_text) and that have a value: a main effect's
+/// point (NaN if no run has one).
+double level_mean(const json& runs, const std::string& series, const std::string& key,
+                  const std::string& level, const char* column) {
+  double sum = 0;
+  int n = 0;
+  for (const auto& r : runs) {
+    if (!series.empty() && r.value("case", "") != series) continue;
+    const json& set = r["settings"];
+    if (!set.contains(key) || set[key].get<std::string>() != level) continue;
+    const json& v = r["quantities"][column];
+    if (!v.is_number()) continue;
+    sum += v.get<double>();
+    ++n;
+  }
+  return n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
+}
+
 /// Table I quantities of a solution (null where the solve did not converge or has no value).
 json quantities_of(const RunRecord& r) {
   json q = json::object();
@@ -322,6 +341,39 @@ std::vector<StudySummaryRow> study_summary_rows(const json& s) {
   return rows;
 }
 
+json study_main_effects(const json& s) {
+  json out = json::array();
+  std::vector<std::string> series;
+  const json cases = s.contains("base") ? s["base"].value("cases", json()) : json();
+  if (cases.is_array() && !cases.empty())
+    for (const auto& c : cases) series.push_back(c.get<std::string>());
+  else
+    series.push_back("");
+  const json& runs = s.at("runs");
+  for (const auto& f : s.value("factors", json::array())) {
+    const std::string key = f.at("key").get<std::string>();
+    const auto levels = f.at("levels").get<std::vector<std::string>>();
+    json qs = json::array();
+    for (const auto& q : quantities()) {
+      json lines = json::array();
+      bool any = false;
+      for (const auto& c : series) {
+        json means = json::array();
+        for (const auto& l : levels) {
+          const double m = level_mean(runs, c, key, l, q.column);
+          any = any || std::isfinite(m);
+          means.push_back(std::isfinite(m) ? json(m) : json(nullptr));
+        }
+        lines.push_back(
+            {{"name", c.empty() ? std::string("mean") : "case " + c}, {"means", means}});
+      }
+      if (any) qs.push_back({{"column", q.column}, {"label", q.label}, {"series", lines}});
+    }
+    out.push_back({{"factor", key}, {"levels", levels}, {"quantities", qs}});
+  }
+  return out;
+}
+
 std::string study_summary(const json& s) {
   std::string out =
       fmt::format("awefarm study '{}': {} design, {} point(s), {} run(s)\n", s.value("name", "?"),
@@ -374,20 +426,8 @@ Figure main_effect_figure(const StudyPlan& plan, const json& runs, const Quantit
     double ylo = std::numeric_limits<double>::infinity(), yhi = -ylo;
     std::vector<std::vector<double>> ys(series.size());
     for (std::size_t s = 0; s < series.size(); ++s) {
-      for (const auto& lv : fac.levels) {
-        double sum = 0;
-        int n = 0;
-        for (const auto& r : runs) {
-          if (!series[s].empty() && r.value("case", "") != series[s]) continue;
-          const json& set = r["settings"];
-          if (!set.contains(fac.key) || set[fac.key].get<std::string>() != cell_text(lv)) continue;
-          const json& v = r["quantities"][q.column];
-          if (!v.is_number()) continue;
-          sum += v.get<double>();
-          ++n;
-        }
-        ys[s].push_back(n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN());
-      }
+      for (const auto& lv : fac.levels)
+        ys[s].push_back(level_mean(runs, series[s], fac.key, cell_text(lv), q.column));
       for (double y : ys[s])
         if (std::isfinite(y)) ylo = std::min(ylo, y), yhi = std::max(yhi, y);
     }

@@ -67,6 +67,11 @@ struct StudySummaryRow {
 /// @throws nlohmann::json::exception for a document study did not write.
 std::vector<StudySummaryRow> study_summary_rows(const nlohmann::json& study_json);
 
+/// The main effects of a study.json: per factor its levels and, per quantity of Table I that a
+/// run has, the mean over the converged runs at each level (one line per paper case, or one).
+/// @throws nlohmann::json::exception for a document study did not write.
+nlohmann::json study_main_effects(const nlohmann::json& study_json);
+
 /// The study's summary as text (one line per point, best first for a paper-case study), for
 /// the terminal.
 std::string study_summary(const nlohmann::json& study_json);
