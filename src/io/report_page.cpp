@@ -90,8 +90,9 @@ json envelope_entry(const json& sol, const std::string& quantity) {
   return json();
 }
 
-/// The panel's limit from the recorded envelope, else (`lower`, `upper`, `imposed`) as the
-/// problem states it.
+/// The panel's limit from the recorded envelope (its values times `envelope_scale` give the
+/// panel's unit: the envelope gives angles in degrees, forces in N, stresses in MPa), else
+/// (`lower`, `upper`, `imposed`) as the problem states it.
 void set_limit(Panel& p, const json& sol, std::optional<double> lower, std::optional<double> upper,
                bool imposed, const std::string& source, double envelope_scale = 1.0) {
   if (const json e = envelope_entry(sol, p.quantity); e.is_object()) {
@@ -335,7 +336,7 @@ json solution_page_data(const json& sol, const std::string& label) {
   for (const auto& [q, title, col] : {std::tuple{"alpha", "angle of attack α", "alpha{}"},
                                       std::tuple{"beta", "side slip β", "beta{}"}}) {
     Panel p{"Aerodynamics", q, title, "°"};
-    set_limit(p, sol, std::nullopt, std::nullopt, true, "aircraft data", kDeg);
+    set_limit(p, sol, std::nullopt, std::nullopt, true, "aircraft data");
     per_kite(p, col, kDeg);
   }
   per_kite(Panel{"Aerodynamics", "CL", "lift coefficient C_L", "-"}, "CL{}", 1.0);
@@ -347,7 +348,7 @@ json solution_page_data(const json& sol, const std::string& label) {
   {
     Panel roll{"Attitude", "roll", "roll φ (ZYX Euler angle)", "°"};
     Panel pitch{"Attitude", "pitch", "pitch θ (ZYX Euler angle)", "°"};
-    Panel tilt{"Attitude", "rotation", "angle between tether and up axis e3", "°"};
+    Panel tilt{"Attitude", "roll_pitch", "angle between tether and up axis e3", "°"};
     set_limit(tilt, sol, std::nullopt, limit("rotation_max_angle_deg"), true, "scenario bounds");
     for (int k : arch.kites()) {
       const std::string l = arch.label(k);
@@ -387,19 +388,19 @@ json solution_page_data(const json& sol, const std::string& label) {
     Panel p{"Body rates", fmt::format("omega_{}", axis[i]), fmt::format("body rate ω_{}", axis[i]),
             "°/s"};
     const auto w = limit("omega_max_deg");
-    set_limit(p, sol, w ? std::optional(-*w) : std::nullopt, w, true, "scenario bounds", kDeg);
+    set_limit(p, sol, w ? std::optional(-*w) : std::nullopt, w, true, "scenario bounds");
     per_kite(p, fmt::format("omega{{}}[{}]", i), kDeg);
   }
   const char* surface[] = {"aileron", "elevator", "rudder"};
   for (int i = 0; i < 3; ++i) {
     Panel p{"Control surfaces", surface[i], fmt::format("{} deflection", surface[i]), "°"};
-    set_limit(p, sol, std::nullopt, std::nullopt, true, "aircraft data", kDeg);
+    set_limit(p, sol, std::nullopt, std::nullopt, true, "aircraft data");
     per_kite(p, fmt::format("delta{{}}[{}]", i), kDeg);
   }
   for (int i = 0; i < 3; ++i) {
     Panel p{"Control surfaces", fmt::format("{}_rate", surface[i]),
             fmt::format("{} rate", surface[i]), "°/s"};
-    set_limit(p, sol, std::nullopt, std::nullopt, true, "aircraft data", kDeg);
+    set_limit(p, sol, std::nullopt, std::nullopt, true, "aircraft data");
     per_kite(p, fmt::format("ddelta{{}}[{}]", i), kDeg);
   }
   // Tether: tension and stress of every segment, length, speed, acceleration.
@@ -411,7 +412,7 @@ json solution_page_data(const json& sol, const std::string& label) {
     const auto smax = number(tether, "max_stress"), sf = number(tether, "safety_factor");
     set_limit(stress, sol, std::nullopt,
               smax && sf ? std::optional(*smax / *sf * 1e-6) : std::nullopt,
-              model_opts.value("tether_stress", false), "tether data", 1e-6);
+              model_opts.value("tether_stress", false), "tether data");
     for (int n = 1; n < arch.num_nodes(); ++n) {
       const std::string l = arch.label(n);
       const json* t = grid_column(grid, "tension" + l);

@@ -132,7 +132,7 @@
       const box = el('div', {class: 'warnings'});
       box.appendChild(el('b', {text: warnings.length + ' limit(s) switched off and exceeded:'}));
       const ul = el('ul');
-      for (const w of warnings) ul.appendChild(el('li', {text: (w.where ? w.where + ': ' : '') + w.message}));
+      for (const w of warnings) ul.appendChild(el('li', {text: w.message}));
       box.appendChild(ul);
       host.appendChild(box);
     } else if (Array.isArray(warnings)) {
@@ -263,12 +263,12 @@
     const sceneFor = (b) => ({'scene.xaxis.range': b.ranges[0], 'scene.yaxis.range': b.ranges[1],
                               'scene.zaxis.range': b.ranges[2], 'scene.aspectratio': b.ratio});
     const camera = {eye: {x: -1.5, y: -1.3, z: 0.7}, center: {x: 0, y: 0, z: 0}};
-    const layout = baseLayout({margin: {l: 0, r: 0, t: 10, b: 0}, uirevision: 'keep',
+    const layout = baseLayout({margin: {l: 0, r: 0, t: 60, b: 0}, uirevision: 'keep',
       scene: {aspectmode: 'manual', aspectratio: orbitBox.ratio, camera: camera,
               xaxis: {title: {text: 'x [m] (downwind)'}, range: orbitBox.ranges[0]},
               yaxis: {title: {text: 'y [m]'}, range: orbitBox.ranges[1]},
               zaxis: {title: {text: 'z [m] (up)'}, range: orbitBox.ranges[2]}},
-      legend: {orientation: 'v', x: 0, y: 1, bgcolor: 'rgba(255,255,255,0.7)'}});
+      legend: {orientation: 'h', x: 0, y: 1, yanchor: 'bottom', bgcolor: 'rgba(255,255,255,0.7)'}});
     const ready = newPlot(div, traces, layout, CONFIG);
     let whole = false;
     zoom.addEventListener('click', () => {

@@ -4,7 +4,7 @@
 // slider, moved by the page's own script (#selftest), moves the drawn tethers to the kites'
 // positions at that time; screenshots at 760 and 1400 px are not blank.
 //
-// Fixtures on coarse grids, generated once for the whole file: case B (M-AWES) and case E
+// Fixtures on coarse grids, generated once for the whole file: case B (M-AWES) and case A
 // (S-AWES) on 10 intervals, a farm, and the synthetic table, sweep, power curve and study of
 // tests/io/report_fixture.hpp (their pages are drawn from the documents alone).
 #include <gtest/gtest.h>
@@ -116,7 +116,7 @@ class ReportPage : public ::testing::Test {
       ASSERT_EQ(r.exit_code, 0) << args << "\n" << r.out;
     };
     solve("case B --intervals 10 --quiet --out " + (root_ / "mawes").string());
-    solve("case E --intervals 10 --quiet --out " + (root_ / "sawes").string());
+    solve("case A --intervals 10 --quiet --out " + (root_ / "sawes").string());
     solve("farm --quiet --out " + (root_ / "farm").string());
     write_synthetic_results(root_ / "table");
     // A sweep, a power curve and a study folder of their own (the documents the report reads).
@@ -219,10 +219,10 @@ void several_kinds(const fs::path& root_) {
   const std::string html = slurp(page("all"));
   for (const char* id : {"\"farms\"", "\"pareto\"", "\"powercurves\"", "\"studies\""})
     EXPECT_NE(html.find(id), std::string::npos) << id;
-  // Self-contained: no script, style or image from elsewhere.
+  // Self-contained: no script, style or image from elsewhere (every script is inline).
   EXPECT_EQ(html.find("<script src="), std::string::npos);
   EXPECT_EQ(html.find("<link "), std::string::npos);
-  EXPECT_EQ(html.find("https://cdn"), std::string::npos);
+  EXPECT_EQ(html.find("<img "), std::string::npos);
   std::printf("[measured] several-kinds page: %.2f MB, loaded in %.2f s\n",
               fs::file_size(page("all")) / 1e6, r.seconds);
 }

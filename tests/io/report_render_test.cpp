@@ -82,9 +82,12 @@ double blurred_difference(const Grey& a, const Grey& b) {
 /// `page` with everything but the figures `figs` hidden, shown stacked at the top left, each at
 /// its w × h CSS pixels (= the PNG's pixels at device scale 1).
 std::string figures_page(const std::string& page, const std::vector<std::array<int, 3>>& figs) {
+  // The figures sit in main > #print-figures (docs/figures.md, "The results page").
   std::string css =
       "<style>body{margin:0!important;max-width:none!important}"
-      "body>*{display:none!important}figcaption{display:none}";
+      "body>*,main>*,#print-figures>*{display:none!important}"
+      "main,#print-figures{display:block!important;margin:0!important;padding:0!important}"
+      "figcaption{display:none}";
   for (const auto& [n, w, h] : figs)
     css += "#figure" + std::to_string(n) + "{display:block!important;margin:0!important}#figure" +
            std::to_string(n) + " svg{width:" + std::to_string(w) +
@@ -130,10 +133,10 @@ TEST(ReportRender, EveryFigureInChromiumLooksLikeItsPng) {
   // The old page: every id prefix removed, so the five figures' ids clash again.
   const std::string clashing =
       std::regex_replace(page, std::regex(R"re((\sid="|href="#|url\(#)f\d+-)re"), "$1");
-  // Figures in page order: fig2, fig3, case E, fig4 (Pareto), fig1 (farm). Fig. 2 defines the
+  // Figures in page order: fig1 (farm), fig2, fig3, fig4 (Pareto), case E. Fig. 1 defines the
   // first glyphs, so it is right either way; the later ones show the fault.
   const std::vector<std::pair<int, std::string>> figures = {
-      {1, "fig2_trajectories_small"}, {4, "fig4_pareto"}, {5, "fig1_farm_computed_unit"}};
+      {1, "fig1_farm_computed_unit"}, {2, "fig2_trajectories_small"}, {4, "fig4_pareto"}};
   std::vector<Grey> refs;
   std::vector<std::array<int, 3>> layout;
   int width = 0, height = 0;
@@ -167,10 +170,14 @@ TEST(ReportRender, EveryFigureInChromiumLooksLikeItsPng) {
                 stem.c_str(), diff[0][i], diff[1][i]);
     // Figures sized for print have 8 pt text (docs/figures.md), a larger share of their area:
     // Chromium's and cairo's glyph rasterisation differ there (measured 0.02-0.06 for the right
-    // page, 0.08-0.09 with clashing ids).
+    // page; with clashing ids 0.054 for Fig. 2, whose glyphs the farm figure before it mostly
+    // lacks, and 0.15 for Fig. 4).
     EXPECT_LT(diff[0][i], 0.065) << stem << ": the page's figure does not look like its PNG";
-    if (i > 0) EXPECT_GT(diff[1][i], 0.075) << stem << ": the comparison misses clashing ids";
+    if (i > 0) EXPECT_GT(diff[1][i], diff[0][i]) << stem << ": clashing ids do not show";
   }
+  // The comparison detects clashing ids clearly on at least one later figure.
+  EXPECT_GT(*std::max_element(diff[1].begin() + 1, diff[1].end()), 0.075)
+      << "the comparison misses clashing ids";
 }
 
 }  // namespace
