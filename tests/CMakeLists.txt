@@ -48,6 +48,11 @@ target_link_libraries(solver_mumps_serialisation_optin_test PRIVATE awefarm::mum
 target_compile_definitions(solver_mumps_serialisation_optin_test PRIVATE
                            AWEFARM_EXPECT_MUMPS_SERIALISED=1)
 list(APPEND _unit_targets solver_mumps_serialisation_optin_test)
+# The HSL path of the adapter through the project's own MA27 library (src/kkt_ma27).
+add_dependencies(solver_hsl_ma27_test awefarm_ma27)
+target_include_directories(solver_hsl_ma27_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(solver_hsl_ma27_test PRIVATE
+                           AWEFARM_MA27_LIBRARY="$<TARGET_FILE:awefarm_ma27>")
 list(JOIN _unit_targets "\n" _unit_lines)
 file(WRITE ${CMAKE_BINARY_DIR}/unit_test_targets.txt "${_unit_lines}\n")
 
@@ -74,4 +79,14 @@ if(AWEFARM_MPI)
                                                AWEFARM_MPIEXEC="${AWEFARM_MPIEXEC}")
     endif()
   endforeach()
+endif()
+
+# The docs point at things that exist (tests/docs/check_docs.py): every `file:function` of
+# docs/equations.md names a file and a definition in it; every Markdown link and #anchor of
+# README.md, CONTRIBUTING.md and docs/ resolves; every docs file named anywhere exists.
+if(Python3_Interpreter_FOUND OR EXISTS "${Python3_EXECUTABLE}")
+  set(_check_docs ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py)
+  add_test(NAME docs_equations_index
+           COMMAND ${Python3_EXECUTABLE} ${_check_docs} equations ${PROJECT_SOURCE_DIR})
+  add_test(NAME docs_links COMMAND ${Python3_EXECUTABLE} ${_check_docs} links ${PROJECT_SOURCE_DIR})
 endif()
