@@ -72,7 +72,8 @@ if(AWEFARM_PYTHON)
 endif()
 
 # --- the library: one static library per layer, data flows one way ---
-# core -> ad -> physics -> model -> {ocp, sim} -> solver -> study -> io. physics (plain templates
+# core -> ad -> physics -> model -> {ocp, sim} -> solver -> study -> io -> {plot, runs} ->
+# drivers. physics (plain templates
 # on double or ad::Var) and ad are independent; model uses both. sim (IDAS simulation of the
 # model's DAE) is a sibling of ocp: of the layers above, only study uses it (the IDAS
 # verification of an optimum). A layer links only what its sources include.
@@ -86,8 +87,16 @@ awefarm_add_layer(sim DEPS model PRIVATE_LIBS SUNDIALS::idas SUNDIALS::sunlinsol
 awefarm_add_layer(ocp DEPS model)
 awefarm_add_layer(solver DEPS ocp PRIVATE_LIBS PkgConfig::IPOPT)
 awefarm_add_layer(study DEPS solver sim)  # sim: the IDAS verification of an optimum
-awefarm_add_layer(io DEPS study PUBLIC_LIBS nlohmann_json::nlohmann_json
-                  PRIVATE_LIBS PkgConfig::TOMLPLUSPLUS PkgConfig::PLPLOT)
+# Above study, four layers (docs/runs.md, CONTRIBUTING.md "Layers"): io reads and writes files
+# (scenarios, aircraft files, JSON/CSV results; no rendering, no processes); plot draws the
+# figures and the report (the only PLplot link); runs starts and watches child processes (the run
+# engine and its backends); drivers are the workflows (table, pareto, powercurve, study, and
+# solve-one-orbit-to-a-folder) that the CLI and the Python package call.
+awefarm_add_layer(io DEPS study sim model physics core PUBLIC_LIBS nlohmann_json::nlohmann_json
+                  PRIVATE_LIBS PkgConfig::TOMLPLUSPLUS)
+awefarm_add_layer(plot DEPS io study model core PRIVATE_LIBS PkgConfig::PLPLOT)
+awefarm_add_layer(runs DEPS io core PUBLIC_LIBS nlohmann_json::nlohmann_json)
+awefarm_add_layer(drivers DEPS runs plot io study model core)
 
 # --- the results page of `awefarm report` (docs/figures.md, "The results page") ---
 # Its own script and style (src/plot/report.js, report.css) are compiled into the library; the
@@ -102,11 +111,11 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/src/plot/report.js AWEFARM_REPORT_JS)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/src/plot/report.css AWEFARM_REPORT_CSS)
 configure_file(cmake/report_assets.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.hpp
                @ONLY)
-target_include_directories(awefarm_io PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(awefarm_plot PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 find_file(AWEFARM_PLOTLY_JS plotly.min.js
           PATHS ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/plotly.js-dist-min NO_DEFAULT_PATH)
 if(AWEFARM_PLOTLY_JS)
-  target_compile_definitions(awefarm_io PRIVATE AWEFARM_PLOTLY_JS="${AWEFARM_PLOTLY_JS}")
+  target_compile_definitions(awefarm_plot PRIVATE AWEFARM_PLOTLY_JS="${AWEFARM_PLOTLY_JS}")
   install(FILES ${AWEFARM_PLOTLY_JS} DESTINATION ${CMAKE_INSTALL_DATADIR}/awefarm)
 else()
   message(WARNING "plotly.min.js not found: run scripts/setup.sh (npm ci) and re-run cmake; "
@@ -137,7 +146,7 @@ target_compile_options(awefarm_ma27 PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(awefarm_ocp PUBLIC OpenMP::OpenMP_CXX)
 
 add_library(awefarm INTERFACE)
-target_link_libraries(awefarm INTERFACE awefarm_io)
+target_link_libraries(awefarm INTERFACE awefarm_drivers)
 add_library(awefarm::awefarm ALIAS awefarm)
 
 add_subdirectory(apps/awefarm)

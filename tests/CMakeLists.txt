@@ -35,10 +35,13 @@ foreach(_t IN LISTS _tests)
 endforeach()
 
 # Tests that use a layer beside their own link it explicitly (a layer links only what its own
-# sources include): the AD checks of the physics templates, and the IDAS re-integration of a
-# solved orbit.
+# sources include): the AD checks of the physics templates, the IDAS re-integration of a
+# solved orbit, and the io tests that draw.
 target_link_libraries(physics_derivatives_test PRIVATE awefarm_ad)
 target_link_libraries(study_orbit_test PRIVATE awefarm_sim)
+# io tests that draw: a figure written atomically, the orbit figure of a synthetic solution.
+target_link_libraries(io_atomic_file_test PRIVATE awefarm_plot)
+target_link_libraries(io_orbit_scenario_test PRIVATE awefarm_plot)
 
 # The MUMPS serialisation test once more, with the opt-in awefarm::mumps_serialised
 # (docs/solver.md "Threads"); the plain build above checks the default path.
@@ -61,7 +64,7 @@ file(WRITE ${CMAKE_BINARY_DIR}/unit_test_targets.txt "${_unit_lines}\n")
 find_program(AWEFARM_CHROMIUM NAMES chromium chromium-browser)
 find_package(PNG REQUIRED)
 # The results page's test (tests/apps/cli_report_page_test.cpp) loads every kind of page in it.
-foreach(_t io_report_render_test apps_cli_report_page_test)
+foreach(_t plot_report_render_test apps_cli_report_page_test)
   if(TARGET ${_t})
     target_link_libraries(${_t} PRIVATE PNG::PNG)
     target_compile_definitions(${_t} PRIVATE
@@ -72,7 +75,7 @@ endforeach()
 # The MPI backend (docs/runs.md "Backends"): its tests run awefarm-mpi under mpirun; without the
 # feature they skip.
 if(AWEFARM_MPI)
-  foreach(_t io_mpi_backend_test apps_cli_mpi_test apps_cli_mpi_study_test)
+  foreach(_t runs_mpi_backend_test apps_cli_mpi_test apps_cli_mpi_study_test)
     if(TARGET ${_t})
       add_dependencies(${_t} awefarm_mpi)
       target_compile_definitions(${_t} PRIVATE AWEFARM_MPI_LAUNCHER="$<TARGET_FILE:awefarm_mpi>"

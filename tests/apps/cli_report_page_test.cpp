@@ -21,7 +21,7 @@
 #include <string>
 
 #include "apps/cli_test_util.hpp"
-#include "io/report_fixture.hpp"
+#include "plot/report_fixture.hpp"
 #include "temp_dir.hpp"
 
 namespace awefarm::testing {
