@@ -549,7 +549,7 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
   json studies_json = json::array();
   for (const auto& [f, doc] : study_docs) {
     json points = json::array();
-    for (const auto& r : study_summary_rows(doc))
+    for (const auto& r : io::study_summary_rows(doc))
       points.push_back({{"point", r.point},
                         {"outcome", r.outcome},
                         {"distance", std::isfinite(r.distance) ? json(r.distance) : json(nullptr)},
