@@ -7,17 +7,9 @@
 #include <cmath>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/core/parse.hpp"
 
 namespace awefarm::study {
-namespace {
-bool parse_number(const std::string& s, double& v) {
-  const char* b = s.data();
-  const char* e = s.data() + s.size();
-  auto [p, ec] = std::from_chars(b, e, v);
-  return ec == std::errc() && p == e && std::isfinite(v);
-}
-}  // namespace
-
 RadiiSpec parse_radii(const std::string& text) {
   RadiiSpec r;
   if (text == "auto") return r;

@@ -8,18 +8,12 @@
 #include <numbers>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/core/parse.hpp"
 #include "awefarm/physics/wind.hpp"
 #include "awefarm/study/farm_layout.hpp"
 
 namespace awefarm::study {
 namespace {
-bool parse_number(const std::string& s, double& v) {
-  const char* b = s.data();
-  const char* e = s.data() + s.size();
-  auto [p, ec] = std::from_chars(b, e, v);
-  return ec == std::errc() && p == e && std::isfinite(v);
-}
-
 /// Weibull(k, A): density and distribution function.
 double weibull_pdf(double v, double k, double a) {
   if (v <= 0) return 0;
