@@ -40,6 +40,8 @@
 #include <string>
 #include <vector>
 
+#include "awefarm/runs/spawn.hpp"
+
 extern char** environ;
 
 namespace {
@@ -129,27 +131,6 @@ struct Child {
   int pidfd;
 };
 
-/// Starts `argv` with stdout and stderr into `log` (the local backend's way, src/runs/engine.cpp).
-pid_t spawn(const std::vector<std::string>& args, const std::string& log_s) {
-  std::vector<std::string> a = args;
-  std::vector<char*> argv;
-  for (auto& x : a) argv.push_back(x.data());
-  argv.push_back(nullptr);
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid != 0) return pid;
-  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-  if (::getppid() != parent) ::_exit(127);
-  for (int s : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) ::signal(s, SIG_DFL);
-  const int fd = ::open(log_s.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) ::_exit(127);
-  ::dup2(fd, 1);
-  ::dup2(fd, 2);
-  ::close(fd);
-  ::execv(argv[0], argv.data());
-  ::_exit(127);
-}
-
 int worker(int rank) {
   // SIGTERM from mpirun reaches the runs too (the rank's process group): the worker stays to
   // report how they ended until mpirun's SIGKILL.
@@ -200,16 +181,13 @@ int worker(int rank) {
       const std::string op = m.value("op", "");
       if (op == "start") {
         const long h = m.value("id", -1L);
-        const pid_t pid = spawn(m["argv"].get<std::vector<std::string>>(), m.value("log", ""));
+        const pid_t pid = awefarm::runs::spawn_logged(m["argv"].get<std::vector<std::string>>(),
+                                                      m.value("log", ""));
         if (pid < 0) {
           tx.send(0, {{"op", "ended"}, {"id", h}, {"status", 127 << 8}});
           continue;
         }
-        int pidfd = -1;
-#ifdef SYS_pidfd_open
-        pidfd = static_cast<int>(::syscall(SYS_pidfd_open, pid, 0));
-#endif
-        children[h] = {pid, pidfd};
+        children[h] = {pid, awefarm::runs::open_pidfd(pid)};
       } else if (op == "signal") {
         const auto it = children.find(m.value("id", -1L));
         if (it != children.end()) ::kill(it->second.pid, m.value("sig", SIGTERM));

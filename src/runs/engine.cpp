@@ -26,6 +26,7 @@
 #include "awefarm/core/error.hpp"
 #include "awefarm/io/orbit_io.hpp"
 #include "awefarm/io/output_dir.hpp"
+#include "awefarm/runs/spawn.hpp"
 
 namespace awefarm::runs {
 namespace fs = std::filesystem;
@@ -112,34 +113,9 @@ class LocalLauncher final : public RunLauncher {
   }
   int slots() const override { return jobs_; }
   long start(const std::vector<std::string>& args, const fs::path& log) override {
-    // Everything the child needs is prepared before fork(): after it only async-signal-safe
-    // calls (prctl, open, dup2, execv).
-    std::vector<std::string> a = args;
-    std::vector<char*> argv;
-    for (auto& x : a) argv.push_back(x.data());
-    argv.push_back(nullptr);
-    const std::string log_s = log.string();
-    const pid_t parent = ::getpid();
-    const pid_t pid = ::fork();
+    const pid_t pid = spawn_logged(args, log.string());
     if (pid < 0) throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
-    if (pid == 0) {
-      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-      if (::getppid() != parent) ::_exit(127);
-      ::signal(SIGINT, SIG_DFL);
-      ::signal(SIGTERM, SIG_DFL);
-      const int fd = ::open(log_s.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (fd < 0) ::_exit(127);
-      ::dup2(fd, 1);
-      ::dup2(fd, 2);
-      ::close(fd);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-    int pidfd = -1;
-#ifdef SYS_pidfd_open
-    pidfd = static_cast<int>(::syscall(SYS_pidfd_open, pid, 0));
-#endif
-    children_[pid] = pidfd;
+    children_[pid] = open_pidfd(pid);
     return pid;
   }
   std::vector<std::pair<long, int>> wait(int timeout_ms) override {
