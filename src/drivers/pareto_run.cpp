@@ -25,6 +25,40 @@ namespace {
 std::string point_name(double r) { return fmt::format("R_{:09.4f}", r); }
 }  // namespace
 
+double front_end_radius(const study::ParetoPoint& seed,
+                        const std::map<double, study::ParetoPoint>& points) {
+  double prev_p = seed.average_power;
+  for (const auto& [r, p] : points) {
+    if (!p.converged) continue;
+    if (p.cylinder_inactive() || p.average_power < prev_p * kFrontEndPowerGain) return r;
+    prev_p = p.average_power;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+ParetoSummary summarise_pareto(const study::ParetoPoint& seed,
+                               const std::map<double, study::ParetoPoint>& points,
+                               const std::vector<double>& radii) {
+  ParetoSummary sum;
+  sum.points.push_back(seed);
+  for (const auto& [r, p] : points) sum.points.push_back(p);
+  sum.all_converged = true;
+  for (const auto& p : sum.points) sum.all_converged = sum.all_converged && p.converged;
+  sum.trends = study::check_front_trends(sum.points);
+  sum.front_ends_at = front_end_radius(seed, points);
+  for (double r : radii)
+    if (!points.contains(r)) sum.skipped.push_back(r);
+  double p_max = seed.average_power, pd_min = seed.power_density;
+  for (const auto& p : sum.points)
+    if (p.converged) {
+      p_max = std::max(p_max, p.average_power);
+      pd_min = std::min(pd_min, p.power_density);
+    }
+  sum.power_gain = p_max / seed.average_power;
+  sum.power_density_loss = seed.power_density / pd_min;
+  return sum;
+}
+
 int run_pareto(const ParetoRequest& o) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
@@ -97,22 +131,7 @@ int run_pareto(const ParetoRequest& o) {
   std::map<double, std::string> start_of;  // finished converged points: R → run id
   std::map<std::string, double> radius_of;
   std::size_t next = 0;
-  // Where the front ends: the smallest R with the cylinder inactive, or (the cylinder stays
-  // marginally active when a larger annulus lowers the induction) where P̄ grew by less than
-  // 0.5 % from the next smaller converged radius — beyond it R buys no more power.
-  auto inactive_radius = [&] {
-    double r_in = std::numeric_limits<double>::infinity();
-    double prev_p = seed->average_power;
-    for (const auto& [r, p] : done) {
-      if (!p.converged) continue;
-      if (p.cylinder_inactive() || p.average_power < prev_p * 1.005) {
-        r_in = std::min(r_in, r);
-        break;
-      }
-      prev_p = p.average_power;
-    }
-    return r_in;
-  };
+  auto inactive_radius = [&] { return front_end_radius(*seed, done); };
   auto top_up = [&] {
     while (engine.free_slots() > 0 && next < radii.size()) {
       const double r = radii[next++];
@@ -173,36 +192,24 @@ int run_pareto(const ParetoRequest& o) {
                seed->radius, seed->power_density, seed->power_per_wing_area / 1e3, elapsed());
 
   // ---- the front ----
-  std::vector<study::ParetoPoint> points{*seed};
-  for (const auto& [r, p] : done) points.push_back(p);
-  bool all_ok = true;
-  for (const auto& p : points) all_ok = all_ok && p.converged;
-  const std::string trends = study::check_front_trends(points);
-  const double r_in = inactive_radius();
-  json skipped = json::array();
-  for (double r : radii)
-    if (!done.contains(r)) skipped.push_back(r);
-  double p_max = seed->average_power, pd_min = seed->power_density;
-  for (const auto& p : points)
-    if (p.converged) {
-      p_max = std::max(p_max, p.average_power);
-      pd_min = std::min(pd_min, p.power_density);
-    }
-  json doc{
-      {"schema", "awefarm.pareto/1"},
-      {"source", "paper Sec. V-B: PD against P_S at fixed, increasing R"},
-      {"scenario", fs::absolute(o.scenario).string()},
-      {"name", problem.name},
-      {"radii", o.radii},
-      {"overrides", o.overrides},
-      {"seed_radius_m", seed->radius},
-      {"front_ends_at_m", std::isfinite(r_in) ? json(r_in) : json(nullptr)},
-      {"not_solved_beyond_inactive_m", skipped},
-      {"power_gain", p_max / seed->average_power},
-      {"power_density_loss", seed->power_density / pd_min},
-      {"trends", trends.empty() ? json("PD non-increasing, P non-decreasing in R") : json(trends)},
-      {"all_converged", all_ok},
-      {"points", io::pareto_to_json(points)}};
+  const ParetoSummary sum = summarise_pareto(*seed, done, radii);
+  const auto& points = sum.points;
+  json doc{{"schema", "awefarm.pareto/1"},
+           {"source", "paper Sec. V-B: PD against P_S at fixed, increasing R"},
+           {"scenario", fs::absolute(o.scenario).string()},
+           {"name", problem.name},
+           {"radii", o.radii},
+           {"overrides", o.overrides},
+           {"seed_radius_m", seed->radius},
+           {"front_ends_at_m",
+            std::isfinite(sum.front_ends_at) ? json(sum.front_ends_at) : json(nullptr)},
+           {"not_solved_beyond_inactive_m", sum.skipped},
+           {"power_gain", sum.power_gain},
+           {"power_density_loss", sum.power_density_loss},
+           {"trends", sum.trends.empty() ? json("PD non-increasing, P non-decreasing in R")
+                                         : json(sum.trends)},
+           {"all_converged", sum.all_converged},
+           {"points", io::pareto_to_json(points)}};
   io::OutputDir files(out);
   io::write_text(files.stage("pareto.json"), doc.dump(1) + "\n");
   io::write_text(files.stage("pareto.csv"), io::pareto_csv(points));
@@ -224,12 +231,12 @@ int run_pareto(const ParetoRequest& o) {
                p["average_power_kW"].get<double>(), p["elevation_deg"].get<double>(),
                p["induction_factor"].get<double>(),
                p["seed"].get<bool>() ? "seed (PD optimum), " : "", p["status"].get<std::string>());
-  fmt::print("  P gain x{:.2f}, PD loss x{:.2f}; trends: {}\n", p_max / seed->average_power,
-             seed->power_density / pd_min, trends.empty() ? "as the physics demands" : trends);
+  fmt::print("  P gain x{:.2f}, PD loss x{:.2f}; trends: {}\n", sum.power_gain,
+             sum.power_density_loss, sum.trends.empty() ? "as the physics demands" : sum.trends);
   fmt::print("  files: {}/pareto.json, pareto.csv, pareto.svg/.png/.pdf, seed/, points/\n",
              out.string());
   (void)records;
-  return all_ok ? 0 : 3;
+  return sum.all_converged ? 0 : 3;
 }
 
 }  // namespace awefarm::drivers

@@ -29,54 +29,8 @@ double rel(double ours, double paper) { return paper != 0 ? (ours - paper) / pap
 
 }  // namespace
 
-int run_table(const TableRequest& o) {
-  const auto labels = io::parse_case_labels(o.cases);
-  // Everything is checked before anything runs or is written.
-  std::map<char, std::string> scenario;
-  std::vector<study::ValidatedProblem> problems;  // each checked once
-  for (char l : labels) {
-    problems.push_back(io::paper_case_problem(l, o.settings));
-    scenario[l] = io::paper_case_scenario(l, o.settings);
-  }
-  require(o.jobs >= 0, "jobs", o.jobs, "must be >= 0 (0: number of cores)");
-  if (o.dry_run) {
-    const auto ov = io::parse_overrides(o.settings.overrides);
-    for (std::size_t i = 0; i < labels.size(); ++i)
-      fmt::print("{}\n", io::resolved_scenario_text(problems[i].get(),
-                                                    fmt::format("case {}", labels[i]), ov));
-    return 0;
-  }
-  if (fs::exists(o.out) && !fs::is_directory(o.out))
-    throw InputError("out", o.out.string(), "exists and is not a folder");
-
-  runs::EngineOptions eo = detail::engine_options(o, "table");
-  eo.replace_existing = true;
-  eo.describe = [](const runs::RunRecord& r) {
-    if (r.outcome != runs::RunOutcome::kConverged || !r.solution.is_object() ||
-        !r.solution["summary"].is_object())
-      return std::string(to_string(r.outcome)) + (r.detail.empty() ? "" : ": " + r.detail);
-    const auto& s = r.solution["summary"];
-    return fmt::format("converged: PD {:.2f} MW/km², P {:.2f} kW, R {:.1f} m, a {:.3f}",
-                       s.value("power_density_W_per_m2", 0.0),
-                       s.value("average_power_W", 0.0) / 1e3, s.value("radius_m", 0.0),
-                       s.value("induction_factor", 0.0));
-  };
-  const auto t0 = std::chrono::steady_clock::now();
-  runs::RunEngine engine(o.out, eo);
-  // The S-AWES cases (100 intervals) take longest: A and C start first, then B, D, E.
-  const std::map<char, double> cost = {{'A', 5}, {'C', 4}, {'B', 3}, {'D', 2}, {'E', 1}};
-  for (char l : labels) {
-    runs::RunSpec s;
-    s.id = fmt::format("case_{}", l);
-    s.scenario_text = scenario[l];
-    s.overrides = o.settings.overrides;
-    s.cost = cost.at(l);
-    s.tag = {{"case", std::string(1, l)}};
-    engine.add(std::move(s));
-  }
-  const auto records = engine.run();
-  if (engine.interrupted()) return runs::interrupted_exit_code(engine.interrupted());
-
+TableSummary summarise_table(const std::vector<runs::RunRecord>& records,
+                             const io::CaseSettings& settings) {
   // ---- rows: every case's outcome, from its own folder ----
   json rows = json::array();
   std::vector<std::string> check_keys;
@@ -212,8 +166,7 @@ int run_table(const TableRequest& o) {
       ++i;
     }
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const auto& st = o.settings;
+  const auto& st = settings;
   json doc{{"schema", "awefarm.table/1"},
            {"source", "paper Table I (De Schutter, Harzer, Diehl, Sec. V-A) recomputed"},
            {"settings",
@@ -225,16 +178,70 @@ int run_table(const TableRequest& o) {
              {"max_iter", st.max_iter ? json(*st.max_iter) : json(nullptr)},
              {"overrides", st.overrides}}},
            {"all_converged", all_ok},
-           {"wall_time_s", wall},
            {"rows", rows}};
+  return {std::move(doc), std::move(csv), std::move(table), all_ok};
+}
+
+int run_table(const TableRequest& o) {
+  const auto labels = io::parse_case_labels(o.cases);
+  // Everything is checked before anything runs or is written.
+  std::map<char, std::string> scenario;
+  std::vector<study::ValidatedProblem> problems;  // each checked once
+  for (char l : labels) {
+    problems.push_back(io::paper_case_problem(l, o.settings));
+    scenario[l] = io::paper_case_scenario(l, o.settings);
+  }
+  require(o.jobs >= 0, "jobs", o.jobs, "must be >= 0 (0: number of cores)");
+  if (o.dry_run) {
+    const auto ov = io::parse_overrides(o.settings.overrides);
+    for (std::size_t i = 0; i < labels.size(); ++i)
+      fmt::print("{}\n", io::resolved_scenario_text(problems[i].get(),
+                                                    fmt::format("case {}", labels[i]), ov));
+    return 0;
+  }
+  if (fs::exists(o.out) && !fs::is_directory(o.out))
+    throw InputError("out", o.out.string(), "exists and is not a folder");
+
+  runs::EngineOptions eo = detail::engine_options(o, "table");
+  eo.replace_existing = true;
+  eo.describe = [](const runs::RunRecord& r) {
+    if (r.outcome != runs::RunOutcome::kConverged || !r.solution.is_object() ||
+        !r.solution["summary"].is_object())
+      return std::string(to_string(r.outcome)) + (r.detail.empty() ? "" : ": " + r.detail);
+    const auto& s = r.solution["summary"];
+    return fmt::format("converged: PD {:.2f} MW/km², P {:.2f} kW, R {:.1f} m, a {:.3f}",
+                       s.value("power_density_W_per_m2", 0.0),
+                       s.value("average_power_W", 0.0) / 1e3, s.value("radius_m", 0.0),
+                       s.value("induction_factor", 0.0));
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  runs::RunEngine engine(o.out, eo);
+  // The S-AWES cases (100 intervals) take longest: A and C start first, then B, D, E.
+  const std::map<char, double> cost = {{'A', 5}, {'C', 4}, {'B', 3}, {'D', 2}, {'E', 1}};
+  for (char l : labels) {
+    runs::RunSpec s;
+    s.id = fmt::format("case_{}", l);
+    s.scenario_text = scenario[l];
+    s.overrides = o.settings.overrides;
+    s.cost = cost.at(l);
+    s.tag = {{"case", std::string(1, l)}};
+    engine.add(std::move(s));
+  }
+  const auto records = engine.run();
+  if (engine.interrupted()) return runs::interrupted_exit_code(engine.interrupted());
+
+  TableSummary summary = summarise_table(records, o.settings);
+  summary.doc["wall_time_s"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   io::OutputDir files(o.out);
-  io::write_text(files.stage("table.json"), doc.dump(2) + "\n");
-  io::write_text(files.stage("table.csv"), csv);
+  io::write_text(files.stage("table.json"), summary.doc.dump(2) + "\n");
+  io::write_text(files.stage("table.csv"), summary.csv);
   files.commit();
-  fmt::print("awefarm table: paper Table I recomputed (ours, paper in parentheses)\n{}", table);
+  fmt::print("awefarm table: paper Table I recomputed (ours, paper in parentheses)\n{}",
+             summary.text);
   fmt::print("  files: {}/table.json, table.csv, case_*/ (solution.json, solve.log, ...)\n",
              o.out.string());
-  return all_ok ? 0 : 3;
+  return summary.all_converged ? 0 : 3;
 }
 
 }  // namespace awefarm::drivers
