@@ -80,6 +80,9 @@ Command* add_farm_command(CLI::App& app, const GlobalOptions& global) {
       app.add_subcommand("farm", "farm-level power-density bound and layout (paper Sec. II)");
   auto opts = std::make_shared<FarmOptions>();
   add_farm_options(sub, *opts);
+  set_examples(sub, {{"awefarm farm", "the paper's Fig. 1 farm: PD bound, layout and farm.*"},
+                     {"awefarm farm scenarios/farm_weibull.toml --elevation 30",
+                      "a farm on a Weibull site with the tethers at 30 deg"}});
   return register_command(sub, [opts, &global] { return run_farm(*opts, global, "awefarm farm"); });
 }
 

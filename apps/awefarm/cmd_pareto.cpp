@@ -23,13 +23,18 @@ Command* add_pareto_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--radii", opts->radii,
                   "FROM:TO:STEP [m], a count N (R* 3^(i/N)), or auto (R* 1.15^i until the "
                   "cylinder is inactive or P stops growing; default)");
-  sub->add_option("-j,--jobs", opts->jobs, "points solved at once (default: number of cores)");
-  sub->add_flag("--resume", opts->resume, "continue an interrupted sweep in --out");
-  sub->add_option("--intervals", opts->intervals, "collocation intervals N");
-  sub->add_option("--max-iter", opts->max_iter, "IPOPT iterations per homotopy stage");
-  add_set_option(sub, opts->overrides);
   auto mpi = std::make_shared<bool>(false);
-  add_mpi_option(sub, *mpi);
+  SweepOptions sweep;
+  sweep.jobs = &opts->jobs;
+  sweep.resume = &opts->resume;
+  sweep.mpi = mpi.get();
+  sweep.intervals = &opts->intervals;
+  sweep.max_iter = &opts->max_iter;
+  sweep.overrides = &opts->overrides;
+  sweep.runs = "points";
+  add_sweep_options(sub, sweep);
+  set_examples(sub, {{"awefarm pareto scenarios/paper_case_B.toml --radii 5 --intervals 20",
+                      "case B's front: the PD optimum and 5 larger radii, on a coarse grid"}});
   return register_command(sub, [opts, mpi, &global] {
     opts->quiet = global.quiet;
     opts->launcher = batch_launcher(*mpi, opts->jobs, global);

@@ -33,13 +33,20 @@ Command* add_powercurve_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("-o,--out", opts->out,
                   "folder (powercurve.json, powercurve.csv, powercurve.*, resource.*, points/)")
       ->capture_default_str();
-  sub->add_option("-j,--jobs", opts->jobs, "points solved at once (default: number of cores)");
-  sub->add_flag("--resume", opts->resume, "continue an interrupted power curve in --out");
-  sub->add_option("--intervals", opts->intervals, "collocation intervals N");
-  sub->add_option("--max-iter", opts->max_iter, "IPOPT iterations per homotopy stage");
-  add_set_option(sub, opts->overrides);
   auto mpi = std::make_shared<bool>(false);
-  add_mpi_option(sub, *mpi);
+  SweepOptions sweep;
+  sweep.jobs = &opts->jobs;
+  sweep.resume = &opts->resume;
+  sweep.mpi = mpi.get();
+  sweep.intervals = &opts->intervals;
+  sweep.max_iter = &opts->max_iter;
+  sweep.overrides = &opts->overrides;
+  sweep.runs = "points";
+  add_sweep_options(sub, sweep);
+  set_examples(sub, {{"awefarm powercurve scenarios/paper_case_B.toml --wind-speeds 4:12:2 "
+                      "--intervals 20",
+                      "case B's unit at u_ref = 4, 6, ..., 12 m/s, the PD-optimal cylinder at "
+                      "each, and its annual energy"}});
   return register_command(sub, [opts, mpi, &global] {
     opts->quiet = global.quiet;
     opts->launcher = batch_launcher(*mpi, opts->jobs, global);

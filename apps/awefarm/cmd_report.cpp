@@ -23,6 +23,9 @@ Command* add_report_command(CLI::App& app, const GlobalOptions& global) {
       ->required();
   sub->add_option("--farm-case", *farm,
                   "the case (A-E) whose unit d = 2R the farm figure uses (default B)");
+  set_examples(sub, {{"awefarm report awefarm-out",
+                      "one page from every table, sweep, study and power curve under "
+                      "awefarm-out/"}});
   return register_command(sub, [dir, farm, &global] {
     if (farm->size() > 1) throw InputError("--farm-case", *farm, "must be one letter A-E");
     if (!global.quiet) fmt::print(stderr, "[report] collecting results in {}\n", *dir);

@@ -54,6 +54,8 @@ Command* add_simulate_command(CLI::App& app, const GlobalOptions& global) {
   auto opts = std::make_shared<SimulateOptions>();
   sub->add_option("scenario", opts->scenario, "simulation scenario (TOML)")->required();
   sub->add_option("-o,--out", opts->out, "output folder (trajectory.csv, trajectory.json)");
+  set_examples(sub, {{"awefarm simulate scenarios/simulate_single.toml --out out/sim",
+                      "integrate the single-kite DAE from the scenario's initial state"}});
   return register_command(sub, [opts, &global] { return run_simulate(*opts, global); });
 }
 

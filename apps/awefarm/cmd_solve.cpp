@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 
+#include "awefarm/core/error.hpp"
 #include "awefarm/drivers/solve_folder.hpp"
 #include "awefarm/io/orbit_io.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
@@ -22,7 +23,7 @@ struct SolveOptions {
   std::string scenario;
   std::string out = "awefarm-out/solve";
   std::optional<int> max_iter, intervals, starts;
-  std::optional<double> fixed_radius;
+  std::optional<double> fixed_radius, wind_speed;
   std::string start;
   std::vector<std::string> overrides;  // --set KEY=VALUE
   bool dry_run = false;
@@ -35,9 +36,16 @@ int run_solve(const SolveOptions& o, const GlobalOptions& g) {
   auto problem = io::read_orbit_scenario_file(o.scenario, overrides);
   if (o.starts) problem.starts = *o.starts;
   if (o.fixed_radius) problem.fixed_radius = *o.fixed_radius;
+  if (o.wind_speed) problem.system.wind.u_ref = *o.wind_speed;
   if (!o.start.empty()) problem.start = io::load_nlp_point(o.start);
-  const study::ValidatedProblem checked =
-      io::SolveSettings{o.intervals, o.max_iter}.check(std::move(problem));
+  const study::ValidatedProblem checked = [&] {
+    try {
+      return io::SolveSettings{o.intervals, o.max_iter}.check(std::move(problem));
+    } catch (const InputError& e) {  // named by the option that set the key
+      if (!o.wind_speed || e.field() != "wind.u_ref") throw;
+      throw InputError("wind_speed", e.value(), e.rule());
+    }
+  }();
   if (o.dry_run) {
     fmt::print("{}", io::resolved_scenario_text(checked.get(), o.scenario, overrides));
     return 0;
@@ -54,8 +62,14 @@ Command* add_solve_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("scenario", opts->scenario, "orbit scenario (TOML, docs/solve.md)")->required();
   sub->add_option("-o,--out", opts->out,
                   "output folder (solution.json, trajectory.csv, orbit.*, timeseries.*)");
-  sub->add_option("--max-iter", opts->max_iter, "IPOPT iterations per homotopy stage");
-  sub->add_option("--intervals", opts->intervals, "collocation intervals N");
+  SweepOptions grid;
+  grid.intervals = &opts->intervals;
+  grid.max_iter = &opts->max_iter;
+  grid.overrides = &opts->overrides;
+  add_sweep_options(sub, grid);
+  sub->add_option("--wind-speed", opts->wind_speed,
+                  "reference wind speed u_ref [m/s] at the scenario's wind.z_ref (overrides "
+                  "wind.u_ref)");
   sub->add_option("--starts", opts->starts,
                   "multi-start: solve N initial guesses (cone, groundspeed, windings varied; "
                   "docs/solve.md) and keep the best (overrides solver.starts)");
@@ -65,8 +79,13 @@ Command* add_solve_command(CLI::App& app, const GlobalOptions& global) {
                   "start from a previous solution's nlp_point.json (same structure) instead of "
                   "the circular guess; runs only the objective and final stages")
       ->check(CLI::ExistingFile);
-  add_set_option(sub, opts->overrides);
   sub->add_flag("--dry-run", opts->dry_run, "print the resolved problem; solve and write nothing");
+  set_examples(sub, {{"awefarm solve scenarios/paper_case_B.toml --intervals 20 --out out/B",
+                      "case B on a coarse grid of 20 intervals: solution.json, trajectory.csv, "
+                      "figures"},
+                     {"awefarm solve scenarios/ap2_single_power.toml --wind-speed 8 "
+                      "--set bounds.l_t_max=500",
+                      "the AP2 at u_ref = 8 m/s with a 500 m tether limit"}});
   return register_command(sub, [opts, &global] { return run_solve(*opts, global); });
 }
 
@@ -79,7 +98,11 @@ Command* add_check_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("scenario", opts->scenario, "orbit scenario (TOML, docs/solve.md)")
       ->required()
       ->check(CLI::ExistingFile);
-  add_set_option(sub, opts->overrides);
+  SweepOptions set;
+  set.overrides = &opts->overrides;
+  add_sweep_options(sub, set);
+  set_examples(sub, {{"awefarm check scenarios/paper_case_B.toml --set ocp.n_intervals=40",
+                      "print case B's resolved problem with 40 intervals"}});
   opts->dry_run = true;
   return register_command(sub, [opts, &global] { return run_solve(*opts, global); });
 }

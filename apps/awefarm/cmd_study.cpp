@@ -20,13 +20,17 @@ Command* add_study_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("-o,--out", opts->out,
                   "study folder (study.json, study.csv, figures/, runs/); default "
                   "awefarm-out/study/<study.name>");
-  sub->add_option("-j,--jobs", opts->jobs, "runs solved at once (default: number of cores)");
-  sub->add_flag("--resume", opts->resume, "continue the study in --out (same study file)");
   sub->add_flag("--force", opts->force, "run a design larger than 200 runs");
   sub->add_flag("--dry-run", opts->dry_run,
                 "validate every run and list them; solve and write nothing");
   auto mpi = std::make_shared<bool>(false);
-  add_mpi_option(sub, *mpi);
+  SweepOptions sweep;
+  sweep.jobs = &opts->jobs;
+  sweep.resume = &opts->resume;
+  sweep.mpi = mpi.get();
+  add_sweep_options(sub, sweep);
+  set_examples(sub, {{"awefarm study scenarios/studies/size_factors.toml --dry-run",
+                      "validate every run of a study and list them; solve nothing"}});
   return register_command(sub, [opts, mpi, &global] {
     opts->quiet = global.quiet;
     opts->launcher = batch_launcher(*mpi, opts->jobs, global);

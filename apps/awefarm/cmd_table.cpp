@@ -14,17 +14,21 @@
 namespace awefarm::cli {
 namespace {
 
-void add_case_settings(CLI::App* sub, io::CaseSettings& s) {
-  sub->add_option("--intervals", s.intervals, "collocation intervals (default: paper's 40 / 100)");
-  sub->add_option("--max-iter", s.max_iter, "IPOPT iterations per homotopy stage");
-  sub->add_option("--u-ref", s.u_ref,
-                  "reference wind speed at 100 m [m/s] (default 7, docs/paper.md)");
+/// The paper cases' settings; `sweep` adds the batch options of table and run.
+void add_case_settings(CLI::App* sub, io::CaseSettings& s, SweepOptions sweep = {}) {
+  sweep.intervals = &s.intervals;
+  sweep.max_iter = &s.max_iter;
+  sweep.overrides = &s.overrides;
+  sweep.runs = "cases";
+  sweep.intervals_default = "the paper's 40 for an S-AWES, 100 for an M-AWES";
+  add_sweep_options(sub, sweep);
+  sub->add_option("--wind-speed", s.u_ref,
+                  "reference wind speed u_ref at 100 m [m/s] (default 7, docs/paper.md)");
   sub->add_option("--omega-max", s.omega_max_deg,
                   "body angular-rate bound per axis [deg/s] (default 360; awebox's default 50)");
   sub->add_flag("--no-acceleration-limit", s.no_acceleration_limit,
                 "no 12 g node-acceleration limit (already the default reading, docs/paper.md; "
                 "--set model.acceleration_limit=true turns it on)");
-  add_set_option(sub, s.overrides);
 }
 
 struct CaseOptions {
@@ -34,15 +38,16 @@ struct CaseOptions {
   bool dry_run = false;
 };
 
-void add_table_options(CLI::App* sub, drivers::TableRequest& o) {
-  sub->add_option("--cases", o.cases, "comma-separated labels, each once (default A,B,C,D,E)");
+void add_table_options(CLI::App* sub, drivers::TableRequest& o, bool& mpi) {
+  sub->add_option("--cases", o.cases, "comma-separated labels, each once")->capture_default_str();
   sub->add_option("-o,--out", o.out, "output folder (table.json, table.csv, case_*/)")
       ->capture_default_str();
-  sub->add_option("-j,--jobs", o.jobs, "cases solved at once (default: number of cores)");
-  sub->add_flag("--resume", o.resume,
-                "reuse the finished cases in --out (same settings), solve the rest");
   sub->add_flag("--dry-run", o.dry_run, "print the resolved problems; solve and write nothing");
-  add_case_settings(sub, o.settings);
+  SweepOptions sweep;
+  sweep.jobs = &o.jobs;
+  sweep.resume = &o.resume;
+  sweep.mpi = &mpi;
+  add_case_settings(sub, o.settings, sweep);
 }
 
 }  // namespace
@@ -54,6 +59,10 @@ Command* add_case_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("-o,--out", opts->out, "output folder")->capture_default_str();
   sub->add_flag("--dry-run", opts->dry_run, "print the resolved problem; solve and write nothing");
   add_case_settings(sub, opts->settings);
+  set_examples(sub, {{"awefarm case B --intervals 20 --out awefarm-out/case_B",
+                      "case B (M-AWES, b = 5.5 m) on a coarse grid of 20 intervals"},
+                     {"awefarm case E --wind-speed 8 --dry-run",
+                      "print case E's resolved problem at u_ref = 8 m/s; solve nothing"}});
   return register_command(sub, [opts, &global] {
     const char l = io::parse_case_label(opts->label, "case");
     const auto problem = io::paper_case_problem(l, opts->settings);  // checked once
@@ -72,9 +81,12 @@ Command* add_table_command(CLI::App& app, const GlobalOptions& global) {
   auto* sub =
       app.add_subcommand("table", "the paper's Table I: cases A-E beside the published values");
   auto opts = std::make_shared<drivers::TableRequest>();
-  add_table_options(sub, *opts);
   auto mpi = std::make_shared<bool>(false);
-  add_mpi_option(sub, *mpi);
+  add_table_options(sub, *opts, *mpi);
+  set_examples(
+      sub, {{"awefarm table --intervals 10 -j 2", "all five cases on a coarse grid, two at a time"},
+            {"awefarm table --cases B,E --resume",
+             "cases B and E on the paper's grid, reusing finished cases in --out"}});
   return register_command(sub, [opts, mpi, &global] {
     opts->quiet = global.quiet;
     opts->launcher = batch_launcher(*mpi, opts->jobs, global);
@@ -90,9 +102,9 @@ Command* add_run_command(CLI::App& app, const GlobalOptions& global) {
   auto opts = std::make_shared<drivers::TableRequest>();
   opts->cases = "B";
   opts->out = "awefarm-out/run";
-  add_table_options(sub, *opts);
   auto mpi = std::make_shared<bool>(false);
-  add_mpi_option(sub, *mpi);
+  add_table_options(sub, *opts, *mpi);
+  set_examples(sub, {{"awefarm run", "case B on the paper's grid beside Table I (about 15 s)"}});
   return register_command(sub, [opts, mpi, &global] {
     opts->quiet = global.quiet;
     opts->launcher = batch_launcher(*mpi, opts->jobs, global);

@@ -21,12 +21,6 @@ Command* register_command(CLI::App* sub, std::function<int()> run) {
   return registry().back().get();
 }
 
-void add_mpi_option(CLI::App* sub, bool& mpi) {
-  sub->add_flag("--mpi", mpi,
-                "solve the runs on MPI ranks: mpirun -n N awefarm ... --mpi (rank 0 schedules, "
-                "ranks 1..N-1 solve one run each; needs awefarm-mpi, docs/runs.md)");
-}
-
 std::shared_ptr<runs::RunLauncher> batch_launcher(bool mpi, int jobs, const GlobalOptions& g) {
   if (!mpi) return nullptr;
   auto launcher = runs::mpi_launcher(g.argv);  // outside awefarm-mpi: execs it, never returns
@@ -37,12 +31,40 @@ std::shared_ptr<runs::RunLauncher> batch_launcher(bool mpi, int jobs, const Glob
   return launcher;
 }
 
-void add_set_option(CLI::App* sub, std::vector<std::string>& overrides) {
-  sub->add_option("--set", overrides,
-                  "KEY=VALUE: set a scenario key by its dotted name (e.g. bounds.ddl_t_max=8, "
-                  "model.acceleration_limit=false); repeatable")
-      ->allow_extra_args(false)
-      ->type_name("KEY=VALUE");
+void add_sweep_options(CLI::App* sub, const SweepOptions& o) {
+  const std::string group = o.jobs ? "Sweep options" : "Options";
+  if (o.jobs)
+    sub->add_option("-j,--jobs", *o.jobs, o.runs + " solved at once (default: number of cores)")
+        ->group(group);
+  if (o.resume)
+    sub->add_flag(
+           "--resume", *o.resume,
+           "continue in --out: reuse the finished " + o.runs + " (same settings), solve the rest")
+        ->group(group);
+  if (o.intervals)
+    sub->add_option("--intervals", *o.intervals,
+                    "collocation intervals N (default: " + o.intervals_default + ")")
+        ->group(group);
+  if (o.max_iter)
+    sub->add_option("--max-iter", *o.max_iter, "IPOPT iterations per homotopy stage")->group(group);
+  if (o.overrides)
+    sub->add_option("--set", *o.overrides,
+                    "KEY=VALUE: set a scenario key by its dotted name (e.g. bounds.ddl_t_max=8, "
+                    "model.acceleration_limit=false); repeatable")
+        ->allow_extra_args(false)
+        ->type_name("KEY=VALUE")
+        ->group(group);
+  if (o.mpi)
+    sub->add_flag("--mpi", *o.mpi,
+                  "solve the runs on MPI ranks: mpirun -n N awefarm ... --mpi (rank 0 schedules, "
+                  "ranks 1..N-1 solve one run each; needs awefarm-mpi, docs/runs.md)")
+        ->group(group);
+}
+
+void set_examples(CLI::App* sub, const std::vector<std::pair<std::string, std::string>>& lines) {
+  std::string text = lines.size() == 1 ? "\nExample:\n" : "\nExamples:\n";
+  for (const auto& [command, what] : lines) text += "  " + command + "\n      " + what + "\n";
+  sub->footer(text);
 }
 
 int dispatch(CLI::App&, const GlobalOptions&) {

@@ -3,7 +3,9 @@
 // only: every command's .cpp includes CLI11 and the library headers it uses.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace CLI {
@@ -42,11 +44,23 @@ Command* add_powercurve_command(CLI::App& app, const GlobalOptions& global);
 Command* add_check_command(CLI::App& app, const GlobalOptions& global);
 Command* add_study_command(CLI::App& app, const GlobalOptions& global);
 
-/// `--set KEY=VALUE` (repeatable; one KEY=VALUE per --set): scenario overrides.
-void add_set_option(CLI::App* sub, std::vector<std::string>& overrides);
+/// The options the sweep commands share (table, run, pareto, powercurve, study), and solve's and
+/// case's grid options, declared once (commands.cpp) with one name and one help text each: where
+/// each value goes, nullptr where the command has no such option.
+struct SweepOptions {
+  int* jobs = nullptr;                            ///< -j,--jobs N (0: the number of cores)
+  bool* resume = nullptr;                         ///< --resume
+  bool* mpi = nullptr;                            ///< --mpi (docs/runs.md "Backends")
+  std::optional<int>* intervals = nullptr;        ///< --intervals N
+  std::optional<int>* max_iter = nullptr;         ///< --max-iter N
+  std::vector<std::string>* overrides = nullptr;  ///< --set KEY=VALUE (repeatable)
+  std::string runs = "runs";                      ///< what one run is, in the help ("cases")
+  std::string intervals_default = "the scenario's ocp.n_intervals";
+};
+void add_sweep_options(CLI::App* sub, const SweepOptions& options);
 
-/// `--mpi`: run the batch's solves on the MPI backend (docs/runs.md "Backends").
-void add_mpi_option(CLI::App* sub, bool& mpi);
+/// The example closing a command's --help: one command line per entry, each with a comment.
+void set_examples(CLI::App* sub, const std::vector<std::pair<std::string, std::string>>& lines);
 /// The run engine's launcher for a batch command: nullptr (the local backend) without --mpi;
 /// with it the MPI relay (this process first becomes awefarm-mpi under mpirun, which starts the
 /// command again as the driver). @throws InputError for --mpi with --jobs.

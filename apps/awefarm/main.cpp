@@ -86,6 +86,11 @@ int main(int argc, char** argv) {
   awefarm::cli::add_report_command(app, global);
   awefarm::cli::add_check_command(app, global);
   awefarm::cli::add_study_command(app, global);
+  awefarm::cli::set_examples(
+      &app, {{"awefarm run", "the main job: case B of the paper's Table I (docs/paper.md)"},
+             {"awefarm solve scenarios/paper_case_B.toml --intervals 20",
+              "one orbit from a scenario file (docs/solve.md)"},
+             {"awefarm <command> --help", "the options of one command, with an example"}});
   // Every sub-command lists --quiet in its own help and shows the default of --out.
   for (auto* sub : app.get_subcommands([](CLI::App*) { return true; })) {
     if (!sub->get_option_no_throw("--quiet"))

@@ -105,7 +105,7 @@ SolveFolderResult solve_to_folder(const study::ValidatedProblem& checked,
     for (const auto& s : sol.starts)  // multi-start (docs/solve.md): every start, the best marked
       fmt::print(stderr,
                  "[solve] start {}: cone {:.1f} deg, groundspeed {:.1f} m/s, {} winding(s): {} "
-                 "after {} iterations, P {:.4g} W, PD {:.4g} W/m^2{}\n",
+                 "after {} iterations, P {:.4g} W, PD {:.4g} MW/km^2{}\n",
                  s.index + 1, s.guess.cone * 180 / std::numbers::pi, s.guess.groundspeed,
                  s.guess.windings, s.status, s.iterations, s.average_power, s.power_density,
                  s.best ? " (best)" : "");

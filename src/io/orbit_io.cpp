@@ -255,7 +255,7 @@ std::string orbit_summary(const study::OrbitSolution& s, const study::OrbitProbl
     if (p.system.options.flight_cylinder)
       o += fmt::format(
           "  flight cylinder          R = {:.1f} m, theta_e = {:.1f} deg, PD = {:.3f} "
-          "W/m^2, a = {:.3f}\n",
+          "MW/km^2, a = {:.3f}\n",
           s.radius, s.elevation / kDeg, s.power_density, s.induction);
     o += fmt::format(
         "  checks                   max DAE residual {:.2e}, max path violation {:.2e}"

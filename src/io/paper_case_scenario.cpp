@@ -43,7 +43,7 @@ namespace {
 study::OrbitProblem base_case(char label, const CaseSettings& s) {
   study::PaperSettings ps;
   if (s.u_ref) {
-    require(*s.u_ref > 0, "u_ref", *s.u_ref, "must be > 0 [m/s]");
+    require(*s.u_ref > 0, "wind_speed", *s.u_ref, "must be > 0 [m/s]");
     ps.u_ref = *s.u_ref;
   }
   if (s.no_acceleration_limit) ps.acceleration_limit = false;  // the reading's default is off

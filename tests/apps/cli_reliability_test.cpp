@@ -162,7 +162,7 @@ TEST_F(CliReliability, OutOfRangeNumbersAreInputErrors) {
     const auto s = write("s.toml", sys + c.toml);
     expect_input_error("solve -q " + s.string() + " " + c.args, c.message);
   }
-  expect_input_error("case B -q --u-ref 1e308", "wind.u_ref = 1e+308");
+  expect_input_error("case B -q --wind-speed 1e308", "wind.u_ref = 1e+308");
   expect_input_error("case B -q --omega-max 1e-300", "bounds.omega_max_deg = 1e-300");
   // A --start file that is JSON but not an nlp_point (used to be json type_error.302).
   const auto st = write("start.json", "{\"schema\":1}");
@@ -253,6 +253,24 @@ TEST_F(CliReliability, VersionQuietAndOutDefaultsInEveryHelp) {
   }
   r = run_cli("report --help");
   EXPECT_NE(r.out.find("report.html"), std::string::npos) << r.out;
+}
+
+TEST_F(CliReliability, EveryHelpEndsWithAnExampleAndShowsItsOwnDefaults) {
+  for (const char* cmd : {"", "run", "farm", "simulate", "solve", "check", "case", "table",
+                          "pareto", "powercurve", "report", "study"}) {
+    const auto r = run_cli(std::string(cmd) + " --help");
+    EXPECT_EQ(r.exit_code, 0) << cmd << r.out;
+    EXPECT_NE(r.out.find("\nExample"), std::string::npos) << cmd << "\n" << r.out;
+  }
+  // run solves case B (table's default is every case): each help shows its own --cases.
+  EXPECT_NE(run_cli("run --help").out.find("--cases TEXT=B "), std::string::npos);
+  EXPECT_NE(run_cli("table --help").out.find("--cases TEXT=A,B,C,D,E "), std::string::npos);
+  // One name per concept: the reference wind speed is --wind-speed wherever it is an option.
+  for (const char* cmd : {"solve", "case", "table", "run"}) {
+    const auto r = run_cli(std::string(cmd) + " --help");
+    EXPECT_NE(r.out.find("--wind-speed"), std::string::npos) << cmd;
+    EXPECT_EQ(r.out.find("--u-ref"), std::string::npos) << cmd;
+  }
 }
 
 TEST_F(CliReliability, EmptyOutMissingSystemAndNonRegularFilesAreRefused) {

@@ -100,13 +100,13 @@ TEST(CliTable, BadInputExitsTwoAndWritesNothing) {
     std::string args, message;
   } cases[] = {
       {"case Z", "case = Z: must be one of A, B, C, D, E"},
-      {"case B --u-ref -3", "--u-ref = -3: must be > 0"},
+      {"case B --wind-speed -3", "--wind-speed = -3: must be > 0"},
       {"case B --intervals 2", "--intervals = 2: must be in [4, 2000]"},
       {"table --cases A,Q", "--cases = Q: must be one of A, B, C, D, E"},
       {"table --cases ,", "--cases = ,: must list at least one"},
       {"table --cases B --jobs -1", "--jobs = -1: must be >= 0"},
       {"table --cases B,B", "--cases = B,B: lists case B twice"},
-      {"table --cases B --u-ref inf", "wind.u_ref = inf"},
+      {"table --cases B --wind-speed inf", "wind.u_ref = inf"},
       {"table --cases B --set bounds.bogus=1", "bounds.bogus = 1: unknown key"},
       {"table --cases B --set model.acceleration_limit=3",
        "model.acceleration_limit = 3: must be true or false"},

@@ -3,7 +3,7 @@
 /// A paper case (Table I, A–E) as a problem and as scenario text, with the settings of
 /// `awefarm case`, `table`, `run` and a paper-case study applied (docs/paper.md).
 /// study::paper_case (study/paper_cases.hpp) builds a case's problem in code; this is how the
-/// CLI's knobs for the cases (--intervals, --max-iter, --u-ref, --omega-max,
+/// CLI's knobs for the cases (--intervals, --max-iter, --wind-speed, --omega-max,
 /// --no-acceleration-limit, then --set) reach it, and how a run folder of the table or of a
 /// paper-case study gets the scenario.toml that its child `awefarm solve` reads back.
 #include <optional>
@@ -18,7 +18,7 @@ namespace awefarm::io {
 /// generic --set overrides on top).
 struct CaseSettings {
   std::optional<int> intervals, max_iter;
-  std::optional<double> u_ref, omega_max_deg;
+  std::optional<double> u_ref, omega_max_deg;  ///< --wind-speed [m/s], --omega-max [deg/s]
   bool no_acceleration_limit = false;
   std::vector<std::string> overrides;  ///< KEY=VALUE (--set)
 };
