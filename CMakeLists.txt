@@ -29,6 +29,7 @@ if(AWEFARM_FUZZ)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(AwefarmHelpers)
 
 # --- dependencies: Debian packages only (scripts/setup.sh installs them) ---
@@ -123,6 +124,26 @@ target_link_libraries(awefarm_ocp PUBLIC OpenMP::OpenMP_CXX)
 add_library(awefarm INTERFACE)
 target_link_libraries(awefarm INTERFACE awefarm_drivers)
 add_library(awefarm::awefarm ALIAS awefarm)
+
+# --- the installed package: `cmake --install build --prefix P` gives find_package(awefarm) with
+# the target awefarm::awefarm (every layer; its headers under P/include/awefarm, the static
+# libraries under P/lib). tests/consumer/ is a project that uses it (ctest: install_consumer).
+get_property(_awefarm_layers GLOBAL PROPERTY AWEFARM_LAYERS)
+install(TARGETS ${_awefarm_layers} awefarm EXPORT awefarmTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/awefarm DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS awefarm_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(AWEFARM_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/awefarm)
+install(EXPORT awefarmTargets NAMESPACE awefarm:: DESTINATION ${AWEFARM_CMAKE_INSTALL_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/awefarmConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/awefarmConfig.cmake
+                              INSTALL_DESTINATION ${AWEFARM_CMAKE_INSTALL_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/awefarmConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/awefarmConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/awefarmConfigVersion.cmake
+        DESTINATION ${AWEFARM_CMAKE_INSTALL_DIR})
 
 add_subdirectory(apps/awefarm)
 

@@ -11,16 +11,21 @@ function(awefarm_add_layer layer)
   endforeach()
   if(_srcs)
     add_library(awefarm_${layer} STATIC ${_srcs})
-    target_include_directories(awefarm_${layer} PUBLIC ${PROJECT_SOURCE_DIR}/include
-                                                PRIVATE ${PROJECT_SOURCE_DIR}/src)
+    target_include_directories(
+      awefarm_${layer} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+      PRIVATE ${PROJECT_SOURCE_DIR}/src)
     target_link_libraries(awefarm_${layer} PUBLIC ${_deps} PRIVATE ${L_PRIVATE_LIBS})
     target_compile_options(awefarm_${layer} PRIVATE -Wall -Wextra -Wpedantic)
     target_compile_definitions(awefarm_${layer} PRIVATE AWEFARM_DATA_DIR="${AWEFARM_DATA_DIR}")
   else()
     add_library(awefarm_${layer} INTERFACE)
-    target_include_directories(awefarm_${layer} INTERFACE ${PROJECT_SOURCE_DIR}/include)
+    target_include_directories(
+      awefarm_${layer} INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     target_link_libraries(awefarm_${layer} INTERFACE ${_deps})
   endif()
+  set_property(GLOBAL APPEND PROPERTY AWEFARM_LAYERS awefarm_${layer})
 endfunction()
 
 # awefarm_add_test(<file.cpp> [LAYER <layer>] [NAME <name>] [LABELS <labels>...])

@@ -29,6 +29,8 @@ if ((${#missing[@]})); then
   "${sudo_cmd[@]}" apt-get update -qq
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 fi
+# `setup.sh --no-build` only installs (scripts/test.sh checks the formatting before it builds).
+if [ "${1:-}" = --no-build ]; then exit 0; fi
 build="${AWEFARM_BUILD_DIR:-$here/build}"
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >&2
 cmake --build "$build" -j "$(nproc)" >&2

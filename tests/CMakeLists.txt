@@ -89,3 +89,12 @@ if(Python3_Interpreter_FOUND OR EXISTS "${Python3_EXECUTABLE}")
            COMMAND ${Python3_EXECUTABLE} ${_check_docs} equations ${PROJECT_SOURCE_DIR})
   add_test(NAME docs_links COMMAND ${Python3_EXECUTABLE} ${_check_docs} links ${PROJECT_SOURCE_DIR})
 endif()
+
+# The installed package: `cmake --install` into a staging prefix, then a project outside the tree
+# (tests/consumer/) found with find_package(awefarm), built and run against it.
+add_test(NAME install_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                 -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DWORK_DIR=${CMAKE_BINARY_DIR}/install_consumer
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(install_consumer PROPERTIES LABELS packaging)
