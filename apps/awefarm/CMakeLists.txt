@@ -5,3 +5,4 @@ set_target_properties(awefarm_cli PROPERTIES OUTPUT_NAME awefarm RUNTIME_OUTPUT_
 target_link_libraries(awefarm_cli PRIVATE awefarm::awefarm awefarm::mumps_serialised CLI11::CLI11)
 target_compile_options(awefarm_cli PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(awefarm_cli PRIVATE AWEFARM_VERSION="${PROJECT_VERSION}")
+install(TARGETS awefarm_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
