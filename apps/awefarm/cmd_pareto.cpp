@@ -24,15 +24,7 @@ Command* add_pareto_command(CLI::App& app, const GlobalOptions& global) {
                   "FROM:TO:STEP [m], a count N (R* 3^(i/N)), or auto (R* 1.15^i until the "
                   "cylinder is inactive or P stops growing; default)");
   auto mpi = std::make_shared<bool>(false);
-  SweepOptions sweep;
-  sweep.jobs = &opts->jobs;
-  sweep.resume = &opts->resume;
-  sweep.mpi = mpi.get();
-  sweep.intervals = &opts->intervals;
-  sweep.max_iter = &opts->max_iter;
-  sweep.overrides = &opts->overrides;
-  sweep.runs = "points";
-  add_sweep_options(sub, sweep);
+  add_sweep_options_of(sub, *opts, *mpi, "points");
   set_examples(sub, {{"awefarm pareto scenarios/paper_case_B.toml --radii 5 --intervals 20",
                       "case B's front: the PD optimum and 5 larger radii, on a coarse grid"}});
   return register_command(sub, [opts, mpi, &global] {

@@ -34,15 +34,7 @@ Command* add_powercurve_command(CLI::App& app, const GlobalOptions& global) {
                   "folder (powercurve.json, powercurve.csv, powercurve.*, resource.*, points/)")
       ->capture_default_str();
   auto mpi = std::make_shared<bool>(false);
-  SweepOptions sweep;
-  sweep.jobs = &opts->jobs;
-  sweep.resume = &opts->resume;
-  sweep.mpi = mpi.get();
-  sweep.intervals = &opts->intervals;
-  sweep.max_iter = &opts->max_iter;
-  sweep.overrides = &opts->overrides;
-  sweep.runs = "points";
-  add_sweep_options(sub, sweep);
+  add_sweep_options_of(sub, *opts, *mpi, "points");
   set_examples(sub, {{"awefarm powercurve scenarios/paper_case_B.toml --wind-speeds 4:12:2 "
                       "--intervals 20",
                       "case B's unit at u_ref = 4, 6, ..., 12 m/s, the PD-optimal cylinder at "

@@ -58,6 +58,20 @@ struct SweepOptions {
   std::string intervals_default = "the scenario's ocp.n_intervals";
 };
 void add_sweep_options(CLI::App* sub, const SweepOptions& options);
+/// Every sweep option of a request with jobs, resume, intervals, max_iter and overrides (pareto,
+/// powercurve), --mpi into `mpi`.
+template <class Request>
+void add_sweep_options_of(CLI::App* sub, Request& r, bool& mpi, const std::string& runs) {
+  SweepOptions o;
+  o.jobs = &r.jobs;
+  o.resume = &r.resume;
+  o.mpi = &mpi;
+  o.intervals = &r.intervals;
+  o.max_iter = &r.max_iter;
+  o.overrides = &r.overrides;
+  o.runs = runs;
+  add_sweep_options(sub, o);
+}
 
 /// The example closing a command's --help: one command line per entry, each with a comment.
 void set_examples(CLI::App* sub, const std::vector<std::pair<std::string, std::string>>& lines);
