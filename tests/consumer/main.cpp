@@ -8,9 +8,9 @@
 #include "awefarm/study/paper_cases.hpp"
 
 int main() {
-  const auto problem = awefarm::io::read_orbit_scenario(
-      "[system]\narchitecture = \"single\"\n", "consumer",
-      {}, awefarm::io::parse_overrides({"ocp.n_intervals=12"}));
+  const auto problem =
+      awefarm::io::read_orbit_scenario("[system]\narchitecture = \"single\"\n", "consumer", {},
+                                       awefarm::io::parse_overrides({"ocp.n_intervals=12"}));
   const awefarm::study::ValidatedProblem checked(problem);
   std::printf("intervals %d, case B R %.1f m\n", checked.get().ocp.n_intervals,
               awefarm::study::paper_row('B').radius);
