@@ -33,15 +33,18 @@ std::string toml_text(const toml::node& n) {
 
 std::string shown(const std::string& s) { return s.size() > 60 ? s.substr(0, 57) + "..." : s; }
 
+/// Longest study.name [bytes]: below the 255 of a file-name component (NAME_MAX).
+constexpr std::size_t kMaxStudyNameBytes = 200;
+
 /// Leaves of a TOML table as (dotted key, node); tables are walked, arrays are leaves.
 void leaves(const toml::table& t, const std::string& prefix,
             std::vector<std::pair<std::string, const toml::node*>>& out) {
   for (const auto& [k, v] : t) {
     const std::string key =
         prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-    if (const auto* sub = v.as_table())
+    if (const auto* sub = v.as_table(); sub && !sub->empty())
       leaves(*sub, key, out);
-    else
+    else  // a value, or an empty table {} (reported as not a list of values, never dropped)
       out.emplace_back(key, &v);
   }
 }
@@ -80,6 +83,11 @@ StudyPlan load_study(const fs::path& file, bool force) {
       plan.name.starts_with("."))
     throw InputError("study.name", "\"" + shown(plan.name) + "\"",
                      "must be a plain non-empty name");
+  // It names the default output folder: a file-name component has at most 255 bytes.
+  if (plan.name.size() > kMaxStudyNameBytes)
+    throw InputError("study.name", "\"" + shown(plan.name) + "\"",
+                     fmt::format("must be at most {} bytes (it names the output folder; it has {})",
+                                 kMaxStudyNameBytes, plan.name.size()));
   plan.design = study::design_kind_from_string(design, "study.design");
   // ---- [base] ----
   const toml::table* base = doc["base"].as_table();

@@ -13,6 +13,7 @@
 #include "awefarm/io/farm_io.hpp"
 #include "awefarm/io/output_dir.hpp"
 #include "awefarm/io/pareto_io.hpp"
+#include "awefarm/io/result_check.hpp"
 #include "awefarm/io/study_io.hpp"
 #include "awefarm/plot/farm_figure.hpp"
 #include "awefarm/plot/paper_figures.hpp"
@@ -112,6 +113,7 @@ json load_result(const fs::path& path, const std::string& what) {
   if (doc.is_discarded())
     throw InputError(path.string(), fs::exists(path) ? "not valid JSON" : "missing",
                      "must be " + what);
+  io::check_result_document(doc, path);  // schema and number types (io/result_check.hpp)
   return doc;
 }
 
@@ -199,7 +201,7 @@ std::string powercurve_section(const fs::path& dir, const std::vector<fs::path>&
     html += fmt::format(
         "<h3>Power curve {} (<code>{}</code>, {} cylinder)</h3>\n<p>Site {}; per unit {} MWh/yr, "
         "capacity factor {}; {} units/km² give {} MWh/km²/yr; conventional farm (Sec. II) {} "
-        "MWh/km²/yr, at the same rated power density {} MWh/km²/yr.</p>\n"
+        "MWh/km²/yr, at the same rated power density {} MWh/km²/yr. {}.</p>\n"
         "<table><tr><th>u_ref [m/s]</th><th>region</th><th>P̄ [kW]</th><th>PD [MW/km²]</th>"
         "<th>a</th><th>θe [°]</th><th>R [m]</th><th>T [s]</th><th>F_t [kN]</th>"
         "<th>σ [MPa]</th><th>V_a [m/s]</th><th>verified</th><th>status</th></tr>\n",
@@ -210,7 +212,8 @@ std::string powercurve_section(const fs::path& dir, const std::vector<fs::path>&
         num(member(a, "capacity_factor"), "{:.3f}"), html_escape(member(a, "units_per_km2").dump()),
         num(member(a, "energy_per_km2_MWh"), "{:.0f}"),
         num(member(member(c, "sec2_farm"), "annual_energy_MWh_per_km2"), "{:.0f}"),
-        num(member(member(c, "same_rated_power_density"), "annual_energy_MWh_per_km2"), "{:.0f}"));
+        num(member(member(c, "same_rated_power_density"), "annual_energy_MWh_per_km2"), "{:.0f}"),
+        html_escape(coverage_sentence(member(doc, "coverage"))));
     for (const auto& p : doc["points"]) {
       const json ver = member(p, "verified");
       const json force = member(p, "max_tether_force_N");
