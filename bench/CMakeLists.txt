@@ -54,3 +54,9 @@ add_dependencies(kkt_bench awefarm_ma27)
 target_include_directories(kkt_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(kkt_bench PRIVATE AWEFARM_MA27_LIBRARY="$<TARGET_FILE:awefarm_ma27>")
 target_compile_options(kkt_bench PRIVATE -Wall -Wextra -Wpedantic)
+
+# The homotopy from a generated family of initial guesses on coarse grids: the share that reaches
+# a verified optimum, the failures per stage, the spread of the optima (issue 27, docs/solver.md).
+add_executable(guess_robustness guess_robustness.cpp)
+target_link_libraries(guess_robustness PRIVATE awefarm::awefarm)
+target_compile_options(guess_robustness PRIVATE -Wall -Wextra -Wpedantic)
