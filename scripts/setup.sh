@@ -39,6 +39,8 @@ if [ "$pinned" != "$installed" ] || [ ! -f "$here/node_modules/plotly.js-dist-mi
   echo "awefarm setup: npm ci (plotly.js-dist-min $pinned)" >&2
   (cd "$here" && npm ci --ignore-scripts --no-audit --no-fund) >&2
 fi
+# `setup.sh --no-build` only installs (scripts/test.sh checks the formatting before it builds).
+if [ "${1:-}" = --no-build ]; then exit 0; fi
 build="${AWEFARM_BUILD_DIR:-$here/build}"
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >&2
 cmake --build "$build" -j "$(nproc)" >&2

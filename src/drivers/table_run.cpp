@@ -10,6 +10,7 @@
 #include <set>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/io/orbit_io.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
 #include "awefarm/io/output_dir.hpp"
 #include "awefarm/io/scenario_overrides.hpp"
@@ -28,6 +29,166 @@ namespace {
 double rel(double ours, double paper) { return paper != 0 ? (ours - paper) / paper : 0.0; }
 
 }  // namespace
+
+TableSummary summarise_table(const std::vector<runs::RunRecord>& records,
+                             const io::CaseSettings& settings) {
+  // ---- rows: every case's outcome, from its own folder ----
+  json rows = json::array();
+  std::vector<std::string> check_keys;
+  std::vector<std::vector<std::pair<std::string, json>>> checks_of;
+  std::string csv_rows;
+  std::vector<std::size_t> warning_counts;  // per row, for the CSV's warnings column
+  std::string table = fmt::format("{:<5}{:<8}{:>6}  {:<10}{:>14}{:>16}{:>16}{:>18}{:>8}{:>8}\n",
+                                  "case", "system", "b[m]", "status", "a (paper)", "R[m] (paper)",
+                                  "PD (paper)", "P[kW] (paper)", "th_e", "T[s]");
+  bool all_ok = true;
+  for (const auto& rec : records) {
+    const char l = rec.spec.tag["case"].get<std::string>()[0];
+    const auto& pr = study::paper_row(l);
+    const json& sol = rec.solution;
+    const bool ok = rec.outcome == runs::RunOutcome::kConverged && sol.is_object() &&
+                    sol.value("succeeded", false) && sol["summary"].is_object();
+    all_ok = all_ok && ok;
+    const std::string status = ok ? "converged" : to_string(rec.outcome);
+    json row{{"case", std::string(1, l)},
+             {"system", pr.system},
+             {"span_m", pr.span},
+             {"succeeded", ok},
+             {"status", status},
+             {"outcome", to_string(rec.outcome)},
+             {"exit_code", rec.exit_code},
+             {"signal", rec.signal ? json(runs::signal_name(rec.signal)) : json(nullptr)},
+             {"folder", rec.spec.id},
+             {"log", rec.spec.id + "/solve.log"},
+             {"resumed", rec.resumed},
+             {"wall_time_s", rec.wall_time},
+             {"paper",
+              {{"a", pr.induction},
+               {"R_m", pr.radius},
+               {"PD_MW_per_km2", pr.power_density},
+               {"P_kW", pr.power_kw}}}};
+    // Every check of the solution, whatever it holds (grid checks, simulation checks, ...).
+    const json checks = sol.is_object() && sol.contains("checks") ? sol["checks"] : json(nullptr);
+    row["checks"] = checks;
+    const json warnings = io::solution_warnings(sol);  // docs/envelope.md
+    row["warnings"] = warnings;
+    warning_counts.push_back(warnings.size());
+    io::print_warnings(warnings, fmt::format("case {}: ", l));
+    std::vector<std::pair<std::string, json>> flat;
+    if (checks.is_object()) detail::flatten(checks, "", flat);
+    for (const auto& [k, v] : flat) detail::add_key(check_keys, k);
+    checks_of.push_back(flat);
+    std::string csv;
+    if (ok) {
+      const auto& s = sol["summary"];
+      const double a = s["induction_factor"], R = s["radius_m"], pd = s["power_density_W_per_m2"],
+                   p = s["average_power_W"].get<double>() / 1e3, th = s["elevation_deg"],
+                   T = s["period_s"];
+      // Independent check: PD = ρ_circle P̄/(π R²) from the reported numbers (the objective of the
+      // paper's OCP, Sec. IV-C).
+      const double rho =
+          sol["problem"]["ocp"].value("packing_density", model::kPaperPackingDensity);
+      const double pd_check = model::power_density(p * 1e3, R, rho);
+      row["ours"] = {{"a", a},
+                     {"R_m", R},
+                     {"PD_MW_per_km2", pd},
+                     {"P_kW", p},
+                     {"theta_e_deg", th},
+                     {"period_s", T},
+                     {"pd_identity_error", std::abs(pd_check - pd) / pd}};
+      row["relative_difference"] = {{"a", rel(a, pr.induction)},
+                                    {"R", rel(R, pr.radius)},
+                                    {"PD", rel(pd, pr.power_density)},
+                                    {"P", rel(p, pr.power_kw)}};
+      row["iterations"] = sol["total_iterations"];
+      row["solve_time_s"] = sol["solve_time_s"];
+      table += fmt::format(
+          "{:<5}{:<8}{:>6.1f}  {:<10}{:>6.3f} ({:>4.2f}){:>8.1f} ({:>5.1f}){:>8.2f} "
+          "({:>4.1f}){:>9.2f} "
+          "({:>6.1f}){:>8.1f}{:>8.2f}{}{}\n",
+          l, pr.system, pr.span, status, a, pr.induction, R, pr.radius, pd, pr.power_density, p,
+          pr.power_kw, th, T, rec.resumed ? "  (resumed)" : "",
+          warnings.empty() ? "" : fmt::format("  ! {} warning(s)", warnings.size()));
+      const auto& ck = sol["checks"];
+      // A check that was not computed is null in solution.json (e.g. the bounded swept-area
+      // check of an absurd orbit): shown as nan, never a crash.
+      auto check = [&ck](const char* key) {
+        const auto it = ck.find(key);
+        return it != ck.end() && it->is_number() ? it->get<double>()
+                                                 : std::numeric_limits<double>::quiet_NaN();
+      };
+      const auto verified = ck.find("verified");
+      const std::string idas = verified == ck.end() || !verified->is_boolean()
+                                   ? "not run"
+                                   : (verified->get<bool>() ? "passed" : "FAILED");
+      table += fmt::format(
+          "{:<21}vs paper: a {:+.0f} %, R {:+.0f} %, PD {:+.0f} %, P {:+.0f} %;  IPOPT {}, "
+          "max path violation {:.1e}, DAE residual {:.1e}, PD = rho P/(pi R^2) to {:.0e}, "
+          "swept area overlapping {:.1f} %, IDAS verification {}\n",
+          "", 100 * rel(a, pr.induction), 100 * rel(R, pr.radius), 100 * rel(pd, pr.power_density),
+          100 * rel(p, pr.power_kw), sol["stages"].back().value("ipopt_status", "?"),
+          check("max_path_violation"), check("max_dae_residual"), std::abs(pd_check - pd) / pd,
+          100 * check("swept_area_overlap_fraction"), idas);
+      csv = fmt::format(
+          "{},{},{},converged,{:.4f},{},{:.3f},{},{:.4f},{},{:.4f},{},{:.2f},{:.4f},{},{:.2f},{:."
+          "3g}",
+          l, pr.system, pr.span, a, pr.induction, R, pr.radius, pd, pr.power_density, p,
+          pr.power_kw, th, T, sol["total_iterations"].get<int>(), sol["solve_time_s"].get<double>(),
+          ck.value("max_path_violation", 0.0));
+    } else {
+      std::string why = rec.detail.empty() ? std::string(to_string(rec.outcome)) : rec.detail;
+      why += fmt::format(" (see {}/solve.log)", rec.spec.id);
+      row["failure"] = why;
+      table += fmt::format("{:<5}{:<8}{:>6.1f}  {:<10}{}   (paper: a {}, R {}, PD {}, P {} kW)\n",
+                           l, pr.system, pr.span, status, why, pr.induction, pr.radius,
+                           pr.power_density, pr.power_kw);
+      csv = fmt::format("{},{},{},{},,{},,{},,{},,{},,,,,", l, pr.system, pr.span, status,
+                        pr.induction, pr.radius, pr.power_density, pr.power_kw);
+    }
+    rows.push_back(row);
+    csv_rows += csv + "\n";
+  }
+  // CSV: the fixed columns, then outcome and detail, then every check key seen in any case.
+  std::string csv =
+      "case,system,b_m,status,a,a_paper,R_m,R_paper_m,PD_MW_per_km2,PD_paper,P_kW,P_paper_kW,"
+      "theta_e_deg,period_s,iterations,solve_time_s,max_path_violation,outcome,detail,warnings";
+  for (const auto& k : check_keys) csv += ",check." + k;
+  csv += "\n";
+  {
+    std::size_t i = 0, start = 0;
+    for (const auto& rec : records) {
+      const std::size_t end = csv_rows.find('\n', start);
+      csv += csv_rows.substr(start, end - start);
+      start = end + 1;
+      // Appended piecewise (GCC 12 -Wrestrict misfires on "," + std::string here).
+      csv.append(",").append(to_string(rec.outcome)).append(",");
+      csv += detail::csv_field(rec.detail);
+      csv.append(",").append(std::to_string(warning_counts[i]));
+      for (const auto& k : check_keys) {
+        json v;
+        for (const auto& [kk, vv] : checks_of[i])
+          if (kk == k) v = vv;
+        csv.append(",").append(detail::csv_field(v));
+      }
+      csv += "\n";
+      ++i;
+    }
+  }
+  const auto& st = settings;
+  json doc{{"schema", "awefarm.table/1"},
+           {"source", "paper Table I (De Schutter, Harzer, Diehl, Sec. V-A) recomputed"},
+           {"settings",
+            {{"u_ref_m_per_s", st.u_ref.value_or(study::PaperSettings{}.u_ref)},
+             {"acceleration_limit_12g",
+              study::PaperSettings{}.acceleration_limit && !st.no_acceleration_limit},
+             {"omega_max_deg_per_s", st.omega_max_deg.value_or(360.0)},
+             {"intervals", st.intervals ? json(*st.intervals) : json("paper (40 / 100)")},
+             {"max_iter", st.max_iter ? json(*st.max_iter) : json(nullptr)},
+             {"overrides", st.overrides}}},
+           {"all_converged", all_ok},
+           {"rows", rows}};
+  return {std::move(doc), std::move(csv), std::move(table), all_ok};
+}
 
 int run_table(const TableRequest& o) {
   const auto labels = io::parse_case_labels(o.cases);
@@ -77,164 +238,18 @@ int run_table(const TableRequest& o) {
   const auto records = engine.run();
   if (engine.interrupted()) return runs::interrupted_exit_code(engine.interrupted());
 
-  // ---- rows: every case's outcome, from its own folder ----
-  json rows = json::array();
-  std::vector<std::string> check_keys;
-  std::vector<std::vector<std::pair<std::string, json>>> checks_of;
-  std::string csv_rows;
-  std::string table = fmt::format("{:<5}{:<8}{:>6}  {:<10}{:>14}{:>16}{:>16}{:>18}{:>8}{:>8}\n",
-                                  "case", "system", "b[m]", "status", "a (paper)", "R[m] (paper)",
-                                  "PD (paper)", "P[kW] (paper)", "th_e", "T[s]");
-  bool all_ok = true;
-  for (const auto& rec : records) {
-    const char l = rec.spec.tag["case"].get<std::string>()[0];
-    const auto& pr = study::paper_row(l);
-    const json& sol = rec.solution;
-    const bool ok = rec.outcome == runs::RunOutcome::kConverged && sol.is_object() &&
-                    sol.value("succeeded", false) && sol["summary"].is_object();
-    all_ok = all_ok && ok;
-    const std::string status = ok ? "converged" : to_string(rec.outcome);
-    json row{{"case", std::string(1, l)},
-             {"system", pr.system},
-             {"span_m", pr.span},
-             {"succeeded", ok},
-             {"status", status},
-             {"outcome", to_string(rec.outcome)},
-             {"exit_code", rec.exit_code},
-             {"signal", rec.signal ? json(runs::signal_name(rec.signal)) : json(nullptr)},
-             {"folder", rec.spec.id},
-             {"log", rec.spec.id + "/solve.log"},
-             {"resumed", rec.resumed},
-             {"wall_time_s", rec.wall_time},
-             {"paper",
-              {{"a", pr.induction},
-               {"R_m", pr.radius},
-               {"PD_MW_per_km2", pr.power_density},
-               {"P_kW", pr.power_kw}}}};
-    // Every check of the solution, whatever it holds (grid checks, simulation checks, ...).
-    const json checks = sol.is_object() && sol.contains("checks") ? sol["checks"] : json(nullptr);
-    row["checks"] = checks;
-    std::vector<std::pair<std::string, json>> flat;
-    if (checks.is_object()) detail::flatten(checks, "", flat);
-    for (const auto& [k, v] : flat) detail::add_key(check_keys, k);
-    checks_of.push_back(flat);
-    std::string csv;
-    if (ok) {
-      const auto& s = sol["summary"];
-      const double a = s["induction_factor"], R = s["radius_m"], pd = s["power_density_W_per_m2"],
-                   p = s["average_power_W"].get<double>() / 1e3, th = s["elevation_deg"],
-                   T = s["period_s"];
-      // Independent check: PD = ρ_circle P̄/(π R²) from the reported numbers (the objective of the
-      // paper's OCP, Sec. IV-C).
-      const double rho =
-          sol["problem"]["ocp"].value("packing_density", model::kPaperPackingDensity);
-      const double pd_check = model::power_density(p * 1e3, R, rho);
-      row["ours"] = {{"a", a},
-                     {"R_m", R},
-                     {"PD_MW_per_km2", pd},
-                     {"P_kW", p},
-                     {"theta_e_deg", th},
-                     {"period_s", T},
-                     {"pd_identity_error", std::abs(pd_check - pd) / pd}};
-      row["relative_difference"] = {{"a", rel(a, pr.induction)},
-                                    {"R", rel(R, pr.radius)},
-                                    {"PD", rel(pd, pr.power_density)},
-                                    {"P", rel(p, pr.power_kw)}};
-      row["iterations"] = sol["total_iterations"];
-      row["solve_time_s"] = sol["solve_time_s"];
-      table += fmt::format(
-          "{:<5}{:<8}{:>6.1f}  {:<10}{:>6.3f} ({:>4.2f}){:>8.1f} ({:>5.1f}){:>8.2f} "
-          "({:>4.1f}){:>9.2f} "
-          "({:>6.1f}){:>8.1f}{:>8.2f}{}\n",
-          l, pr.system, pr.span, status, a, pr.induction, R, pr.radius, pd, pr.power_density, p,
-          pr.power_kw, th, T, rec.resumed ? "  (resumed)" : "");
-      const auto& ck = sol["checks"];
-      // A check that was not computed is null in solution.json (e.g. the bounded swept-area
-      // check of an absurd orbit): shown as nan, never a crash.
-      auto check = [&ck](const char* key) {
-        const auto it = ck.find(key);
-        return it != ck.end() && it->is_number() ? it->get<double>()
-                                                 : std::numeric_limits<double>::quiet_NaN();
-      };
-      const auto verified = ck.find("verified");
-      const std::string idas = verified == ck.end() || !verified->is_boolean()
-                                   ? "not run"
-                                   : (verified->get<bool>() ? "passed" : "FAILED");
-      table += fmt::format(
-          "{:<21}vs paper: a {:+.0f} %, R {:+.0f} %, PD {:+.0f} %, P {:+.0f} %;  IPOPT {}, "
-          "max path violation {:.1e}, DAE residual {:.1e}, PD = rho P/(pi R^2) to {:.0e}, "
-          "swept area overlapping {:.1f} %, IDAS verification {}\n",
-          "", 100 * rel(a, pr.induction), 100 * rel(R, pr.radius), 100 * rel(pd, pr.power_density),
-          100 * rel(p, pr.power_kw), sol["stages"].back().value("ipopt_status", "?"),
-          check("max_path_violation"), check("max_dae_residual"), std::abs(pd_check - pd) / pd,
-          100 * check("swept_area_overlap_fraction"), idas);
-      csv = fmt::format(
-          "{},{},{},converged,{:.4f},{},{:.3f},{},{:.4f},{},{:.4f},{},{:.2f},{:.4f},{},{:.2f},{:."
-          "3g}",
-          l, pr.system, pr.span, a, pr.induction, R, pr.radius, pd, pr.power_density, p,
-          pr.power_kw, th, T, sol["total_iterations"].get<int>(), sol["solve_time_s"].get<double>(),
-          ck.value("max_path_violation", 0.0));
-    } else {
-      std::string why = rec.detail.empty() ? std::string(to_string(rec.outcome)) : rec.detail;
-      why += fmt::format(" (see {}/solve.log)", rec.spec.id);
-      row["failure"] = why;
-      table += fmt::format("{:<5}{:<8}{:>6.1f}  {:<10}{}   (paper: a {}, R {}, PD {}, P {} kW)\n",
-                           l, pr.system, pr.span, status, why, pr.induction, pr.radius,
-                           pr.power_density, pr.power_kw);
-      csv = fmt::format("{},{},{},{},,{},,{},,{},,{},,,,,", l, pr.system, pr.span, status,
-                        pr.induction, pr.radius, pr.power_density, pr.power_kw);
-    }
-    rows.push_back(row);
-    csv_rows += csv + "\n";
-  }
-  // CSV: the fixed columns, then outcome and detail, then every check key seen in any case.
-  std::string csv =
-      "case,system,b_m,status,a,a_paper,R_m,R_paper_m,PD_MW_per_km2,PD_paper,P_kW,P_paper_kW,"
-      "theta_e_deg,period_s,iterations,solve_time_s,max_path_violation,outcome,detail";
-  for (const auto& k : check_keys) csv += ",check." + k;
-  csv += "\n";
-  {
-    std::size_t i = 0, start = 0;
-    for (const auto& rec : records) {
-      const std::size_t end = csv_rows.find('\n', start);
-      csv += csv_rows.substr(start, end - start);
-      start = end + 1;
-      // Appended piecewise (GCC 12 -Wrestrict misfires on "," + std::string here).
-      csv.append(",").append(to_string(rec.outcome)).append(",");
-      csv += detail::csv_field(rec.detail);
-      for (const auto& k : check_keys) {
-        json v;
-        for (const auto& [kk, vv] : checks_of[i])
-          if (kk == k) v = vv;
-        csv.append(",").append(detail::csv_field(v));
-      }
-      csv += "\n";
-      ++i;
-    }
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const auto& st = o.settings;
-  json doc{{"schema", "awefarm.table/1"},
-           {"source", "paper Table I (De Schutter, Harzer, Diehl, Sec. V-A) recomputed"},
-           {"settings",
-            {{"u_ref_m_per_s", st.u_ref.value_or(study::PaperSettings{}.u_ref)},
-             {"acceleration_limit_12g",
-              study::PaperSettings{}.acceleration_limit && !st.no_acceleration_limit},
-             {"omega_max_deg_per_s", st.omega_max_deg.value_or(360.0)},
-             {"intervals", st.intervals ? json(*st.intervals) : json("paper (40 / 100)")},
-             {"max_iter", st.max_iter ? json(*st.max_iter) : json(nullptr)},
-             {"overrides", st.overrides}}},
-           {"all_converged", all_ok},
-           {"wall_time_s", wall},
-           {"rows", rows}};
+  TableSummary summary = summarise_table(records, o.settings);
+  summary.doc["wall_time_s"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   io::OutputDir files(o.out);
-  io::write_text(files.stage("table.json"), doc.dump(2) + "\n");
-  io::write_text(files.stage("table.csv"), csv);
+  io::write_text(files.stage("table.json"), summary.doc.dump(2) + "\n");
+  io::write_text(files.stage("table.csv"), summary.csv);
   files.commit();
-  fmt::print("awefarm table: paper Table I recomputed (ours, paper in parentheses)\n{}", table);
+  fmt::print("awefarm table: paper Table I recomputed (ours, paper in parentheses)\n{}",
+             summary.text);
   fmt::print("  files: {}/table.json, table.csv, case_*/ (solution.json, solve.log, ...)\n",
              o.out.string());
-  return all_ok ? 0 : 3;
+  return summary.all_converged ? 0 : 3;
 }
 
 }  // namespace awefarm::drivers
