@@ -4,9 +4,10 @@ compare two wind speeds (docs/python.md).
 
     PYTHONPATH=build/python /usr/bin/python3 examples/case_b.py --intervals 10 --out case_b_py
 
-Needs matplotlib (Debian: apt-get install python3-matplotlib). The paper's grid is
-``--intervals 40`` (about 1-2 minutes per solve on 2 cores); 10 intervals take seconds.
-The same steps, cell by cell: examples/case_b.ipynb.
+The figures need matplotlib (Debian: apt-get install python3-matplotlib); without it the
+script solves and prints and draws nothing. The paper's grid is ``--intervals 40`` (case B's
+solve: 14 s on an idle 2-core machine, docs/solver.md); ctest runs this script on a coarse grid
+(``--intervals 8 --radii 1``). The same steps, cell by cell: examples/case_b.ipynb.
 """
 
 from __future__ import annotations
@@ -14,10 +15,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import matplotlib
+try:
+    import matplotlib
 
-matplotlib.use("Agg")  # files only; drop this line for interactive windows
-import matplotlib.pyplot as plt  # noqa: E402
+    matplotlib.use("Agg")  # files only; drop this line for interactive windows
+    import matplotlib.pyplot as plt
+except ImportError:  # the solves and the printout still run
+    plt = None
 
 import awefarm  # noqa: E402
 
@@ -86,19 +90,23 @@ def main() -> None:
     args = ap.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
 
-    # 1. Solve case B and write the CLI's files (solution.json, trajectory.csv, figures).
+    # 1. Solve case B and write the files of `awefarm solve` (solution.json, trajectory.csv,
+    #    nlp_point.json, figures).
     scenario = awefarm.paper_case("B", intervals=args.intervals)
     sol = awefarm.solve(scenario, progress=awefarm.ProgressPrinter()).raise_for_status()
     print(sol)
     sol.save(args.out / "solution")
-    plot_orbit(sol, args.out / "orbit_3d.png")
+    if plt:
+        plot_orbit(sol, args.out / "orbit_3d.png")
 
-    # 2. The Pareto front from this optimum (each point warm-started from the previous one).
-    front = awefarm.pareto(scenario, radii=args.radii, seed=sol, jobs=args.jobs)
+    # 2. The Pareto front (`awefarm pareto`): the PD optimum again as its seed, then fixed,
+    #    larger R, each warm-started from the previous point; the folder is the command's.
+    front = awefarm.pareto(scenario, radii=args.radii, jobs=args.jobs, out=args.out / "pareto")
     for p in front["points"]:
         print(f"  R = {p['radius_m']:7.2f} m  PD = {p['power_density_MW_per_km2']:6.3f} MW/km²  "
               f"P_S = {p['power_per_wing_area_kW_per_m2']:6.3f} kW/m²  {p['status']}")
-    plot_front(front, args.out / "pareto.png")
+    if plt:
+        plot_front(front, args.out / "pareto.png")
 
     # 3. Two wind speeds, solved at the same time in two threads (the GIL is released).
     from concurrent.futures import ThreadPoolExecutor
@@ -110,8 +118,11 @@ def main() -> None:
     for u, s in by_wind.items():
         print(f"  u_ref = {u:g} m/s: P = {s.average_power_W / 1e3:.2f} kW, R = {s.radius_m:.1f} m,"
               f" PD = {s.power_density_W_per_m2:.2f} MW/km², a = {s.induction_factor:.3f}")
-    plot_wind_speeds(by_wind, args.out / "wind_speeds.png")
-    print(f"figures in {args.out}/")
+    if plt:
+        plot_wind_speeds(by_wind, args.out / "wind_speeds.png")
+        print(f"figures in {args.out}/")
+    else:
+        print("matplotlib is not installed (Debian: python3-matplotlib): no figures drawn")
 
 
 if __name__ == "__main__":

@@ -6,8 +6,9 @@ km² at a Weibull site beside the conventional farm.
 
     PYTHONPATH=build/python /usr/bin/python3 examples/powercurve.py --intervals 10 --out pc_py
 
-Needs matplotlib (Debian: apt-get install python3-matplotlib). The paper's grid is
-``--intervals 40`` (minutes per speed on 2 cores); 10 intervals take seconds per speed.
+The figure needs matplotlib (Debian: apt-get install python3-matplotlib); without it the
+script solves and prints and draws nothing. ctest runs it on a coarse grid (``--intervals 8
+--speeds 7:8:1``); the paper's grid is ``--intervals 40``.
 """
 
 from __future__ import annotations
@@ -15,10 +16,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import matplotlib
+try:
+    import matplotlib
 
-matplotlib.use("Agg")  # files only; drop this line for interactive windows
-import matplotlib.pyplot as plt  # noqa: E402
+    matplotlib.use("Agg")  # files only; drop this line for interactive windows
+    import matplotlib.pyplot as plt
+except ImportError:  # the solves and the printout still run
+    plt = None
 
 import awefarm  # noqa: E402
 
@@ -37,26 +41,29 @@ def main() -> None:
         curves[label] = awefarm.powercurve(sc, wind_speeds=args.speeds, radius=radius,
                                            out=args.out / f"case_{label}", verbose=True)
 
-    fig, (ax_p, ax_pd) = plt.subplots(2, 1, figsize=(6, 6), sharex=True)
-    for label, doc in curves.items():
-        pts = [p for p in doc["points"] if p["converged"]]
-        u = [p["wind_speed_m_per_s"] for p in pts]
-        ax_p.plot(u, [p["average_power_kW"] for p in pts], "o-",
-                  label=f"case {label} ({doc['mode']} cylinder)")
-        ax_pd.plot(u, [p["power_density_MW_per_km2"] for p in pts], "o-")
-    ax_p.set_ylabel("P̄ [kW]")
-    ax_pd.set_ylabel("PD [MW/km²]")
-    ax_pd.set_xlabel("u_ref [m/s]")
-    ax_p.legend()
-    fig.tight_layout()
-    fig.savefig(args.out / "powercurves.png", dpi=150)
+    if plt:
+        fig, (ax_p, ax_pd) = plt.subplots(2, 1, figsize=(6, 6), sharex=True)
+        for label, doc in curves.items():
+            pts = [p for p in doc["points"] if p["converged"]]
+            u = [p["wind_speed_m_per_s"] for p in pts]
+            ax_p.plot(u, [p["average_power_kW"] for p in pts], "o-",
+                      label=f"case {label} ({doc['mode']} cylinder)")
+            ax_pd.plot(u, [p["power_density_MW_per_km2"] for p in pts], "o-")
+        ax_p.set_ylabel("P̄ [kW]")
+        ax_pd.set_ylabel("PD [MW/km²]")
+        ax_pd.set_xlabel("u_ref [m/s]")
+        ax_p.legend()
+        fig.tight_layout()
+        fig.savefig(args.out / "powercurves.png", dpi=150)
+    else:
+        print("matplotlib is not installed (Debian: python3-matplotlib): no figure drawn")
 
     for label, doc in curves.items():
         an, conv = doc["annual"], doc["conventional"]["sec2_farm"]
         print(f"case {label}: {an['energy_per_unit_MWh']:.1f} MWh/yr per unit, capacity factor "
               f"{an['capacity_factor']:.3f}, {an['energy_per_km2_MWh']:.0f} MWh/km²/yr "
               f"(conventional farm: {conv['annual_energy_MWh_per_km2']:.0f} MWh/km²/yr)")
-    print(f"files in {args.out}/")
+    print(f"files in {args.out}/ (the folders of `awefarm powercurve`: case_E/, case_B/)")
 
 
 if __name__ == "__main__":

@@ -1,9 +1,11 @@
 # The Python package `awefarm` (docs/python.md): the extension module awefarm._core (pybind11,
-# src/bindings.cpp) on the C++ library, and the pure-Python part (awefarm/*.py, type stubs).
+# src/bind_*.cpp, one per package module) on the C++ library, and the pure-Python part
+# (awefarm/*.py: argument conversion only; type stubs).
 # Built into <build>/python/awefarm/, importable with PYTHONPATH=<build>/python; installed by
 # `cmake --install` into AWEFARM_PYTHON_INSTALL_DIR (relative to the prefix).
 
-pybind11_add_module(awefarm_python MODULE src/bindings.cpp src/convert.cpp)
+file(GLOB _bind_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+pybind11_add_module(awefarm_python MODULE ${_bind_sources})
 set_target_properties(awefarm_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/awefarm)
 # Python threads run solves concurrently: the module opts in to the serialised MUMPS calls
@@ -56,4 +58,34 @@ if(BUILD_TESTING)
     LABELS "python"
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;AWEFARM_SOURCE_DIR=${PROJECT_SOURCE_DIR};AWEFARM_BUILD_DIR=${PROJECT_BINARY_DIR}"
     TIMEOUT 900)
+
+  # The examples on coarse grids (their figures need python3-matplotlib; without it they solve
+  # and print only). Each a full batch of solves: labelled slow.
+  set(_example_env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;OPENBLAS_NUM_THREADS=1")
+  add_test(NAME python_example_case_b
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/case_b.py --intervals 8
+                   --radii 1 --jobs 2 --out ${CMAKE_CURRENT_BINARY_DIR}/examples/case_b)
+  add_test(NAME python_example_powercurve
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/powercurve.py
+                   --intervals 8 --speeds 7:8:1
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/examples/powercurve)
+  set_tests_properties(python_example_case_b python_example_powercurve PROPERTIES
+    LABELS "python;slow" ENVIRONMENT "${_example_env}" TIMEOUT 900)
+  # The notebook, executed where Debian's nbconvert and matplotlib are installed (not by
+  # scripts/setup.sh: python3-nbconvert and python3-matplotlib pull in ~90 packages).
+  find_program(AWEFARM_JUPYTER jupyter)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import nbconvert, matplotlib, ipykernel"
+                  RESULT_VARIABLE _nb_rc OUTPUT_QUIET ERROR_QUIET)
+  if(AWEFARM_JUPYTER AND _nb_rc EQUAL 0)
+    add_test(NAME python_example_notebook
+             COMMAND ${AWEFARM_JUPYTER} nbconvert --to notebook --execute
+                     --output-dir ${CMAKE_CURRENT_BINARY_DIR}/examples
+                     ${PROJECT_SOURCE_DIR}/examples/case_b.ipynb)
+    set_tests_properties(python_example_notebook PROPERTIES
+      LABELS "python;slow" TIMEOUT 900
+      ENVIRONMENT "${_example_env};AWEFARM_EXAMPLE_INTERVALS=8;AWEFARM_EXAMPLE_RADII=1")
+  else()
+    message(STATUS "examples/case_b.ipynb is not executed by ctest (needs jupyter nbconvert, "
+                   "matplotlib and ipykernel: python3-nbconvert python3-matplotlib python3-ipykernel)")
+  endif()
 endif()

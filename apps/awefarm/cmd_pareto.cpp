@@ -21,7 +21,8 @@ Command* add_pareto_command(CLI::App& app, const GlobalOptions& global) {
                   "sweep folder (pareto.json, pareto.csv, pareto.*, seed/, points/)")
       ->capture_default_str();
   sub->add_option("--radii", opts->radii,
-                  "FROM:TO:STEP [m], a count N (R* 3^(i/N)), or auto (R* 1.15^i until the "
+                  "FROM:TO:STEP [m], a list R1,R2,... [m], a count N (R* 3^(i/N)), or auto (R* "
+                  "1.15^i until the "
                   "cylinder is inactive or P stops growing; default)");
   sub->add_option("-j,--jobs", opts->jobs, "points solved at once (default: number of cores)");
   sub->add_flag("--resume", opts->resume, "continue an interrupted sweep in --out");

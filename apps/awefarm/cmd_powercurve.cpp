@@ -16,7 +16,9 @@ Command* add_powercurve_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("scenario", opts->scenario, "orbit scenario with the flight cylinder")
       ->required()
       ->check(CLI::ExistingFile);
-  sub->add_option("--wind-speeds", opts->wind_speeds, "FROM:TO:STEP [m/s] of u_ref")->required();
+  sub->add_option("--wind-speeds", opts->wind_speeds,
+                  "FROM:TO:STEP or a list U1,U2,... [m/s] of u_ref")
+      ->required();
   sub->add_option("--fixed-radius", opts->fixed_radius,
                   "fix the cylinder radius R [m] at every speed (a unit of a built farm)");
   sub->add_option("--elevation", opts->elevation_deg,

@@ -32,6 +32,18 @@ py::object plain(py::handle v) {
   return py::reinterpret_borrow<py::object>(v);
 }
 
+/// A str as UTF-8 (a lone surrogate cannot be encoded: an InputError, not pybind11's cast error).
+std::string text(py::handle v, const std::string& path) {
+  Py_ssize_t size = 0;
+  const char* data = PyUnicode_AsUTF8AndSize(v.ptr(), &size);
+  if (data == nullptr) {
+    PyErr_Clear();
+    throw InputError(path.empty() ? "text" : path, show(v),
+                     "must be valid Unicode text (no lone surrogate)");
+  }
+  return std::string(data, static_cast<std::size_t>(size));
+}
+
 std::int64_t to_int64(py::handle v, const std::string& path) {
   int overflow = 0;
   const long long x = PyLong_AsLongLongAndOverflow(v.ptr(), &overflow);
@@ -55,7 +67,7 @@ toml::array to_array(py::handle seq, const std::string& path) {
     else if (PyFloat_Check(e.ptr()))
       a.push_back(e.cast<double>());
     else if (PyUnicode_Check(e.ptr()))
-      a.push_back(e.cast<std::string>());
+      a.push_back(text(e, p));
     else if (PyDict_Check(e.ptr()))
       a.push_back(to_table(e, p));
     else if (PyList_Check(e.ptr()) || PyTuple_Check(e.ptr()))
@@ -71,7 +83,7 @@ toml::table to_table(py::handle dict, const std::string& path) {
   for (auto [k, v0] : py::reinterpret_borrow<py::dict>(dict)) {
     if (!PyUnicode_Check(k.ptr()))
       throw InputError(join(path, show(k)), show(v0), "keys must be strings");
-    const std::string key = k.cast<std::string>();
+    const std::string key = text(k, join(path, show(k)));
     const std::string p = join(path, key);
     py::object v = plain(v0);
     if (PyBool_Check(v.ptr()))
@@ -81,7 +93,7 @@ toml::table to_table(py::handle dict, const std::string& path) {
     else if (PyFloat_Check(v.ptr()))
       t.insert_or_assign(key, v.cast<double>());
     else if (PyUnicode_Check(v.ptr()))
-      t.insert_or_assign(key, v.cast<std::string>());
+      t.insert_or_assign(key, text(v, p));
     else if (PyDict_Check(v.ptr()))
       t.insert_or_assign(key, to_table(v, p));
     else if (PyList_Check(v.ptr()) || PyTuple_Check(v.ptr()))
@@ -132,11 +144,11 @@ nlohmann::json py_to_json(py::handle obj0, const std::string& path) {
   if (PyBool_Check(v.ptr())) return v.cast<bool>();
   if (PyLong_Check(v.ptr())) return to_int64(v, path);
   if (PyFloat_Check(v.ptr())) return v.cast<double>();
-  if (PyUnicode_Check(v.ptr())) return v.cast<std::string>();
+  if (PyUnicode_Check(v.ptr())) return text(v, path);
   if (PyDict_Check(v.ptr())) {
     nlohmann::json o = nlohmann::json::object();
     for (auto [k, e] : py::reinterpret_borrow<py::dict>(v)) {
-      const std::string key = py::str(k).cast<std::string>();
+      const std::string key = text(py::str(k), join(path, show(k)));
       o[key] = py_to_json(e, join(path, key));
     }
     return o;

@@ -21,6 +21,24 @@ bool parse_number(const std::string& s, double& v) {
 RadiiSpec parse_radii(const std::string& text) {
   RadiiSpec r;
   if (text == "auto") return r;
+  if (text.find(',') != std::string::npos) {  // R1,R2,...
+    r.kind = RadiiSpec::Kind::kValues;
+    std::size_t begin = 0;
+    while (true) {
+      const auto end = text.find(',', begin);
+      double v = 0;
+      if (!parse_number(text.substr(begin, end - begin), v))
+        throw InputError("radii", text, "must be a comma list of numbers R1,R2,... [m]");
+      if (!(v > 0)) throw InputError("radii", text, "every radius must be > 0 [m]");
+      if (!r.values.empty() && !(v > r.values.back()))
+        throw InputError("radii", text, "must be increasing");
+      r.values.push_back(v);
+      if (end == std::string::npos) break;
+      begin = end + 1;
+    }
+    if (r.values.size() > 1000) throw InputError("radii", text, "must give at most 1000 radii");
+    return r;
+  }
   const auto c1 = text.find(':');
   if (c1 == std::string::npos) {
     int n = 0;
@@ -57,6 +75,10 @@ std::vector<double> sweep_radii(const RadiiSpec& spec, double r_star) {
         if (r > spec.to * (1 + 1e-12)) break;
         if (r > r_star * (1 + 1e-6)) out.push_back(r);
       }
+      break;
+    case RadiiSpec::Kind::kValues:
+      for (const double r : spec.values)
+        if (r > r_star * (1 + 1e-6)) out.push_back(r);
       break;
     case RadiiSpec::Kind::kCount:
       for (int i = 1; i <= spec.count; ++i)

@@ -9,11 +9,14 @@ import pytest
 import awefarm
 
 
-def test_table_row_is_the_solution(solution_b):
-    # The same problem as the shared solve, solved in a worker thread: the same optimum.
-    doc = awefarm.table("B", intervals=8, jobs=1)
-    assert doc["schema"] == "awefarm.table/1"
+def test_table_row_is_the_solution(solution_b, table_b):
+    # The same problem as the shared solve, solved by the driver on a thread: the same optimum.
+    doc, _ = table_b
+    assert isinstance(doc, awefarm.SweepResult) and isinstance(doc, dict)
+    assert doc["schema"] == "awefarm.table/1" and doc.exit_code == 0
     assert doc["settings"]["intervals"] == 8
+    assert doc["settings"]["u_ref_m_per_s"] == 7.0  # the reading's u_ref (study::PaperSettings)
+    assert doc["all_converged"]
     (row,) = doc["rows"]
     assert row["case"] == "B" and row["succeeded"] and row["exit_code"] == 0
     assert row["paper"] == {"a": 0.21, "R_m": 18.4, "PD_MW_per_km2": 7.3, "P_kW": 11.0}
@@ -22,16 +25,31 @@ def test_table_row_is_the_solution(solution_b):
     assert ours["R_m"] == pytest.approx(solution_b.radius_m, rel=1e-9)
     assert ours["pd_identity_error"] < 1e-9
     assert row["relative_difference"]["R"] == pytest.approx((ours["R_m"] - 18.4) / 18.4)
-    assert row["checks"] == solution_b.checks
+    assert row["checks"]["verified"] is True  # the IDAS verification of `awefarm solve`
     json.dumps(doc)  # plain Python objects
 
 
-def test_table_failure_row():
-    doc = awefarm.table(["B"], intervals=6, max_iter=3, jobs=1)
+def test_table_to_pandas(table_b):
+    doc, _ = table_b
+    try:
+        import pandas  # noqa: F401
+    except ImportError:
+        with pytest.raises(ImportError, match="python3-pandas"):
+            doc.to_pandas()
+        pytest.skip("pandas is not installed (Debian: python3-pandas)")
+    df = doc.to_pandas()
+    assert list(df["case"]) == ["B"]
+    assert df["ours.P_kW"].iloc[0] == doc["rows"][0]["ours"]["P_kW"]
+
+
+def test_table_failure_row(tmp_path):
+    doc = awefarm.table(["B"], intervals=6, max_iter=3, jobs=1, out=tmp_path)
+    assert doc.exit_code == 3 and doc.folder == tmp_path and not doc["all_converged"]
     (row,) = doc["rows"]
-    assert not row["succeeded"] and row["exit_code"] == 3
-    assert row["failure"].startswith("Maximum_Iterations_Exceeded in stage ")
+    assert not row["succeeded"] and row["outcome"] == "failed" and row["exit_code"] == 3
+    assert row["failure"].startswith("Maximum_Iterations_Exceeded")
     assert "ours" not in row
+    assert (tmp_path / "case_B" / "solve.log").exists()
 
 
 @pytest.mark.parametrize("kwargs,field", [
@@ -40,55 +58,31 @@ def test_table_failure_row():
     ({"cases": "B", "jobs": -1}, "jobs"),
     ({"cases": "B", "max_iter": 0}, "max_iter"),
     ({"cases": "B", "intervals": 1}, "intervals"),
+    ({"cases": "B", "overrides": {"bounds.bogus": 1}}, "bounds.bogus"),
 ])
-def test_table_bad_input(kwargs, field):
+def test_table_bad_input(kwargs, field, tmp_path):
     with pytest.raises(awefarm.InputError) as e:
-        awefarm.table(**kwargs)
+        awefarm.table(out=tmp_path / "t", **kwargs)
     assert e.value.field == field
+    assert not (tmp_path / "t").exists()  # nothing written
 
 
-def test_pareto_from_a_seed(case_b, solution_b):
-    r1 = solution_b.radius_m * 1.3
-    doc = awefarm.pareto(case_b, radii=[r1], seed=solution_b, jobs=1)
-    assert doc["schema"] == "awefarm.pareto/1"
-    assert doc["seed_radius_m"] == pytest.approx(solution_b.radius_m)
-    seed, point = doc["points"]
-    assert seed["seed"] and not point["seed"]
-    assert point["radius_m"] == pytest.approx(r1)
-    assert point["converged"], point["status"]
-    assert seed["power_density_MW_per_km2"] == pytest.approx(
-        solution_b.power_density_W_per_m2, rel=1e-9)
-    # Beyond the PD optimum a larger cylinder costs power density and gains power (Sec. V-B).
-    assert point["power_density_MW_per_km2"] < seed["power_density_MW_per_km2"]
-    assert point["average_power_kW"] >= seed["average_power_kW"] * (1 - 1e-3)
-    assert doc["trends"] == "PD non-increasing, P non-decreasing in R"
-    assert doc["power_gain"] == pytest.approx(point["average_power_kW"] / seed["average_power_kW"])
-    assert doc["all_converged"]
-
-
-@pytest.mark.parametrize("radii", ["0:1", "3:1:1", "x", 0, [], [-1.0]])
-def test_pareto_bad_radii(case_b, solution_b, radii):
+@pytest.mark.parametrize("radii", ["0:1", "3:1:1", "x", 0, [], [-1.0], [30.0, 20.0]])
+def test_pareto_bad_radii(case_b, radii, tmp_path):
     with pytest.raises(awefarm.InputError) as e:
-        awefarm.pareto(case_b, radii=radii, seed=solution_b)
+        awefarm.pareto(case_b, radii=radii, out=tmp_path / "p")
     assert e.value.field == "radii"
+    assert not (tmp_path / "p").exists()
 
 
-def test_pareto_radii_below_the_optimum(case_b, solution_b):
+def test_pareto_needs_the_pd_problem(case_b, tmp_path):
     with pytest.raises(awefarm.InputError) as e:
-        awefarm.pareto(case_b, radii=[solution_b.radius_m / 2], seed=solution_b)
-    assert e.value.field == "radii" and "no radius above" in e.value.rule
-
-
-def test_pareto_needs_the_pd_problem(case_b, solution_b):
-    with pytest.raises(awefarm.InputError) as e:
-        awefarm.pareto(case_b.copy().set("model.flight_cylinder", False))
+        awefarm.pareto(case_b.copy().set("model.flight_cylinder", False), out=tmp_path)
     assert e.value.field == "model.flight_cylinder"
     with pytest.raises(awefarm.InputError) as e:
-        awefarm.pareto(case_b.copy().set("ocp.fixed_radius", 30.0))
+        awefarm.pareto(case_b.copy().set("ocp.fixed_radius", 30.0), out=tmp_path)
     assert e.value.field == "ocp.fixed_radius"
-    with pytest.raises(awefarm.InputError) as e:
-        awefarm.pareto(awefarm.paper_case("B", intervals=10), seed=solution_b)
-    assert e.value.field == "seed"
+    assert list(tmp_path.iterdir()) == []  # the scenario.toml it wrote for the driver is gone
 
 
 def test_farm_default_is_paper_fig1():

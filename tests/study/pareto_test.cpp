@@ -28,9 +28,17 @@ TEST(Pareto, RadiiSpecForms) {
   for (std::size_t i = 1; i < a.size(); ++i) EXPECT_GT(a[i], a[i - 1]);
 }
 
+TEST(Pareto, RadiiAsACommaList) {
+  const auto s = parse_radii("20,25.5,40");
+  ASSERT_EQ(s.kind, RadiiSpec::Kind::kValues);
+  // R* = 22: 20 is below the PD optimum and not on the front; the others are kept as given.
+  EXPECT_EQ(sweep_radii(s, 22.0), (std::vector<double>{25.5, 40.0}));
+}
+
 TEST(Pareto, BadRadiiNameTheOption) {
-  for (const char* t : {"", "0", "101", "x", "1:2", "1:2:3:4", "0:5:1", "5:4:1", "1:5:0", "1:5:-1",
-                        "1:1e9:1e-3", "a:b:c"}) {
+  for (const char* t :
+       {"", "0", "101", "x", "1:2", "1:2:3:4", "0:5:1", "5:4:1", "1:5:0", "1:5:-1", "1:1e9:1e-3",
+        "a:b:c", "20,", ",20", "20,,30", "30,20", "20,20", "0,5", "20,x"}) {
     try {
       (void)parse_radii(t);
       ADD_FAILURE() << "accepted " << t;

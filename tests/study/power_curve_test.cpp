@@ -26,8 +26,10 @@ TEST(PowerCurve, WindSpeedsParsed) {
   EXPECT_DOUBLE_EQ(v.back(), 16);
   EXPECT_EQ(parse_wind_speeds("7:7:1").size(), 1u);
   EXPECT_EQ(parse_wind_speeds("4:5:0.1").size(), 11u);  // 5 is kept despite 4 + 10 * 0.1 noise
-  for (const char* bad : {"8:4:1", "-2:4:1", "0:4:1", "4:8:0", "4:8:-1", "4:8", "a:b:c", "4:8:1:2",
-                          "4:200:1", "1:1000:0.001"})
+  EXPECT_EQ(parse_wind_speeds("6,7,8.5"), (std::vector<double>{6, 7, 8.5}));
+  for (const char* bad :
+       {"8:4:1", "-2:4:1", "0:4:1", "4:8:0", "4:8:-1", "4:8", "a:b:c", "4:8:1:2", "4:200:1",
+        "1:1000:0.001", "7,", ",7", "7,,8", "8,7", "7,7", "0,7", "7,x", "7,500"})
     EXPECT_EQ(field_of(bad), "wind_speeds") << bad;  // the option key; the CLI shows --wind-speeds
 }
 

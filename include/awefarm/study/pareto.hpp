@@ -12,15 +12,18 @@ namespace awefarm::study {
 
 /// `--radii` of `awefarm pareto`: "FROM:TO:STEP" (a list), "N" (a count) or "auto".
 struct RadiiSpec {
-  enum class Kind { kList, kCount, kAuto } kind = Kind::kAuto;
+  enum class Kind { kList, kCount, kAuto, kValues } kind = Kind::kAuto;
   double from = 0, to = 0, step = 0;  ///< kList [m]
   int count = 0;                      ///< kCount
+  std::vector<double> values;         ///< kValues: R1,R2,... [m], increasing
 };
+/// "auto", a count N, FROM:TO:STEP or a comma list R1,R2,... [m] (increasing, > 0).
 /// @throws InputError("--radii", text, rule) for anything else (non-positive step, TO < FROM…).
 RadiiSpec parse_radii(const std::string& text);
 
 /// The radii to solve after the PD optimum at `r_star`, ascending:
 ///  * list: FROM, FROM + STEP, … ≤ TO, keeping those > R* (a smaller R is not on the front);
+///  * values: R1, R2, … keeping those > R*;
 ///  * count N: R* · 3^(i/N), i = 1..N (the paper's fronts span R* … ≈ 2.75 R*);
 ///  * auto: R* · 1.15^i, i = 1..30; the sweep stops once the cylinder is inactive.
 std::vector<double> sweep_radii(const RadiiSpec& spec, double r_star);

@@ -19,7 +19,8 @@ namespace awefarm::study {
 /// Hours of an average year (365.25 days).
 inline constexpr double kHoursPerYear = 8766.0;
 
-/// `--wind-speeds FROM:TO:STEP` [m/s]: FROM, FROM + STEP, ... <= TO (at most 200 speeds).
+/// `--wind-speeds FROM:TO:STEP` [m/s]: FROM, FROM + STEP, ... <= TO (at most 200 speeds); or
+/// a comma list U1,U2,... (increasing).
 /// @throws InputError("--wind-speeds", text, rule) for an empty range, a speed <= 0, STEP <= 0.
 std::vector<double> parse_wind_speeds(const std::string& text);
 

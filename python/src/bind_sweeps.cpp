@@ -1,0 +1,132 @@
+// awefarm.sweeps: the drivers of `awefarm table`, `pareto`, `powercurve` and `study` (the
+// functions the CLI calls), with the run engine's thread backend: every run an in-process
+// `awefarm solve` (io::solve_command) on a thread of this process. The GIL is released for the
+// whole batch; the engine handles Ctrl-C (SIGINT stops every run; the driver returns 128 + 2).
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "awefarm/io/pareto_run.hpp"
+#include "awefarm/io/powercurve_run.hpp"
+#include "awefarm/io/solve_folder.hpp"
+#include "awefarm/io/study_run.hpp"
+#include "awefarm/io/table_run.hpp"
+#include "awefarm/io/thread_launcher.hpp"
+#include "bindings.hpp"
+
+namespace awefarm::python {
+namespace {
+
+/// `jobs` runs at once on threads (0: one per core, the engine's rule).
+std::shared_ptr<io::RunLauncher> threads(int jobs) {
+  require(jobs >= 0, "jobs", jobs, "must be >= 0 (0: number of cores)");
+  const int n =
+      jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return io::thread_launcher(n, &io::solve_command);
+}
+
+}  // namespace
+
+void bind_sweeps(py::module_& m) {
+  m.def(
+      "run_table",
+      [](const std::string& cases, const std::string& out, int jobs, bool resume, bool quiet,
+         std::optional<int> intervals, std::optional<int> max_iter, std::optional<double> u_ref,
+         std::optional<double> omega_max_deg, const std::vector<std::string>& overrides) {
+        io::TableRequest r;
+        r.cases = cases;
+        r.out = out;
+        r.jobs = jobs;
+        r.resume = resume;
+        r.quiet = quiet;
+        r.settings.intervals = intervals;
+        r.settings.max_iter = max_iter;
+        r.settings.u_ref = u_ref;
+        r.settings.omega_max_deg = omega_max_deg;
+        r.settings.overrides = overrides;
+        r.launcher = threads(jobs);
+        py::gil_scoped_release release;
+        return io::run_table(r);
+      },
+      py::kw_only(), py::arg("cases"), py::arg("out"), py::arg("jobs"), py::arg("resume"),
+      py::arg("quiet"), py::arg("intervals"), py::arg("max_iter"), py::arg("u_ref"),
+      py::arg("omega_max_deg"), py::arg("overrides"),
+      "io::run_table (`awefarm table`) on threads; returns its exit code.");
+  m.def(
+      "run_pareto",
+      [](const std::string& scenario, const std::string& out, const std::string& radii, int jobs,
+         bool resume, bool quiet, std::optional<int> intervals, std::optional<int> max_iter,
+         const std::vector<std::string>& overrides) {
+        io::ParetoRequest r;
+        r.scenario = scenario;
+        r.out = out;
+        r.radii = radii;
+        r.jobs = jobs;
+        r.resume = resume;
+        r.quiet = quiet;
+        r.intervals = intervals;
+        r.max_iter = max_iter;
+        r.overrides = overrides;
+        r.launcher = threads(jobs);
+        py::gil_scoped_release release;
+        return io::run_pareto(r);
+      },
+      py::kw_only(), py::arg("scenario"), py::arg("out"), py::arg("radii"), py::arg("jobs"),
+      py::arg("resume"), py::arg("quiet"), py::arg("intervals"), py::arg("max_iter"),
+      py::arg("overrides"), "io::run_pareto (`awefarm pareto`) on threads; returns its exit code.");
+  m.def(
+      "run_powercurve",
+      [](const std::string& scenario, const std::string& out, const std::string& wind_speeds,
+         const std::string& radius, std::optional<double> fixed_radius,
+         std::optional<double> elevation_deg, const std::string& design, const std::string& site,
+         int jobs, bool resume, bool quiet, std::optional<int> intervals,
+         std::optional<int> max_iter, const std::vector<std::string>& overrides) {
+        io::PowercurveRequest r;
+        r.scenario = scenario;
+        r.out = out;
+        r.wind_speeds = wind_speeds;
+        r.radius = radius;
+        r.fixed_radius = fixed_radius;
+        r.elevation_deg = elevation_deg;
+        r.design = design;
+        r.site = site;
+        r.jobs = jobs;
+        r.resume = resume;
+        r.quiet = quiet;
+        r.intervals = intervals;
+        r.max_iter = max_iter;
+        r.overrides = overrides;
+        r.launcher = threads(jobs);
+        py::gil_scoped_release release;
+        return io::run_powercurve(r);
+      },
+      py::kw_only(), py::arg("scenario"), py::arg("out"), py::arg("wind_speeds"), py::arg("radius"),
+      py::arg("fixed_radius"), py::arg("elevation_deg"), py::arg("design"), py::arg("site"),
+      py::arg("jobs"), py::arg("resume"), py::arg("quiet"), py::arg("intervals"),
+      py::arg("max_iter"), py::arg("overrides"),
+      "io::run_powercurve (`awefarm powercurve`) on threads; returns its exit code.");
+  m.def(
+      "run_study",
+      [](const std::string& study_file, const std::string& out, int jobs, bool resume, bool force,
+         bool quiet) {
+        io::StudyRequest r;
+        r.study_file = study_file;
+        r.out = out;
+        r.jobs = jobs;
+        r.resume = resume;
+        r.force = force;
+        r.quiet = quiet;
+        r.launcher = threads(jobs);
+        py::gil_scoped_release release;
+        return io::run_study(r);
+      },
+      py::kw_only(), py::arg("study_file"), py::arg("out"), py::arg("jobs"), py::arg("resume"),
+      py::arg("force"), py::arg("quiet"),
+      "io::run_study (`awefarm study`) on threads; returns its exit code.");
+}
+
+}  // namespace awefarm::python

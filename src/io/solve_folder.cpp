@@ -1,0 +1,243 @@
+#include "awefarm/io/solve_folder.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <numbers>
+#include <system_error>
+
+#include "awefarm/core/error.hpp"
+#include "awefarm/io/orbit_io.hpp"
+#include "awefarm/io/orbit_scenario.hpp"
+#include "awefarm/io/output_dir.hpp"
+#include "awefarm/io/scenario_overrides.hpp"
+#include "awefarm/model/architecture.hpp"
+
+namespace awefarm::io {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+/// Progress on `err`: the first and every 10th IPOPT iteration of each stage, and the last one
+/// seen when the stage changes.
+class ProgressPrinter {
+ public:
+  explicit ProgressPrinter(std::FILE* err) : err_(err) {}
+  void operator()(const std::string& stage, const solver::IterationInfo& it) {
+    if (stage != stage_) {
+      flush();
+      stage_ = stage;
+      fmt::print(err_, "[solve] stage '{}'\n", stage);
+    }
+    last_ = it;
+    printed_ = false;
+    if (it.iter % 10 == 0) print();
+  }
+  void flush() {
+    if (!stage_.empty() && !printed_) print();
+  }
+
+ private:
+  void print() {
+    fmt::print(
+        err_,
+        "[solve]   {:<11} iter {:>5}  objective {:>13.6e}  inf_pr {:>9.2e}  inf_du {:>9.2e}{}\n",
+        stage_, last_.iter, last_.objective, last_.inf_pr, last_.inf_du,
+        last_.restoration ? "  (restoration)" : "");
+    std::fflush(err_);
+    printed_ = true;
+  }
+  std::FILE* err_;
+  std::string stage_;
+  solver::IterationInfo last_;
+  bool printed_ = true;
+};
+
+}  // namespace
+
+study::ValidatedProblem solve_request_problem(const SolveRequest& o) {
+  const auto overrides = parse_overrides(o.overrides);
+  auto problem = read_orbit_scenario_file(o.scenario, overrides);
+  if (o.starts) problem.starts = *o.starts;
+  if (o.fixed_radius) problem.fixed_radius = *o.fixed_radius;
+  if (!o.start.empty()) problem.start = load_nlp_point(o.start);
+  return SolveSettings{o.intervals, o.max_iter}.check(std::move(problem));
+}
+
+json solution_document(const study::OrbitSolution& sol, const study::OrbitProblem& problem,
+                       const study::OrbitVerification& verification) {
+  auto doc = to_json(sol, problem, &verification);
+  if (!sol.starts.empty()) {  // multi-start (docs/solve.md): every start, the best marked
+    auto& js = doc["starts"] = json::array();
+    for (const auto& s : sol.starts)
+      js.push_back({{"index", s.index},
+                    {"best", s.best},
+                    {"succeeded", s.succeeded},
+                    {"ipopt_status", s.status},
+                    {"iterations", s.iterations},
+                    {"solve_time_s", s.solve_time},
+                    {"average_power_W", s.average_power},
+                    {"power_density_W_per_m2", s.power_density},
+                    {"merit", s.merit},
+                    {"guess",
+                     {{"cone_deg", s.guess.cone * 180 / std::numbers::pi},
+                      {"groundspeed_m_per_s", s.guess.groundspeed},
+                      {"windings", s.guess.windings}}}});
+  }
+  return doc;
+}
+
+std::vector<fs::path> write_solution_files(const study::OrbitSolution& sol,
+                                           const study::OrbitProblem& problem, const json& doc,
+                                           const fs::path& out_dir, bool figures,
+                                           std::FILE* progress) {
+  OutputDir out(out_dir);
+  write_text(out.stage("solution.json"), doc.dump(1) + "\n");
+  if (sol.succeeded) {
+    write_text(out.stage("trajectory.csv"), trajectory_csv(sol));
+    write_text(out.stage("nlp_point.json"),
+               nlp_point_to_json(sol.final_point, problem).dump() + "\n");
+    if (figures) {
+      if (progress) fmt::print(progress, "[solve] drawing the figures\n");
+      for (const auto& f : orbit_figure(sol, problem).save(out.staging() / "orbit")) out.add(f);
+      for (const auto& f :
+           timeseries_figure(sol, problem.ocp.degree).save(out.staging() / "timeseries"))
+        out.add(f);
+    }
+  }
+  return out.commit();
+}
+
+int solve_and_write(const study::ValidatedProblem& checked, const fs::path& out_dir,
+                    const SolveOutput& o, const std::string& title) {
+  const study::OrbitProblem& problem = checked.get();  // checked before anything is written
+  std::FILE* err = o.quiet ? nullptr : o.err;
+  if (err)
+    fmt::print(err,
+               "[solve] '{}': {} with {} intervals (Radau degree {}), objective {}; building the "
+               "model and the transcription\n",
+               problem.name, model::Architecture::of(problem.architecture).name(),
+               problem.ocp.n_intervals, problem.ocp.degree, ocp::to_string(problem.ocp.objective));
+  ProgressPrinter printer(err ? err : stderr);
+  study::OrbitProgress progress;
+  if (err || o.keep_going)
+    progress = [&](const std::string& st, const solver::IterationInfo& it) {
+      if (err) printer(st, it);
+      return !o.keep_going || o.keep_going();
+    };
+  const auto sol = study::solve_orbit(checked, progress);
+  if (err) {
+    printer.flush();
+    for (const auto& st : sol.homotopy.stages)
+      fmt::print(err, "[solve] stage '{}': {} after {} iterations, {:.2f} s{}\n", st.name,
+                 st.status_name, st.iterations, st.wall_time,
+                 st.succeeded ? ""
+                              : fmt::format(" (worst constraint {}, violation {:.3g})",
+                                            st.worst_constraint, st.worst_violation));
+  }
+
+  // A-posteriori check of the optimum by simulation (study/verification.hpp; not run for a
+  // failed solve).
+  if (err && sol.succeeded)
+    fmt::print(err, "[solve] verifying the optimum: every interval re-integrated with IDAS\n");
+  const auto verification = study::verify_orbit(problem, sol);
+  const auto doc = solution_document(sol, problem, verification);
+  if (err)
+    for (const auto& s : sol.starts)
+      fmt::print(err,
+                 "[solve] start {}: cone {:.1f} deg, groundspeed {:.1f} m/s, {} winding(s): {} "
+                 "after {} iterations, P {:.4g} W, PD {:.4g} W/m^2{}\n",
+                 s.index + 1, s.guess.cone * 180 / std::numbers::pi, s.guess.groundspeed,
+                 s.guess.windings, s.status, s.iterations, s.average_power, s.power_density,
+                 s.best ? " (best)" : "");
+  // The summary reaches `out` first: if writing the files fails afterwards (exit 1 with the OS
+  // error), the result of the solve is not lost.
+  fmt::print(o.out, "{}\n{}", title, orbit_summary(sol, problem, &verification));
+  std::fflush(o.out);
+  const auto files = write_solution_files(sol, problem, doc, out_dir, true, err);
+  fmt::print(o.out, "  files                   ");
+  for (const auto& f : files) fmt::print(o.out, " {}", f.string());
+  fmt::print(o.out, "\n");
+  if (sol.succeeded) return 0;
+
+  const solver::StageReport* failed = nullptr;
+  for (const auto& st : sol.homotopy.stages)
+    if (!st.succeeded) {
+      failed = &st;
+      break;
+    }
+  if (failed)
+    fmt::print(o.err,
+               "awefarm: solve failed in stage '{}': IPOPT status {}; worst constraint {} "
+               "(violation {:.3g}); solution.json is a failure report (\"succeeded\": false)\n",
+               failed->name, failed->status_name,
+               failed->worst_constraint.empty() ? "(none)" : failed->worst_constraint,
+               failed->worst_violation);
+  else
+    fmt::print(o.err, "awefarm: solve failed (no stage report)\n");
+  return 3;
+}
+
+namespace {
+
+template <class T>
+T parse_arg(const std::string& flag, const std::string& text) {
+  T v{};
+  const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || p != text.data() + text.size())
+    throw InputError(flag, text, "must be a number of the right kind");
+  return v;
+}
+
+SolveRequest parse_solve_command(const std::vector<std::string>& argv) {
+  if (argv.size() < 3 || argv[1] != "solve")
+    throw InternalError("thread backend: not an `awefarm solve` command line");
+  SolveRequest r;
+  r.scenario = argv[2];
+  for (std::size_t i = 3; i < argv.size(); i += 2) {
+    const std::string& flag = argv[i];
+    if (i + 1 >= argv.size()) throw InternalError("thread backend: " + flag + " without a value");
+    const std::string& v = argv[i + 1];
+    if (flag == "--out")
+      r.out = v;
+    else if (flag == "--set")
+      r.overrides.push_back(v);
+    else if (flag == "--intervals")
+      r.intervals = parse_arg<int>(flag, v);
+    else if (flag == "--max-iter")
+      r.max_iter = parse_arg<int>(flag, v);
+    else if (flag == "--starts")
+      r.starts = parse_arg<int>(flag, v);
+    else if (flag == "--fixed-radius")
+      r.fixed_radius = parse_arg<double>(flag, v);
+    else if (flag == "--start")
+      r.start = v;
+    else
+      throw InternalError("thread backend: unknown `awefarm solve` option " + flag);
+  }
+  return r;
+}
+
+}  // namespace
+
+int solve_command(const std::vector<std::string>& argv, std::FILE* out, std::FILE* err,
+                  const std::atomic<int>& stop) {
+  const SolveRequest request = parse_solve_command(argv);
+  try {
+    const auto problem = solve_request_problem(request);
+    SolveOutput output{out, err, false, [&stop] { return stop.load() == 0; }};
+    return solve_and_write(problem, request.out, output);
+  } catch (const InputError& e) {
+    fmt::print(err, "awefarm: error: {}\n", e.what());
+    return 2;
+  } catch (const SolverError& e) {
+    fmt::print(err, "awefarm: solver failure ({}): {}\n", e.status(), e.what());
+    return 3;
+  } catch (const std::system_error& e) {  // a file that could not be written
+    fmt::print(err, "awefarm: error: {}\n", printable(e.what(), 600));
+    return 1;
+  }
+}
+
+}  // namespace awefarm::io
