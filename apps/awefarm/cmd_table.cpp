@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "awefarm/io/scenario_overrides.hpp"
+#include "awefarm/io/solve_folder.hpp"
 #include "awefarm/io/table_run.hpp"
 #include "commands.hpp"
 
@@ -61,7 +62,8 @@ Command* add_case_command(CLI::App& app, const GlobalOptions& global) {
                                                   io::parse_overrides(opts->settings.overrides)));
       return 0;
     }
-    return solve_and_write(problem, opts->out, global, fmt::format("awefarm case {}", l));
+    return io::solve_and_write(problem, opts->out, io::SolveOutput{stdout, stderr, global.quiet, {}},
+                               fmt::format("awefarm case {}", l));
   });
 }
 

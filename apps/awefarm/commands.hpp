@@ -14,10 +14,6 @@ namespace awefarm::io {
 class RunLauncher;
 }  // namespace awefarm::io
 
-namespace awefarm::study {
-class ValidatedProblem;
-}  // namespace awefarm::study
-
 namespace awefarm::cli {
 
 struct GlobalOptions {
@@ -36,11 +32,6 @@ Command* add_farm_command(CLI::App& app, const GlobalOptions& global);
 Command* add_simulate_command(CLI::App& app, const GlobalOptions& global);
 Command* add_solve_command(CLI::App& app, const GlobalOptions& global);
 
-/// Solves `problem` with progress on stderr (unless quiet), writes solution.json (always),
-/// trajectory.csv and figures (on success) to `out_dir`, prints the summary; returns 0 on
-/// success and 3 on a solver failure (cmd_solve.cpp).
-int solve_and_write(const study::ValidatedProblem& problem, const std::string& out_dir,
-                    const GlobalOptions& g, const std::string& title);
 Command* add_case_command(CLI::App& app, const GlobalOptions& global);
 Command* add_table_command(CLI::App& app, const GlobalOptions& global);
 

@@ -8,6 +8,7 @@ cycle, a bounded depth, text that UTF-8 can encode) and the types of the keyword
 
 from __future__ import annotations
 
+import copy
 import math
 import os
 from collections.abc import Mapping, Sequence
@@ -102,7 +103,7 @@ def nested(data: Any, what: str = "scenario") -> dict[str, Any]:
             node = nxt
         if parts[-1] in node:
             raise input_error(key, value, "is given twice (as a dotted key and in its table)")
-        node[parts[-1]] = value
+        node[parts[-1]] = copy.deepcopy(value)  # safe: check_tree found no cycle
     return out
 
 

@@ -16,7 +16,6 @@ from typing import Any
 
 from . import _convert, _core
 from ._convert import PathLike
-from ._errors import InputError
 
 __all__ = ["Scenario", "as_scenario", "paper_case", "paper_table"]
 
@@ -129,6 +128,7 @@ class Scenario:
     def set(self, key: str, value: Any) -> Scenario:
         """Sets one dotted key (``scenario.set("bounds.omega_max_deg", 50)``); None removes it
         (back to its default). Validated like a file; returns the scenario (chainable)."""
+        _split_key(key)
         return self.update({key: value})
 
     def update(self, values: Mapping[str, Any]) -> Scenario:

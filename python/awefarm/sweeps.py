@@ -238,10 +238,8 @@ def powercurve(scenario: Scenario | PathLike | Mapping[str, Any], *,
         if design is None:
             design_file = ""
         elif isinstance(design, Solution):
-            design_file = (str(design._dir / "solution.json") if design._result is None
-                           and design._dir is not None else
-                           folder.write_input("design_solution.json",
-                                              json.dumps(design.to_dict(), indent=1) + "\n"))
+            design_file = (str(design._file) if design._file is not None else
+                           folder.write_input("design_solution.json", design._result.json_text()))
         else:
             design_file = _convert.path("design", design)
         if site is None:

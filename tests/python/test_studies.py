@@ -2,6 +2,7 @@
 
 import json
 import math
+import os
 
 import numpy as np
 import pytest
@@ -145,3 +146,18 @@ def test_simulate_bad_input(source_dir, tmp_path):
     short.write_text((source_dir / "scenarios" / "simulate_single.toml").read_text()
                      .replace("t_end = 8.0", "t_end = 0.2"))
     assert math.isfinite(awefarm.simulate(short)["summary"]["energy_J"]["end"])
+
+
+def test_report_of_a_table_folder(table_b, tmp_path):
+    # awefarm.report is `awefarm report DIR` (io::write_report) on the table's folder.
+    import shutil
+    _, folder = table_b
+    d = tmp_path / "t"
+    shutil.copytree(folder, d)
+    r = awefarm.report(d)
+    assert r["html"] == str(d / "report.html") and (d / "report.html").stat().st_size > 0
+    assert r["tables"] == 1 and r["cases"] == 1
+    assert r["figures"] and all(os.path.exists(f) for f in r["figures"])
+    with pytest.raises(awefarm.InputError) as e:
+        awefarm.report(tmp_path / "empty_or_missing")
+    assert e.value.field
