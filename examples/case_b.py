@@ -5,9 +5,11 @@ compare two wind speeds (docs/python.md).
     PYTHONPATH=build/python /usr/bin/python3 examples/case_b.py --intervals 10 --out case_b_py
 
 The figures need matplotlib (Debian: apt-get install python3-matplotlib); without it the
-script solves and prints and draws nothing. The paper's grid is ``--intervals 40`` (case B's
-solve: 14 s on an idle 2-core machine, docs/solver.md); ctest runs this script on a coarse grid
-(``--intervals 8 --radii 1``). The same steps, cell by cell: examples/case_b.ipynb.
+script solves and prints and draws nothing. The paper's grid is ``--intervals 40`` (about 20 s
+of CPU time per solve; docs/solver.md, "Measured figures"); 20 intervals take about 13 s. On 10
+the mesh continuation is off (its coarse grid is 10 intervals), so a solve takes about as long
+as on 40 (23 s; docs/tutorial.md). ctest runs this script on a coarse grid (``--intervals 8
+--radii 1``). The same steps, cell by cell: examples/case_b.ipynb.
 """
 
 from __future__ import annotations
