@@ -1,8 +1,9 @@
 """Python's table, pareto and powercurve are the CLI's: the same driver (io::run_table,
 run_pareto, run_powercurve) with the run engine's thread backend (each run an in-process
 `awefarm solve`) where the CLI forks `awefarm solve` children. The folders hold the same files,
-the JSON documents the same keys and values, the CSV files and logs the same text: everything
-but the measured times (and the run folders' absolute paths in the logs)."""
+the JSON documents the same keys and values, the CSV files, logs and SVG figures the same text:
+everything but the measured times (and the run folders' absolute paths in the logs, cairo's
+surface numbers in the SVG files)."""
 
 import json
 import re
@@ -29,13 +30,20 @@ def files(root: Path) -> set[str]:
 def without_times(text: str, roots: tuple[Path, ...]) -> str:
     for r in roots:
         text = text.replace(str(r), "ROOT")
-    return re.sub(r"\d+(\.\d+)? s\b", "T s", text)
+    return re.sub(r" +\d+(\.\d+)? s\b", " T s", text)  # right-aligned times: their padding too
 
 
 def csv_without_times(text: str) -> list[list[str]]:
     rows = [line.split(",") for line in text.splitlines()]
     keep = [i for i, h in enumerate(rows[0]) if not h.endswith("time_s")] if rows else []
     return [[r[i] for i in keep if i < len(r)] for r in rows]
+
+
+def svg_ids(text: str) -> str:
+    """cairo numbers its surfaces per process ("surface406" in a long-lived process, "surface1"
+    in a child): renumbered in order of appearance."""
+    ids: dict[str, str] = {}
+    return re.sub(r"surface\d+", lambda m: ids.setdefault(m.group(0), f"surface{len(ids)}"), text)
 
 
 def assert_same_folders(py: Path, cli: Path) -> None:
@@ -51,7 +59,7 @@ def assert_same_folders(py: Path, cli: Path) -> None:
             assert without_times(a.read_text(), (py, cli)) == \
                 without_times(b.read_text(), (py, cli)), name
         elif a.suffix == ".svg":
-            assert a.read_bytes() == b.read_bytes(), name
+            assert svg_ids(a.read_text()) == svg_ids(b.read_text()), name
         else:
             assert a.suffix in BINARY and a.stat().st_size > 0 and b.stat().st_size > 0, name
 
