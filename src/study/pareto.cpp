@@ -5,38 +5,19 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/study/number_list.hpp"
 
 namespace awefarm::study {
-namespace {
-bool parse_number(const std::string& s, double& v) {
-  const char* b = s.data();
-  const char* e = s.data() + s.size();
-  auto [p, ec] = std::from_chars(b, e, v);
-  return ec == std::errc() && p == e && std::isfinite(v);
-}
-}  // namespace
 
 RadiiSpec parse_radii(const std::string& text) {
   RadiiSpec r;
   if (text == "auto") return r;
   if (text.find(',') != std::string::npos) {  // R1,R2,...
     r.kind = RadiiSpec::Kind::kValues;
-    std::size_t begin = 0;
-    while (true) {
-      const auto end = text.find(',', begin);
-      double v = 0;
-      if (!parse_number(text.substr(begin, end - begin), v))
-        throw InputError("radii", text, "must be a comma list of numbers R1,R2,... [m]");
-      if (!(v > 0)) throw InputError("radii", text, "every radius must be > 0 [m]");
-      if (!r.values.empty() && !(v > r.values.back()))
-        throw InputError("radii", text, "must be increasing");
-      r.values.push_back(v);
-      if (end == std::string::npos) break;
-      begin = end + 1;
-    }
-    if (r.values.size() > 1000) throw InputError("radii", text, "must give at most 1000 radii");
+    r.values = parse_increasing_list(text, "radii", "m", std::numeric_limits<double>::max(), 1000);
     return r;
   }
   const auto c1 = text.find(':');

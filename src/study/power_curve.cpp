@@ -3,22 +3,16 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <numbers>
 
 #include "awefarm/core/error.hpp"
 #include "awefarm/physics/wind.hpp"
 #include "awefarm/study/farm_layout.hpp"
+#include "awefarm/study/number_list.hpp"
 
 namespace awefarm::study {
 namespace {
-bool parse_number(const std::string& s, double& v) {
-  const char* b = s.data();
-  const char* e = s.data() + s.size();
-  auto [p, ec] = std::from_chars(b, e, v);
-  return ec == std::errc() && p == e && std::isfinite(v);
-}
 
 /// Weibull(k, A): density and distribution function.
 double weibull_pdf(double v, double k, double a) {
@@ -32,27 +26,8 @@ double weibull_cdf(double v, double k, double a) {
 }  // namespace
 
 std::vector<double> parse_wind_speeds(const std::string& text) {
-  if (text.find(',') != std::string::npos) {  // U1,U2,...
-    std::vector<double> out;
-    std::size_t begin = 0;
-    while (true) {
-      const auto end = text.find(',', begin);
-      double v = 0;
-      if (!parse_number(text.substr(begin, end - begin), v))
-        throw InputError("wind_speeds", text, "must be a comma list of numbers U1,U2,... [m/s]");
-      if (!(v > 0)) throw InputError("wind_speeds", text, "every speed must be > 0 [m/s]");
-      if (!(v <= kMaxWindSpeed))
-        throw InputError("wind_speeds", text,
-                         fmt::format("every speed must be <= {:g} m/s", kMaxWindSpeed));
-      if (!out.empty() && !(v > out.back()))
-        throw InputError("wind_speeds", text, "must be increasing");
-      out.push_back(v);
-      if (end == std::string::npos) break;
-      begin = end + 1;
-    }
-    if (out.size() > 200) throw InputError("wind_speeds", text, "gives over 200 speeds");
-    return out;
-  }
+  if (text.find(',') != std::string::npos)  // U1,U2,...
+    return parse_increasing_list(text, "wind_speeds", "m/s", kMaxWindSpeed, 200);
   const auto c1 = text.find(':');
   const auto c2 = c1 == std::string::npos ? c1 : text.find(':', c1 + 1);
   double from = 0, to = 0, step = 0;
