@@ -114,3 +114,28 @@ def test_powercurve_is_the_cli_powercurve(source_dir, awefarm_exe, tmp_path):
     assert all(p["converged"] and p["region"] == "operating" for p in pts), pts
     power = [p["average_power_kW"] for p in pts]
     assert power[0] < power[1] < power[2]
+
+
+def tiny_study(scenario: Path) -> dict:
+    """Two runs that stop after 3 IPOPT iterations: the study's plumbing, not its solves."""
+    return {"study": {"name": "tiny", "design": "full"},
+            "base": {"scenario": str(scenario),
+                     "set": {"ocp.n_intervals": 6, "solver.max_iter": 3}},
+            "factors": {"bounds.ddl_t_max": [2.4, 8.0]}}
+
+
+def test_study_is_the_cli_study(source_dir, awefarm_exe, tmp_path):
+    study = tiny_study(source_dir / "scenarios" / "paper_case_B.toml")
+    file = tmp_path / "tiny.toml"
+    file.write_text(awefarm._core.to_toml(study))
+    py, cli = tmp_path / "py", tmp_path / "cli"
+    doc = awefarm.study(file, out=py, jobs=2)
+    assert doc.exit_code == 3 and not doc["all_converged"]  # max_iter 3: every run fails
+    assert run_cli(awefarm_exe, "study", str(file), "--jobs", "2", "--out", str(cli)) == 3
+    assert_same_folders(py, cli)
+    assert [r["outcome"] for r in doc["runs"]] == ["failed", "failed"]
+    # The same study given as a dict (written as py2/study.toml for the driver): the same runs.
+    again = awefarm.study(study, out=tmp_path / "py2", jobs=2)
+    assert (tmp_path / "py2" / "study.toml").exists()
+    assert not differences(again["points"], doc["points"])
+    assert not differences(again["runs"], doc["runs"])
