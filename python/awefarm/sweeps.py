@@ -10,13 +10,14 @@ document the driver wrote (table.json, pareto.json, powercurve.json, study.json)
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import json
 import os
 import shutil
 import signal
 import tempfile
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -120,6 +121,15 @@ class _Folder:
             if self.temporary:
                 shutil.rmtree(self.path, ignore_errors=True)
 
+    @contextlib.contextmanager
+    def preparing(self) -> Iterator[None]:
+        """Around the argument conversion: the input files written so far go if it fails."""
+        try:
+            yield
+        except BaseException:
+            self.discard_inputs()
+            raise
+
     def discard_inputs(self) -> None:
         for p in self.inputs:
             p.unlink(missing_ok=True)
@@ -146,6 +156,16 @@ def _failure(kind: str, folder: Path) -> SolverError:
     return SolverError(f"awefarm {kind} wrote no {kind}.json", "", "", None)
 
 
+def _common(jobs: Any, resume: Any, verbose: Any, intervals: Any = None, max_iter: Any = None,
+            overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """The options every batch command has (--jobs, --resume, --quiet, --intervals,
+    --max-iter, --set)."""
+    return dict(jobs=_convert.jobs(jobs), resume=bool(resume), quiet=not verbose,
+                intervals=_convert.intervals(intervals),
+                max_iter=_convert.optional_integer("max_iter", max_iter, 1),
+                overrides=_convert.overrides(overrides))
+
+
 def _scenario_file(scenario: Scenario | PathLike | Mapping[str, Any], folder: _Folder) -> str:
     """The scenario as a file for the driver: the file itself when it is one (or an unchanged
     Scenario.load of it), else written into the output folder as scenario.toml."""
@@ -169,15 +189,11 @@ def table(cases: str | Sequence[str] = "A,B,C,D,E", *, out: PathLike | None = No
     ``acceleration_limit=True`` adds the 12 g limit (the override model.acceleration_limit);
     ``overrides`` are ``--set`` keys ({"bounds.ddl_t_max": 8}); ``verbose`` prints the engine's
     progress on stderr."""
-    sets = _convert.overrides(overrides)
+    args = _common(jobs, resume, verbose, intervals, max_iter, overrides)
     if acceleration_limit:
-        sets.append("model.acceleration_limit=true")
-    args = dict(cases=_cases_text(cases), jobs=_convert.jobs(jobs), resume=bool(resume),
-                quiet=not verbose, intervals=_convert.intervals(intervals),
-                max_iter=_convert.optional_integer("max_iter", max_iter, 1),
-                u_ref=_convert.optional_number("u_ref", u_ref),
-                omega_max_deg=_convert.optional_number("omega_max_deg", omega_max_deg),
-                overrides=sets)
+        args["overrides"].append("model.acceleration_limit=true")
+    args.update(cases=_cases_text(cases), u_ref=_convert.optional_number("u_ref", u_ref),
+                omega_max_deg=_convert.optional_number("omega_max_deg", omega_max_deg))
     folder = _Folder(out, "table")
     return folder.run("table", lambda o: _core.run_table(out=o, **args))
 
@@ -200,16 +216,9 @@ def pareto(scenario: Scenario | PathLike | Mapping[str, Any], *,
     radii_text = str(int(radii)) if isinstance(radii, int) else _convert.values_text(
         "radii", radii, "m")
     folder = _Folder(out, "pareto")
-    try:
-        scenario_file = _scenario_file(scenario, folder)
-        args = dict(scenario=scenario_file, radii=radii_text, jobs=_convert.jobs(jobs),
-                    resume=bool(resume), quiet=not verbose,
-                    intervals=_convert.intervals(intervals),
-                    max_iter=_convert.optional_integer("max_iter", max_iter, 1),
-                    overrides=_convert.overrides(overrides))
-    except BaseException:
-        folder.discard_inputs()
-        raise
+    with folder.preparing():
+        args = _common(jobs, resume, verbose, intervals, max_iter, overrides)
+        args.update(scenario=_scenario_file(scenario, folder), radii=radii_text)
     return folder.run("pareto", lambda o: _core.run_pareto(out=o, **args))
 
 
@@ -233,7 +242,7 @@ def powercurve(scenario: Scenario | PathLike | Mapping[str, Any], *,
     (file or dict) with the wind resource (None: Weibull k 2, mean 7 m/s at 100 m). Raises
     :class:`SolverError` if the design point fails."""
     folder = _Folder(out, "powercurve")
-    try:
+    with folder.preparing():
         scenario_file = _scenario_file(scenario, folder)
         if design is None:
             design_file = ""
@@ -251,19 +260,13 @@ def powercurve(scenario: Scenario | PathLike | Mapping[str, Any], *,
             site_file = _convert.path("site", site)
         if radius is not None and not isinstance(radius, str):
             raise TypeError("radius must be None or 'free'")
-        args = dict(scenario=scenario_file,
+        args = _common(jobs, resume, verbose, intervals, max_iter, overrides)
+        args.update(scenario=scenario_file,
                     wind_speeds=_convert.values_text("wind_speeds", wind_speeds, "m/s"),
                     radius=radius or "",
                     fixed_radius=_convert.optional_number("fixed_radius", fixed_radius),
                     elevation_deg=_convert.optional_number("elevation", elevation_deg),
-                    design=design_file, site=site_file, jobs=_convert.jobs(jobs),
-                    resume=bool(resume), quiet=not verbose,
-                    intervals=_convert.intervals(intervals),
-                    max_iter=_convert.optional_integer("max_iter", max_iter, 1),
-                    overrides=_convert.overrides(overrides))
-    except BaseException:
-        folder.discard_inputs()
-        raise
+                    design=design_file, site=site_file)
     return folder.run("powercurve", lambda o: _core.run_powercurve(out=o, **args))
 
 
@@ -276,7 +279,7 @@ def study(study: PathLike | Mapping[str, Any], *, out: PathLike | None = None,
     allows more than 200 runs. Unlike the command, ``out`` has no default folder: without it the
     runs are solved in a temporary folder."""
     folder = _Folder(out, "study")
-    try:
+    with folder.preparing():
         if isinstance(study, Mapping):
             # As written: the study file's factor keys are dotted names, not tables to expand.
             data = copy.deepcopy(dict(_convert.mapping(study, "study")))
@@ -286,9 +289,7 @@ def study(study: PathLike | Mapping[str, Any], *, out: PathLike | None = None,
             study_file = folder.write_input("study.toml", _core.to_toml(data))
         else:
             study_file = _convert.path("study", study)
-    except BaseException:
-        folder.discard_inputs()
-        raise
+        args = _common(jobs, resume, verbose)
+        del args["intervals"], args["max_iter"], args["overrides"]  # not options of `study`
     return folder.run("study", lambda o: _core.run_study(
-        study_file=study_file, out=o, jobs=_convert.jobs(jobs), resume=bool(resume),
-        force=bool(force), quiet=not verbose))
+        study_file=study_file, out=o, force=bool(force), **args))

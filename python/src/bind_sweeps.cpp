@@ -29,6 +29,16 @@ std::shared_ptr<io::RunLauncher> threads(int jobs) {
   return io::thread_launcher(n, &io::solve_command);
 }
 
+/// The options every batch request has, and the thread backend.
+template <class Request>
+void common(Request& r, const std::string& out, int jobs, bool resume, bool quiet) {
+  r.out = out;
+  r.jobs = jobs;
+  r.resume = resume;
+  r.quiet = quiet;
+  r.launcher = threads(jobs);
+}
+
 }  // namespace
 
 void bind_sweeps(py::module_& m) {
@@ -38,17 +48,13 @@ void bind_sweeps(py::module_& m) {
          std::optional<int> intervals, std::optional<int> max_iter, std::optional<double> u_ref,
          std::optional<double> omega_max_deg, const std::vector<std::string>& overrides) {
         io::TableRequest r;
+        common(r, out, jobs, resume, quiet);
         r.cases = cases;
-        r.out = out;
-        r.jobs = jobs;
-        r.resume = resume;
-        r.quiet = quiet;
         r.settings.intervals = intervals;
         r.settings.max_iter = max_iter;
         r.settings.u_ref = u_ref;
         r.settings.omega_max_deg = omega_max_deg;
         r.settings.overrides = overrides;
-        r.launcher = threads(jobs);
         py::gil_scoped_release release;
         return io::run_table(r);
       },
@@ -62,16 +68,12 @@ void bind_sweeps(py::module_& m) {
          bool resume, bool quiet, std::optional<int> intervals, std::optional<int> max_iter,
          const std::vector<std::string>& overrides) {
         io::ParetoRequest r;
+        common(r, out, jobs, resume, quiet);
         r.scenario = scenario;
-        r.out = out;
         r.radii = radii;
-        r.jobs = jobs;
-        r.resume = resume;
-        r.quiet = quiet;
         r.intervals = intervals;
         r.max_iter = max_iter;
         r.overrides = overrides;
-        r.launcher = threads(jobs);
         py::gil_scoped_release release;
         return io::run_pareto(r);
       },
@@ -86,21 +88,17 @@ void bind_sweeps(py::module_& m) {
          int jobs, bool resume, bool quiet, std::optional<int> intervals,
          std::optional<int> max_iter, const std::vector<std::string>& overrides) {
         io::PowercurveRequest r;
+        common(r, out, jobs, resume, quiet);
         r.scenario = scenario;
-        r.out = out;
         r.wind_speeds = wind_speeds;
         r.radius = radius;
         r.fixed_radius = fixed_radius;
         r.elevation_deg = elevation_deg;
         r.design = design;
         r.site = site;
-        r.jobs = jobs;
-        r.resume = resume;
-        r.quiet = quiet;
         r.intervals = intervals;
         r.max_iter = max_iter;
         r.overrides = overrides;
-        r.launcher = threads(jobs);
         py::gil_scoped_release release;
         return io::run_powercurve(r);
       },
@@ -114,13 +112,9 @@ void bind_sweeps(py::module_& m) {
       [](const std::string& study_file, const std::string& out, int jobs, bool resume, bool force,
          bool quiet) {
         io::StudyRequest r;
+        common(r, out, jobs, resume, quiet);
         r.study_file = study_file;
-        r.out = out;
-        r.jobs = jobs;
-        r.resume = resume;
         r.force = force;
-        r.quiet = quiet;
-        r.launcher = threads(jobs);
         py::gil_scoped_release release;
         return io::run_study(r);
       },
