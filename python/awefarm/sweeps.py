@@ -93,9 +93,14 @@ class _Folder:
         self.inputs: list[Path] = []
 
     def write_input(self, name: str, text: str) -> str:
+        p = self.path / name
+        if p.exists():  # an earlier run's input: kept; the same one lets resume find it again
+            if p.is_file() and p.read_bytes() == text.encode():
+                return str(p)
+            raise _convert.input_error("out", str(self.path), f"holds another {name} (of an "
+                                       "earlier run): choose another folder")
         if not self.path.exists():
             self.path.mkdir(parents=True)
-        p = self.path / name
         _core.write_file(str(p), text)
         self.inputs.append(p)
         return str(p)

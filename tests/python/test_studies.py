@@ -161,3 +161,18 @@ def test_report_of_a_table_folder(table_b, tmp_path):
     with pytest.raises(awefarm.InputError) as e:
         awefarm.report(tmp_path / "empty_or_missing")
     assert e.value.field
+
+
+def test_an_earlier_runs_input_file_is_kept(case_b, tmp_path):
+    # A Scenario object reaches the driver as out/scenario.toml: an earlier run's file of another
+    # scenario is not overwritten (its runs' identities name it), the same one is reused.
+    (tmp_path / "scenario.toml").write_text("# another scenario\n")
+    with pytest.raises(awefarm.InputError) as e:
+        awefarm.pareto(case_b, radii="x", out=tmp_path)
+    assert e.value.field == "out" and "another scenario.toml" in e.value.rule
+    assert (tmp_path / "scenario.toml").read_text() == "# another scenario\n"
+    (tmp_path / "scenario.toml").write_text(awefarm._core.to_toml(case_b.to_dict()))
+    with pytest.raises(awefarm.InputError) as e:
+        awefarm.pareto(case_b, radii="x", out=tmp_path)
+    assert e.value.field == "radii"
+    assert (tmp_path / "scenario.toml").exists()  # not this call's file: not removed
