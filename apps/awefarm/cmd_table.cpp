@@ -62,7 +62,8 @@ Command* add_case_command(CLI::App& app, const GlobalOptions& global) {
                                                   io::parse_overrides(opts->settings.overrides)));
       return 0;
     }
-    return io::solve_and_write(problem, opts->out, io::SolveOutput{stdout, stderr, global.quiet, {}},
+    return io::solve_and_write(problem, opts->out,
+                               io::SolveOutput{stdout, stderr, global.quiet, {}},
                                fmt::format("awefarm case {}", l));
   });
 }
