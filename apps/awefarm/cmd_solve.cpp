@@ -1,37 +1,34 @@
 // `awefarm solve scenario.toml --out DIR`: one power-optimal periodic orbit (Radau collocation +
 // IPOPT through the homotopy of docs/solver.md); writes solution.json, trajectory.csv and the
-// figures orbit.* and timeseries.* (docs/solve.md). The work is io::solve_and_write
-// (io/solve_folder.hpp), which the run engine's thread backend and the Python package call too.
+// figures orbit.* and timeseries.* (docs/solve.md).
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
-#include <cstdio>
 #include <memory>
 
-#include "awefarm/io/orbit_scenario.hpp"
+#include "awefarm/drivers/solve_folder.hpp"
 #include "awefarm/io/scenario_overrides.hpp"
-#include "awefarm/io/solve_folder.hpp"
+#include "awefarm/io/scenario_text.hpp"
 #include "commands.hpp"
 
 namespace awefarm::cli {
 namespace {
 
 struct SolveOptions {
-  io::SolveRequest request;
+  drivers::SolveRequest request;
   bool dry_run = false;
 };
 
 int run_solve(const SolveOptions& o, const GlobalOptions& g) {
   // Everything is checked before the solve starts: the scenario, the overrides, --out. The
   // problem is checked once, complete (the scenario with its flags applied).
-  const study::ValidatedProblem checked = io::solve_request_problem(o.request);
+  const study::ValidatedProblem checked = drivers::solve_request_problem(o.request);
   if (o.dry_run) {
     fmt::print("{}", io::resolved_scenario_text(checked.get(), o.request.scenario.string(),
                                                 io::parse_overrides(o.request.overrides)));
     return 0;
   }
-  return io::solve_and_write(checked, o.request.out, io::SolveOutput{stdout, stderr, g.quiet, {}},
-                             "awefarm solve");
+  return drivers::solve_to_folder(checked, o.request.out, {"awefarm solve", g.quiet}).exit_code;
 }
 
 }  // namespace

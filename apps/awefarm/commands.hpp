@@ -10,9 +10,9 @@ namespace CLI {
 class App;
 }  // namespace CLI
 
-namespace awefarm::io {
+namespace awefarm::runs {
 class RunLauncher;
-}  // namespace awefarm::io
+}  // namespace awefarm::runs
 
 namespace awefarm::cli {
 
@@ -50,7 +50,7 @@ void add_mpi_option(CLI::App* sub, bool& mpi);
 /// The run engine's launcher for a batch command: nullptr (the local backend) without --mpi;
 /// with it the MPI relay (this process first becomes awefarm-mpi under mpirun, which starts the
 /// command again as the driver). @throws InputError for --mpi with --jobs.
-std::shared_ptr<io::RunLauncher> batch_launcher(bool mpi, int jobs, const GlobalOptions& g);
+std::shared_ptr<runs::RunLauncher> batch_launcher(bool mpi, int jobs, const GlobalOptions& g);
 
 /// Runs the parsed sub-command; returns the exit code.
 int dispatch(CLI::App& app, const GlobalOptions& global);

@@ -187,7 +187,7 @@ def table(cases: str | Sequence[str] = "A,B,C,D,E", *, out: PathLike | None = No
           max_iter: int | None = None, u_ref: float | None = None,
           omega_max_deg: float | None = None, acceleration_limit: bool = False,
           overrides: Mapping[str, Any] | None = None, verbose: bool = False) -> SweepResult:
-    """The paper's Table I recomputed (``awefarm table``, io::run_table): the cases solved in
+    """The paper's Table I recomputed (``awefarm table``, drivers::run_table): the cases solved in
     ``jobs`` threads (default: one per core), returned as table.json's document (schema
     awefarm.table/1). ``out`` keeps the folder (case_L/ per case, table.json, table.csv);
     ``u_ref``, ``omega_max_deg``, ``intervals``, ``max_iter`` as the command's options;
@@ -209,7 +209,7 @@ def pareto(scenario: Scenario | PathLike | Mapping[str, Any], *,
            max_iter: int | None = None, overrides: Mapping[str, Any] | None = None,
            verbose: bool = False) -> SweepResult:
     """The Pareto front of power density against power per wing area (``awefarm pareto``,
-    io::run_pareto; paper Sec. V-B), returned as pareto.json's document (awefarm.pareto/1).
+    drivers::run_pareto; paper Sec. V-B), returned as pareto.json's document (awefarm.pareto/1).
 
     The PD-optimal seed (R free) fixes R*; then orbits at fixed, increasing R (``radii``:
     "auto" = R*·1.15^i until the cylinder is inactive or P̄ stops growing, a count N =
@@ -236,7 +236,7 @@ def powercurve(scenario: Scenario | PathLike | Mapping[str, Any], *,
                max_iter: int | None = None, overrides: Mapping[str, Any] | None = None,
                verbose: bool = False) -> SweepResult:
     """The power curve of a unit and its annual energy (``awefarm powercurve``,
-    io::run_powercurve; docs/powercurve.md), returned as powercurve.json's document
+    drivers::run_powercurve; docs/powercurve.md), returned as powercurve.json's document
     (awefarm.powercurve/1, with its ``coverage`` of the resource unchanged).
 
     The orbit is re-optimised at each speed u_ref of ``wind_speeds`` ("FROM:TO:STEP", or a list
@@ -278,7 +278,7 @@ def powercurve(scenario: Scenario | PathLike | Mapping[str, Any], *,
 def study(study: PathLike | Mapping[str, Any], *, out: PathLike | None = None,
           jobs: int | None = None, resume: bool = False, force: bool = False,
           verbose: bool = False) -> SweepResult:
-    """A design study over scenario keys (``awefarm study``, io::run_study; docs/study.md),
+    """A design study over scenario keys (``awefarm study``, drivers::run_study; docs/study.md),
     returned as study.json's document (awefarm.study/1). ``study`` is a study file or a dict in
     its layout (a relative ``base.scenario`` then resolves against the current folder); ``force``
     allows more than 200 runs. Unlike the command, ``out`` has no default folder: without it the

@@ -12,6 +12,7 @@
 #include "awefarm/io/farm_io.hpp"
 #include "awefarm/io/output_dir.hpp"
 #include "awefarm/io/simulate_scenario.hpp"
+#include "awefarm/plot/farm_figure.hpp"
 #include "awefarm/sim/simulator.hpp"
 #include "awefarm/study/circle_packing.hpp"
 #include "awefarm/study/farm_study.hpp"
@@ -55,7 +56,7 @@ py::object farm(const std::string& toml_text, const std::string& source, const p
     io::OutputDir out(out_dir);
     io::write_text(out.stage("farm.json"), text + "\n");
     if (figures)
-      for (const auto& f : io::farm_figure(result).save(out.staging() / "farm")) out.add(f);
+      for (const auto& f : plot::farm_figure(result).save(out.staging() / "farm")) out.add(f);
     out.commit();
   }
   return json_to_py(doc);

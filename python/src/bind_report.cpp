@@ -1,11 +1,11 @@
-// awefarm.report: the HTML report of a results folder (io::write_report, `awefarm report`).
+// awefarm.report: the HTML report of a results folder (plot::write_report, `awefarm report`).
 #include <pybind11/stl.h>
 
 #include <string>
 #include <vector>
 
 #include "awefarm/core/error.hpp"
-#include "awefarm/io/report.hpp"
+#include "awefarm/plot/report.hpp"
 #include "bindings.hpp"
 
 namespace awefarm::python {
@@ -16,10 +16,10 @@ void bind_report(py::module_& m) {
       [](const std::string& dir, const std::string& farm_case) {
         if (farm_case.size() > 1)
           throw InputError("farm_case", farm_case, "must be one letter A-E");
-        io::ReportResult r;
+        plot::ReportResult r;
         {
           py::gil_scoped_release release;
-          r = io::write_report(dir, farm_case.empty() ? 0 : farm_case[0]);
+          r = plot::write_report(dir, farm_case.empty() ? 0 : farm_case[0]);
         }
         std::vector<std::string> figures;
         for (const auto& f : r.figures) figures.push_back(f.string());
@@ -34,7 +34,7 @@ void bind_report(py::module_& m) {
         return d;
       },
       py::arg("dir"), py::arg("farm_case") = "",
-      "io::write_report (`awefarm report DIR`): DIR/report.html and DIR/report_figures/.");
+      "plot::write_report (`awefarm report DIR`): DIR/report.html and DIR/report_figures/.");
 }
 
 }  // namespace awefarm::python

@@ -9,10 +9,11 @@
 #include <vector>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/drivers/solve_folder.hpp"
 #include "awefarm/io/orbit_io.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
+#include "awefarm/io/output_dir.hpp"
 #include "awefarm/io/pareto_io.hpp"
-#include "awefarm/io/solve_folder.hpp"
 #include "awefarm/solver/ipopt_solver.hpp"
 #include "awefarm/study/verification.hpp"
 #include "bindings.hpp"
@@ -23,8 +24,8 @@ using nlohmann::json;
 
 const json& Result::full_document() const {
   std::call_once(document->once, [this] {
-    const auto verification = study::verify_orbit(problem(), solution);
-    document->doc = io::solution_document(solution, problem(), verification);
+    document->verification = study::verify_orbit(problem(), solution);
+    document->doc = io::to_json(solution, problem(), &document->verification);
   });
   return document->doc;
 }
@@ -173,20 +174,22 @@ void bind_solve(py::module_& m) {
             }
             return text;
           },
-          "solution.json as `awefarm solve` writes it (io::solution_document: the IDAS "
-          "verification runs once, on first use).")
+          "solution.json as `awefarm solve` writes it (io::to_json with the IDAS "
+          "verification, run once, on first use).")
       .def(
           "save",
           [](const Result& r, const std::string& dir, bool figures) {
             std::vector<std::string> paths;
             py::gil_scoped_release release;
-            for (const auto& f :
-                 io::write_solution_files(r.solution, r.problem(), r.full_document(), dir, figures))
+            r.full_document();  // the verification, once
+            io::OutputDir out(dir);
+            for (const auto& f : drivers::write_solution_folder(
+                     r.solution, r.problem(), r.document->verification, out, figures))
               paths.push_back(f.string());
             return paths;
           },
           py::arg("dir"), py::arg("figures") = true,
-          "Writes the files of `awefarm solve --out dir` (io::write_solution_files); returns "
+          "Writes the files of `awefarm solve --out dir` (drivers::write_solution_folder); returns "
           "their paths.")
       .def("final_point",
            [](const Result& r) -> std::optional<study::NlpPoint> {

@@ -10,18 +10,20 @@
 #include <nlohmann/json.hpp>
 
 #include "awefarm/study/orbit.hpp"
+#include "awefarm/study/verification.hpp"
 #include "convert.hpp"
 
 namespace awefarm::python {
 
 /// A solved orbit with the problem it solves (what the io writers need) and, built once on
 /// first use, solution.json's document as `awefarm solve` writes it (with the IDAS
-/// verification, io::solution_document).
+/// verification, io::to_json).
 struct Result {
   study::OrbitSolution solution;
   study::ValidatedProblem checked;  ///< the problem it solves (checked once, before the solve)
   struct Document {
     std::once_flag once;
+    study::OrbitVerification verification;
     nlohmann::json doc;
   };
   std::shared_ptr<Document> document = std::make_shared<Document>();
