@@ -28,7 +28,9 @@ int run_solve(const SolveOptions& o, const GlobalOptions& g) {
                                                 io::parse_overrides(o.request.overrides)));
     return 0;
   }
-  return drivers::solve_to_folder(checked, o.request.out, {"awefarm solve", g.quiet}).exit_code;
+  drivers::SolveFolderOptions so;
+  so.quiet = g.quiet;
+  return drivers::solve_to_folder(checked, o.request.out, so).exit_code;
 }
 
 }  // namespace

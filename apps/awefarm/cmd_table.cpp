@@ -62,9 +62,10 @@ Command* add_case_command(CLI::App& app, const GlobalOptions& global) {
                                                   io::parse_overrides(opts->settings.overrides)));
       return 0;
     }
-    return drivers::solve_to_folder(problem, opts->out,
-                                    {fmt::format("awefarm case {}", l), global.quiet})
-        .exit_code;
+    drivers::SolveFolderOptions so;
+    so.title = fmt::format("awefarm case {}", l);
+    so.quiet = global.quiet;
+    return drivers::solve_to_folder(problem, opts->out, so).exit_code;
   });
 }
 
