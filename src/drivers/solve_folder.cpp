@@ -4,10 +4,13 @@
 
 #include <charconv>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
 #include <system_error>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/core/exit_codes.hpp"
+#include "awefarm/io/atomic_file.hpp"
 #include "awefarm/io/orbit_io.hpp"
 #include "awefarm/io/orbit_scenario.hpp"
 #include "awefarm/io/scenario_overrides.hpp"
@@ -129,22 +132,30 @@ SolveFolderResult solve_to_folder(const study::ValidatedProblem& checked,
                  s.index + 1, s.guess.cone * 180 / std::numbers::pi, s.guess.groundspeed,
                  s.guess.windings, s.status, s.iterations, s.average_power, s.power_density,
                  s.best ? " (best)" : "");
-  // The summary reaches `out` first: if writing the files fails afterwards (exit 1 with the OS
+  // The summary reaches `out` first: if writing the files fails afterwards (exit 4 with the OS
   // error), the result of the solve is not lost.
-  fmt::print(options.out, "{}\n{}", options.title,
-             io::orbit_summary(sol, problem, &result.verification));
+  fmt::print(
+      options.out, "{}
+      {} ", options.title,
+      io::orbit_summary(sol, problem, &result.verification));
   std::fflush(options.out);
+  // One line per warning (docs/envelope.md): results, not progress, so also with --quiet.
+  // (io::print_warnings' lines, on `err`: a thread run's warnings belong in its log)
+  for (const auto& w : io::envelope_to_json(sol, problem).second)
+    if (w.is_object() && w.contains("message") && w["message"].is_string())
+      fmt::print(options.err, "warning: {}\n", w["message"].get<std::string>());
   result.files = write_solution_folder(sol, problem, result.verification, out, true, err);
   fmt::print(options.out, "  files                   ");
   for (const auto& f : result.files) fmt::print(options.out, " {}", f.string());
-  fmt::print(options.out, "\n");
+  fmt::print(options.out, "
+");
   if (sol.succeeded) return result;
 
   const solver::StageReport* failed = nullptr;
   for (const auto& st : sol.homotopy.stages)
     if (!st.succeeded) {
-      failed = &st;
-      break;
+    failed = &st;
+    break;
     }
   if (failed)
     fmt::print(options.err,
@@ -216,9 +227,12 @@ int solve_command(const std::vector<std::string>& argv, std::FILE* out, std::FIL
   } catch (const SolverError& e) {
     fmt::print(err, "awefarm: solver failure ({}): {}\n", e.status(), e.what());
     return 3;
-  } catch (const std::system_error& e) {  // a file that could not be written
-    fmt::print(err, "awefarm: error: {}\n", printable(e.what(), 600));
-    return 1;
+  } catch (const io::WriteError& e) {  // an output that could not be written
+    fmt::print(err, "awefarm: error: could not write the output: {}\n", printable(e.what(), 600));
+    return kExitWriteError;
+  } catch (const std::filesystem::filesystem_error& e) {  // a folder that could not be made
+    fmt::print(err, "awefarm: error: could not write the output: {}\n", printable(e.what(), 600));
+    return kExitWriteError;
   }
 }
 
