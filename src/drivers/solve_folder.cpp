@@ -134,10 +134,8 @@ SolveFolderResult solve_to_folder(const study::ValidatedProblem& checked,
                  s.best ? " (best)" : "");
   // The summary reaches `out` first: if writing the files fails afterwards (exit 4 with the OS
   // error), the result of the solve is not lost.
-  fmt::print(
-      options.out, "{}
-      {} ", options.title,
-      io::orbit_summary(sol, problem, &result.verification));
+  fmt::print(options.out, "{}\n{}", options.title,
+             io::orbit_summary(sol, problem, &result.verification));
   std::fflush(options.out);
   // One line per warning (docs/envelope.md): results, not progress, so also with --quiet.
   // (io::print_warnings' lines, on `err`: a thread run's warnings belong in its log)
@@ -147,15 +145,14 @@ SolveFolderResult solve_to_folder(const study::ValidatedProblem& checked,
   result.files = write_solution_folder(sol, problem, result.verification, out, true, err);
   fmt::print(options.out, "  files                   ");
   for (const auto& f : result.files) fmt::print(options.out, " {}", f.string());
-  fmt::print(options.out, "
-");
+  fmt::print(options.out, "\n");
   if (sol.succeeded) return result;
 
   const solver::StageReport* failed = nullptr;
   for (const auto& st : sol.homotopy.stages)
     if (!st.succeeded) {
-    failed = &st;
-    break;
+      failed = &st;
+      break;
     }
   if (failed)
     fmt::print(options.err,
