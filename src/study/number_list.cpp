@@ -7,15 +7,9 @@
 #include <limits>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/core/parse.hpp"
 
 namespace awefarm::study {
-
-bool parse_number(const std::string& s, double& v) {
-  const char* b = s.data();
-  const char* e = s.data() + s.size();
-  auto [p, ec] = std::from_chars(b, e, v);
-  return ec == std::errc() && p == e && std::isfinite(v);
-}
 
 std::vector<double> parse_increasing_list(const std::string& text, const std::string& field,
                                           const std::string& unit, double max,

@@ -8,10 +8,10 @@
 #include <limits>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/core/parse.hpp"
 #include "awefarm/study/number_list.hpp"
 
 namespace awefarm::study {
-
 RadiiSpec parse_radii(const std::string& text) {
   RadiiSpec r;
   if (text == "auto") return r;

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/core/parse.hpp"
 #include "awefarm/physics/wind.hpp"
 #include "awefarm/study/farm_layout.hpp"
 #include "awefarm/study/number_list.hpp"
