@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <numbers>
 
@@ -11,9 +10,11 @@
 #include "awefarm/core/parse.hpp"
 #include "awefarm/physics/wind.hpp"
 #include "awefarm/study/farm_layout.hpp"
+#include "awefarm/study/number_list.hpp"
 
 namespace awefarm::study {
 namespace {
+
 /// Weibull(k, A): density and distribution function.
 double weibull_pdf(double v, double k, double a) {
   if (v <= 0) return 0;
@@ -32,6 +33,8 @@ double weibull_cdf(double v, double k, double a) {
 }  // namespace
 
 std::vector<double> parse_wind_speeds(const std::string& text) {
+  if (text.find(',') != std::string::npos)  // U1,U2,...
+    return parse_increasing_list(text, "wind_speeds", "m/s", kMaxWindSpeed, 200);
   const auto c1 = text.find(':');
   const auto c2 = c1 == std::string::npos ? c1 : text.find(':', c1 + 1);
   double from = 0, to = 0, step = 0;
