@@ -6,7 +6,7 @@
 //
 // Fixtures on coarse grids, generated once for the whole file: case B (M-AWES) and case A
 // (S-AWES) on 10 intervals, a farm, and the synthetic table, sweep, power curve and study of
-// tests/io/report_fixture.hpp (their pages are drawn from the documents alone).
+// tests/plot/report_fixture.hpp (their pages are drawn from the documents alone).
 #include <gtest/gtest.h>
 #include <png.h>
 
@@ -111,9 +111,12 @@ class ReportPage : public ::testing::Test {
     root_ = temp_dir("awefarm_report_page");
     fs::remove_all(root_);
     fs::create_directories(root_);
+    // A failure here must fail the test (gtest reports a test whose suite set-up failed as
+    // skipped): it is recorded and asserted by the test.
     const auto solve = [](const std::string& args) {
       const auto r = run_cli(args);
-      ASSERT_EQ(r.exit_code, 0) << args << "\n" << r.out;
+      if (r.exit_code != 0)
+        setup_error_ += args + " -> exit " + std::to_string(r.exit_code) + "\n" + r.out;
     };
     solve("case B --intervals 10 --quiet --out " + (root_ / "mawes").string());
     solve("case A --intervals 10 --quiet --out " + (root_ / "sawes").string());
@@ -130,11 +133,11 @@ class ReportPage : public ::testing::Test {
       fs::copy(root_ / k, root_ / "all" / k, fs::copy_options::recursive);
     for (const char* k :
          {"mawes", "sawes", "farm", "table", "pareto", "powercurve", "study", "all"}) {
-      const auto r = run_cli(std::string("report --quiet ") + (root_ / k).string());
-      ASSERT_EQ(r.exit_code, 0) << k << "\n" << r.out;
+      solve(std::string("report --quiet ") + (root_ / k).string());
     }
   }
   static inline fs::path root_;
+  static inline std::string setup_error_;  ///< what failed while the fixtures were made
 };
 
 void expect_clean(const Loaded& r, const char* kind) {
@@ -158,6 +161,7 @@ void screenshots(const fs::path& root_);
 TEST_F(ReportPage, EveryKindOfPageLoadsDrawsAndAnimates) {
   if (std::string(AWEFARM_CHROMIUM).empty())
     GTEST_FAIL() << "chromium not found (scripts/setup.sh)";
+  ASSERT_TRUE(setup_error_.empty()) << "making the fixtures failed:\n" << setup_error_;
   {
     SCOPED_TRACE("every kind of page loads without console errors");
     pages_load_without_console_errors(root_);

@@ -170,7 +170,8 @@ inline void write_synthetic_study(const std::filesystem::path& dir) {
                       {"converged", 1},
                       {"runs", 1},
                       {"runs_index", {i}}});
-    runs.push_back({{"outcome", "converged"},
+    runs.push_back({{"point", i},
+                    {"outcome", "converged"},
                     {"settings", {{"tether.safety_factor", level}}},
                     {"quantities",
                      {{"PD_MW_per_km2", 8.0 - i},
