@@ -25,7 +25,7 @@ int run_simulate(const SimulateOptions& o, const GlobalOptions& g) {
   const io::SimulateScenario& scenario = checked.get();
   if (!g.quiet)
     fmt::print(stderr, "[simulate] recording the {} model and building the initial state\n",
-               model::Architecture::of(scenario.architecture).name());
+               model::Architecture::of(scenario.architecture, scenario.kites).name());
   const auto setup = io::build_simulation(checked);
   if (!g.quiet)
     fmt::print(stderr, "[simulate] integrating {:g} .. {:g} s with IDAS (rtol {:g})\n",

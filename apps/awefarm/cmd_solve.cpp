@@ -90,8 +90,8 @@ int solve_and_write(const study::ValidatedProblem& checked, const std::string& o
     fmt::print(stderr,
                "[solve] '{}': {} with {} intervals (Radau degree {}), objective {}; building the "
                "model and the transcription\n",
-               problem.name, model::Architecture::of(problem.architecture).name(),
-               problem.ocp.n_intervals, problem.ocp.degree, ocp::to_string(problem.ocp.objective));
+               problem.name, problem.tree().name(), problem.ocp.n_intervals, problem.ocp.degree,
+               ocp::to_string(problem.ocp.objective));
   ProgressPrinter printer;
   study::OrbitProgress progress;
   if (!g.quiet)

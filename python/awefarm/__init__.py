@@ -314,6 +314,8 @@ class Scenario:
     def __repr__(self) -> str:
         f = self.to_dict(full=True)
         arch = {"single": "S-AWES", "dual": "M-AWES"}.get(f["system"]["architecture"], "?")
+        if f["system"]["architecture"] == "multi":
+            arch = "M-AWES ({} kites)".format(f["system"].get("kites", "?"))
         return (f"Scenario({self.name!r}: {arch}, b = {f['aircraft']['span']:g} m, "
                 f"u_ref = {f['wind']['u_ref']:g} m/s, {f['ocp']['n_intervals']} intervals, "
                 f"objective {f['ocp']['objective']})")

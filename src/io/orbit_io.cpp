@@ -121,7 +121,7 @@ json verification_to_json(const study::OrbitVerification& v) {
 json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
              const study::OrbitVerification* verification) {
   const bool cylinder = problem.system.options.flight_cylinder;
-  const bool dual = problem.architecture == model::ArchitectureKind::dual;
+  const bool dual = problem.tree().has_secondary_tethers();
   json doc{{"schema", "awefarm.solution/1"},
            {"source", "awefarm solve: power-optimal periodic orbit (paper Sec. III-IV)"},
            {"name", s.name},
@@ -201,11 +201,24 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
         {"power_density_from_grid_W_per_m2", num(s.check_power_density)},
         {"induction_relation_residual", num(s.induction_residual)},
         {"swept_area_overlap_fraction", num(s.swept_overlap_fraction)},
+        {"active_constraints", s.active_constraints},
         {"evaluated_at", "every collocation point, from the solution (not the solver)"}};
     if (verification) {
       doc["checks"]["verification"] = verification_to_json(*verification);
       doc["checks"]["verified"] = verification->ran ? json(verification->passed) : json(nullptr);
     }
+    // How much of the flight ellipse the wings sweep on reel-out (docs/model-formulation.md
+    // §9.4); null without the cylinder or when the bounded check was not computed.
+    const auto& eu = s.ellipse_use;
+    doc["ellipse_use"] =
+        cylinder && eu.computed
+            ? json{{"swept_share", num(eu.swept_share)},
+                   {"swept_more_than_once_share", num(eu.overlap_share)},
+                   {"ellipse_area_m2", num(eu.ellipse_area)},
+                   {"description",
+                    "shares of the flight ellipse's area (semi-axes R, R sin theta_e) swept by the "
+                    "wings (bands of width b) during reel-out: at least once, and more than once"}}
+            : json(nullptr);
     json theta = json::object();
     for (std::size_t i = 0; i < s.theta_names.size(); ++i)
       theta[s.theta_names[i]] = {{"unit", s.theta_units[i]}, {"value", num(s.theta[i])}};
@@ -222,6 +235,7 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
                    {"theta", theta}};
   } else {
     doc["checks"] = nullptr;
+    doc["ellipse_use"] = nullptr;
     doc["grid"] = nullptr;
   }
   return doc;
@@ -258,8 +272,8 @@ std::string orbit_summary(const study::OrbitSolution& s, const study::OrbitProbl
   std::string o;
   const auto* f = failed_stage(s);
   o += fmt::format("Periodic orbit '{}' ({}, {} intervals, Radau degree {}, objective {})\n",
-                   s.name, model::Architecture::of(p.architecture).name(), p.ocp.n_intervals,
-                   p.ocp.degree, ocp::to_string(p.ocp.objective));
+                   s.name, p.tree().name(), p.ocp.n_intervals, p.ocp.degree,
+                   ocp::to_string(p.ocp.objective));
   if (s.succeeded)
     o += "  status                   converged (every homotopy stage succeeded)\n";
   else
@@ -301,6 +315,12 @@ std::string orbit_summary(const study::OrbitSolution& s, const study::OrbitProbl
           "  swept area (reel-out)    {:.0f} m^2, {:.1f} % of it swept twice (the "
           "induction model assumes 0)\n",
           s.swept_area, 100 * s.swept_overlap_fraction);
+    if (p.system.options.flight_cylinder && s.ellipse_use.computed)
+      o += fmt::format(
+          "  ellipse use (reel-out)   {:.1f} % of the flight ellipse ({:.0f} m^2) swept, {:.1f} % "
+          "more than once\n",
+          100 * s.ellipse_use.swept_share, s.ellipse_use.ellipse_area,
+          100 * s.ellipse_use.overlap_share);
     if (verification)
       o += fmt::format("  IDAS verification        {}\n", study::verification_brief(*verification));
   }
@@ -315,7 +335,7 @@ std::string orbit_summary(const study::OrbitSolution& s, const study::OrbitProbl
 Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p) {
   AWEFARM_DEMAND(!s.time.empty());
   const bool cylinder = p.system.options.flight_cylinder;
-  const auto labels = model::Architecture::of(p.architecture).node_labels();
+  const auto labels = p.tree().node_labels();
   AWEFARM_DEMAND(!labels.empty());
   std::map<std::string, std::array<std::vector<double>, 3>> q;
   for (const auto& l : labels)

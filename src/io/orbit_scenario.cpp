@@ -46,6 +46,7 @@ study::OrbitProblem read_orbit_scenario(const std::string& toml_text, const std:
   p.architecture = model::architecture_kind_from_string(
       sys.get_string("architecture", std::string(to_string(p.architecture))),
       sys.path_of("architecture"));
+  p.kites = sys.get_int("kites", 0);  // checked against the architecture by validate()
   p.system.options = model::ModelOptions::from_profile(model::profile_from_string(
       sys.get_string("profile", std::string(to_string(model::Profile::paper))),
       sys.path_of("profile")));
@@ -279,6 +280,7 @@ nlohmann::json problem_to_json(const study::OrbitProblem& p) {
   return json{{"system",
                {{"name", p.name},
                 {"architecture", to_string(p.architecture)},
+                {"kites", p.tree().num_kites()},
                 {"profile", to_string(O.profile)}}},
               {"aircraft", aircraft},
               {"wind",

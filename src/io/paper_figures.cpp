@@ -34,8 +34,12 @@ EllipseView ellipse_view(const json& sol, const std::string& label) {
   v.radius = th["ell_radius"]["value"];
   v.elevation = th["ell_elevation"]["value"];
   v.phi0 = th["ell_theta"]["value"];
-  const auto arch = model::Architecture::of(model::architecture_kind_from_string(
-      sol["problem"]["system"].value("architecture", ""), "solution.problem.system.architecture"));
+  const auto& sys = sol["problem"]["system"];
+  const auto arch = model::Architecture::of(
+      model::architecture_kind_from_string(sys.value("architecture", ""),
+                                           "solution.problem.system.architecture"),
+      sys.value("kites", 0));  // absent before N-kite units: single / dual
+  v.kites = arch.num_kites();
   v.no_overlap = arch.num_kites() > 1 && mopt.value("no_overlap", false);
   const double b = sol["problem"]["aircraft"]["span"];
   const auto margin = model::ellipse_margin_from_string(mopt.value("ellipse_margin", "paper"),
@@ -84,11 +88,20 @@ Figure trajectories_figure(const std::vector<EllipseView>& views, const std::str
       p.line({off, off}, {off, off}, colors::kRed, 1.8, LineStyle::kSolid,
              "boundary (wing inside)");
     }
-    if (v.no_overlap) {
+    if (v.no_overlap && v.kites == 2) {
       // h_no = ẑ cos φ0 − ŷ sin φ0 = 0: the line through the origin along (cos φ0, sin φ0).
       const double c = std::cos(v.phi0), s = std::sin(v.phi0), L = v.radius;
       p.line({-L * c, L * c}, {-L * s, L * s}, colors::kBlack, 1.2, LineStyle::kDashed,
              fmt::format("no-overlap plane, phi_0 = {:.0f} deg", v.phi0 / kDeg));
+    } else if (v.no_overlap) {
+      // The sector edges φ0 + 2πk/N (docs/model-formulation.md §9.2): rays from the centre.
+      const double L = v.radius;
+      for (int k = 0; k < v.kites; ++k) {
+        const double a = v.phi0 + 2 * std::numbers::pi * k / v.kites;
+        p.line({0.0, L * std::cos(a)}, {0.0, L * std::sin(a)}, colors::kBlack, 1.2,
+               LineStyle::kDashed,
+               k == 0 ? fmt::format("sector edges, phi_0 = {:.0f} deg", v.phi0 / kDeg) : "");
+      }
     }
     bool legend = true;
     for (std::size_t k = 0; k < v.nodes.size(); ++k) {

@@ -114,6 +114,8 @@ ValidatedSimulateScenario parse_simulate_scenario(const std::string& toml_text,
   s.architecture = model::architecture_kind_from_string(
       sys.get_string("architecture", std::string(to_string(s.architecture))),
       "system.architecture");
+  s.kites = sys.get_int("kites", 0);
+  (void)model::Architecture::of(s.architecture, s.kites);  // system.kites against the architecture
   s.profile = model::profile_from_string(
       sys.get_string("profile", std::string(to_string(s.profile))), sys.path_of("profile"));
   s.span = sys.get_double("span", s.span);
@@ -121,7 +123,7 @@ ValidatedSimulateScenario parse_simulate_scenario(const std::string& toml_text,
   s.tether_drag = sys.get_bool("tether_drag", s.tether_drag);
   s.gravity = sys.get_bool("gravity", s.gravity);
   sys.finish();
-  const bool dual = s.architecture == model::ArchitectureKind::dual;
+  const bool dual = model::Architecture::of(s.architecture, s.kites).has_secondary_tethers();
 
   auto wind = root.table("wind");
   s.u_ref = wind.get_double("u_ref", s.u_ref);
@@ -202,7 +204,7 @@ SimulationSetup build_simulation(const ValidatedSimulateScenario& scenario) {
   model::ScalingHints hints;
   hints.l_t = s.initial.tether_length;
   hints.l_s = s.initial.secondary_length;
-  model::SystemModel m(model::Architecture::of(s.architecture), p, hints);
+  model::SystemModel m(model::Architecture::of(s.architecture, s.kites), p, hints);
   sim::check_output_memory(m, s.options);  // refused before the model is recorded
   auto fns = model::ModelFunctions::record(m);
   const auto& L = m.layout();

@@ -68,8 +68,14 @@ struct Quantity {
 };
 const std::vector<Quantity>& quantities() {
   static const std::vector<Quantity> q = {
-      {"PD_MW_per_km2", "PD [MW/km2]"}, {"P_kW", "P [kW]"},   {"R_m", "R [m]"}, {"a", "a [-]"},
-      {"theta_e_deg", "theta_e [deg]"}, {"period_s", "T [s]"}};
+      {"PD_MW_per_km2", "PD [MW/km2]"},
+      {"P_kW", "P [kW]"},
+      {"R_m", "R [m]"},
+      {"a", "a [-]"},
+      {"theta_e_deg", "theta_e [deg]"},
+      {"period_s", "T [s]"},
+      {"ellipse_share", "ellipse swept [-]"},  // ellipse_use.swept_share (solution.json)
+      {"F_max_kN", "peak tether force [kN]"}};
   return q;
 }
 
@@ -90,6 +96,11 @@ json quantities_of(const RunRecord& r) {
   q["a"] = get("induction_factor", 1.0);
   q["theta_e_deg"] = get("elevation_deg", 1.0);
   q["period_s"] = get("period_s", 1.0);
+  const json eu = ok ? sol.value("ellipse_use", json()) : json();
+  q["ellipse_share"] = eu.is_object() && eu.value("swept_share", json()).is_number()
+                           ? eu["swept_share"]
+                           : json(nullptr);
+  q["F_max_kN"] = get("max_tension_N", 1e-3);
   return q;
 }
 

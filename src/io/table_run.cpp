@@ -204,6 +204,12 @@ int run_table(const TableRequest& o) {
                      {"theta_e_deg", th},
                      {"period_s", T},
                      {"pd_identity_error", std::abs(pd_check - pd) / pd}};
+      // Ellipse use (docs/model-formulation.md §9.4), null where not computed.
+      const json eu = sol.value("ellipse_use", json());
+      row["ours"]["ellipse_swept_share"] =
+          eu.is_object() ? eu.value("swept_share", json()) : json(nullptr);
+      row["ours"]["ellipse_swept_more_than_once_share"] =
+          eu.is_object() ? eu.value("swept_more_than_once_share", json()) : json(nullptr);
       row["relative_difference"] = {{"a", rel(a, pr.induction)},
                                     {"R", rel(R, pr.radius)},
                                     {"PD", rel(pd, pr.power_density)},
@@ -224,6 +230,9 @@ int run_table(const TableRequest& o) {
         return it != ck.end() && it->is_number() ? it->get<double>()
                                                  : std::numeric_limits<double>::quiet_NaN();
       };
+      auto share = [](const json& v) {
+        return v.is_number() ? v.get<double>() : std::numeric_limits<double>::quiet_NaN();
+      };
       const auto verified = ck.find("verified");
       const std::string idas = verified == ck.end() || !verified->is_boolean()
                                    ? "not run"
@@ -231,11 +240,14 @@ int run_table(const TableRequest& o) {
       table += fmt::format(
           "{:<21}vs paper: a {:+.0f} %, R {:+.0f} %, PD {:+.0f} %, P {:+.0f} %;  IPOPT {}, "
           "max path violation {:.1e}, DAE residual {:.1e}, PD = rho P/(pi R^2) to {:.0e}, "
-          "swept area overlapping {:.1f} %, IDAS verification {}\n",
+          "swept area overlapping {:.1f} %, ellipse swept {:.1f} % ({:.1f} % more than once), "
+          "IDAS verification {}\n",
           "", 100 * rel(a, pr.induction), 100 * rel(R, pr.radius), 100 * rel(pd, pr.power_density),
           100 * rel(p, pr.power_kw), sol["stages"].back().value("ipopt_status", "?"),
           check("max_path_violation"), check("max_dae_residual"), std::abs(pd_check - pd) / pd,
-          100 * check("swept_area_overlap_fraction"), idas);
+          100 * check("swept_area_overlap_fraction"),
+          100 * share(row["ours"]["ellipse_swept_share"]),
+          100 * share(row["ours"]["ellipse_swept_more_than_once_share"]), idas);
       csv = fmt::format(
           "{},{},{},converged,{:.4f},{},{:.3f},{},{:.4f},{},{:.4f},{},{:.2f},{:.4f},{},{:.2f},{:."
           "3g}",

@@ -8,8 +8,9 @@
 namespace awefarm::model {
 
 namespace {
-constexpr EnumNames<ArchitectureKind, 2> kArchitectureKind{
-    {{ArchitectureKind::single, "single"}, {ArchitectureKind::dual, "dual"}}};
+constexpr EnumNames<ArchitectureKind, 3> kArchitectureKind{{{ArchitectureKind::single, "single"},
+                                                            {ArchitectureKind::dual, "dual"},
+                                                            {ArchitectureKind::multi, "multi"}}};
 }  // namespace
 
 std::string_view to_string(ArchitectureKind k) { return enum_name(kArchitectureKind, k); }
@@ -47,14 +48,52 @@ Architecture::Architecture(std::vector<int> parent) : parent_(std::move(parent))
 
 Architecture Architecture::single() { return Architecture({-1, 0}); }
 Architecture Architecture::dual() { return Architecture({-1, 0, 1, 1}); }
-Architecture Architecture::of(ArchitectureKind kind) {
-  return kind == ArchitectureKind::dual ? dual() : single();
+int kite_count(ArchitectureKind kind, int kites) {
+  if (kind == ArchitectureKind::multi) {
+    if (kites < 1 || kites > kMaxKites)
+      throw InputError("system.kites", std::to_string(kites),
+                       fmt::format("must be an integer in [1, {}] with system.architecture = "
+                                   "\"multi\"",
+                                   kMaxKites));
+    return kites;
+  }
+  const int n = kind == ArchitectureKind::dual ? 2 : 1;
+  if (kites != 0 && kites != n)
+    throw InputError("system.kites", std::to_string(kites),
+                     fmt::format("must be {} with system.architecture = \"{}\" (or use \"multi\")",
+                                 n, to_string(kind)));
+  return n;
+}
+
+Architecture Architecture::multi(int kites) {
+  const int n = kite_count(ArchitectureKind::multi, kites);
+  if (n == 1) return single();
+  std::vector<int> parent(n + 2, 1);
+  parent[0] = -1;
+  parent[1] = 0;
+  return Architecture(std::move(parent));
+}
+
+Architecture Architecture::of(ArchitectureKind kind, int kites) {
+  switch (kind) {
+    case ArchitectureKind::multi:
+      return multi(kites);
+    case ArchitectureKind::dual:
+      kite_count(kind, kites);
+      return dual();
+    case ArchitectureKind::single:
+      break;
+  }
+  kite_count(kind, kites);
+  return single();
 }
 
 std::string Architecture::name() const {
   if (num_nodes() == 2) return "S-AWES";
-  if (num_nodes() == 4 && num_kites() == 2 && parent_[2] == 1 && parent_[3] == 1) return "M-AWES";
-  return "tree";
+  bool star = num_nodes() >= 4 && num_kites() == num_nodes() - 2;  // every kite on node 1
+  for (int k = 2; star && k < num_nodes(); ++k) star = parent_[k] == 1;
+  if (!star) return "tree";
+  return num_kites() == 2 ? "M-AWES" : fmt::format("M-AWES ({} kites)", num_kites());
 }
 
 }  // namespace awefarm::model

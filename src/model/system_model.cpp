@@ -143,6 +143,14 @@ SystemModel::SystemModel(Architecture arch, SystemParams params, ScalingHints hi
     for (int k : arch_.kites())
       constraints_.push_back(
           {"no_overlap" + arch_.label(k), 0.0, kInf, ConstraintPhase::no_overlap});
+  if (params_.options.no_overlap && arch_.num_kites() >= 3)  // sectors (§9.2)
+    for (int k : arch_.kites()) {
+      constraints_.push_back({"sector_lo" + arch_.label(k), 0.0, kInf, ConstraintPhase::reel_out});
+      constraints_.push_back({"sector_hi" + arch_.label(k), 0.0, kInf, ConstraintPhase::reel_out});
+      if (params_.options.no_overlap_reel_in == NoOverlapReelIn::reversed)
+        constraints_.push_back(
+            {"sector_out" + arch_.label(k), -kInf, 0.0, ConstraintPhase::reel_in});
+    }
   if (params_.options.tether_force_limits)
     for (int k : arch_.kites()) {
       constraints_.push_back({"tether_force_max" + arch_.label(k), -kInf, 0.0});

@@ -415,6 +415,23 @@ void SystemModel::path_constraint_values(const T* in, T* out) const {
       sign = -sign;
     }
   }
+  if (opt.no_overlap && arch_.num_kites() >= 3) {
+    // Sector i = [φ0 + 2πi/N, φ0 + 2π(i+1)/N] of kite i (docs/model-formulation.md §9.2): two
+    // half planes on reel-out, outside it on reel-in (phase handling: path_constraint_bounds).
+    const T te = P.th[off_.elevation], phi0 = P.th[off_.phi0];
+    const double scale = hints_.l_s;
+    const int n = arch_.num_kites();
+    for (int i = 0; i < n; ++i) {
+      const auto q = P.q(arch_.kites()[i]);
+      const auto p = cylinder_point(q[0], q[1], q[2], te);
+      auto s = sector_rows(p, phi0, i, n);
+      s.lower = s.lower / scale;
+      s.upper = s.upper / scale;
+      out[row++] = s.lower;
+      out[row++] = s.upper;
+      if (opt.no_overlap_reel_in == NoOverlapReelIn::reversed) out[row++] = outside_sector_row(s);
+    }
+  }
   const auto& bd = opt.bounds;
   if (opt.tether_force_limits) {  // F_min ≤ T_k ≤ F_max on kite segments (docs/model-formulation.md
                                   // §4.4)

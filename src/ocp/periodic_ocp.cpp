@@ -38,6 +38,9 @@ std::pair<double, double> path_constraint_bounds(const model::ConstraintInfo& c,
                                                  const model::ModelOptions& options) {
   if (c.phase == model::ConstraintPhase::no_overlap && reel_in)
     return {-kInf, options.no_overlap_reel_in == model::NoOverlapReelIn::reversed ? 0.0 : kInf};
+  if ((c.phase == model::ConstraintPhase::reel_out && reel_in) ||
+      (c.phase == model::ConstraintPhase::reel_in && !reel_in))
+    return {-kInf, kInf};  // the other phase's row (N ≥ 3 kites)
   return {c.lb, c.ub};
 }
 

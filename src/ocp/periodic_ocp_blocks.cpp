@@ -109,8 +109,13 @@ void PeriodicOcp::build_blocks() {
         add_xdot_inputs(*b, k, j);
         add_point_inputs(*b, k, j);
         for (int c = 0; c < ng; ++c) {
-          const int row = add_row(kPath, fmt::format("path[{},{}].{}", k, j, cons[c].name),
-                                  cons[c].lb, cons[c].ub);
+          // Rows of one phase only (N ≥ 3 kites) are free in the other; the paper's no-overlap
+          // rows get their reel-in bounds from bounds().
+          const auto [lb, ub] =
+              cons[c].phase == model::ConstraintPhase::no_overlap
+                  ? std::pair{cons[c].lb, cons[c].ub}
+                  : path_constraint_bounds(cons[c], k >= n_ro_, model_.params().options);
+          const int row = add_row(kPath, fmt::format("path[{},{}].{}", k, j, cons[c].name), lb, ub);
           b->out_row.push_back(row);
           b->out_c.push_back(1.0);
           b->out_group.push_back(kGroupNone);

@@ -45,7 +45,10 @@ std::vector<double> circular_orbit_guess(const ocp::PeriodicOcp& ocp,
   const auto geo = orbit_geometry(arch, p);
   // `windings` loops of period geo.period per cycle T0.
   const double T0 = p.windings * geo.period, omega = 2 * std::numbers::pi * p.windings / T0;
-  const double t_ro = T0 * ocp.n_reel_out() / N, t_ri = T0 - t_ro;
+  // Reel-out: the grid's share of the loop for one or two kites; for N ≥ 3 kites the share 1/N
+  // of the loop, the width of each kite's sector (docs/ocp-formulation.md §4.3).
+  const int nk = arch.num_kites();
+  const double t_ro = nk >= 3 ? T0 / nk : T0 * ocp.n_reel_out() / N, t_ri = T0 - t_ro;
   const double s = p.clockwise ? 1.0 : -1.0;
   // Orbit frame (docs/ocp-formulation.md §4.2): axis n, ê_y, ê_z; ψ(t) = ω t; o(ψ) = ê_z cos ψ − s
   // ê_y sin ψ.
@@ -70,8 +73,12 @@ std::vector<double> circular_orbit_guess(const ocp::PeriodicOcp& ocp,
   set_theta(o.radius, R0);
   set_theta(o.elevation, be);
   // No-overlap half-plane (paper eq. (13)): kite 2 sweeps ŷ ≤ 0 during reel-out for the
-  // clockwise orbit, so φ0 = s π/2 makes ẑ cos φ0 − ŷ sin φ0 = −s ŷ ≥ 0.
-  set_theta(o.phi0, s * std::numbers::pi / 2);
+  // clockwise orbit, so φ0 = s π/2 makes ẑ cos φ0 − ŷ sin φ0 = −s ŷ ≥ 0. N ≥ 3 kites: kite i
+  // sweeps the angles π/2 + s(ψ + 2πi/N) (measured from +ŷ towards +ẑ) on reel-out, so its sector
+  // [φ0 + 2πi/N, φ0 + 2π(i+1)/N] starts at φ0 = π/2 (clockwise) or π/2 − 2π/N
+  // (docs/ocp-formulation.md §4.3).
+  set_theta(o.phi0, nk >= 3 ? std::numbers::pi / 2 - (p.clockwise ? 0.0 : 2 * std::numbers::pi / nk)
+                            : s * std::numbers::pi / 2);
   set(ocp.idx_t_phase(0), t_ro);
   set(ocp.idx_t_phase(1), t_ri);
 
@@ -84,7 +91,10 @@ std::vector<double> circular_orbit_guess(const ocp::PeriodicOcp& ocp,
         for (int i = 0; i < 3; ++i) set(ocp.idx_x(k, j, o.q[1] + i), base[i]);  // dq10 = 0
       for (std::size_t kk = 0; kk < kites.size(); ++kk) {
         const int kite = kites[kk];
-        const double psi = omega * t + 2 * std::numbers::pi * kk / kites.size();
+        // Kites 2π/N apart; for N ≥ 3 kite i leads by s 2πi/N so that it flies sector i
+        // (the paper's pair by π either way).
+        const double spacing = 2 * std::numbers::pi * kk / kites.size();
+        const double psi = omega * t + (nk >= 3 ? s * spacing : spacing);
         const Eigen::Vector3d ov = ez * std::cos(psi) - s * ey * std::sin(psi);
         const Eigen::Vector3d dov = -ez * std::sin(psi) - s * ey * std::cos(psi);
         const Eigen::Vector3d q = base + geo.r0 * ov + geo.h0 * n;

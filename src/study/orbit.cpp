@@ -91,6 +91,7 @@ void check_physical_ranges(const OrbitProblem& p) {
 void OrbitProblem::validate() const {
   // The rules of the problem's own fields and of its parts first, then the physical ranges,
   // then the rules across parts (their messages name both fields).
+  (void)tree();  // system.kites against system.architecture
   require(span > 0, "aircraft.span", span, "must be > 0 [m]");
   require(span <= 200, "aircraft.span", span, "must be <= 200 [m]");
   require(upscaling_exponent > 0 && upscaling_exponent < 10, "aircraft.upscaling_exponent",
@@ -158,7 +159,7 @@ void OrbitProblem::validate() const {
   const auto& G = guess;
   const auto& T = system.tether;
   const auto& O = system.options;
-  const bool dual = architecture == model::ArchitectureKind::dual;
+  const bool dual = tree().has_secondary_tethers();  // also checks system.kites
   require(G.l_t >= B.l_t_min && G.l_t <= B.l_t_max, "guess.l_t", G.l_t,
           fmt::format("must be in [bounds.l_t_min, bounds.l_t_max] = [{:g}, {:g}] [m]", B.l_t_min,
                       B.l_t_max));

@@ -31,7 +31,7 @@ auto part_of_checked_problem(F&& build) -> decltype(build()) {
 
 OrbitBuild::OrbitBuild(const OrbitProblem& problem) : problem_(problem), params_(problem.system) {
   params_.aircraft = part_of_checked_problem([&] { return problem_aircraft(problem); });
-  const auto arch = model::Architecture::of(problem.architecture);
+  const auto arch = problem.tree();
   // Scaling hints from the guess: tether lengths, loop period and airspeed of the circular orbit.
   model::ScalingHints hints = problem.hints;
   const auto geo = orbit_geometry(arch, problem.guess);
@@ -73,7 +73,7 @@ void OrbitBuild::prepare(ocp::PeriodicOcp& o, std::vector<double> w0) const {
     o.fix_theta(off.radius, o.theta_si(o.initial_point_ref(), off.radius));
     o.fix_theta(off.elevation, guess_.elevation);
   }
-  if (!(opts.no_overlap && architecture().num_kites() == 2))
+  if (!(opts.no_overlap && architecture().num_kites() >= 2))  // φ0: half plane or sectors
     o.fix_theta(off.phi0, o.theta_si(o.initial_point_ref(), off.phi0));
 }
 

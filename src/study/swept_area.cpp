@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace awefarm::study {
 
@@ -15,10 +16,10 @@ SweptAreaOverlap not_computed() {
   return out;
 }
 
-}  // namespace
-
-SweptAreaOverlap swept_area_overlap(const std::vector<std::vector<PlanePoint>>& paths, double span,
-                                    int resolution) {
+/// The swept areas of `paths`, counting only the cells whose centre satisfies `inside`.
+template <class Inside>
+SweptAreaOverlap swept_cells(const std::vector<std::vector<PlanePoint>>& paths, double span,
+                             int resolution, const Inside& inside) {
   SweptAreaOverlap out;
   if (!(span > 0) || !std::isfinite(span) || resolution < 1) return not_computed();
   // The work is bounded before anything is allocated: the path length in spans bounds the dense
@@ -91,10 +92,36 @@ SweptAreaOverlap swept_area_overlap(const std::vector<std::vector<PlanePoint>>& 
     }
     for (std::size_t c = 0; c < cells; ++c) covering[c] += runs[c];
   }
-  for (int c : covering) {
-    if (c >= 1) out.swept_area += h * h;
-    if (c >= 2) out.overlap_area += h * h;
-  }
+  for (int iy = 0; iy < ny; ++iy)
+    for (int iz = 0; iz < nz; ++iz) {
+      const int c = covering[static_cast<std::size_t>(iy) * nz + iz];
+      if (c < 1 || !inside(lo_y - 0.5 * span + (iy + 0.5) * h, lo_z - 0.5 * span + (iz + 0.5) * h))
+        continue;
+      out.swept_area += h * h;
+      if (c >= 2) out.overlap_area += h * h;
+    }
+  return out;
+}
+
+}  // namespace
+
+SweptAreaOverlap swept_area_overlap(const std::vector<std::vector<PlanePoint>>& paths, double span,
+                                    int resolution) {
+  return swept_cells(paths, span, resolution, [](double, double) { return true; });
+}
+
+EllipseUse ellipse_use(const std::vector<std::vector<PlanePoint>>& paths, double span, double ry,
+                       double rz, int resolution) {
+  EllipseUse out;
+  if (!(ry > 0) || !(rz > 0) || !std::isfinite(ry) || !std::isfinite(rz)) return out;
+  out.ellipse_area = std::numbers::pi * ry * rz;
+  const auto cells = swept_cells(paths, span, resolution, [&](double y, double z) {
+    return (y / ry) * (y / ry) + (z / rz) * (z / rz) <= 1.0;
+  });
+  if (!cells.computed) return out;
+  out.computed = true;
+  out.swept_share = cells.swept_area / out.ellipse_area;
+  out.overlap_share = cells.overlap_area / out.ellipse_area;
   return out;
 }
 

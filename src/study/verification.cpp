@@ -87,7 +87,7 @@ OrbitVerification verify_orbit(const OrbitProblem& problem, const OrbitSolution&
   // set the variables' scales, hence the normalisation and IDAS's absolute tolerances).
   model::SystemParams params = problem.system;
   params.aircraft = problem_aircraft(problem);
-  const auto arch = model::Architecture::of(problem.architecture);
+  const auto arch = problem.tree();
   model::ScalingHints hints = problem.hints;
   hints.l_t = problem.guess.l_t;
   hints.l_s = problem.guess.l_s;

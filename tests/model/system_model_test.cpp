@@ -123,7 +123,9 @@ class ModelDerivatives : public ::testing::TestWithParam<std::tuple<int, Profile
 
 TEST_P(ModelDerivatives, AllFunctionsMatchFiniteDifferences) {
   const auto [arch_id, profile] = GetParam();
-  SystemModel m(arch_id == 1 ? Architecture::single() : Architecture::dual(), all_rows(profile));
+  // 1, 2: the paper's S- and M-AWES; 3: three kites on one main tether (the sector rows,
+  // docs/model-formulation.md §9.2.1).
+  SystemModel m(Architecture::multi(arch_id), all_rows(profile));
   if (profile == Profile::awebox2022)
     EXPECT_GT(m.path_constraints().size(), base_params().options.no_overlap ? 7u : 0u);
   const auto fns = ModelFunctions::record(m);
@@ -161,7 +163,7 @@ TEST_P(ModelDerivatives, AllFunctionsMatchFiniteDifferences) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SAndMAwes, ModelDerivatives,
-                         ::testing::Combine(::testing::Values(1, 2),
+                         ::testing::Combine(::testing::Values(1, 2, 3),
                                             ::testing::Values(Profile::paper,
                                                               Profile::awebox2022)));
 

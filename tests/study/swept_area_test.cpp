@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -86,5 +87,43 @@ TEST(SweptAreaBounds, LargeButSaneOrbitIsComputedOnACoarserGrid) {
   // Four bands of 3000 m × 5 m (corners counted once): 4 · 3000 · 5 within the grid error.
   EXPECT_NEAR(r.swept_area, 4 * side * span, 0.10 * 4 * side * span);
   EXPECT_TRUE(std::isfinite(r.overlap_area));  // computed, not NaN
+}
+
+TEST(EllipseUse, ABandThroughTheCentreAndAnAnnulus) {
+  // Ellipse semi-axes 20 m × 10 m (area 200π m²). A path along ŷ through the centre, longer than
+  // the ellipse, with span 1 m sweeps the strip |ẑ| ≤ 0.5 inside it:
+  // ∫ 2·20·sqrt(1 − z²/100) dz over [−0.5, 0.5] = 39.9833 m² (series by hand), share 0.0636.
+  const double ry = 20, rz = 10, area = std::numbers::pi * ry * rz;
+  const auto one = ellipse_use({line(-30, 0, 30, 0, 60)}, 1.0, ry, rz);
+  ASSERT_TRUE(one.computed);
+  EXPECT_NEAR(one.ellipse_area, area, 1e-9);
+  EXPECT_NEAR(one.swept_share, 39.9833 / area, 0.02 * 39.9833 / area);
+  EXPECT_EQ(one.overlap_share, 0.0);
+  // The same path flown by two kites: everything it sweeps is swept twice.
+  const auto two = ellipse_use({line(-30, 0, 30, 0, 60), line(30, 0, -30, 0, 60)}, 1.0, ry, rz);
+  EXPECT_NEAR(two.overlap_share, two.swept_share, 1e-12);
+  // A circle of radius 5 m flown once with span 2 m: the annulus 4 ≤ r ≤ 6, π(36 − 16) = 62.83 m²;
+  // split into three arcs (three kites, one sector each) it is the same area, not overlapping
+  // except where the arcs' round ends meet (bands of width b around the common edge points).
+  std::vector<PlanePoint> circle;
+  for (int i = 0; i <= 360; ++i)
+    circle.push_back(
+        {5 * std::cos(i * std::numbers::pi / 180), 5 * std::sin(i * std::numbers::pi / 180)});
+  const auto ring = ellipse_use({circle}, 2.0, ry, rz);
+  EXPECT_NEAR(ring.swept_share * area, 20 * std::numbers::pi, 0.02 * 20 * std::numbers::pi);
+  std::vector<std::vector<PlanePoint>> arcs(3);
+  for (int i = 0; i <= 360; ++i) {
+    const int k = std::min(i / 120, 2);
+    arcs[k].push_back(circle[i]);
+    if (i % 120 == 0 && i > 0 && k > 0) arcs[k - 1].push_back(circle[i]);
+  }
+  const auto sectors = ellipse_use(arcs, 2.0, ry, rz);
+  EXPECT_NEAR(sectors.swept_share, ring.swept_share, 1e-12);
+  EXPECT_GT(sectors.overlap_share, 0.0);
+  EXPECT_LT(sectors.overlap_share * area, 3 * std::numbers::pi * 1.0 * 1.0);  // ≤ 3 end discs
+  // Outside the ellipse nothing counts; invalid axes give "not computed".
+  EXPECT_EQ(ellipse_use({line(30, 0, 40, 0)}, 1.0, ry, rz).swept_share, 0.0);
+  EXPECT_FALSE(ellipse_use({circle}, 2.0, 0.0, rz).computed);
+  EXPECT_TRUE(std::isnan(ellipse_use({circle}, 2.0, ry, -1).swept_share));
 }
 }  // namespace

@@ -20,6 +20,7 @@ struct EllipseView {
   double radius = 0, elevation = 0;  ///< R [m], θe [rad]
   double ry = 0, rz = 0;             ///< the boundary's semi-axes (margin applied) [m]
   bool no_overlap = false;
+  int kites = 1;                   ///< number of kites (N ≥ 3: sector edges, not one line)
   double phi0 = 0;                 ///< no-overlap half-plane angle φ0 [rad]
   std::vector<std::string> nodes;  ///< node labels ("10", "21", "31")
   std::vector<bool> is_kite;

@@ -26,7 +26,8 @@ struct ScenarioControls {
 };
 
 /// A parsed `awefarm simulate` scenario. Tables and keys (defaults in brackets):
-///   [system] architecture = "single"|"dual" ["single"], profile = "paper"|"awebox2022"
+///   [system] architecture = "single"|"dual"|"multi" ["single"], kites = N (multi: 1..6), profile =
+///   "paper"|"awebox2022"
 ///     ["paper"], span [5.5 m] (mass upscaled, paper Sec. III-A), aerodynamics, tether_drag,
 ///     gravity [true];
 ///   [wind] u_ref [10 m/s] (power law, z_ref = 100 m, paper);
@@ -41,6 +42,7 @@ struct ScenarioControls {
 ///     [20000], max_step [0 = none].
 struct SimulateScenario {
   model::ArchitectureKind architecture = model::ArchitectureKind::single;
+  int kites = 0;  ///< `system.kites` (architecture "multi": 1..6; docs/model-formulation.md §1.1)
   model::Profile profile = model::Profile::paper;
   double span = 5.5;
   bool aerodynamics = true, tether_drag = true, gravity = true;

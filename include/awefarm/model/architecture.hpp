@@ -11,15 +11,24 @@
 
 namespace awefarm::model {
 
-/// The two architectures of the paper, as a scenario names them (`system.architecture`).
+/// The architectures a scenario names (`system.architecture`): the paper's two and N kites on
+/// one main tether (docs/model-formulation.md §1.1).
 enum class ArchitectureKind {
   single,  ///< S-AWES: one aircraft on the main tether
   dual,    ///< M-AWES: two aircraft on secondary tethers from one juncture node
+  multi,   ///< N = `system.kites` aircraft (1..kMaxKites); N = 1, 2 are single and dual
 };
-/// "single" / "dual".
+/// "single" / "dual" / "multi".
 std::string_view to_string(ArchitectureKind k);
-/// @throws InputError(field, "\"s\"", "must be one of \"single\", \"dual\"").
+/// @throws InputError(field, "\"s\"", "must be one of \"single\", \"dual\", \"multi\"").
 ArchitectureKind architecture_kind_from_string(std::string_view s, std::string_view field);
+
+/// Most kites of a "multi" unit (docs/model-formulation.md §1.1).
+inline constexpr int kMaxKites = 6;
+/// The number of kites of `kind`: 1 (single), 2 (dual) or `kites` (multi).
+/// @throws InputError("system.kites", ...) if `kites` is not in [1, kMaxKites] for multi, or
+/// is given (≠ 0) and differs from 1 / 2 for single / dual.
+int kite_count(ArchitectureKind kind, int kites);
 
 class Architecture {
  public:
@@ -31,8 +40,11 @@ class Architecture {
   static Architecture single();
   /// M-AWES {1:0, 2:1, 3:1}.
   static Architecture dual();
-  /// single() or dual().
-  static Architecture of(ArchitectureKind kind);
+  /// N kites on secondary tethers from the juncture node 1: {1:0, 2:1, …, N+1:1}; N = 1 is
+  /// single() (no juncture), N = 2 is dual(). @throws InputError unless 1 ≤ N ≤ kMaxKites.
+  static Architecture multi(int kites);
+  /// single(), dual() or multi(kite_count(kind, kites)).
+  static Architecture of(ArchitectureKind kind, int kites = 0);
 
   int num_nodes() const { return static_cast<int>(parent_.size()); }  ///< including the ground
   int parent(int n) const { return parent_[n]; }
@@ -49,7 +61,7 @@ class Architecture {
     for (int n = 1; n < num_nodes(); ++n) out.push_back(label(n));
     return out;
   }
-  /// "S-AWES" / "M-AWES" / "tree".
+  /// "S-AWES" / "M-AWES" / "M-AWES (N kites)" (N ≥ 3 kites on node 1) / "tree".
   std::string name() const;
 
  private:

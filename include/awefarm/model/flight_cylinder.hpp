@@ -59,6 +59,36 @@ T no_overlap_value(const CylinderPoint<T>& p, const T& phi0) {
   return p.z * cos(phi0) - p.y * sin(phi0);
 }
 
+/// The two half-plane rows whose intersection is sector i of n ≥ 3 around the ellipse centre,
+/// the angles [φ0 + 2πi/n, φ0 + 2π(i+1)/n] measured from +ŷ towards +ẑ
+/// (docs/model-formulation.md §9.2): `lower` = h(p, φ_i) ≥ 0 (p at or beyond the sector's first
+/// edge) and `upper` = −h(p, φ_{i+1}) ≥ 0 (p at or before its second edge), h = no_overlap_value.
+/// For n = 2 the two rows would coincide (the paper's one half plane).
+template <class T>
+struct SectorRows {
+  T lower, upper;
+};
+
+template <class T>
+SectorRows<T> sector_rows(const CylinderPoint<T>& p, const T& phi0, int i, int n) {
+  const double width = 2 * std::numbers::pi / n;
+  return {no_overlap_value(p, phi0 + width * i), -no_overlap_value(p, phi0 + width * (i + 1))};
+}
+
+/// Smoothing of the reel-in row outside_sector_row, in the units of the rows [-].
+inline constexpr double kSectorSmoothing = 1e-3;
+
+/// The reel-in row of sector rows s (docs/model-formulation.md §9.2): the smoothed
+/// min(lower, upper) = ½ (lower + upper − sqrt((lower − upper)² + ε²)), ≤ 0 outside the sector.
+/// g ≤ 0 ⇔ lower + upper ≤ 0 or 4 lower·upper ≤ ε²: the complement of the sector and a band of
+/// width ≤ ε²/(4 × the other row) along its two edges.
+template <class T>
+T outside_sector_row(const SectorRows<T>& s, double eps = kSectorSmoothing) {
+  using std::sqrt;
+  const T d = s.lower - s.upper;
+  return 0.5 * (s.lower + s.upper - sqrt(d * d + eps * eps));
+}
+
 /// Power per ground area of one unit on a ground circle of radius R, counted with the packing
 /// density ρ_circle of the farm: PD = ρ_circle P̄/(π R²) (the objective of the paper's OCP,
 /// Sec. IV-C, and Table I) [W/m² = MW/km²].

@@ -43,10 +43,14 @@ struct ScalingHints {
 enum class ConstraintPhase {
   always,      ///< lb ≤ g ≤ ub on the whole cycle
   no_overlap,  ///< g ≥ 0 on reel-out, then reversed (g ≤ 0) or dropped on reel-in
+  reel_out,    ///< lb ≤ g ≤ ub on reel-out only (N ≥ 3 kites: the sector rows)
+  reel_in,     ///< lb ≤ g ≤ ub on reel-in only (N ≥ 3 kites: outside the own sector)
 };
 
 struct ConstraintInfo {
-  std::string name;  ///< e.g. "stress10", "alpha_max21", "ellipse1", "no_overlap21"
+  /// e.g. "stress10", "alpha_max21", "ellipse1", "no_overlap21"; N ≥ 3 kites: "sector_lo21",
+  /// "sector_hi21" (reel-out), "sector_out21" (reel-in)
+  std::string name;
   double lb, ub;
   ConstraintPhase phase = ConstraintPhase::always;
 };

@@ -77,7 +77,9 @@ struct StageSettings {
 
 /// Bounds of path constraint `c` at a point of the reel-out (reel_in = false) or reel-in phase:
 /// the model's bounds, except the no-overlap rows on reel-in, reversed (g ≤ 0, paper eq. (14))
-/// or dropped as `options.no_overlap_reel_in` says. The one implementation of that rule.
+/// or dropped as `options.no_overlap_reel_in` says, and the rows of one phase only (the sector
+/// rows of N ≥ 3 kites, docs/model-formulation.md §9.2), free in the other phase. The one
+/// implementation of that rule.
 std::pair<double, double> path_constraint_bounds(const model::ConstraintInfo& c, bool reel_in,
                                                  const model::ModelOptions& options);
 

@@ -15,6 +15,7 @@
 #include "awefarm/ocp/periodic_ocp.hpp"
 #include "awefarm/study/continuation.hpp"
 #include "awefarm/study/initial_guess.hpp"
+#include "awefarm/study/swept_area.hpp"
 
 namespace awefarm::study {
 
@@ -32,6 +33,12 @@ struct NlpPoint {
 struct OrbitProblem {
   std::string name = "orbit";
   model::ArchitectureKind architecture = model::ArchitectureKind::single;  ///< S- or M-AWES
+  /// `system.kites`: the number of kites of a "multi" unit (1..model::kMaxKites); 0 (unset) or
+  /// 1 / 2 for single / dual (docs/model-formulation.md §1.1).
+  int kites = 0;
+  /// The tree of nodes: model::Architecture::of(architecture, kites).
+  /// @throws InputError("system.kites", ...) for a kite count the architecture does not take.
+  model::Architecture tree() const { return model::Architecture::of(architecture, kites); }
   double span = 5.5;  ///< wing span b [m]; mass/inertia upscaled (paper eq. (6))
   double upscaling_exponent = physics::kUpscalingExponent;  ///< κ (paper eq. (7))
   std::optional<double> reference_mass;  ///< m_ref [kg]; default the aircraft file's (36.5)
@@ -134,6 +141,15 @@ struct OrbitSolution {
   /// twice (between aircraft or by one aircraft twice; study/swept_area.hpp). The averaged
   /// induction model assumes 0 (paper Sec. III-B).
   double swept_area = 0, swept_overlap_fraction = 0;
+  /// How much of the flight ellipse (the cylinder's cross-section, semi-axes R and R sin θe) the
+  /// wings sweep during reel-out (study::ellipse_use; docs/model-formulation.md §9.4): computed
+  /// with the flight cylinder only (else computed = false, NaN shares).
+  EllipseUse ellipse_use;
+  /// The constraints active somewhere on the grid: path rows by name ("ellipse21",
+  /// "sector_hi31", …) and bounds of x, u, θ ("l_t upper", "omega21[0] lower", …), in model
+  /// order. Active: within 1e-5 (× max(1, |bound|) for bounds) of a finite bound that applies
+  /// at that point (the phase's bounds of the path rows; the phase fixing of dl_t not counted).
+  std::vector<std::string> active_constraints;
   /// The objective and the induction relation re-evaluated from the grid by Radau quadrature of
   /// the model's integrands (not from the solver's integral variables): P̄ [W], PD [W/m²], and
   /// |F̄ − 4a(1 − a) ΣA_s| / F̄ (0 without the induction model).

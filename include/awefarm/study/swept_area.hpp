@@ -39,4 +39,17 @@ struct SweptAreaOverlap {
 SweptAreaOverlap swept_area_overlap(const std::vector<std::vector<PlanePoint>>& paths, double span,
                                     int resolution = 20);
 
+/// How much of the flight ellipse the wings sweep (docs/model-formulation.md §9.4): the shares
+/// of the ellipse's area π R̂y R̂z swept at least once and at least twice by the bands of width
+/// `span` around `paths` (in the ellipse frame ŷ, ẑ, centred on the cylinder axis), on the grid
+/// of swept_area_overlap, counting the cells whose centre lies inside the ellipse.
+struct EllipseUse {
+  bool computed = false;  ///< false: invalid axes, or paths too long/large (shares NaN)
+  double ellipse_area = std::numeric_limits<double>::quiet_NaN();   ///< π R̂y R̂z [m²]
+  double swept_share = std::numeric_limits<double>::quiet_NaN();    ///< swept ≥ once [-]
+  double overlap_share = std::numeric_limits<double>::quiet_NaN();  ///< swept ≥ twice [-]
+};
+EllipseUse ellipse_use(const std::vector<std::vector<PlanePoint>>& paths, double span, double ry,
+                       double rz, int resolution = 20);
+
 }  // namespace awefarm::study
