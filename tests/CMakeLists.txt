@@ -8,6 +8,7 @@ file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cp
 # cli_pareto 100 s, dynamics 85 s (an IDAS run of the dual kite), cli_solve 22 s.
 set(_slow_tests
     apps/cli_mpi_study_test.cpp
+    apps/cli_nkites_test.cpp
     apps/cli_pareto_test.cpp
     apps/cli_powercurve_test.cpp
     apps/cli_solve_test.cpp

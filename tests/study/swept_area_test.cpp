@@ -103,8 +103,7 @@ TEST(EllipseUse, ABandThroughTheCentreAndAnAnnulus) {
   const auto two = ellipse_use({line(-30, 0, 30, 0, 60), line(30, 0, -30, 0, 60)}, 1.0, ry, rz);
   EXPECT_NEAR(two.overlap_share, two.swept_share, 1e-12);
   // A circle of radius 5 m flown once with span 2 m: the annulus 4 ≤ r ≤ 6, π(36 − 16) = 62.83 m²;
-  // split into three arcs (three kites, one sector each) it is the same area, not overlapping
-  // except where the arcs' round ends meet (bands of width b around the common edge points).
+  // split into three arcs (three kites, one sector each) it is the same area.
   std::vector<PlanePoint> circle;
   for (int i = 0; i <= 360; ++i)
     circle.push_back(
@@ -115,12 +114,13 @@ TEST(EllipseUse, ABandThroughTheCentreAndAnAnnulus) {
   for (int i = 0; i <= 360; ++i) {
     const int k = std::min(i / 120, 2);
     arcs[k].push_back(circle[i]);
-    if (i % 120 == 0 && i > 0 && k > 0) arcs[k - 1].push_back(circle[i]);
+    if (i == 120 || i == 240) arcs[k - 1].push_back(circle[i]);  // the arcs meet there
   }
   const auto sectors = ellipse_use(arcs, 2.0, ry, rz);
   EXPECT_NEAR(sectors.swept_share, ring.swept_share, 1e-12);
-  EXPECT_GT(sectors.overlap_share, 0.0);
-  EXPECT_LT(sectors.overlap_share * area, 3 * std::numbers::pi * 1.0 * 1.0);  // ≤ 3 end discs
+  // Swept twice: the disc of radius b/2 around each of the three meeting points (both arcs
+  // pass through it), 3π m², to the grid's resolution.
+  EXPECT_NEAR(sectors.overlap_share * area, 3 * std::numbers::pi, 0.05 * 3 * std::numbers::pi);
   // Outside the ellipse nothing counts; invalid axes give "not computed".
   EXPECT_EQ(ellipse_use({line(30, 0, 40, 0)}, 1.0, ry, rz).swept_share, 0.0);
   EXPECT_FALSE(ellipse_use({circle}, 2.0, 0.0, rz).computed);
