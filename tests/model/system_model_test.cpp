@@ -149,6 +149,10 @@ TEST_P(ModelDerivatives, AllFunctionsMatchFiniteDifferences) {
       std::vector<double> w(c.f->n_out());
       for (auto& wi : w) wi = U(rng);
       ad::DerivativeCheckOptions opt;
+      // Three kites (75 residual rows, larger weighted sums): the second differences' noise
+      // reaches 1.4 × the factor-1000 allowance on an entry that is exactly zero (d²/dẋ² of
+      // the residual, which is linear in ẋ; measured fd −1.6e-8, seed 12, awebox2022 rows).
+      if (arch_id == 3) opt.tolerance_factor = 2000.0;
       const auto rep = ad::check_derivatives(*c.f, c.ref, pt, w, opt);
       EXPECT_TRUE(rep.passed()) << c.name << " seed " << seed << "\n" << rep.to_string();
       // Rotations perturbed on SO(3) (directional check over all inputs).
