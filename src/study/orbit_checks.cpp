@@ -113,33 +113,31 @@ void check_solution(const OrbitBuild& build, const ocp::PeriodicOcp& onlp,
   }
   // A-posteriori check of the induction model (paper Sec. III-B): the reel-out swept areas in
   // the plane perpendicular to the wind do not overlap (between aircraft, or with themselves).
-  std::vector<std::vector<PlanePoint>> paths;
-  for (int kite : arch.kites()) {
-    std::vector<PlanePoint> p;
-    const auto add = [&](std::size_t i) {
-      p.push_back({sol.x[i][o.q[kite] + 1], sol.x[i][o.q[kite] + 2]});
-    };
-    add(sol.x.size() - 1);  // the periodic node x(T) = x(0) starts the reel-out phase
-    for (std::size_t i = 0; i < sol.x.size() && sol.phase[i] == 0; ++i) add(i);
-    paths.push_back(std::move(p));
-  }
+  // Each kite's reel-out path (the periodic node x(T) = x(0) starts the reel-out phase), its
+  // points projected onto a plane by `plane`.
+  const auto reel_out_paths = [&](const auto& plane) {
+    std::vector<std::vector<PlanePoint>> out;
+    for (int kite : arch.kites()) {
+      std::vector<PlanePoint> p;
+      const auto add = [&](std::size_t i) {
+        p.push_back(plane(sol.x[i][o.q[kite]], sol.x[i][o.q[kite] + 1], sol.x[i][o.q[kite] + 2]));
+      };
+      add(sol.x.size() - 1);
+      for (std::size_t i = 0; i < sol.x.size() && sol.phase[i] == 0; ++i) add(i);
+      out.push_back(std::move(p));
+    }
+    return out;
+  };
+  const auto paths = reel_out_paths([](double, double y, double z) { return PlanePoint{y, z}; });
   const auto ov = swept_area_overlap(paths, params.aircraft.b_ref);
   sol.swept_area = ov.swept_area;
   sol.swept_overlap_fraction = ov.fraction();
   // Ellipse use (§9.4): the same reel-out paths in the ellipse frame of the cylinder.
   if (params.options.flight_cylinder) {
-    std::vector<std::vector<PlanePoint>> hat;
-    for (int kite : arch.kites()) {
-      std::vector<PlanePoint> p;
-      const auto add = [&](std::size_t i) {
-        const auto c = model::cylinder_point(sol.x[i][o.q[kite]], sol.x[i][o.q[kite] + 1],
-                                             sol.x[i][o.q[kite] + 2], sol.elevation);
-        p.push_back({c.y, c.z});
-      };
-      add(sol.x.size() - 1);
-      for (std::size_t i = 0; i < sol.x.size() && sol.phase[i] == 0; ++i) add(i);
-      hat.push_back(std::move(p));
-    }
+    const auto hat = reel_out_paths([&](double x, double y, double z) {
+      const auto c = model::cylinder_point(x, y, z, sol.elevation);
+      return PlanePoint{c.y, c.z};
+    });
     sol.ellipse_use =
         ellipse_use(hat, params.aircraft.b_ref, sol.radius, sol.radius * std::sin(sol.elevation));
   }
