@@ -13,6 +13,9 @@
 
 #include "awefarm/core/error.hpp"
 #include "awefarm/io/orbit_io.hpp"
+#include "awefarm/io/scenario_overrides.hpp"
+#include "awefarm/io/scenario_text.hpp"
+#include "awefarm/plot/orbit_figures.hpp"
 #include "awefarm/study/paper_cases.hpp"
 #include "temp_dir.hpp"
 
@@ -247,6 +250,19 @@ TEST(OrbitScenario, EchoUsesTheScenarioKeys) {
   EXPECT_EQ(j["wind"]["exponent"].get<double>(), p.system.wind.exp_ref);
 }
 
+TEST(OrbitScenario, TheLinearSolverIsReadEchoedAndMumpsByDefault) {
+  EXPECT_FALSE(parse_orbit_scenario("").ipopt.linear_solver.has_value());
+  EXPECT_EQ(awefarm::io::problem_to_json(parse_orbit_scenario(""))["solver"]["linear_solver"],
+            "mumps");
+  const auto p = parse_orbit_scenario("[solver]\nlinear_solver = \"mumps\"\n");
+  ASSERT_TRUE(p.ipopt.linear_solver.has_value());
+  EXPECT_EQ(*p.ipopt.linear_solver, awefarm::solver::LinearSolver::mumps);
+  // The resolved scenario (awefarm check) carries the key and reads back to the same choice.
+  const std::string text = awefarm::io::scenario_toml(p);
+  EXPECT_NE(text.find("linear_solver = \"mumps\""), std::string::npos) << text;
+  EXPECT_EQ(parse_orbit_scenario(text).ipopt.linear_solver, awefarm::solver::LinearSolver::mumps);
+}
+
 struct BadCase {
   const char* toml;
   const char* message;  // expected part of the error message
@@ -283,6 +299,19 @@ TEST(OrbitScenario, BadInputNamesFieldValueAndRule) {
       {"[ocp]\nreel_out_fraction = 0.01\n",
        "ocp.reel_out_fraction = 0.01: must leave at least one"},
       {"[solver]\nmax_iter = 0\n", "solver.max_iter = 0: must be >= 1"},
+      {"[solver]\nlinear_solver = \"superlu\"\n",
+       "solver.linear_solver = \"superlu\": must be one of \"mumps\", \"ma27\""},
+      {"[solver]\nlinear_solver = \"ma77\"\n",
+       "solver.linear_solver = \"ma77\": not offered: must be one of mumps, ma27, ma57, ma86, "
+       "ma97"},
+      {"[solver]\nlinear_solver = \"ma57\"\nhsl_library = \"/nonexistent/libhsl.so\"\n",
+       "solver.hsl_library = \"/nonexistent/libhsl.so\": cannot be loaded as the HSL library for "
+       "ma57"},
+      {"[solver]\nlinear_solver = \"ma27\"\nhsl_library = \"libm.so.6\"\n",
+       "solver.linear_solver = \"ma27\": needs HSL's MA27, but libm.so.6 does not define its "
+       "routine ma27id"},
+      {"[solver]\nhsl_library = \"libm.so.6\"\n",
+       "solver.hsl_library = \"libm.so.6\": needs an HSL solver.linear_solver"},
       {"[ocp\nn_intervals = 4\n", "TOML syntax error"},
       {"ocp = 3\n", "ocp = 3: must be a table"},
   };
@@ -382,11 +411,12 @@ TEST(OrbitIo, FailedSolveIsReportedAsSuch) {
 TEST(OrbitIo, FiguresShowPathsPhasesAndTheEllipseBoundary) {
   auto p = parse_orbit_scenario("");  // flight cylinder on, paper margin
   const auto s = synthetic_solution(true);
-  auto fig = awefarm::io::orbit_figure(s, p);
+  auto fig = awefarm::plot::orbit_figure(s, p);
   const double b = awefarm::study::problem_aircraft(p).b_ref;
   bool boundary = false;
   for (const auto& prim : fig.panel(0, 2).prims())
-    if (prim.kind == awefarm::io::Panel::Prim::kEllipse && std::abs(prim.a - (60 - b / 2)) < 1e-9) {
+    if (prim.kind == awefarm::plot::Panel::Prim::kEllipse &&
+        std::abs(prim.a - (60 - b / 2)) < 1e-9) {
       EXPECT_NEAR(prim.b, 60 * std::sin(35 * kDeg) - b / 2, 1e-9);
       boundary = true;
     }
@@ -394,19 +424,19 @@ TEST(OrbitIo, FiguresShowPathsPhasesAndTheEllipseBoundary) {
   // Reel-out and reel-in paths in the side view, in different colours.
   int blue = 0, orange = 0;
   for (const auto& prim : fig.panel(0, 0).prims()) {
-    if (prim.kind != awefarm::io::Panel::Prim::kLine) continue;
-    if (prim.color.b == awefarm::io::colors::kBlue.b &&
-        prim.color.r == awefarm::io::colors::kBlue.r)
+    if (prim.kind != awefarm::plot::Panel::Prim::kLine) continue;
+    if (prim.color.b == awefarm::plot::colors::kBlue.b &&
+        prim.color.r == awefarm::plot::colors::kBlue.r)
       ++blue;
-    if (prim.color.r == awefarm::io::colors::kOrange.r &&
-        prim.color.g == awefarm::io::colors::kOrange.g)
+    if (prim.color.r == awefarm::plot::colors::kOrange.r &&
+        prim.color.g == awefarm::plot::colors::kOrange.g)
       ++orange;
   }
   EXPECT_GE(blue, 1);
   EXPECT_GE(orange, 1);
   p.system.options.flight_cylinder = false;
-  EXPECT_EQ(awefarm::io::orbit_figure(s, p).cols(), 2);  // two panels only
-  auto ts = awefarm::io::timeseries_figure(s);
+  EXPECT_EQ(awefarm::plot::orbit_figure(s, p).cols(), 2);  // two panels only
+  auto ts = awefarm::plot::timeseries_figure(s);
   EXPECT_EQ(ts.panel(3, 0).xlabel_, "time [s] (reel-out shaded)");
   // Rendered by PLplot (the folder is cleared first, not last, so the images can be looked at).
   namespace fs = std::filesystem;
@@ -414,9 +444,9 @@ TEST(OrbitIo, FiguresShowPathsPhasesAndTheEllipseBoundary) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   p.system.options.flight_cylinder = true;
-  for (const auto& f : awefarm::io::orbit_figure(s, p).save(dir / "orbit"))
+  for (const auto& f : awefarm::plot::orbit_figure(s, p).save(dir / "orbit"))
     EXPECT_GT(fs::file_size(f), 1000u);
-  for (const auto& f : ts.save(dir / "timeseries", {awefarm::io::ImageFormat::kPng}))
+  for (const auto& f : ts.save(dir / "timeseries", {awefarm::plot::ImageFormat::kPng}))
     EXPECT_GT(fs::file_size(f), 1000u);
 }
 
