@@ -109,10 +109,12 @@ SolveFolderResult solve_to_folder(const study::ValidatedProblem& checked,
                  s.index + 1, s.guess.cone * 180 / std::numbers::pi, s.guess.groundspeed,
                  s.guess.windings, s.status, s.iterations, s.average_power, s.power_density,
                  s.best ? " (best)" : "");
-  // The summary reaches stdout first: if writing the files fails afterwards (exit 1 with the OS
+  // The summary reaches stdout first: if writing the files fails afterwards (exit 4 with the OS
   // error), the result of the solve is not lost.
   fmt::print("{}\n{}", options.title, io::orbit_summary(sol, problem, &result.verification));
   std::fflush(stdout);
+  // One line per warning (docs/envelope.md): results, not progress, so also with --quiet.
+  io::print_warnings(io::envelope_to_json(sol, problem).second);
   result.files = write_solution_folder(sol, problem, result.verification, out, quiet);
   fmt::print("  files                   ");
   for (const auto& f : result.files) fmt::print(" {}", f.string());

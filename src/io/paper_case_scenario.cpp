@@ -20,21 +20,22 @@ char parse_case_label(const std::string& s, const std::string& field) {
 
 std::vector<char> parse_case_labels(const std::string& text) {
   std::vector<char> labels;
-  std::string cur;
-  for (char c : text + ",") {
-    if (c == ',') {
-      if (!cur.empty()) {
-        const char l = parse_case_label(cur, "cases");
-        for (char o : labels)
-          if (o == l) throw InputError("cases", text, fmt::format("lists case {} twice", l));
-        labels.push_back(l);
-      }
-      cur.clear();
-    } else if (c != ' ') {
-      cur += c;
-    }
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    // Exactly "A,B,C": no empty entry (A,,B or a trailing comma), no spaces.
+    if (item.empty())
+      throw InputError("cases", text, "must be labels separated by single commas (A,B,C)");
+    if (item.find_first_of(" \t") != std::string::npos)
+      throw InputError("cases", text, "must be labels separated by commas without spaces (A,B,C)");
+    const char l = parse_case_label(item, "cases");
+    for (char o : labels)
+      if (o == l) throw InputError("cases", text, fmt::format("lists case {} twice", l));
+    labels.push_back(l);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
   }
-  if (labels.empty()) throw InputError("cases", text, "must list at least one of A-E");
   return labels;
 }
 
