@@ -139,7 +139,7 @@ Envelope flight_envelope(const OrbitProblem& problem, const OrbitSolution& s) {
   Envelope env;
   if (s.time.empty() || s.x.size() != s.time.size()) return env;
   Builder b(s, problem.ocp.degree);
-  const auto arch = model::Architecture::of(problem.architecture);
+  const auto arch = problem.tree();
   const auto ac = problem_aircraft(problem);
   const auto& opt = problem.system.options;
   const auto& bd = opt.bounds;
