@@ -54,12 +54,14 @@ TEST_F(CliNKites, BadKiteCountsExitTwoAndWriteNothing) {
   EXPECT_NE(ok.out.find("kites = 4"), std::string::npos) << ok.out;
 }
 
+// Case B's setting with the tether safety factor 10 of docs/beyond.md (measured there: PD
+// 11.75 MW/km², 375 iterations on 10 intervals).
 TEST_F(CliNKites, ThreeKitesCoarseSolveKeepsEveryKiteInItsSector) {
   const auto out = dir_ / "n3";
-  const auto r = run_cli(
-      "solve " + kCaseB +
-      " --set system.architecture=multi --set system.kites=3 --intervals 10 --quiet --out " +
-      out.string());
+  const auto r = run_cli("solve " + kCaseB +
+                         " --set system.architecture=multi --set system.kites=3 --set "
+                         "tether.safety_factor=10 --intervals 10 --quiet --out " +
+                         out.string());
   ASSERT_EQ(r.exit_code, 0) << r.out;
   nlohmann::json sol;
   std::ifstream(out / "solution.json") >> sol;
