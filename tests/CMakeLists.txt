@@ -12,6 +12,7 @@ set(_slow_tests
     apps/cli_nkites_test.cpp
     apps/cli_pareto_test.cpp
     apps/cli_powercurve_test.cpp
+    apps/cli_report_page_test.cpp
     apps/cli_solve_test.cpp
     apps/cli_table_test.cpp
     model/dynamics_test.cpp
@@ -64,11 +65,14 @@ file(WRITE ${CMAKE_BINARY_DIR}/unit_test_targets.txt "${_unit_lines}\n")
 # PNGs with libpng.
 find_program(AWEFARM_CHROMIUM NAMES chromium chromium-browser)
 find_package(PNG REQUIRED)
-if(TARGET plot_report_render_test)
-  target_link_libraries(plot_report_render_test PRIVATE PNG::PNG)
-  target_compile_definitions(plot_report_render_test PRIVATE
-                             AWEFARM_CHROMIUM="$<$<BOOL:${AWEFARM_CHROMIUM}>:${AWEFARM_CHROMIUM}>")
-endif()
+# The results page's test (tests/apps/cli_report_page_test.cpp) loads every kind of page in it.
+foreach(_t plot_report_render_test apps_cli_report_page_test)
+  if(TARGET ${_t})
+    target_link_libraries(${_t} PRIVATE PNG::PNG)
+    target_compile_definitions(${_t} PRIVATE
+                               AWEFARM_CHROMIUM="$<$<BOOL:${AWEFARM_CHROMIUM}>:${AWEFARM_CHROMIUM}>")
+  endif()
+endforeach()
 
 # The MPI backend (docs/runs.md "Backends"): its tests run awefarm-mpi under mpirun; without the
 # feature they skip.

@@ -2,24 +2,33 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
+#include <system_error>
 
+#include "awefarm/core/error.hpp"
+#include "awefarm/core/exit_codes.hpp"
+#include "awefarm/io/atomic_file.hpp"
 #include "awefarm/io/orbit_io.hpp"
+#include "awefarm/io/orbit_scenario.hpp"
+#include "awefarm/io/scenario_overrides.hpp"
 #include "awefarm/plot/orbit_figures.hpp"
 
 namespace awefarm::drivers {
 namespace {
 
-/// Progress on stderr: the first and every 10th IPOPT iteration of each stage, and the last
+/// Progress on `err`: the first and every 10th IPOPT iteration of each stage, and the last
 /// one seen when the stage changes.
 class ProgressPrinter {
  public:
+  explicit ProgressPrinter(std::FILE* err) : err_(err) {}
   void operator()(const std::string& stage, const solver::IterationInfo& it) {
     if (stage != stage_) {
       flush();
       stage_ = stage;
-      fmt::print(stderr, "[solve] stage '{}'\n", stage);
+      fmt::print(err_, "[solve] stage '{}'\n", stage);
     }
     last_ = it;
     printed_ = false;
@@ -32,12 +41,13 @@ class ProgressPrinter {
  private:
   void print() {
     fmt::print(
-        stderr,
+        err_,
         "[solve]   {:<11} iter {:>5}  objective {:>13.6e}  inf_pr {:>9.2e}  inf_du {:>9.2e}{}\n",
         stage_, last_.iter, last_.objective, last_.inf_pr, last_.inf_du,
         last_.restoration ? "  (restoration)" : "");
     printed_ = true;
   }
+  std::FILE* err_;
   std::string stage_;
   solver::IterationInfo last_;
   bool printed_ = true;
@@ -45,20 +55,33 @@ class ProgressPrinter {
 
 }  // namespace
 
+study::ValidatedProblem solve_request_problem(const SolveRequest& o) {
+  const auto overrides = io::parse_overrides(o.overrides);
+  auto problem = io::read_orbit_scenario_file(o.scenario, overrides);
+  if (o.starts) problem.starts = *o.starts;
+  if (o.fixed_radius) problem.fixed_radius = *o.fixed_radius;
+  if (!o.start.empty()) problem.start = io::load_nlp_point(o.start);
+  return io::SolveSettings{o.intervals, o.max_iter}.check(std::move(problem));
+}
+
 std::vector<std::filesystem::path> write_solution_folder(
     const study::OrbitSolution& sol, const study::OrbitProblem& problem,
-    const study::OrbitVerification& verification, io::OutputDir& out, bool quiet) {
+    const study::OrbitVerification& verification, io::OutputDir& out, bool figures,
+    std::FILE* progress) {
   io::write_text(out.stage("solution.json"),
                  io::to_json(sol, problem, &verification).dump(1) + "\n");
   if (sol.succeeded) {
     io::write_text(out.stage("trajectory.csv"), io::trajectory_csv(sol));
     io::write_text(out.stage("nlp_point.json"),
                    io::nlp_point_to_json(sol.final_point, problem).dump() + "\n");
-    if (!quiet) fmt::print(stderr, "[solve] drawing the figures\n");
-    for (const auto& f : plot::orbit_figure(sol, problem).save(out.staging() / "orbit")) out.add(f);
-    for (const auto& f :
-         plot::timeseries_figure(sol, problem.ocp.degree).save(out.staging() / "timeseries"))
-      out.add(f);
+    if (figures) {
+      if (progress) fmt::print(progress, "[solve] drawing the figures\n");
+      for (const auto& f : plot::orbit_figure(sol, problem).save(out.staging() / "orbit"))
+        out.add(f);
+      for (const auto& f :
+           plot::timeseries_figure(sol, problem.ocp.degree).save(out.staging() / "timeseries"))
+        out.add(f);
+    }
   }
   return out.commit();
 }
@@ -66,30 +89,30 @@ std::vector<std::filesystem::path> write_solution_folder(
 SolveFolderResult solve_to_folder(const study::ValidatedProblem& checked,
                                   const std::filesystem::path& out_dir,
                                   const SolveFolderOptions& options) {
-  const bool quiet = options.quiet;
-  const study::OrbitProblem& problem = checked.get();  // checked before anything is written
+  std::FILE* err = options.quiet ? nullptr : options.err;  // progress (none when quiet)
+  const study::OrbitProblem& problem = checked.get();      // checked before anything is written
   io::OutputDir out(out_dir);
 
-  if (!quiet)
-    fmt::print(stderr,
+  if (err)
+    fmt::print(err,
                "[solve] '{}': {} with {} intervals (Radau degree {}), objective {}; building the "
                "model and the transcription\n",
                problem.name, problem.tree().name(),
                problem.ocp.n_intervals, problem.ocp.degree, ocp::to_string(problem.ocp.objective));
-  ProgressPrinter printer;
+  ProgressPrinter printer(err ? err : options.err);
   study::OrbitProgress progress;
-  if (!quiet)
-    progress = [&printer](const std::string& st, const solver::IterationInfo& it) {
-      printer(st, it);
-      return true;
+  if (err || options.keep_going)
+    progress = [&](const std::string& st, const solver::IterationInfo& it) {
+      if (err) printer(st, it);
+      return !options.keep_going || options.keep_going();
     };
   SolveFolderResult result;
   result.solution = study::solve_orbit(checked, progress);
   const study::OrbitSolution& sol = result.solution;
-  if (!quiet) {
+  if (err) {
     printer.flush();
     for (const auto& st : sol.homotopy.stages)
-      fmt::print(stderr, "[solve] stage '{}': {} after {} iterations, {:.2f} s{}\n", st.name,
+      fmt::print(err, "[solve] stage '{}': {} after {} iterations, {:.2f} s{}\n", st.name,
                  st.status_name, st.iterations, st.wall_time,
                  st.succeeded ? ""
                               : fmt::format(" (worst constraint {}, violation {:.3g})",
@@ -98,27 +121,31 @@ SolveFolderResult solve_to_folder(const study::ValidatedProblem& checked,
 
   // A-posteriori check of the optimum by simulation (study/verification.hpp; not run for a
   // failed solve).
-  if (!quiet && sol.succeeded)
-    fmt::print(stderr, "[solve] verifying the optimum: every interval re-integrated with IDAS\n");
+  if (err && sol.succeeded)
+    fmt::print(err, "[solve] verifying the optimum: every interval re-integrated with IDAS\n");
   result.verification = study::verify_orbit(problem, sol);
-  if (!quiet)
+  if (err)
     for (const auto& s : sol.starts)  // multi-start (docs/solve.md): every start, the best marked
-      fmt::print(stderr,
+      fmt::print(err,
                  "[solve] start {}: cone {:.1f} deg, groundspeed {:.1f} m/s, {} winding(s): {} "
                  "after {} iterations, P {:.4g} W, PD {:.4g} MW/km^2{}\n",
                  s.index + 1, s.guess.cone * 180 / std::numbers::pi, s.guess.groundspeed,
                  s.guess.windings, s.status, s.iterations, s.average_power, s.power_density,
                  s.best ? " (best)" : "");
-  // The summary reaches stdout first: if writing the files fails afterwards (exit 4 with the OS
+  // The summary reaches `out` first: if writing the files fails afterwards (exit 4 with the OS
   // error), the result of the solve is not lost.
-  fmt::print("{}\n{}", options.title, io::orbit_summary(sol, problem, &result.verification));
-  std::fflush(stdout);
+  fmt::print(options.out, "{}\n{}", options.title,
+             io::orbit_summary(sol, problem, &result.verification));
+  std::fflush(options.out);
   // One line per warning (docs/envelope.md): results, not progress, so also with --quiet.
-  io::print_warnings(io::envelope_to_json(sol, problem).second);
-  result.files = write_solution_folder(sol, problem, result.verification, out, quiet);
-  fmt::print("  files                   ");
-  for (const auto& f : result.files) fmt::print(" {}", f.string());
-  fmt::print("\n");
+  // (io::print_warnings' lines, on `err`: a thread run's warnings belong in its log)
+  for (const auto& w : io::envelope_to_json(sol, problem).second)
+    if (w.is_object() && w.contains("message") && w["message"].is_string())
+      fmt::print(options.err, "warning: {}\n", w["message"].get<std::string>());
+  result.files = write_solution_folder(sol, problem, result.verification, out, true, err);
+  fmt::print(options.out, "  files                   ");
+  for (const auto& f : result.files) fmt::print(options.out, " {}", f.string());
+  fmt::print(options.out, "\n");
   if (sol.succeeded) return result;
 
   const solver::StageReport* failed = nullptr;
@@ -128,16 +155,82 @@ SolveFolderResult solve_to_folder(const study::ValidatedProblem& checked,
       break;
     }
   if (failed)
-    fmt::print(stderr,
+    fmt::print(options.err,
                "awefarm: solve failed in stage '{}': IPOPT status {}; worst constraint {} "
                "(violation {:.3g}); solution.json is a failure report (\"succeeded\": false)\n",
                failed->name, failed->status_name,
                failed->worst_constraint.empty() ? "(none)" : failed->worst_constraint,
                failed->worst_violation);
   else
-    fmt::print(stderr, "awefarm: solve failed (no stage report)\n");
+    fmt::print(options.err, "awefarm: solve failed (no stage report)\n");
   result.exit_code = 3;
   return result;
+}
+
+namespace {
+
+template <class T>
+T parse_arg(const std::string& flag, const std::string& text) {
+  T v{};
+  const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || p != text.data() + text.size())
+    throw InputError(flag, text, "must be a number of the right kind");
+  return v;
+}
+
+/// The engine's `awefarm solve` command line (runs/engine.cpp builds it) as a request.
+SolveRequest parse_solve_command(const std::vector<std::string>& argv) {
+  if (argv.size() < 3 || argv[1] != "solve")
+    throw InternalError("thread backend: not an `awefarm solve` command line");
+  SolveRequest r;
+  r.scenario = argv[2];
+  for (std::size_t i = 3; i < argv.size(); i += 2) {
+    const std::string& flag = argv[i];
+    if (i + 1 >= argv.size()) throw InternalError("thread backend: " + flag + " without a value");
+    const std::string& v = argv[i + 1];
+    if (flag == "--out")
+      r.out = v;
+    else if (flag == "--set")
+      r.overrides.push_back(v);
+    else if (flag == "--intervals")
+      r.intervals = parse_arg<int>(flag, v);
+    else if (flag == "--max-iter")
+      r.max_iter = parse_arg<int>(flag, v);
+    else if (flag == "--starts")
+      r.starts = parse_arg<int>(flag, v);
+    else if (flag == "--fixed-radius")
+      r.fixed_radius = parse_arg<double>(flag, v);
+    else if (flag == "--start")
+      r.start = v;
+    else
+      throw InternalError("thread backend: unknown `awefarm solve` option " + flag);
+  }
+  return r;
+}
+
+}  // namespace
+
+int solve_command(const std::vector<std::string>& argv, std::FILE* out, std::FILE* err,
+                  const std::atomic<int>& stop) {
+  const SolveRequest request = parse_solve_command(argv);
+  try {
+    const auto problem = solve_request_problem(request);
+    SolveFolderOptions options{"awefarm solve", false, out, err,
+                               [&stop] { return stop.load() == 0; }};
+    return solve_to_folder(problem, request.out, options).exit_code;
+  } catch (const InputError& e) {  // as the CLI's main() reports them
+    fmt::print(err, "awefarm: error: {}\n", e.what());
+    return 2;
+  } catch (const SolverError& e) {
+    fmt::print(err, "awefarm: solver failure ({}): {}\n", e.status(), e.what());
+    return 3;
+  } catch (const io::WriteError& e) {  // an output that could not be written
+    fmt::print(err, "awefarm: error: could not write the output: {}\n", printable(e.what(), 600));
+    return kExitWriteError;
+  } catch (const std::filesystem::filesystem_error& e) {  // a folder that could not be made
+    fmt::print(err, "awefarm: error: could not write the output: {}\n", printable(e.what(), 600));
+    return kExitWriteError;
+  }
 }
 
 }  // namespace awefarm::drivers

@@ -113,20 +113,8 @@ plot::Figure main_effect_figure(const io::StudyPlan& plan, const json& runs, con
     double ylo = std::numeric_limits<double>::infinity(), yhi = -ylo;
     std::vector<std::vector<double>> ys(series.size());
     for (std::size_t s = 0; s < series.size(); ++s) {
-      for (const auto& lv : fac.levels) {
-        double sum = 0;
-        int n = 0;
-        for (const auto& r : runs) {
-          if (!series[s].empty() && r.value("case", "") != series[s]) continue;
-          const json& set = r["settings"];
-          if (!set.contains(fac.key) || set[fac.key].get<std::string>() != cell_text(lv)) continue;
-          const json& v = r["quantities"][q.column];
-          if (!v.is_number()) continue;
-          sum += v.get<double>();
-          ++n;
-        }
-        ys[s].push_back(n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN());
-      }
+      for (const auto& lv : fac.levels)
+        ys[s].push_back(io::study_level_mean(runs, series[s], fac.key, cell_text(lv), q.column));
       for (double y : ys[s])
         if (std::isfinite(y)) ylo = std::min(ylo, y), yhi = std::max(yhi, y);
     }

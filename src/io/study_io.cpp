@@ -70,4 +70,58 @@ std::string study_summary(const json& s) {
   return out;
 }
 
+double study_level_mean(const json& runs, const std::string& series, const std::string& key,
+                        const std::string& level, const char* column) {
+  double sum = 0;
+  int n = 0;
+  for (const auto& r : runs) {
+    if (!series.empty() && r.value("case", "") != series) continue;
+    const json& set = r["settings"];
+    if (!set.contains(key) || set[key].get<std::string>() != level) continue;
+    const json& v = r["quantities"][column];
+    if (!v.is_number()) continue;
+    sum += v.get<double>();
+    ++n;
+  }
+  return n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
+}
+
+json study_main_effects(const json& s) {
+  json out = json::array();
+  std::vector<std::string> series;
+  const json cases = s.contains("base") ? s["base"].value("cases", json()) : json();
+  if (cases.is_array() && !cases.empty())
+    for (const auto& c : cases) series.push_back(c.get<std::string>());
+  else
+    series.push_back("");
+  const json& runs = s.at("runs");
+  std::vector<std::string> columns;  // in the order the runs record them
+  for (const auto& r : runs)
+    if (r.contains("quantities"))
+      for (const auto& [k, v] : r["quantities"].items())
+        if (std::find(columns.begin(), columns.end(), k) == columns.end()) columns.push_back(k);
+  for (const auto& f : s.value("factors", json::array())) {
+    const std::string key = f.at("key").get<std::string>();
+    const auto levels = f.at("levels").get<std::vector<std::string>>();
+    json qs = json::array();
+    for (const auto& col : columns) {
+      json lines = json::array();
+      bool any = false;
+      for (const auto& c : series) {
+        json means = json::array();
+        for (const auto& l : levels) {
+          const double m = study_level_mean(runs, c, key, l, col.c_str());
+          any = any || std::isfinite(m);
+          means.push_back(std::isfinite(m) ? json(m) : json(nullptr));
+        }
+        lines.push_back(
+            {{"name", c.empty() ? std::string("mean") : "case " + c}, {"means", means}});
+      }
+      if (any) qs.push_back({{"column", col}, {"label", col}, {"series", lines}});
+    }
+    out.push_back({{"factor", key}, {"levels", levels}, {"quantities", qs}});
+  }
+  return out;
+}
+
 }  // namespace awefarm::io

@@ -22,6 +22,18 @@ struct StudySummaryRow {
 /// @throws nlohmann::json::exception for a document study did not write.
 std::vector<StudySummaryRow> study_summary_rows(const nlohmann::json& study_json);
 
+/// Mean of the quantity `column` over the runs of a study.json's `runs` (of case `series`; ""
+/// for every run) whose setting `key` is `level` and that have a value: a main effect's point
+/// (NaN if no run has one).
+double study_level_mean(const nlohmann::json& runs, const std::string& series,
+                        const std::string& key, const std::string& level, const char* column);
+
+/// The main effects of a study.json: per factor its levels and, per quantity its runs record
+/// ("quantities": PD, P̄, R, a, θe, T), the mean over the runs at each level (one line per paper
+/// case, or one line), for the quantities that some run has.
+/// @throws nlohmann::json::exception for a document study did not write.
+nlohmann::json study_main_effects(const nlohmann::json& study_json);
+
 /// The study's summary as text (one line per point, best first for a paper-case study), for
 /// the terminal.
 std::string study_summary(const nlohmann::json& study_json);
