@@ -207,7 +207,7 @@ TEST_F(CliTrust, TypeErrorsReadFieldValueRule) {
   const auto s = write("s.toml", "[system]\nname = \"x\"\n");
   expect_refused("solve " + s.string() + " --intervals 4.5",
                  "--intervals = 4.5: must be an integer");
-  expect_refused("case B --u-ref fast", "--u-ref = fast: must be a number");
+  expect_refused("case B --wind-speed fast", "--wind-speed = fast: must be a number");
   expect_refused("table --jobs two", "--jobs = two: must be an integer");
   const auto r = run_cli("solve " + s.string() + " --max-iter 1e3 --out " + (dir_ / "n").string());
   EXPECT_EQ(r.out.find("not a number of the right kind"), std::string::npos) << r.out;
@@ -221,7 +221,7 @@ TEST_F(CliTrust, EmptyValuesAndMalformedCaseListsAreRefused) {
   expect_refused("solve " + s.string() + " --fixed-radius \"\"",
                  "--fixed-radius = \"\": must not be empty");
   expect_refused("table --jobs \"\"", "--jobs = \"\": must not be empty");
-  expect_refused("case B --u-ref \"\"", "--u-ref = \"\": must not be empty");
+  expect_refused("case B --wind-speed \"\"", "--wind-speed = \"\": must not be empty");
   expect_refused("farm --units \"\"", "--units = \"\": must not be empty");
   expect_refused("table --cases \"\"", "--cases = \"\": must not be empty");
   expect_refused("table --cases A,,B", "--cases = A,,B: must be labels separated by single commas");
