@@ -97,8 +97,8 @@ SolveFolderResult solve_to_folder(const study::ValidatedProblem& checked,
     fmt::print(err,
                "[solve] '{}': {} with {} intervals (Radau degree {}), objective {}; building the "
                "model and the transcription\n",
-               problem.name, problem.tree().name(),
-               problem.ocp.n_intervals, problem.ocp.degree, ocp::to_string(problem.ocp.objective));
+               problem.name, problem.tree().name(), problem.ocp.n_intervals, problem.ocp.degree,
+               ocp::to_string(problem.ocp.objective));
   ProgressPrinter printer(err ? err : options.err);
   study::OrbitProgress progress;
   if (err || options.keep_going)
