@@ -210,11 +210,13 @@ json solution_page_data(const json& sol, const std::string& label) {
             {"warnings", member(sol, "warnings")},
             {"settings", settings_rows(problem)}};
   if (!grid.is_object()) return d;  // a failed solve without a grid: stages and settings only
-  const auto arch = model::Architecture::of(model::architecture_kind_from_string(
-      member(member(problem, "system"), "architecture").is_string()
-          ? problem["system"]["architecture"].get<std::string>()
-          : "",
-      "solution.problem.system.architecture"));
+  const json sys = member(problem, "system");
+  const auto arch = model::Architecture::of(
+      model::architecture_kind_from_string(
+          member(sys, "architecture").is_string() ? sys["architecture"].get<std::string>() : "",
+          "solution.problem.system.architecture"),
+      member(sys, "kites").is_number_integer() ? sys["kites"].get<int>()
+                                               : 0);  // absent before N-kite units
   const std::vector<double> time = values(grid.at("time").at("values"));
   d["time"] = series_json(time);
   d["phase"] = grid.at("phase").at("values");
