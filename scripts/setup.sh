@@ -14,7 +14,6 @@ packages=(
   clang-format
   python3-dev python3-numpy python3-pytest pybind11-dev
   libpng-dev chromium  # headless rendering test of the HTML report (tests/plot/report_render_test.cpp)
-  nodejs npm  # npm ci of the results page's plotly.js (package.json; docs/figures.md)
   clang libclang-rt-14-dev libomp-dev
   libopenmpi-dev openmpi-bin  # the run engine's MPI backend, awefarm-mpi (docs/runs.md "Backends")
 )
@@ -24,6 +23,12 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
+# Node.js and npm (npm ci of the results page's plotly.js; package.json, docs/figures.md): Debian's
+# packages only when no node/npm is on the machine (a machine may carry a Node.js whose own npm
+# conflicts with Debian's npm package).
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  missing+=(nodejs npm)
+fi
 if ((${#missing[@]})); then
   echo "awefarm setup: installing ${missing[*]}" >&2
   sudo_cmd=()

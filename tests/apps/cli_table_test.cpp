@@ -103,7 +103,7 @@ TEST(CliTable, BadInputExitsTwoAndWritesNothing) {
       {"case B --wind-speed -3", "--wind-speed = -3: must be > 0"},
       {"case B --intervals 2", "--intervals = 2: must be in [4, 2000]"},
       {"table --cases A,Q", "--cases = Q: must be one of A, B, C, D, E"},
-      {"table --cases ,", "--cases = ,: must list at least one"},
+      {"table --cases ,", "--cases = ,: must be labels separated by single commas"},
       {"table --cases B --jobs -1", "--jobs = -1: must be >= 0"},
       {"table --cases B,B", "--cases = B,B: lists case B twice"},
       {"table --cases B --wind-speed inf", "wind.u_ref = inf"},
@@ -174,7 +174,7 @@ TEST(CliTable, ReportNeedsResults) {
   fs::create_directories(dir);
   const auto r = run_cli("report " + dir.string());
   EXPECT_EQ(r.exit_code, 2) << r.out;
-  EXPECT_NE(r.out.find("holds no table.json"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("holds no solution.json"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::is_empty(dir)) << "nothing written";
   fs::remove_all(dir);
 }
