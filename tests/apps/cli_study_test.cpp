@@ -154,9 +154,22 @@ TEST_F(CliStudy, TwoByTwoStudyResumesAfterSigkillWithNoRunLostOrDuplicated) {
   std::size_t svgs = 0;
   for (const auto& e : fs::directory_iterator(out / "figures"))
     svgs += e.path().extension() == ".svg";
+  // Figures inlined into the page's markup; <script> blocks (the embedded plotly.js holds an
+  // "<svg" in a string) are not markup.
   std::size_t inlined = 0;
-  for (auto at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1))
+  for (std::size_t at = 0; at < html.size();) {
+    const auto svg = html.find("<svg", at);
+    const auto script = html.find("<script", at);
+    if (svg == std::string::npos) break;
+    if (script != std::string::npos && script < svg) {
+      const auto end = html.find("</script>", script);
+      if (end == std::string::npos) break;
+      at = end + 9;
+      continue;
+    }
     ++inlined;
+    at = svg + 4;
+  }
   EXPECT_GE(svgs, 1u);
   EXPECT_EQ(inlined, svgs) << "each of the study's figures once";
   // A damaged study.json is an error naming the file, and the page is not rewritten.
