@@ -93,32 +93,7 @@ TEST_F(CliReliability, FarmOnAFullDiskFailsWithTheOsErrorAndWritesNothing) {
 }
 
 TEST_F(CliReliability, SolveOnAFullDiskKeepsTheSummaryAndNamesTheOsError) {
-  const auto s = write("small.toml", R"(
-[system]
-name = "small"
-[model]
-averaged_induction = false
-flight_cylinder = false
-no_overlap = false
-[bounds]
-ddl_t_max = 2.4
-dl_t_min = -15
-dl_t_max = 20
-[tether]
-diameter = 0.002
-[ocp]
-n_intervals = 8
-degree = 3
-objective = "average_power"
-phase_time_min = 5
-phase_time_max = 50
-fixed_tether_diameter = true
-[guess]
-l_t = 200
-elevation_deg = 45
-cone_deg = 15
-groundspeed = 15
-)");
+  const auto s = write("small.toml", awefarm::testing::kSmallOrbitScenario);
   const auto out = dir_ / "full";
   const auto r = run_with_file_limit(8, "solve --quiet " + s.string() + " --out " + out.string());
   EXPECT_EQ(r.exit_code, 4) << r.out;  // kExitWriteError: could not write the output
