@@ -29,7 +29,9 @@ if(AWEFARM_FUZZ)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(AwefarmHelpers)
+include(GNUInstallDirs)
 
 # --- dependencies: Debian packages only (scripts/setup.sh installs them) ---
 find_package(Threads REQUIRED)
@@ -97,6 +99,30 @@ awefarm_add_layer(plot DEPS io study model core PRIVATE_LIBS PkgConfig::PLPLOT)
 awefarm_add_layer(runs DEPS io core PUBLIC_LIBS nlohmann_json::nlohmann_json)
 awefarm_add_layer(drivers DEPS runs plot io study model core)
 
+# --- the results page of `awefarm report` (docs/figures.md, "The results page") ---
+# Its own script and style (src/plot/report.js, report.css) are compiled into the library; the
+# drawing library plotly.js (npm package plotly.js-dist-min, pinned in package.json and
+# package-lock.json, installed by scripts/setup.sh with npm ci into node_modules/) is read when a
+# page is written and inlined into it, from the path found here or, installed, from
+# share/awefarm/ beside the binary.
+set(_page_assets ${CMAKE_CURRENT_SOURCE_DIR}/src/plot/report.js
+                 ${CMAKE_CURRENT_SOURCE_DIR}/src/plot/report.css)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_page_assets})
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/src/plot/report.js AWEFARM_REPORT_JS)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/src/plot/report.css AWEFARM_REPORT_CSS)
+configure_file(cmake/report_assets.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.hpp
+               @ONLY)
+target_include_directories(awefarm_plot PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+find_file(AWEFARM_PLOTLY_JS plotly.min.js
+          PATHS ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/plotly.js-dist-min NO_DEFAULT_PATH)
+if(AWEFARM_PLOTLY_JS)
+  target_compile_definitions(awefarm_plot PRIVATE AWEFARM_PLOTLY_JS="${AWEFARM_PLOTLY_JS}")
+  install(FILES ${AWEFARM_PLOTLY_JS} DESTINATION ${CMAKE_INSTALL_DATADIR}/awefarm)
+else()
+  message(WARNING "plotly.min.js not found: run scripts/setup.sh (npm ci) and re-run cmake; "
+                  "awefarm report needs it")
+endif()
+
 # Opt-in for executables that run IPOPT solves on several threads: awefarm::mumps_serialised
 # defines MUMPS's C entry point dmumps_c for the whole process and forwards every call to the real
 # MUMPS under one mutex, so concurrent solves only wait for each other's linear algebra (and the
@@ -123,6 +149,25 @@ target_link_libraries(awefarm_ocp PUBLIC OpenMP::OpenMP_CXX)
 add_library(awefarm INTERFACE)
 target_link_libraries(awefarm INTERFACE awefarm_drivers)
 add_library(awefarm::awefarm ALIAS awefarm)
+
+# --- the installed package: `cmake --install build --prefix P` gives find_package(awefarm) with
+# the target awefarm::awefarm (every layer; its headers under P/include/awefarm, the static
+# libraries under P/lib). tests/consumer/ is a project that uses it (ctest: install_consumer).
+get_property(_awefarm_layers GLOBAL PROPERTY AWEFARM_LAYERS)
+install(TARGETS ${_awefarm_layers} awefarm EXPORT awefarmTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/awefarm DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(AWEFARM_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/awefarm)
+install(EXPORT awefarmTargets NAMESPACE awefarm:: DESTINATION ${AWEFARM_CMAKE_INSTALL_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/awefarmConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/awefarmConfig.cmake
+                              INSTALL_DESTINATION ${AWEFARM_CMAKE_INSTALL_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/awefarmConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/awefarmConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/awefarmConfigVersion.cmake
+        DESTINATION ${AWEFARM_CMAKE_INSTALL_DIR})
 
 add_subdirectory(apps/awefarm)
 

@@ -9,8 +9,10 @@ file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cp
 set(_slow_tests
     apps/cli_envelope_test.cpp
     apps/cli_mpi_study_test.cpp
+    apps/cli_nkites_test.cpp
     apps/cli_pareto_test.cpp
     apps/cli_powercurve_test.cpp
+    apps/cli_report_page_test.cpp
     apps/cli_solve_test.cpp
     apps/cli_table_test.cpp
     model/dynamics_test.cpp
@@ -63,11 +65,14 @@ file(WRITE ${CMAKE_BINARY_DIR}/unit_test_targets.txt "${_unit_lines}\n")
 # PNGs with libpng.
 find_program(AWEFARM_CHROMIUM NAMES chromium chromium-browser)
 find_package(PNG REQUIRED)
-if(TARGET plot_report_render_test)
-  target_link_libraries(plot_report_render_test PRIVATE PNG::PNG)
-  target_compile_definitions(plot_report_render_test PRIVATE
-                             AWEFARM_CHROMIUM="$<$<BOOL:${AWEFARM_CHROMIUM}>:${AWEFARM_CHROMIUM}>")
-endif()
+# The results page's test (tests/apps/cli_report_page_test.cpp) loads every kind of page in it.
+foreach(_t plot_report_render_test apps_cli_report_page_test)
+  if(TARGET ${_t})
+    target_link_libraries(${_t} PRIVATE PNG::PNG)
+    target_compile_definitions(${_t} PRIVATE
+                               AWEFARM_CHROMIUM="$<$<BOOL:${AWEFARM_CHROMIUM}>:${AWEFARM_CHROMIUM}>")
+  endif()
+endforeach()
 
 # The MPI backend (docs/runs.md "Backends"): its tests run awefarm-mpi under mpirun; without the
 # feature they skip.
@@ -90,3 +95,12 @@ if(Python3_Interpreter_FOUND OR EXISTS "${Python3_EXECUTABLE}")
            COMMAND ${Python3_EXECUTABLE} ${_check_docs} equations ${PROJECT_SOURCE_DIR})
   add_test(NAME docs_links COMMAND ${Python3_EXECUTABLE} ${_check_docs} links ${PROJECT_SOURCE_DIR})
 endif()
+
+# The installed package: `cmake --install` into a staging prefix, then a project outside the tree
+# (tests/consumer/) found with find_package(awefarm), built and run against it.
+add_test(NAME install_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                 -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DWORK_DIR=${CMAKE_BINARY_DIR}/install_consumer
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(install_consumer PROPERTIES LABELS packaging)

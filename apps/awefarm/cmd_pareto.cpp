@@ -21,15 +21,13 @@ Command* add_pareto_command(CLI::App& app, const GlobalOptions& global) {
                   "sweep folder (pareto.json, pareto.csv, pareto.*, seed/, points/)")
       ->capture_default_str();
   sub->add_option("--radii", opts->radii,
-                  "FROM:TO:STEP [m], a count N (R* 3^(i/N)), or auto (R* 1.15^i until the "
+                  "FROM:TO:STEP [m], a list R1,R2,... [m], a count N (R* 3^(i/N)), or auto (R* "
+                  "1.15^i until the "
                   "cylinder is inactive or P stops growing; default)");
-  sub->add_option("-j,--jobs", opts->jobs, "points solved at once (default: number of cores)");
-  sub->add_flag("--resume", opts->resume, "continue an interrupted sweep in --out");
-  sub->add_option("--intervals", opts->intervals, "collocation intervals N");
-  sub->add_option("--max-iter", opts->max_iter, "IPOPT iterations per homotopy stage");
-  add_set_option(sub, opts->overrides);
   auto mpi = std::make_shared<bool>(false);
-  add_mpi_option(sub, *mpi);
+  add_sweep_options_of(sub, *opts, *mpi, "points");
+  set_examples(sub, {{"awefarm pareto scenarios/paper_case_B.toml --radii 5 --intervals 20",
+                      "case B's front: the PD optimum and 5 larger radii, on a coarse grid"}});
   return register_command(sub, [opts, mpi, &global] {
     opts->quiet = global.quiet;
     opts->launcher = batch_launcher(*mpi, opts->jobs, global);

@@ -41,8 +41,14 @@ struct Quantity {
 };
 const std::vector<Quantity>& quantities() {
   static const std::vector<Quantity> q = {
-      {"PD_MW_per_km2", "PD [MW/km2]"}, {"P_kW", "P [kW]"},   {"R_m", "R [m]"}, {"a", "a [-]"},
-      {"theta_e_deg", "theta_e [deg]"}, {"period_s", "T [s]"}};
+      {"PD_MW_per_km2", "PD [MW/km2]"},
+      {"P_kW", "P [kW]"},
+      {"R_m", "R [m]"},
+      {"a", "a [-]"},
+      {"theta_e_deg", "theta_e [deg]"},
+      {"period_s", "T [s]"},
+      {"ellipse_share", "ellipse swept [-]"},  // ellipse_use.swept_share (solution.json)
+      {"F_max_kN", "peak tether force [kN]"}};
   return q;
 }
 
@@ -63,6 +69,11 @@ json quantities_of(const runs::RunRecord& r) {
   q["a"] = get("induction_factor", 1.0);
   q["theta_e_deg"] = get("elevation_deg", 1.0);
   q["period_s"] = get("period_s", 1.0);
+  const json eu = ok ? sol.value("ellipse_use", json()) : json();
+  q["ellipse_share"] = eu.is_object() && eu.value("swept_share", json()).is_number()
+                           ? eu["swept_share"]
+                           : json(nullptr);
+  q["F_max_kN"] = get("max_tension_N", 1e-3);
   return q;
 }
 
@@ -102,20 +113,8 @@ plot::Figure main_effect_figure(const io::StudyPlan& plan, const json& runs, con
     double ylo = std::numeric_limits<double>::infinity(), yhi = -ylo;
     std::vector<std::vector<double>> ys(series.size());
     for (std::size_t s = 0; s < series.size(); ++s) {
-      for (const auto& lv : fac.levels) {
-        double sum = 0;
-        int n = 0;
-        for (const auto& r : runs) {
-          if (!series[s].empty() && r.value("case", "") != series[s]) continue;
-          const json& set = r["settings"];
-          if (!set.contains(fac.key) || set[fac.key].get<std::string>() != cell_text(lv)) continue;
-          const json& v = r["quantities"][q.column];
-          if (!v.is_number()) continue;
-          sum += v.get<double>();
-          ++n;
-        }
-        ys[s].push_back(n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN());
-      }
+      for (const auto& lv : fac.levels)
+        ys[s].push_back(io::study_level_mean(runs, series[s], fac.key, cell_text(lv), q.column));
       for (double y : ys[s])
         if (std::isfinite(y)) ylo = std::min(ylo, y), yhi = std::max(yhi, y);
     }

@@ -30,54 +30,8 @@ double rel(double ours, double paper) { return paper != 0 ? (ours - paper) / pap
 
 }  // namespace
 
-int run_table(const TableRequest& o) {
-  const auto labels = io::parse_case_labels(o.cases);
-  // Everything is checked before anything runs or is written.
-  std::map<char, std::string> scenario;
-  std::vector<study::ValidatedProblem> problems;  // each checked once
-  for (char l : labels) {
-    problems.push_back(io::paper_case_problem(l, o.settings));
-    scenario[l] = io::paper_case_scenario(l, o.settings);
-  }
-  require(o.jobs >= 0, "jobs", o.jobs, "must be >= 0 (0: number of cores)");
-  if (o.dry_run) {
-    const auto ov = io::parse_overrides(o.settings.overrides);
-    for (std::size_t i = 0; i < labels.size(); ++i)
-      fmt::print("{}\n", io::resolved_scenario_text(problems[i].get(),
-                                                    fmt::format("case {}", labels[i]), ov));
-    return 0;
-  }
-  if (fs::exists(o.out) && !fs::is_directory(o.out))
-    throw InputError("out", o.out.string(), "exists and is not a folder");
-
-  runs::EngineOptions eo = detail::engine_options(o, "table");
-  eo.replace_existing = true;
-  eo.describe = [](const runs::RunRecord& r) {
-    if (r.outcome != runs::RunOutcome::kConverged || !r.solution.is_object() ||
-        !r.solution["summary"].is_object())
-      return std::string(to_string(r.outcome)) + (r.detail.empty() ? "" : ": " + r.detail);
-    const auto& s = r.solution["summary"];
-    return fmt::format("converged: PD {:.2f} MW/km², P {:.2f} kW, R {:.1f} m, a {:.3f}",
-                       s.value("power_density_W_per_m2", 0.0),
-                       s.value("average_power_W", 0.0) / 1e3, s.value("radius_m", 0.0),
-                       s.value("induction_factor", 0.0));
-  };
-  const auto t0 = std::chrono::steady_clock::now();
-  runs::RunEngine engine(o.out, eo);
-  // The S-AWES cases (100 intervals) take longest: A and C start first, then B, D, E.
-  const std::map<char, double> cost = {{'A', 5}, {'C', 4}, {'B', 3}, {'D', 2}, {'E', 1}};
-  for (char l : labels) {
-    runs::RunSpec s;
-    s.id = fmt::format("case_{}", l);
-    s.scenario_text = scenario[l];
-    s.overrides = o.settings.overrides;
-    s.cost = cost.at(l);
-    s.tag = {{"case", std::string(1, l)}};
-    engine.add(std::move(s));
-  }
-  const auto records = engine.run();
-  if (engine.interrupted()) return runs::interrupted_exit_code(engine.interrupted());
-
+TableSummary summarise_table(const std::vector<runs::RunRecord>& records,
+                             const io::CaseSettings& settings) {
   // ---- rows: every case's outcome, from its own folder ----
   json rows = json::array();
   std::vector<std::string> check_keys;
@@ -142,6 +96,12 @@ int run_table(const TableRequest& o) {
                      {"theta_e_deg", th},
                      {"period_s", T},
                      {"pd_identity_error", std::abs(pd_check - pd) / pd}};
+      // Ellipse use (docs/model-formulation.md §9.4), null where not computed.
+      const json eu = sol.value("ellipse_use", json());
+      row["ours"]["ellipse_swept_share"] =
+          eu.is_object() ? eu.value("swept_share", json()) : json(nullptr);
+      row["ours"]["ellipse_swept_more_than_once_share"] =
+          eu.is_object() ? eu.value("swept_more_than_once_share", json()) : json(nullptr);
       row["relative_difference"] = {{"a", rel(a, pr.induction)},
                                     {"R", rel(R, pr.radius)},
                                     {"PD", rel(pd, pr.power_density)},
@@ -163,6 +123,9 @@ int run_table(const TableRequest& o) {
         return it != ck.end() && it->is_number() ? it->get<double>()
                                                  : std::numeric_limits<double>::quiet_NaN();
       };
+      auto share = [](const json& v) {
+        return v.is_number() ? v.get<double>() : std::numeric_limits<double>::quiet_NaN();
+      };
       const auto verified = ck.find("verified");
       const std::string idas = verified == ck.end() || !verified->is_boolean()
                                    ? "not run"
@@ -170,11 +133,14 @@ int run_table(const TableRequest& o) {
       table += fmt::format(
           "{:<21}vs paper: a {:+.0f} %, R {:+.0f} %, PD {:+.0f} %, P {:+.0f} %;  IPOPT {}, "
           "max path violation {:.1e}, DAE residual {:.1e}, PD = rho P/(pi R^2) to {:.0e}, "
-          "swept area overlapping {:.1f} %, IDAS verification {}\n",
+          "swept area overlapping {:.1f} %, ellipse swept {:.1f} % ({:.1f} % more than once), "
+          "IDAS verification {}\n",
           "", 100 * rel(a, pr.induction), 100 * rel(R, pr.radius), 100 * rel(pd, pr.power_density),
           100 * rel(p, pr.power_kw), sol["stages"].back().value("ipopt_status", "?"),
           check("max_path_violation"), check("max_dae_residual"), std::abs(pd_check - pd) / pd,
-          100 * check("swept_area_overlap_fraction"), idas);
+          100 * check("swept_area_overlap_fraction"),
+          100 * share(row["ours"]["ellipse_swept_share"]),
+          100 * share(row["ours"]["ellipse_swept_more_than_once_share"]), idas);
       csv = fmt::format(
           "{},{},{},converged,{:.4f},{},{:.3f},{},{:.4f},{},{:.4f},{},{:.2f},{:.4f},{},{:.2f},{:."
           "3g}",
@@ -220,8 +186,7 @@ int run_table(const TableRequest& o) {
       ++i;
     }
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const auto& st = o.settings;
+  const auto& st = settings;
   json doc{{"schema", "awefarm.table/1"},
            {"source", "paper Table I (De Schutter, Harzer, Diehl, Sec. V-A) recomputed"},
            {"settings",
@@ -233,16 +198,70 @@ int run_table(const TableRequest& o) {
              {"max_iter", st.max_iter ? json(*st.max_iter) : json(nullptr)},
              {"overrides", st.overrides}}},
            {"all_converged", all_ok},
-           {"wall_time_s", wall},
            {"rows", rows}};
+  return {std::move(doc), std::move(csv), std::move(table), all_ok};
+}
+
+int run_table(const TableRequest& o) {
+  const auto labels = io::parse_case_labels(o.cases);
+  // Everything is checked before anything runs or is written.
+  std::map<char, std::string> scenario;
+  std::vector<study::ValidatedProblem> problems;  // each checked once
+  for (char l : labels) {
+    problems.push_back(io::paper_case_problem(l, o.settings));
+    scenario[l] = io::paper_case_scenario(l, o.settings);
+  }
+  require(o.jobs >= 0, "jobs", o.jobs, "must be >= 0 (0: number of cores)");
+  if (o.dry_run) {
+    const auto ov = io::parse_overrides(o.settings.overrides);
+    for (std::size_t i = 0; i < labels.size(); ++i)
+      fmt::print("{}\n", io::resolved_scenario_text(problems[i].get(),
+                                                    fmt::format("case {}", labels[i]), ov));
+    return 0;
+  }
+  if (fs::exists(o.out) && !fs::is_directory(o.out))
+    throw InputError("out", o.out.string(), "exists and is not a folder");
+
+  runs::EngineOptions eo = detail::engine_options(o, "table");
+  eo.replace_existing = true;
+  eo.describe = [](const runs::RunRecord& r) {
+    if (r.outcome != runs::RunOutcome::kConverged || !r.solution.is_object() ||
+        !r.solution["summary"].is_object())
+      return std::string(to_string(r.outcome)) + (r.detail.empty() ? "" : ": " + r.detail);
+    const auto& s = r.solution["summary"];
+    return fmt::format("converged: PD {:.2f} MW/km², P {:.2f} kW, R {:.1f} m, a {:.3f}",
+                       s.value("power_density_W_per_m2", 0.0),
+                       s.value("average_power_W", 0.0) / 1e3, s.value("radius_m", 0.0),
+                       s.value("induction_factor", 0.0));
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  runs::RunEngine engine(o.out, eo);
+  // The S-AWES cases (100 intervals) take longest: A and C start first, then B, D, E.
+  const std::map<char, double> cost = {{'A', 5}, {'C', 4}, {'B', 3}, {'D', 2}, {'E', 1}};
+  for (char l : labels) {
+    runs::RunSpec s;
+    s.id = fmt::format("case_{}", l);
+    s.scenario_text = scenario[l];
+    s.overrides = o.settings.overrides;
+    s.cost = cost.at(l);
+    s.tag = {{"case", std::string(1, l)}};
+    engine.add(std::move(s));
+  }
+  const auto records = engine.run();
+  if (engine.interrupted()) return runs::interrupted_exit_code(engine.interrupted());
+
+  TableSummary summary = summarise_table(records, o.settings);
+  summary.doc["wall_time_s"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   io::OutputDir files(o.out);
-  io::write_text(files.stage("table.json"), doc.dump(2) + "\n");
-  io::write_text(files.stage("table.csv"), csv);
+  io::write_text(files.stage("table.json"), summary.doc.dump(2) + "\n");
+  io::write_text(files.stage("table.csv"), summary.csv);
   files.commit();
-  fmt::print("awefarm table: paper Table I recomputed (ours, paper in parentheses)\n{}", table);
+  fmt::print("awefarm table: paper Table I recomputed (ours, paper in parentheses)\n{}",
+             summary.text);
   fmt::print("  files: {}/table.json, table.csv, case_*/ (solution.json, solve.log, ...)\n",
              o.out.string());
-  return all_ok ? 0 : 3;
+  return summary.all_converged ? 0 : 3;
 }
 
 }  // namespace awefarm::drivers

@@ -64,7 +64,7 @@ std::pair<double, double> extent(std::initializer_list<const std::vector<double>
 Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p) {
   AWEFARM_DEMAND(!s.time.empty());
   const bool cylinder = p.system.options.flight_cylinder;
-  const auto labels = model::Architecture::of(p.architecture).node_labels();
+  const auto labels = p.tree().node_labels();
   AWEFARM_DEMAND(!labels.empty());
   std::map<std::string, std::array<std::vector<double>, 3>> q;
   for (const auto& l : labels)

@@ -5,22 +5,21 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/core/parse.hpp"
+#include "awefarm/study/number_list.hpp"
 
 namespace awefarm::study {
-namespace {
-bool parse_number(const std::string& s, double& v) {
-  const char* b = s.data();
-  const char* e = s.data() + s.size();
-  auto [p, ec] = std::from_chars(b, e, v);
-  return ec == std::errc() && p == e && std::isfinite(v);
-}
-}  // namespace
-
 RadiiSpec parse_radii(const std::string& text) {
   RadiiSpec r;
   if (text == "auto") return r;
+  if (text.find(',') != std::string::npos) {  // R1,R2,...
+    r.kind = RadiiSpec::Kind::kValues;
+    r.values = parse_increasing_list(text, "radii", "m", std::numeric_limits<double>::max(), 1000);
+    return r;
+  }
   const auto c1 = text.find(':');
   if (c1 == std::string::npos) {
     int n = 0;
@@ -57,6 +56,10 @@ std::vector<double> sweep_radii(const RadiiSpec& spec, double r_star) {
         if (r > spec.to * (1 + 1e-12)) break;
         if (r > r_star * (1 + 1e-6)) out.push_back(r);
       }
+      break;
+    case RadiiSpec::Kind::kValues:
+      for (const double r : spec.values)
+        if (r > r_star * (1 + 1e-6)) out.push_back(r);
       break;
     case RadiiSpec::Kind::kCount:
       for (int i = 1; i <= spec.count; ++i)

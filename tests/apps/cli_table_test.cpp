@@ -100,13 +100,13 @@ TEST(CliTable, BadInputExitsTwoAndWritesNothing) {
     std::string args, message;
   } cases[] = {
       {"case Z", "case = Z: must be one of A, B, C, D, E"},
-      {"case B --u-ref -3", "--u-ref = -3: must be > 0"},
+      {"case B --wind-speed -3", "--wind-speed = -3: must be > 0"},
       {"case B --intervals 2", "--intervals = 2: must be in [4, 2000]"},
       {"table --cases A,Q", "--cases = Q: must be one of A, B, C, D, E"},
-      {"table --cases ,", "--cases = ,: must list at least one"},
+      {"table --cases ,", "--cases = ,: must be labels separated by single commas"},
       {"table --cases B --jobs -1", "--jobs = -1: must be >= 0"},
       {"table --cases B,B", "--cases = B,B: lists case B twice"},
-      {"table --cases B --u-ref inf", "wind.u_ref = inf"},
+      {"table --cases B --wind-speed inf", "wind.u_ref = inf"},
       {"table --cases B --set bounds.bogus=1", "bounds.bogus = 1: unknown key"},
       {"table --cases B --set model.acceleration_limit=3",
        "model.acceleration_limit = 3: must be true or false"},
@@ -174,7 +174,7 @@ TEST(CliTable, ReportNeedsResults) {
   fs::create_directories(dir);
   const auto r = run_cli("report " + dir.string());
   EXPECT_EQ(r.exit_code, 2) << r.out;
-  EXPECT_NE(r.out.find("holds no table.json"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("holds no solution.json"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::is_empty(dir)) << "nothing written";
   fs::remove_all(dir);
 }

@@ -123,7 +123,9 @@ class ModelDerivatives : public ::testing::TestWithParam<std::tuple<int, Profile
 
 TEST_P(ModelDerivatives, AllFunctionsMatchFiniteDifferences) {
   const auto [arch_id, profile] = GetParam();
-  SystemModel m(arch_id == 1 ? Architecture::single() : Architecture::dual(), all_rows(profile));
+  // 1, 2: the paper's S- and M-AWES; 3: three kites on one main tether (the sector rows,
+  // docs/model-formulation.md §9.2.1).
+  SystemModel m(Architecture::multi(arch_id), all_rows(profile));
   if (profile == Profile::awebox2022)
     EXPECT_GT(m.path_constraints().size(), base_params().options.no_overlap ? 7u : 0u);
   const auto fns = ModelFunctions::record(m);
@@ -147,6 +149,10 @@ TEST_P(ModelDerivatives, AllFunctionsMatchFiniteDifferences) {
       std::vector<double> w(c.f->n_out());
       for (auto& wi : w) wi = U(rng);
       ad::DerivativeCheckOptions opt;
+      // Three kites (75 residual rows, larger weighted sums): the second differences' noise
+      // reaches 1.4 × the factor-1000 allowance on an entry that is exactly zero (d²/dẋ² of
+      // the residual, which is linear in ẋ; measured fd −1.6e-8, seed 12, awebox2022 rows).
+      if (arch_id == 3) opt.tolerance_factor = 2000.0;
       const auto rep = ad::check_derivatives(*c.f, c.ref, pt, w, opt);
       EXPECT_TRUE(rep.passed()) << c.name << " seed " << seed << "\n" << rep.to_string();
       // Rotations perturbed on SO(3) (directional check over all inputs).
@@ -161,7 +167,7 @@ TEST_P(ModelDerivatives, AllFunctionsMatchFiniteDifferences) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SAndMAwes, ModelDerivatives,
-                         ::testing::Combine(::testing::Values(1, 2),
+                         ::testing::Combine(::testing::Values(1, 2, 3),
                                             ::testing::Values(Profile::paper,
                                                               Profile::awebox2022)));
 
