@@ -5,8 +5,10 @@
 // of the optima of each problem.
 //
 //   guess_robustness [--intervals N] [--only FROM:TO] [--json FILE] [--max-iter N] [--list]
-//                    [--simulate]
+//                    [--simulate] [--trace K]
 //   --only: the guesses FROM..TO of the family (0-based; to split a run); --list: the family only.
+//   --trace: every K-th IPOPT iteration of every stage (objective, inf_pr, inf_du, μ, step) on
+//   stderr, and each stage's last one (to see where a stage stalls).
 //
 // The family: 16 problems (S-AWES and M-AWES, b = 5.5 and 26 m, power-density and average-power
 // objectives, and two envelopes: |l̈_t| ≤ 100 m/s² with reel-out fraction 0.5, and |l̈_t| ≤
@@ -124,7 +126,7 @@ struct Outcome {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int intervals = 10, max_iter = 1000, from = 0, to = 1 << 30;
+  int intervals = 10, max_iter = 1000, from = 0, to = 1 << 30, trace = 0;
   std::string json_file;
   bool list = false, simulate = false;
   for (int i = 1; i < argc; ++i) {
@@ -137,6 +139,8 @@ int main(int argc, char** argv) {
       list = true;
     else if (a == "--simulate")
       simulate = true;
+    else if (a == "--trace" && i + 1 < argc)
+      trace = std::max(1, std::atoi(argv[++i]));
     else if (a == "--json" && i + 1 < argc)
       json_file = argv[++i];
     else if (a == "--only" && i + 1 < argc) {
@@ -147,7 +151,7 @@ int main(int argc, char** argv) {
     } else {
       fmt::print(stderr,
                  "usage: guess_robustness [--intervals N] [--only FROM:TO] [--json FILE] "
-                 "[--max-iter N] [--list] [--simulate]\n");
+                 "[--max-iter N] [--list] [--simulate] [--trace K]\n");
       return 2;
     }
   }
@@ -199,7 +203,18 @@ int main(int argc, char** argv) {
     const auto& spec = specs[o.problem];
     auto p = base_problem(spec, intervals, max_iter);
     set_guess(p, o.r0, o.cone, o.v);
-    const auto sol = awefarm::study::solve_orbit(p);
+    awefarm::study::OrbitProgress progress;
+    if (trace > 0)
+      progress = [trace](const std::string& stage, const awefarm::solver::IterationInfo& it) {
+        if (it.iter % trace == 0)
+          fmt::print(stderr,
+                     "  {:<18} {:5d} f {:12.5e} inf_pr {:9.2e} inf_du {:9.2e} mu {:8.1e} "
+                     "alpha_pr {:8.2e}{}\n",
+                     stage, it.iter, it.objective, it.inf_pr, it.inf_du, it.mu, it.alpha_pr,
+                     it.restoration ? " r" : "");
+        return true;
+      };
+    const auto sol = awefarm::study::solve_orbit(p, progress);
     o.succeeded = sol.succeeded;
     o.iterations = sol.homotopy.total_iterations();
     o.wall = sol.solve_time;

@@ -270,3 +270,49 @@ TEST(BarrierCap, KeepsIpoptsAdaptiveMuAtOrBelowMuInit) {
 
 }  // namespace
 }  // namespace awefarm::study
+
+namespace awefarm::study {
+namespace {
+
+/// IPOPT's five warm-start pushes of a stage, all equal to `push`.
+bool pushes_are(const solver::IpoptSettings& s, double push) {
+  return s.warm_start_bound_push == push && s.warm_start_bound_frac == push &&
+         s.warm_start_slack_bound_push == push && s.warm_start_slack_bound_frac == push &&
+         s.warm_start_mult_bound_push == push;
+}
+
+// The retry after a lost first attempt (docs/solver.md, "Lost orbit and retry"): the power
+// density's retry is the multiplier start with IPOPT's own warm-start pushes on its objective
+// stage (with the first attempt's 1e-3 there, case D at tether safety factor 3 took 1,260 retry
+// iterations instead of 22 on the paper grid); every other setting, and the average power's
+// retry (the tracked start), are fine_grid_stages' own.
+TEST(RetryStages, KeepIpoptsWarmStartPushesOnTheMultiplierStartsObjectiveStage) {
+  const auto schedule = default_schedule(3000, ocp::ObjectiveKind::power_density);
+  const solver::IpoptSettings ipopt_default;
+  const auto first = fine_grid_stages(schedule, FineStart::multipliers);
+  const auto retry = retry_grid_stages(schedule, FineStart::tracked);
+  ASSERT_EQ(retry.size(), first.size());
+  bool objective_seen = false;
+  for (std::size_t i = 0; i < retry.size(); ++i) {
+    EXPECT_EQ(retry[i].id, first[i].id);
+    EXPECT_EQ(retry[i].ipopt.mu_init, first[i].ipopt.mu_init) << retry[i].name();
+    EXPECT_EQ(retry[i].ipopt.double_options, first[i].ipopt.double_options) << retry[i].name();
+    if (retry[i].id != StageId::objective) continue;
+    objective_seen = true;
+    EXPECT_TRUE(pushes_are(first[i].ipopt, 1e-3));  // the average power's first attempt
+    EXPECT_TRUE(pushes_are(retry[i].ipopt, ipopt_default.warm_start_bound_push));
+    ASSERT_TRUE(retry[i].fallback);
+    EXPECT_TRUE(pushes_are(*retry[i].fallback, ipopt_default.warm_start_bound_push));
+  }
+  EXPECT_TRUE(objective_seen);
+  const auto tracked = fine_grid_stages(schedule, FineStart::tracked);
+  const auto retry_of_power = retry_grid_stages(schedule, FineStart::multipliers);
+  ASSERT_EQ(retry_of_power.size(), tracked.size());
+  for (std::size_t i = 0; i < tracked.size(); ++i) {
+    EXPECT_EQ(retry_of_power[i].id, tracked[i].id);
+    EXPECT_TRUE(pushes_are(retry_of_power[i].ipopt, tracked[i].ipopt.warm_start_bound_push));
+  }
+}
+
+}  // namespace
+}  // namespace awefarm::study
