@@ -5,10 +5,11 @@
 // of the optima of each problem.
 //
 //   guess_robustness [--intervals N] [--only FROM:TO] [--json FILE] [--max-iter N] [--list]
-//                    [--simulate] [--trace K]
+//                    [--simulate] [--trace K] [--slacks]
 //   --only: the guesses FROM..TO of the family (0-based; to split a run); --list: the family only.
 //   --trace: every K-th IPOPT iteration of every stage (objective, inf_pr, inf_du, μ, step) on
-//   stderr, and each stage's last one (to see where a stage stalls).
+//   stderr (to see where a stage stalls).
+//   --slacks: the problems with OcpOptions::dynamics_slacks (docs/solver.md, "Dynamics slacks").
 //
 // The family: 16 problems (S-AWES and M-AWES, b = 5.5 and 26 m, power-density and average-power
 // objectives, and two envelopes: |l̈_t| ≤ 100 m/s² with reel-out fraction 0.5, and |l̈_t| ≤
@@ -128,7 +129,7 @@ struct Outcome {
 int main(int argc, char** argv) {
   int intervals = 10, max_iter = 1000, from = 0, to = 1 << 30, trace = 0;
   std::string json_file;
-  bool list = false, simulate = false;
+  bool list = false, simulate = false, slacks = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--intervals" && i + 1 < argc)
@@ -139,6 +140,8 @@ int main(int argc, char** argv) {
       list = true;
     else if (a == "--simulate")
       simulate = true;
+    else if (a == "--slacks")
+      slacks = true;
     else if (a == "--trace" && i + 1 < argc)
       trace = std::max(1, std::atoi(argv[++i]));
     else if (a == "--json" && i + 1 < argc)
@@ -151,7 +154,7 @@ int main(int argc, char** argv) {
     } else {
       fmt::print(stderr,
                  "usage: guess_robustness [--intervals N] [--only FROM:TO] [--json FILE] "
-                 "[--max-iter N] [--list] [--simulate] [--trace K]\n");
+                 "[--max-iter N] [--list] [--simulate] [--trace K] [--slacks]\n");
       return 2;
     }
   }
@@ -203,6 +206,7 @@ int main(int argc, char** argv) {
     const auto& spec = specs[o.problem];
     auto p = base_problem(spec, intervals, max_iter);
     set_guess(p, o.r0, o.cone, o.v);
+    p.ocp.dynamics_slacks = slacks;
     awefarm::study::OrbitProgress progress;
     if (trace > 0)
       progress = [trace](const std::string& stage, const awefarm::solver::IterationInfo& it) {

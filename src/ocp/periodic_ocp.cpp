@@ -113,6 +113,10 @@ void PeriodicOcp::set_stage(const StageSettings& s) {
     }
   const double nk = static_cast<double>(N) * model_.architecture().num_kites();
   for (int i : diag_fict_) stage_.weights[i] = s.fictitious_weight / nk;
+  // Dynamics slacks, per collocation point (k, j) the model's residuals: Σ b_j s² / N.
+  const int nr = model_.num_residuals();
+  for (int e = 0; e < n_slack_; ++e)
+    stage_.weights[n_w_ - n_slack_ + e] = s.slack_weight * bq(e / nr % d) / N;
   for (int i : diag_ctrl_) stage_.weights[i] = s.control_weight / nk;
   cache_valid_ = false;
 }
@@ -123,7 +127,21 @@ void PeriodicOcp::set_reference(std::vector<double> w_ref) {
   // Controls regularise towards zero, whatever the reference.
   for (int i : diag_fict_) stage_.w_ref[i] = 0.0;
   for (int i : diag_ctrl_) stage_.w_ref[i] = 0.0;
+  for (int i = n_w_ - n_slack_; i < n_w_; ++i) stage_.w_ref[i] = 0.0;
   cache_valid_ = false;
+}
+
+std::vector<double> PeriodicOcp::with_residuals_in_slacks(std::vector<double> w, bool zero) {
+  AWEFARM_DEMAND(static_cast<int>(w.size()) == n_w_);
+  if (n_slack_ == 0) return w;
+  if (zero) {
+    std::fill(w.end() - n_slack_, w.end(), 0.0);
+    return w;
+  }
+  // g = F − s is linear in s: s + g is the residual F.
+  evaluate_first_order(w);
+  for (int e = 0, i = n_w_ - n_slack_; e < n_slack_; ++e, ++i) w[i] += g_cache_[slack_row_[e]];
+  return w;
 }
 
 void PeriodicOcp::fix_theta(int theta_index, double value) {
@@ -188,6 +206,8 @@ void PeriodicOcp::bounds(std::span<double> w_lb, std::span<double> w_ub, std::sp
     for (int r : {idx_theta(model_.offsets().radius), idx_theta(model_.offsets().elevation)})
       w_lb[r] = w_ub[r] = w0_[r];
   }
+  if (stage_.settings.slack_weight == 0.0)
+    for (int i = n_w_ - n_slack_; i < n_w_; ++i) w_lb[i] = w_ub[i] = 0.0;
   if (!stage_.settings.induction) {
     const int a = idx_theta(model_.offsets().a);
     w_lb[a] = w_ub[a] = w0_[a];

@@ -96,6 +96,7 @@ void PeriodicOcp::build_blocks() {
           b->out_row.push_back(add_row(
               kCollocation, fmt::format("collocation[{},{}].{}", k, j, model_.residual_names()[r]),
               0.0, 0.0));
+          if (n_slack_ > 0) slack_row_.push_back(b->out_row.back());  // slack (k, j, r)
           b->out_c.push_back(1.0);
           b->out_group.push_back(kGroupNone);
         }
@@ -254,6 +255,10 @@ void PeriodicOcp::build_patterns() {
       }
     }
   }
+  // The dynamics slacks' entries −1 in their collocation rows.
+  const int first_slack = n_w_ - n_slack_;
+  for (int e = 0; e < n_slack_; ++e)
+    slack_jac_.push_back(jac_index(slack_row_[e], first_slack + e));
   // Diagonal entries for the quadratic terms (tracking and regularisation).
   grad_diag_.assign(n_w_, -1);
   for (int i = off_glob_; i < n_w_; ++i) grad_diag_[i] = hess_index(i, i);

@@ -46,6 +46,11 @@ void PeriodicOcp::evaluate_first_order(std::span<const double> w) {
       grad_cache_[b.gt_dst[e]] += objective_weight(b.out_group[o]) * b.gt_c[e] * b.jac[b.gt_src[e]];
     }
   }
+  // Dynamics slacks: F − s in their collocation rows.
+  for (int e = 0, i = n_w_ - n_slack_; e < n_slack_; ++e, ++i) {
+    g_cache_[slack_row_[e]] -= w[i];
+    jac_cache_[slack_jac_[e]] -= 1.0;
+  }
   for (int i = off_glob_; i < n_w_; ++i) {
     if (stage_.weights[i] == 0.0) continue;
     const double dv = w[i] - stage_.w_ref[i];

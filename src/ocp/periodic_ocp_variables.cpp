@@ -16,7 +16,8 @@ void PeriodicOcp::build_variables() {
   const int N = opt_.n_intervals, d = opt_.degree;
   index_ = VariableIndex(nth_, nx_, nu_, nz_, N, d);
   off_glob_ = index_.globals();
-  n_w_ = index_.size();
+  n_slack_ = opt_.dynamics_slacks ? N * d * model_.num_residuals() : 0;
+  n_w_ = index_.size() + n_slack_;
   scale_.assign(n_w_, 1.0);
   w_lb_.assign(n_w_, -kInf);
   w_ub_.assign(n_w_, kInf);
@@ -98,6 +99,11 @@ std::string PeriodicOcp::variable_name(int i) const {
   if (i < off_glob_) {
     const char* n[] = {"I_E", "I_F", "I_A"};
     return n[i - nth_ - 2];
+  }
+  if (i >= index_.size()) {  // dynamics slack: per collocation point the model's residuals
+    const int s = i - index_.size(), nr = model_.num_residuals(), d = opt_.degree;
+    return fmt::format("slack[{},{}].{}", s / nr / d, s / nr % d + 1,
+                       model_.residual_names()[s % nr]);
   }
   const int per = index_.per_interval();
   const int k = (i - off_glob_) / per, r = (i - off_glob_) % per;

@@ -12,18 +12,23 @@
 namespace awefarm::study {
 
 namespace {
+/// The `slacks` stage's weight of the dynamics slacks' penalty (OcpOptions::dynamics_slacks):
+/// against the tracking weight 1 and the fictitious inputs' 1e-2, the slacks carry only what
+/// the fictitious inputs cannot (docs/solver.md, "Dynamics slacks").
+constexpr double kSlackWeight = 1e3;
 /// The five warm-start pushes of `s` (bounds, slacks, multipliers) set to `push`.
 void set_warm_start_push(solver::IpoptSettings& s, double push) {
   s.warm_start_bound_push = s.warm_start_bound_frac = push;
   s.warm_start_slack_bound_push = s.warm_start_slack_bound_frac = push;
   s.warm_start_mult_bound_push = push;
 }
-constexpr EnumNames<StageId, 6> kStageNames{{{StageId::tracking, "tracking"},
+constexpr EnumNames<StageId, 7> kStageNames{{{StageId::tracking, "tracking"},
                                              {StageId::fictitious, "fictitious"},
                                              {StageId::power, "power"},
                                              {StageId::objective, "objective"},
                                              {StageId::final_solve, "final"},
-                                             {StageId::resampled, "resampled"}}};
+                                             {StageId::resampled, "resampled"},
+                                             {StageId::slacks, "slacks"}}};
 }  // namespace
 
 std::string_view to_string(StageId id) { return enum_name(kStageNames, id); }
@@ -57,7 +62,8 @@ void IpoptOverrides::apply(HomotopyStage& st) const {
   if (st.fallback) apply(*st.fallback);
 }
 
-std::vector<HomotopyStage> default_schedule(int max_iter, ocp::ObjectiveKind objective) {
+std::vector<HomotopyStage> default_schedule(int max_iter, ocp::ObjectiveKind objective,
+                                            bool dynamics_slacks) {
   std::vector<HomotopyStage> s;
   solver::IpoptSettings loose;
   loose.max_iter = max_iter;
@@ -83,6 +89,15 @@ std::vector<HomotopyStage> default_schedule(int max_iter, ocp::ObjectiveKind obj
   track.settings.fictitious_weight = 1e-2;
   track.settings.phase_fix = false;
   track.settings.freeze_cylinder = true;
+  if (dynamics_slacks) {
+    // 0. The DAE rows' slacks carry what the fictitious inputs cannot (the guess's residual at
+    // each collocation point, the nodes without fictitious inputs): this stage starts feasible,
+    // and `tracking` starts from its optimum (docs/solver.md, "Dynamics slacks").
+    HomotopyStage slacks = track;
+    slacks.id = StageId::slacks;
+    slacks.settings.slack_weight = kSlackWeight;
+    s.push_back(slacks);
+  }
   s.push_back(track);
   // 2. Fictitious inputs removed: the true model (γ = 0), still tracking.
   HomotopyStage fict = track;
@@ -312,6 +327,17 @@ void HomotopyRun::run_through(std::optional<StageId> until) {
   while (next_ < schedule_.size()) {
     const auto& st = schedule_[next_++];
     ocp_.set_stage(st.settings);
+    if (ocp_.num_slacks() > 0) {
+      // A cold stage with dynamics slacks starts where every DAE row holds; a stage without
+      // them starts with them at 0 (their bounds).
+      if (st.settings.slack_weight > 0 && !have_warm_) {
+        point_ = ocp_.with_residuals_in_slacks(point_);
+      } else if (st.settings.slack_weight == 0) {
+        point_ = ocp_.with_residuals_in_slacks(point_, /*zero=*/true);
+        if (have_warm_) warm_.w = ocp_.with_residuals_in_slacks(warm_.w, /*zero=*/true);
+      }
+      ocp_.set_initial_point(point_);
+    }
     const std::string name = st.name();
     solver::ProgressCallback cb;
     if (progress_) cb = [&](const solver::IterationInfo& it) { return progress_(name, it); };

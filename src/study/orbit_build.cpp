@@ -84,7 +84,8 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   auto& nlp = build.nlp();
   ContinuationOutcome out;
   out.solved_on = &nlp;
-  auto schedule = default_schedule(problem.max_iter, problem.ocp.objective);
+  auto schedule =
+      default_schedule(problem.max_iter, problem.ocp.objective, problem.ocp.dynamics_slacks);
   for (auto& s : schedule) {
     s.settings.induction = build.params().options.averaged_induction;
     problem.ipopt.apply(s);

@@ -96,4 +96,22 @@ TEST(ScenarioOverrides, PaperCasesSurviveTheTripThroughTheirScenarioText) {
   EXPECT_EQ(p.ocp.n_intervals, 40);
 }
 
+// solver.dynamics_slacks (docs/solve.md): off unless set, read as a boolean, reported in the
+// problem's JSON.
+TEST(ScenarioOverrides, DynamicsSlacksAreOffUnlessSet) {
+  io::CaseSettings s;
+  EXPECT_FALSE(io::paper_case_problem('B', s).get().ocp.dynamics_slacks);
+  s.overrides = {"solver.dynamics_slacks=true"};
+  const auto p = io::paper_case_problem('B', s).get();
+  EXPECT_TRUE(p.ocp.dynamics_slacks);
+  EXPECT_EQ(io::problem_to_json(p)["solver"]["dynamics_slacks"], true);
+  s.overrides = {"solver.dynamics_slacks=1"};
+  try {
+    (void)io::paper_case_problem('B', s);
+    ADD_FAILURE() << "solver.dynamics_slacks = 1 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("solver.dynamics_slacks"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace

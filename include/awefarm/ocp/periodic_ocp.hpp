@@ -54,6 +54,12 @@ struct OcpOptions {
   /// ~5 % of a solve, and idle OpenMP workers spin against MUMPS; parallel solves (table cases,
   /// sweep points) use the cores better.
   int threads = 1;
+  /// Dynamics slacks (docs/solver.md, "Dynamics slacks"): one slack variable s per DAE row at
+  /// every collocation point, appended after the transcription's own variables, entering the
+  /// row as F − s = 0. A stage with StageSettings::slack_weight > 0 frees and penalises them
+  /// (the homotopy's first stage: any guess within the bounds satisfies every DAE row with
+  /// s = F at the guess); every other stage fixes them at 0, which is the problem without them.
+  bool dynamics_slacks = false;
   void validate() const;
 };
 
@@ -73,6 +79,9 @@ struct StageSettings {
   /// Hold the cylinder R and θe at their current values: before the power-density stage nothing
   /// prices R, and the interior-point barrier of the ellipse rows alone would push R → ∞.
   bool freeze_cylinder = false;
+  /// Weight of the dynamics slacks' penalty Σ b_j s² / N (OcpOptions::dynamics_slacks); 0 fixes
+  /// them at 0.
+  double slack_weight = 0.0;
 };
 
 /// Bounds of path constraint `c` at a point of the reel-out (reel_in = false) or reel-in phase:
@@ -139,6 +148,12 @@ class PeriodicOcp final : public Nlp {
   }
   /// Initial point (scaled w).
   void set_initial_point(std::vector<double> w0);
+  /// Number of dynamics slacks (OcpOptions::dynamics_slacks; 0 without them). They are the last
+  /// variables of w, per collocation point (k, j) the model's residuals in order.
+  int num_slacks() const { return n_slack_; }
+  /// `w` with the dynamics slacks set to the DAE residuals at w under the current stage (its γ),
+  /// so that every collocation row holds there, or (`zero`) set to 0. Without slacks: `w`.
+  std::vector<double> with_residuals_in_slacks(std::vector<double> w, bool zero = false);
   const std::vector<double>& initial_point_ref() const { return w0_; }
 
   // ---- Nlp ----
@@ -232,6 +247,8 @@ class PeriodicOcp final : public Nlp {
       dl_t_vars_;  ///< (variable, phase code) pairs flattened: phase code in dl_t_code_
   std::vector<int> dl_t_code_;              ///< 0 reel-out ≥ 0, 1 reel-in ≤ 0, 2 = 0
   std::vector<int> diag_fict_, diag_ctrl_;  ///< variable indices of regularised controls
+  int n_slack_ = 0;                         ///< dynamics slacks (the last variables of w)
+  std::vector<int> slack_row_, slack_jac_;  ///< per slack: its collocation row, Jacobian entry
   StageState stage_;
   std::vector<std::unique_ptr<Block>> blocks_;
   std::vector<ad::Function> tapes_;  ///< owned derived tapes (collocation, quadrature, global)

@@ -25,11 +25,12 @@
 
 namespace awefarm::study {
 
-/// The stages of the homotopy, in schedule order, and the tracking stage of the mesh
-/// continuation on the fine grid (`resampled`).
-enum class StageId { tracking, fictitious, power, objective, final_solve, resampled };
+/// The stages of the homotopy, in schedule order, the tracking stage of the mesh continuation on
+/// the fine grid (`resampled`) and the stage before `tracking` with dynamics slacks (`slacks`,
+/// OcpOptions::dynamics_slacks only).
+enum class StageId { tracking, fictitious, power, objective, final_solve, resampled, slacks };
 /// The stage's name in reports: "tracking", "fictitious", "power", "objective", "final",
-/// "resampled".
+/// "resampled", "slacks".
 std::string_view to_string(StageId id);
 
 /// Where a stage runs: on the problem's grid, or on the coarse grid of a mesh continuation
@@ -88,12 +89,16 @@ struct IpoptOverrides {
 };
 
 /// Default schedule: tracking, fictitious inputs out, average power at fixed R, the problem's
-/// objective, final accurate solve. For the average-power objective the fictitious and power
-/// stages use IPOPT's monotone μ (the AP2 orbit: 266 → 165 iterations, the same optimum;
-/// docs/solver.md); the power-density problems keep the adaptive μ everywhere (monotone on the
-/// power stage made case B infeasible).
+/// objective, final accurate solve. With `dynamics_slacks` (the transcription's
+/// OcpOptions::dynamics_slacks) a `slacks` stage comes first: the tracking of the guess with
+/// the fictitious inputs and the DAE rows' slacks free and penalised, which any guess within the
+/// bounds satisfies; `tracking` then starts from its optimum with the slacks fixed at 0. For the
+/// average-power objective the fictitious and power stages use IPOPT's monotone μ (the AP2 orbit:
+/// 266 → 165 iterations, the same optimum; docs/solver.md); the power-density problems keep the
+/// adaptive μ everywhere (monotone on the power stage made case B infeasible).
 std::vector<HomotopyStage> default_schedule(
-    int max_iter = 1000, ocp::ObjectiveKind objective = ocp::ObjectiveKind::power_density);
+    int max_iter = 1000, ocp::ObjectiveKind objective = ocp::ObjectiveKind::power_density,
+    bool dynamics_slacks = false);
 
 /// Called for every IPOPT iteration with the stage name; return false to stop the solve (the
 /// stage ends with status User_Requested_Stop).
