@@ -12,10 +12,11 @@
 namespace awefarm::study {
 
 namespace {
-/// The `slacks` stage's weight of the dynamics slacks' penalty (OcpOptions::dynamics_slacks):
-/// against the tracking weight 1 and the fictitious inputs' 1e-2, the slacks carry only what
-/// the fictitious inputs cannot (docs/solver.md, "Dynamics slacks").
-constexpr double kSlackWeight = 1e3;
+/// The `slacks` stage's weight of the dynamics slacks' penalty (OcpOptions::dynamics_slacks),
+/// against the tracking weight 1 and the fictitious inputs' 1e-2. With 1e3 the stage ended in
+/// IPOPT's restoration phase (Restoration_Failed) from 2 of the first 16 guesses of
+/// bench/guess_robustness; with 10 those solve (docs/notes/guess-robustness.md).
+constexpr double kSlackWeight = 10;
 /// The five warm-start pushes of `s` (bounds, slacks, multipliers) set to `push`.
 void set_warm_start_push(solver::IpoptSettings& s, double push) {
   s.warm_start_bound_push = s.warm_start_bound_frac = push;
