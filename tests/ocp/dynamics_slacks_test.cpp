@@ -24,7 +24,21 @@ struct Pair {
     o.degree = 2;
     return o;
   }
+  OcpOptions with_slacks() const {
+    auto o = base();
+    o.dynamics_slacks = true;
+    return o;
+  }
 };
+
+/// A stage with the slacks free (slack_weight > 0).
+StageSettings free_slacks(double gamma, double slack_weight, double tracking_weight = 0.0) {
+  StageSettings s;
+  s.gamma = gamma;
+  s.slack_weight = slack_weight;
+  s.tracking_weight = tracking_weight;
+  return s;
+}
 
 std::vector<double> seeded_point(int n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -37,9 +51,7 @@ std::vector<double> seeded_point(int n, std::uint64_t seed) {
 TEST(DynamicsSlacks, OnePerDaeRowAndPointAppendedAfterTheTranscription) {
   Pair p;
   PeriodicOcp plain(p.m, p.f, p.base());
-  auto o = p.base();
-  o.dynamics_slacks = true;
-  PeriodicOcp slack(p.m, p.f, o);
+  PeriodicOcp slack(p.m, p.f, p.with_slacks());
   EXPECT_EQ(plain.num_slacks(), 0);
   EXPECT_EQ(slack.num_slacks(), 4 * 2 * p.m.num_residuals());
   EXPECT_EQ(slack.num_variables(), plain.num_variables() + slack.num_slacks());
@@ -57,9 +69,7 @@ TEST(DynamicsSlacks, OnePerDaeRowAndPointAppendedAfterTheTranscription) {
 TEST(DynamicsSlacks, FixedAtZeroTheyLeaveTheProblemWithoutThem) {
   Pair p;
   PeriodicOcp plain(p.m, p.f, p.base());
-  auto o = p.base();
-  o.dynamics_slacks = true;
-  PeriodicOcp slack(p.m, p.f, o);
+  PeriodicOcp slack(p.m, p.f, p.with_slacks());
   StageSettings s;
   s.gamma = 0.4;
   s.tracking_weight = 0.3;
@@ -85,13 +95,8 @@ TEST(DynamicsSlacks, FixedAtZeroTheyLeaveTheProblemWithoutThem) {
 // point, leaving every other row as it was.
 TEST(DynamicsSlacks, AbsorbEveryDaeRowAtAnyPoint) {
   Pair p;
-  auto o = p.base();
-  o.dynamics_slacks = true;
-  PeriodicOcp slack(p.m, p.f, o);
-  StageSettings s;
-  s.gamma = 1.0;
-  s.slack_weight = 1e3;
-  slack.set_stage(s);
+  PeriodicOcp slack(p.m, p.f, p.with_slacks());
+  slack.set_stage(free_slacks(1.0, 10.0));
   const int n = slack.num_variables(), m = slack.num_constraints();
   std::vector<double> lb(n), ub(n), glb(m), gub(m);
   slack.bounds(lb, ub, glb, gub);
@@ -117,14 +122,8 @@ TEST(DynamicsSlacks, AbsorbEveryDaeRowAtAnyPoint) {
 
 TEST(DynamicsSlacks, ExactDerivatives) {
   Pair p;
-  auto o = p.base();
-  o.dynamics_slacks = true;
-  PeriodicOcp slack(p.m, p.f, o);
-  StageSettings s;
-  s.gamma = 0.7;
-  s.tracking_weight = 0.2;
-  s.slack_weight = 3.0;
-  slack.set_stage(s);
+  PeriodicOcp slack(p.m, p.f, p.with_slacks());
+  slack.set_stage(free_slacks(0.7, 3.0, 0.2));
   slack.set_reference(std::vector<double>(slack.num_variables(), 0.9));
   const auto w = seeded_point(slack.num_variables(), 5);
   NlpCheckOptions opt;
