@@ -41,6 +41,9 @@ endforeach()
 # solved orbit, and the io tests that draw.
 target_link_libraries(physics_derivatives_test PRIVATE awefarm_ad)
 target_link_libraries(study_orbit_test PRIVATE awefarm_sim)
+# The two-kite "multi" unit against "dual" compares the NLPs study::solve_orbit builds
+# (src/study/orbit_build.hpp, internal to the study layer).
+target_include_directories(study_multi_two_kites_test PRIVATE ${PROJECT_SOURCE_DIR}/src/study)
 # io tests that draw: a figure written atomically, the orbit figure of a synthetic solution.
 target_link_libraries(io_atomic_file_test PRIVATE awefarm_plot)
 target_link_libraries(io_orbit_scenario_test PRIVATE awefarm_plot)
