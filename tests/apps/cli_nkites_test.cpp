@@ -54,8 +54,8 @@ TEST_F(CliNKites, BadKiteCountsExitTwoAndWriteNothing) {
   EXPECT_NE(ok.out.find("kites = 4"), std::string::npos) << ok.out;
 }
 
-// Case B's setting with the tether safety factor 10 of docs/beyond.md (measured there: PD
-// 11.75 MW/km², 375 iterations on 10 intervals).
+// Case B's setting with the tether safety factor 10, the alternative reading of docs/beyond.md
+// (measured in docs/notes/nkites-study.md: PD 11.75 MW/km², 375 iterations on 10 intervals).
 TEST_F(CliNKites, ThreeKitesCoarseSolveKeepsEveryKiteInItsSector) {
   const auto out = dir_ / "n3";
   const auto r = run_cli("solve " + kCaseB +
