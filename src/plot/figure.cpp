@@ -80,6 +80,13 @@ void Panel::text(double x, double y, std::string s, Color c, double just) {
   prims_.push_back(std::move(p));
 }
 
+Panel& Panel::inset(std::array<double, 4> box) {
+  AWEFARM_DEMAND(box[0] >= 0 && box[0] < box[1] && box[1] <= 1 && box[2] >= 0 &&
+                 box[2] < box[3] && box[3] <= 1);
+  insets_.emplace_back(box, Panel{});
+  return insets_.back().second;
+}
+
 std::string extension(ImageFormat f) {
   switch (f) {
     case ImageFormat::kSvg:
@@ -96,6 +103,19 @@ Figure::Figure(double width_in, double height_in, int rows, int cols)
     : width_in_(width_in), height_in_(height_in), rows_(rows), cols_(cols), panels_(rows * cols) {
   AWEFARM_DEMAND(width_in > 0 && height_in > 0 && width_in < 100 && height_in < 100 && rows > 0 &&
                  cols > 0);
+  set_column_weights(std::vector<double>(cols, 1.0));
+}
+
+void Figure::set_column_weights(std::vector<double> weights) {
+  AWEFARM_DEMAND(static_cast<int>(weights.size()) == cols_);
+  double sum = 0;
+  for (double w : weights) {
+    AWEFARM_DEMAND(w > 0);
+    sum += w;
+  }
+  col_x_ = {0.0};
+  for (double w : weights) col_x_.push_back(col_x_.back() + w / sum);
+  col_x_.back() = 1.0;
 }
 
 namespace {
@@ -189,10 +209,22 @@ constexpr double kDigitAspect = 0.85, kTextAspect = 0.8;
 constexpr double kLegendGap = 0.7, kLegendPad = 0.45, kLegendPitch = 1.6, kLegendSample = 2.4,
                  kLegendTextGap = 0.6, kLegendColumnGap = 1.4;
 
-/// Characters of a UTF-8 string (code points: "²" is one).
+/// Characters of a UTF-8 string as drawn (code points: "²" is one; combining marks such as the
+/// dot of "l̇" and PLplot's sub-/superscript escapes #d and #u take no width).
 std::size_t text_chars(const std::string& s) {
   std::size_t n = 0;
-  for (unsigned char c : s) n += (c & 0xC0) != 0x80;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c == '#' && i + 1 < s.size() && (s[i + 1] == 'd' || s[i + 1] == 'u')) {
+      ++i;
+      continue;
+    }
+    // U+0300..U+036F (combining diacritical marks): UTF-8 0xCC 0x80 .. 0xCD 0xAF.
+    if ((c == 0xCC || (c == 0xCD && i + 1 < s.size() &&
+                       static_cast<unsigned char>(s[i + 1]) <= 0xAF)))
+      continue;
+    n += (c & 0xC0) != 0x80;
+  }
   return n;
 }
 
@@ -261,7 +293,23 @@ PanelLayout compute_layout(const Panel& p, const LayoutMetrics& m) {
     L.legend_band_mm = legend_h + kLegendGap * ch;
     y1 -= L.legend_band_mm / m.height_mm;
   }
-  if (p.equal_aspect_) {
+  double xmin = p.xmin_, xmax = p.xmax_, ymin = p.ymin_, ymax = p.ymax_;
+  if (p.equal_aspect_ && p.fill_box_) {
+    // Equal data units on both axes: the limits widened about their centre to the box.
+    const double w = (x1 - x0) * m.width_mm, h = (y1 - y0) * m.height_mm;
+    if (w > 0 && h > 0) {
+      const double dx = xmax - xmin, dy = ymax - ymin;
+      if (dy / dx < h / w) {
+        const double c = 0.5 * (ymin + ymax), half = 0.5 * dx * h / w;
+        ymin = c - half;
+        ymax = c + half;
+      } else {
+        const double c = 0.5 * (xmin + xmax), half = 0.5 * dy * w / h;
+        xmin = c - half;
+        xmax = c + half;
+      }
+    }
+  } else if (p.equal_aspect_) {
     // Equal data units on both axes: the largest such box inside, centred.
     const double want = (p.ymax_ - p.ymin_) / (p.xmax_ - p.xmin_);  // height/width [mm/mm]
     const double w = (x1 - x0) * m.width_mm, h = (y1 - y0) * m.height_mm;
@@ -275,6 +323,7 @@ PanelLayout compute_layout(const Panel& p, const LayoutMetrics& m) {
     }
   }
   L.data = {x0, x1, y0, y1};
+  L.limits = {xmin, xmax, ymin, ymax};
   if (n > 0) {
     // Centred above the box, or moved sideways (over the margins) as far as it takes to stay on
     // the panel's share of the figure; wider than that: centred on it.
@@ -292,22 +341,22 @@ PanelLayout compute_layout(const Panel& p, const LayoutMetrics& m) {
 
   // Tick steps with room for every label: x labels side by side, y labels one above the other.
   const double w_mm = (x1 - x0) * m.width_mm, h_mm = (y1 - y0) * m.height_mm;
-  double xstep = nice_tick_step(p.xmax_ - p.xmin_, 12);
+  double xstep = nice_tick_step(xmax - xmin, 12);
   for (int k = 0; k < 30; ++k) {
     const double label_mm =
-        (kDigitAspect * static_cast<double>(max_label_chars(p.xmin_, p.xmax_, xstep)) + 1.0) * ch;
-    const double labels = std::floor((p.xmax_ - p.xmin_) / xstep) + 1;
+        (kDigitAspect * static_cast<double>(max_label_chars(xmin, xmax, xstep)) + 1.0) * ch;
+    const double labels = std::floor((xmax - xmin) / xstep) + 1;
     if (labels * label_mm <= w_mm) break;
-    xstep = nice_tick_step(p.xmax_ - p.xmin_, std::max(2, static_cast<int>(labels) - 1));
+    xstep = nice_tick_step(xmax - xmin, std::max(2, static_cast<int>(labels) - 1));
   }
   L.x_tick = xstep;
   // At least 3 labels' worth of steps, so that at least two fall inside the range.
-  L.y_tick =
-      nice_tick_step(p.ymax_ - p.ymin_, std::clamp(static_cast<int>(h_mm / (1.8 * ch)), 3, 10));
+  L.y_tick = nice_tick_step(ymax - ymin, std::clamp(static_cast<int>(h_mm / (1.8 * ch)), 3, 10));
   return L;
 }
 
-PanelLayout fit_layout(const Panel& p, double width_mm, double height_mm, double char_mm) {
+PanelLayout fit_layout(const Panel& p, double width_mm, double height_mm, double char_mm,
+                       const std::array<double, 4>* margins_mm) {
   AWEFARM_DEMAND(width_mm > 0 && height_mm > 0 && char_mm > 0);
   LayoutMetrics m;
   m.width_mm = width_mm;
@@ -316,15 +365,18 @@ PanelLayout fit_layout(const Panel& p, double width_mm, double height_mm, double
   // Margins [character heights] from the panel's own labels; the y tick labels' width depends on
   // the y step, which depends on the box height: iterate until the width settles.
   const bool xl = !p.xlabel_.empty(), yl = !p.ylabel_.empty(), tl = !p.title_.empty();
-  const double bottom = xl ? kXLabelDisp + kBaselineSide + 0.2 : p.x_tick_labels_ ? 2.3 : 0.6;
+  const double bottom = xl                                ? kXLabelDisp + kBaselineSide + 0.2
+                        : p.x_tick_labels_ && p.axes_ ? 2.3
+                                                      : 0.6;
   const double top = tl ? kTitleDisp + kAscentSide + 0.4 : 0.8;
   std::size_t ny = 4, nx = max_label_chars(p.xmin_, p.xmax_, nice_tick_step(p.xmax_ - p.xmin_, 12));
   PanelLayout L;
   for (int pass = 0; pass < 4; ++pass) {
-    const double ticks = 0.5 + kDigitAspect * static_cast<double>(ny);
+    const double ticks = p.axes_ ? 0.5 + kDigitAspect * static_cast<double>(ny) : 0.2;
     const double ydisp = ticks + 0.3 + kBaselineSide;  // the rotated y label, 0.3 from them
     const double left = yl ? ydisp + kAscentSide + 0.3 : ticks + 0.3;
-    const double right = std::max(1.0, 0.5 * kDigitAspect * static_cast<double>(nx) + 0.3);
+    const double right =
+        p.axes_ ? std::max(1.0, 0.5 * kDigitAspect * static_cast<double>(nx) + 0.3) : 0.5;
     // The data box keeps at least a fifth of the subpage either way.
     const double x0 = std::min(left * char_mm / width_mm, 0.6);
     const double x1 = std::max(1 - right * char_mm / width_mm, x0 + 0.2);
@@ -334,10 +386,25 @@ PanelLayout fit_layout(const Panel& p, double width_mm, double height_mm, double
     L = compute_layout(p, m);
     L.y_label_disp = ydisp;
     L.frame_height_mm = (y0 + 1 - y1) * height_mm + L.legend_band_mm;
-    const std::size_t ny2 = max_label_chars(p.ymin_, p.ymax_, L.y_tick);
-    nx = max_label_chars(p.xmin_, p.xmax_, L.x_tick);
+    L.margins_mm = {x0 * width_mm, (1 - x1) * width_mm, y0 * height_mm,
+                    (1 - y1) * height_mm + L.legend_band_mm};
+    const std::size_t ny2 = max_label_chars(L.limits[2], L.limits[3], L.y_tick);
+    nx = max_label_chars(L.limits[0], L.limits[1], L.x_tick);
     if (ny2 == ny) break;
     ny = ny2;
+  }
+  if (margins_mm) {
+    // The given margins (the largest of a row or column): the box as they leave it, the y label
+    // at the left margin's edge (aligned with the other panels' of the column).
+    const auto& g = *margins_mm;
+    const double x0 = std::min(g[0] / width_mm, 0.6), x1 = std::max(1 - g[1] / width_mm, x0 + 0.2);
+    const double y0 = std::min(g[2] / height_mm, 0.6);
+    const double y1 = std::max(1 - (g[3] - L.legend_band_mm) / height_mm, y0 + 0.2);
+    m.vsta = {x0, x1, y0, y1};
+    L = compute_layout(p, m);
+    L.y_label_disp = yl ? g[0] / char_mm - kAscentSide - 0.3 : 0;
+    L.frame_height_mm = (y0 + 1 - y1) * height_mm + L.legend_band_mm;
+    L.margins_mm = g;
   }
   if (tl) {
     const double c = 0.5 * (L.data[0] + L.data[1]);
@@ -353,18 +420,11 @@ namespace {
 /// Draws panel `p` in `rect` (normalised page coordinates {x0, x1, y0, y1}; the page is PLplot's
 /// one subpage) of `width_mm` × `height_mm`, with characters `char_mm` high; `line_scale`
 /// converts Panel line widths to device units.
-PanelLayout draw_panel(plstream& pls, const Panel& p, const std::array<double, 4>& rect,
-                       double width_mm, double height_mm, double char_mm, double line_scale) {
-  LayoutMetrics m;
-  m.width_mm = width_mm;
-  m.height_mm = height_mm;
-  m.char_mm = char_mm;
-  PanelLayout lay = fit_layout(p, m.width_mm, m.height_mm, m.char_mm);
-  const double rw = rect[1] - rect[0], rh = rect[3] - rect[2];
-  lay.data_page = {rect[0] + lay.data[0] * rw, rect[0] + lay.data[1] * rw,
-                   rect[2] + lay.data[2] * rh, rect[2] + lay.data[3] * rh};
-  pls.vpor(lay.data_page[0], lay.data_page[1], lay.data_page[2], lay.data_page[3]);
-  pls.wind(p.xmin_, p.xmax_, p.ymin_, p.ymax_);
+/// Draws the primitives of `p` into the current viewport and window; returns the ones with a
+/// legend entry (second: 1 for markers).
+std::vector<std::pair<const Panel::Prim*, int>> draw_prims(plstream& pls, const Panel& p,
+                                                           const std::array<double, 4>& lim,
+                                                           double line_scale) {
   std::vector<std::pair<const Panel::Prim*, int>> legend;
   for (const auto& q : p.prims()) {
     use_color(pls, q.color);
@@ -388,7 +448,7 @@ PanelLayout draw_panel(plstream& pls, const Panel& p, const std::array<double, 4
         pls.line(2, q.x.data(), q.y.data());
         // Arrow head: two short strokes at ±25° from the shaft, 4 % of the panel width long.
         const double dx = q.x[1] - q.x[0], dy = q.y[1] - q.y[0];
-        const double ang = std::atan2(dy, dx), len = 0.04 * (p.xmax_ - p.xmin_);
+        const double ang = std::atan2(dy, dx), len = 0.04 * (lim[1] - lim[0]);
         for (double s : {-1.0, 1.0}) {
           const double a = ang + std::numbers::pi + s * 25 * std::numbers::pi / 180;
           double hx[2] = {q.x[1], q.x[1] + len * std::cos(a)};
@@ -404,9 +464,61 @@ PanelLayout draw_panel(plstream& pls, const Panel& p, const std::array<double, 4
     pls.lsty(1);
     if (!q.legend.empty()) legend.emplace_back(&q, q.kind == Panel::Prim::kMarkers ? 1 : 0);
   }
+  return legend;
+}
+
+PanelLayout draw_panel(plstream& pls, const Panel& p, const std::array<double, 4>& rect,
+                       double width_mm, double height_mm, double char_mm, double line_scale,
+                       const std::array<double, 4>* margins_mm) {
+  LayoutMetrics m;
+  m.width_mm = width_mm;
+  m.height_mm = height_mm;
+  m.char_mm = char_mm;
+  PanelLayout lay = fit_layout(p, m.width_mm, m.height_mm, m.char_mm, margins_mm);
+  const double rw = rect[1] - rect[0], rh = rect[3] - rect[2];
+  lay.data_page = {rect[0] + lay.data[0] * rw, rect[0] + lay.data[1] * rw,
+                   rect[2] + lay.data[2] * rh, rect[2] + lay.data[3] * rh};
+  const auto& lim = lay.limits;
+  pls.vpor(lay.data_page[0], lay.data_page[1], lay.data_page[2], lay.data_page[3]);
+  pls.wind(lim[0], lim[1], lim[2], lim[3]);
+  const auto legend = draw_prims(pls, p, lim, line_scale);
   use_color(pls, colors::kBlack);
   pls.width(line_scale);
-  pls.box(p.x_tick_labels_ ? "bcnst" : "bcst", lay.x_tick, 0, "bcnstv", lay.y_tick, 0);
+  if (p.axes_)
+    pls.box(p.x_tick_labels_ ? "bcnst" : "bcst", lay.x_tick, 0, "bcnstv", lay.y_tick, 0);
+  // Insets over the data box: white ground, the inset's primitives, a frame.
+  for (const auto& [box, in] : p.insets()) {
+    const auto& d = lay.data_page;
+    const double bw = d[1] - d[0], bh = d[3] - d[2];
+    double ix0 = d[0] + box[0] * bw, ix1 = d[0] + box[1] * bw, iy0 = d[2] + box[2] * bh,
+           iy1 = d[2] + box[3] * bh;
+    const std::array<double, 4> il{in.xmin_, in.xmax_, in.ymin_, in.ymax_};
+    if (in.equal_aspect_) {
+      // Shrink towards the corner of the data box the inset's box is nearest to.
+      const double w = (ix1 - ix0) * width_mm / rw, h = (iy1 - iy0) * height_mm / rh;
+      const double want = (il[3] - il[2]) / (il[1] - il[0]);
+      const bool right = box[0] + box[1] > 1, top = box[2] + box[3] > 1;
+      if (h / w > want) {
+        const double hh = w * want * rh / height_mm;
+        if (top) iy0 = iy1 - hh;
+        else iy1 = iy0 + hh;
+      } else {
+        const double ww = h / want * rw / width_mm;
+        if (right) ix0 = ix1 - ww;
+        else ix1 = ix0 + ww;
+      }
+    }
+    pls.vpor(ix0, ix1, iy0, iy1);
+    pls.wind(0, 1, 0, 1);
+    PLFLT fx[4] = {0, 1, 1, 0}, fy[4] = {0, 0, 1, 1};
+    use_color(pls, Color{255, 255, 255});
+    pls.fill(4, fx, fy);
+    pls.wind(il[0], il[1], il[2], il[3]);
+    draw_prims(pls, in, il, line_scale);
+    use_color(pls, colors::kBlack);
+    pls.width(line_scale);
+    pls.box("bc", 0, 0, "bc", 0, 0);
+  }
   if (!p.xlabel_.empty()) pls.mtex("b", kXLabelDisp, 0.5, 0.5, p.xlabel_.c_str());
   if (!p.ylabel_.empty()) pls.mtex("l", lay.y_label_disp, 0.5, 0.5, p.ylabel_.c_str());
   // The title above the box, or above the legend.
@@ -489,13 +601,14 @@ bool complete_image(const std::filesystem::path& path, ImageFormat f) {
 
 double Figure::height_in() const {
   // In PLplot millimetres of the nominal size (the layout scales with the page).
-  const double ch = kFontPt / kEmPerChar * 25.4 / 72, col_w = width_in_ * 25.4 / cols_;
+  const double ch = kFontPt / kEmPerChar * 25.4 / 72;
   double need = 0;
   for (int r = 0; r < rows_; ++r) {
     double row = 0;
     for (int c = 0; c < cols_; ++c) {
       const Panel& p = panels_[r * cols_ + c];
-      if (!p.equal_aspect_) return height_in_;
+      const double col_w = width_in_ * 25.4 * (col_x_[c + 1] - col_x_[c]);
+      if (!p.equal_aspect_ || p.fill_box_) return height_in_;
       const auto L = fit_layout(p, col_w, 1000, ch);  // a tall subpage: the width limits
       row = std::max(row, L.frame_height_mm + (L.data[3] - L.data[2]) * 1000);
     }
@@ -555,28 +668,43 @@ void Figure::render(const std::filesystem::path& tmp, ImageFormat f) const {
     pls.adv(0);
     PLFLT mx0, mx1, my0, my1;
     pls.gspa(mx0, mx1, my0, my1);
-    const double page_w = mx1 - mx0, page_h = my1 - my0, col_w = page_w / cols_;
+    const double page_w = mx1 - mx0, page_h = my1 - my0;
+    auto col_w = [&](int c) { return page_w * (col_x_[c + 1] - col_x_[c]); };
     // Row heights: every row's data boxes equally high, each row adding its own margins
     // (a row with x tick labels and an axis label is taller than one without).
     std::vector<double> frame(rows_, 0.0), row_h(rows_, page_h / rows_);
     for (int r = 0; r < rows_; ++r)
       for (int c = 0; c < cols_; ++c)
-        frame[r] =
-            std::max(frame[r], fit_layout(panels_[r * cols_ + c], col_w, 1000, ch).frame_height_mm);
+        frame[r] = std::max(frame[r],
+                            fit_layout(panels_[r * cols_ + c], col_w(c), 1000, ch).frame_height_mm);
     double frames = 0;
     for (double v : frame) frames += v;
     const double box = (page_h - frames) / rows_;
     if (box > 0.25 * page_h / rows_)
       for (int r = 0; r < rows_; ++r) row_h[r] = box + frame[r];
+    // Shared margins: the panels of a column get the largest left and right margin of the
+    // column (stacked panels share one x axis, aligned to the pixel), those of a row the
+    // largest bottom and top (equally high boxes), each panel's own laid out at its size.
+    std::vector<std::array<double, 4>> margins(panels_.size());
+    std::vector<double> left(cols_, 0.0), right(cols_, 0.0), bottom(rows_, 0.0), up(rows_, 0.0);
+    for (int r = 0; r < rows_; ++r)
+      for (int c = 0; c < cols_; ++c) {
+        const auto g = fit_layout(panels_[r * cols_ + c], col_w(c), row_h[r], ch).margins_mm;
+        left[c] = std::max(left[c], g[0]);
+        right[c] = std::max(right[c], g[1]);
+        bottom[r] = std::max(bottom[r], g[2]);
+        up[r] = std::max(up[r], g[3]);
+      }
+    for (int r = 0; r < rows_; ++r)
+      for (int c = 0; c < cols_; ++c) margins[r * cols_ + c] = {left[c], right[c], bottom[r], up[r]};
     layouts_.clear();
     double top = 1.0;  // [normalised page]
     for (int r = 0; r < rows_; ++r) {
       const double h = row_h[r] / page_h;
       for (int c = 0; c < cols_; ++c)
-        layouts_.push_back(draw_panel(
-            pls, panels_[r * cols_ + c],
-            {static_cast<double>(c) / cols_, static_cast<double>(c + 1) / cols_, top - h, top},
-            col_w, row_h[r], ch, kLinePt * k));
+        layouts_.push_back(draw_panel(pls, panels_[r * cols_ + c],
+                                      {col_x_[c], col_x_[c + 1], top - h, top}, col_w(c), row_h[r],
+                                      ch, kLinePt * k, &margins[r * cols_ + c]));
       top -= h;
     }
     PLFLT def, ht, xp, yp;

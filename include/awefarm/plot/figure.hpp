@@ -27,6 +27,10 @@ enum class LineStyle { kSolid, kDashed, kDotted };
 class Panel {
  public:
   void set_limits(double xmin, double xmax, double ymin, double ymax, bool equal_aspect = false);
+  /// Equal data units on both axes by widening the limits (about their centre) to the box the
+  /// layout gives the panel, instead of shrinking the box to the limits: the panels of a row
+  /// keep equal heights. The drawn limits are the layout's `limits`.
+  void fill_box() { fill_box_ = true; }
   void set_labels(std::string x, std::string y, std::string title);
   void line(std::vector<double> x, std::vector<double> y, Color c = colors::kBlack,
             double width = 1.0, LineStyle style = LineStyle::kSolid, std::string legend = {});
@@ -41,6 +45,13 @@ class Panel {
   /// Without numbers on the x axis (the ticks stay): for stacked panels sharing one time axis,
   /// labelled on the bottom panel only.
   void hide_x_tick_labels() { x_tick_labels_ = false; }
+  /// No frame, ticks or tick labels (a projection whose plane coordinates are no axes).
+  void hide_axes() { axes_ = false; }
+  /// A small panel drawn over this one's data box at `box` = {x0, x1, y0, y1} (fractions of the
+  /// data box), on white, framed, without tick labels; an equal-aspect inset shrinks towards the
+  /// box's corner nearest the data box's. The reference is valid until the next inset().
+  Panel& inset(std::array<double, 4> box);
+  const std::vector<std::pair<std::array<double, 4>, Panel>>& insets() const { return insets_; }
   /// Text at (x, y) in data coordinates; `just` 0 = left, 0.5 = centre, 1 = right.
   void text(double x, double y, std::string s, Color c = colors::kBlack, double just = 0.5);
 
@@ -57,11 +68,12 @@ class Panel {
   };
   const std::vector<Prim>& prims() const { return prims_; }
   double xmin_ = 0, xmax_ = 1, ymin_ = 0, ymax_ = 1;
-  bool equal_aspect_ = false, x_tick_labels_ = true;
+  bool equal_aspect_ = false, fill_box_ = false, x_tick_labels_ = true, axes_ = true;
   std::string xlabel_, ylabel_, title_;
 
  private:
   std::vector<Prim> prims_;
+  std::vector<std::pair<std::array<double, 4>, Panel>> insets_;
 };
 
 /// Where the renderer put one panel's parts, in subpage-normalised coordinates ([0, 1]² is the
@@ -70,6 +82,9 @@ struct PanelLayout {
   std::array<double, 4> data{};       ///< the data box (axes frame; ticks inside, labels outside)
   std::array<double, 4> legend{};     ///< the legend's box as drawn (all 0 without a legend)
   std::array<double, 4> data_page{};  ///< the data box in figure-normalised coordinates
+  std::array<double, 4> limits{};     ///< the drawn data limits {xmin, xmax, ymin, ymax}
+  /// The margins around the data box [mm]: left, right, bottom, top (title and legend band).
+  std::array<double, 4> margins_mm{};
   int legend_entries = 0, legend_rows = 0, legend_columns = 0;
   double legend_estimate_mm = 0;  ///< the legend's width estimated from its text [mm]
   double legend_band_mm = 0;      ///< the band above the data box kept for the legend [mm]
@@ -96,7 +111,12 @@ PanelLayout compute_layout(const Panel& panel, const LayoutMetrics& metrics);
 /// The layout of `panel` in a subpage of `width_mm` × `height_mm` with characters `char_mm`
 /// high: margins sized to the panel's own tick labels, axis labels and title (in character
 /// heights, not PLplot's fixed plvsta margins of 13 × 10 characters), then compute_layout.
-PanelLayout fit_layout(const Panel& panel, double width_mm, double height_mm, double char_mm);
+/// With `margins_mm` ({left, right, bottom, top} [mm], each at least the panel's own, as
+/// margins_mm of its layout), the data box has exactly those margins (an equal-aspect box not
+/// filling its box: at most) and the y label sits at the left margin's edge: the figure gives
+/// the panels of a column the same left and right and those of a row the same bottom and top.
+PanelLayout fit_layout(const Panel& panel, double width_mm, double height_mm, double char_mm,
+                       const std::array<double, 4>* margins_mm = nullptr);
 /// The smallest step 1, 2 or 5 × 10^k with at most `max_labels` labels over `range`.
 double nice_tick_step(double range, int max_labels);
 
@@ -122,6 +142,9 @@ class Figure {
   /// as the width allows): then as high as the tallest panel of each row needs.
   double height_in() const;
   int rows() const { return rows_; }
+  /// Relative column widths (default equal), e.g. proportional to the data widths of
+  /// equal-aspect panels of a row so that their boxes are equally high and leave no gap.
+  void set_column_weights(std::vector<double> weights);
   int cols() const { return cols_; }
   /// The page in device units of `format`: points (PDF), pixels (PNG), or the SVG's drawing
   /// units (4 per point; the file's width and height say the size in points).
@@ -146,6 +169,7 @@ class Figure {
   double width_in_, height_in_;
   int rows_, cols_;
   std::vector<Panel> panels_;
+  std::vector<double> col_x_;  ///< column edges, normalised [0, 1], cols + 1 entries
   mutable std::vector<PanelLayout> layouts_;
   mutable double rendered_em_ = 0, rendered_width_ = 0;
 };
