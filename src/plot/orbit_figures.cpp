@@ -59,6 +59,50 @@ std::pair<double, double> extent(std::initializer_list<const std::vector<double>
   return {lo, hi};
 }
 
+/// The value at `t` of the polynomial through (ts[i], ys[i]) (Lagrange form).
+double lagrange_at(const double* ts, const double* ys, int n, double t) {
+  double v = 0;
+  for (int i = 0; i < n; ++i) {
+    double l = 1;
+    for (int j = 0; j < n; ++j)
+      if (j != i) l *= (t - ts[j]) / (ts[i] - ts[j]);
+    v += l * ys[i];
+  }
+  return v;
+}
+
+/// An algebraic series on the collocation grid (n intervals of d Radau points each, the last
+/// point of interval k at its end t_{k+1}, the first after its start: no point at t_k) as
+/// polylines through the points: one across every interval boundary where the series is
+/// continuous, broken where it jumps, i.e. where the polynomial through interval k's d points,
+/// extrapolated to t_k, differs from the value at t_k (the end point of interval k − 1; at
+/// t_0 = 0 the periodic end point at T) by more than `tol`. With the piecewise-constant controls
+/// the algebraics jump where a control does.
+std::vector<std::array<std::vector<double>, 2>> collocation_pieces(const std::vector<double>& t,
+                                                                   const std::vector<double>& y,
+                                                                   int d, double tol) {
+  const int n = static_cast<int>(t.size()) / d;
+  auto jumps = [&](int k) {  // at the start of interval k
+    const double tk = k == 0 ? 0.0 : t[k * d - 1], left = k == 0 ? y.back() : y[k * d - 1];
+    if (d == 1) return std::abs(y[k * d] - left) > tol;
+    return std::abs(lagrange_at(&t[k * d], &y[k * d], d, tk) - left) > tol;
+  };
+  std::vector<std::array<std::vector<double>, 2>> pieces(1);
+  if (!jumps(0)) pieces[0] = {std::vector<double>{0.0}, std::vector<double>{y.back()}};
+  for (int k = 0; k < n; ++k) {
+    if (k > 0 && jumps(k)) pieces.emplace_back();
+    for (int j = 0; j < d; ++j) {
+      pieces.back()[0].push_back(t[k * d + j]);
+      pieces.back()[1].push_back(y[k * d + j]);
+    }
+  }
+  return pieces;
+}
+
+/// The share of a panel's y range beyond which a jump of an algebraic series is drawn as one
+/// (about 3 px of a 1 in data box at 300 dpi): a smaller one would not be seen as a step.
+constexpr double kJumpShare = 0.01;
+
 }  // namespace
 
 Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p) {
@@ -187,13 +231,13 @@ Figure timeseries_figure(const study::OrbitSolution& s, int degree) {
   const double t_ro = s.t_ro;
   const int d = degree > 0 && s.time.size() % degree == 0 ? degree : 0;
 
-  // `per_interval`: the series is algebraic (λ-based: power, tensions); with the controls held
-  // per interval it jumps at every interval start, so it is drawn as one line per collocation
-  // interval through its d points (no line across a boundary), with the points marked.
-  // Otherwise (states) one line through the periodic node and every point.
+  // `algebraic`: the series is algebraic (λ-based: power, tensions): with the controls held per
+  // interval it can jump at an interval start, so it is drawn through the collocation points,
+  // broken only where it jumps (collocation_pieces). Otherwise (states, continuous) one line
+  // through the periodic node and every point.
   auto panel = [&](int row, const std::vector<std::vector<double>>& ys,
                    const std::vector<std::string>& names, const std::string& ylabel,
-                   const std::string& title, bool per_interval) {
+                   const std::string& title, bool algebraic) {
     auto& p = fig.panel(row, 0);
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (const auto& y : ys)
@@ -205,7 +249,7 @@ Figure timeseries_figure(const study::OrbitSolution& s, int degree) {
     lo -= pad;
     hi += pad;
     p.set_limits(0, T, lo, hi);
-    p.set_labels(row == 3 ? "time [s] (reel-out shaded)" : "", ylabel, title);
+    p.set_labels(row == 3 ? "time t [s] (reel-out shaded)" : "", ylabel, title);
     if (row != 3) p.hide_x_tick_labels();  // one time axis, numbered on the bottom panel
     p.polygon({0, t_ro, t_ro, 0}, {lo, lo, hi, hi}, Color{160, 200, 235, 0.35});
     const Color palette[] = {colors::kBlue, colors::kOrange, colors::kGreen, colors::kPurple};
@@ -213,16 +257,15 @@ Figure timeseries_figure(const study::OrbitSolution& s, int degree) {
       const Color c = palette[i % 4];
       // A legend only to tell several series apart (one series: the y label names it).
       const std::string name = ys.size() > 1 ? names[i] : "";
-      if (per_interval && d > 0) {
-        // ys[i] is on the grid (no periodic node prepended): interval k is points k d .. k d + d
-        // − 1.
-        for (std::size_t k = 0; k * d < s.time.size(); ++k) {
-          const auto b = static_cast<std::ptrdiff_t>(k * d), e = b + d;
-          p.line({s.time.begin() + b, s.time.begin() + e}, {ys[i].begin() + b, ys[i].begin() + e},
-                 c, 1.6, LineStyle::kSolid, k == 0 ? name : "");
+      if (algebraic && d > 0) {
+        // ys[i] is on the grid (no periodic node prepended).
+        bool first = true;
+        for (auto& [pt, py] : collocation_pieces(s.time, ys[i], d, kJumpShare * (hi - lo))) {
+          p.line(std::move(pt), std::move(py), c, 1.6, LineStyle::kSolid, first ? name : "");
+          first = false;
         }
       } else {
-        p.line(per_interval ? s.time : t, ys[i], c, 1.6, LineStyle::kSolid, name);
+        p.line(algebraic ? s.time : t, ys[i], c, 1.6, LineStyle::kSolid, name);
       }
     }
     if (lo < 0 && hi > 0) p.line({0, T}, {0, 0}, colors::kGrey, 0.8, LineStyle::kDotted);
@@ -231,9 +274,8 @@ Figure timeseries_figure(const study::OrbitSolution& s, int degree) {
   std::vector<double> power;
   for (double v : output_column(s, "power")) power.push_back(v / 1e3);
   // Titles fit the column at kFontPt (docs/figures.md); the legend says how a series is drawn.
-  const std::string per = d > 0 ? ", per interval" : "";
-  panel(0, {power}, {"P"}, "power [kW]",
-        fmt::format("power (mean {:.2f} kW){}", s.average_power / 1e3, per), true);
+  panel(0, {power}, {"P"}, "P [kW]",
+        fmt::format("power P (mean P\u0304 = {:.2f} kW)", s.average_power / 1e3), true);
   std::vector<std::vector<double>> tensions;
   std::vector<std::string> tnames;
   for (const auto& n : s.output_names)
@@ -243,10 +285,11 @@ Figure timeseries_figure(const study::OrbitSolution& s, int degree) {
       tensions.push_back(v);
       tnames.push_back("segment " + n.substr(7));
     }
-  panel(1, tensions, tnames, "force [kN]", "tether forces" + per, true);
+  panel(1, tensions, tnames, "F#dt#u [kN]", "tether forces F#dt#u", true);
   // One state per panel: its y label names it, no legend.
-  panel(2, {periodic(x_column(s, "l_t"))}, {""}, "l_t [m]", "main-tether length", false);
-  panel(3, {periodic(x_column(s, "dl_t"))}, {""}, "dl_t/dt [m/s]", "reel speed", false);
+  panel(2, {periodic(x_column(s, "l_t"))}, {""}, "l#dt#u [m]", "main-tether length l#dt#u", false);
+  panel(3, {periodic(x_column(s, "dl_t"))}, {""}, "l\u0307#dt#u [m/s]", "reel speed l\u0307#dt#u",
+        false);
   return fig;
 }
 
