@@ -81,8 +81,8 @@ void Panel::text(double x, double y, std::string s, Color c, double just) {
 }
 
 Panel& Panel::inset(std::array<double, 4> box) {
-  AWEFARM_DEMAND(box[0] >= 0 && box[0] < box[1] && box[1] <= 1 && box[2] >= 0 &&
-                 box[2] < box[3] && box[3] <= 1);
+  AWEFARM_DEMAND(box[0] >= 0 && box[0] < box[1] && box[1] <= 1 && box[2] >= 0 && box[2] < box[3] &&
+                 box[3] <= 1);
   insets_.emplace_back(box, Panel{});
   return insets_.back().second;
 }
@@ -220,8 +220,8 @@ std::size_t text_chars(const std::string& s) {
       continue;
     }
     // U+0300..U+036F (combining diacritical marks): UTF-8 0xCC 0x80 .. 0xCD 0xAF.
-    if ((c == 0xCC || (c == 0xCD && i + 1 < s.size() &&
-                       static_cast<unsigned char>(s[i + 1]) <= 0xAF)))
+    if ((c == 0xCC ||
+         (c == 0xCD && i + 1 < s.size() && static_cast<unsigned char>(s[i + 1]) <= 0xAF)))
       continue;
     n += (c & 0xC0) != 0x80;
   }
@@ -365,7 +365,7 @@ PanelLayout fit_layout(const Panel& p, double width_mm, double height_mm, double
   // Margins [character heights] from the panel's own labels; the y tick labels' width depends on
   // the y step, which depends on the box height: iterate until the width settles.
   const bool xl = !p.xlabel_.empty(), yl = !p.ylabel_.empty(), tl = !p.title_.empty();
-  const double bottom = xl                                ? kXLabelDisp + kBaselineSide + 0.2
+  const double bottom = xl                            ? kXLabelDisp + kBaselineSide + 0.2
                         : p.x_tick_labels_ && p.axes_ ? 2.3
                                                       : 0.6;
   const double top = tl ? kTitleDisp + kAscentSide + 0.4 : 0.8;
@@ -484,41 +484,7 @@ PanelLayout draw_panel(plstream& pls, const Panel& p, const std::array<double, 4
   const auto legend = draw_prims(pls, p, lim, line_scale);
   use_color(pls, colors::kBlack);
   pls.width(line_scale);
-  if (p.axes_)
-    pls.box(p.x_tick_labels_ ? "bcnst" : "bcst", lay.x_tick, 0, "bcnstv", lay.y_tick, 0);
-  // Insets over the data box: white ground, the inset's primitives, a frame.
-  for (const auto& [box, in] : p.insets()) {
-    const auto& d = lay.data_page;
-    const double bw = d[1] - d[0], bh = d[3] - d[2];
-    double ix0 = d[0] + box[0] * bw, ix1 = d[0] + box[1] * bw, iy0 = d[2] + box[2] * bh,
-           iy1 = d[2] + box[3] * bh;
-    const std::array<double, 4> il{in.xmin_, in.xmax_, in.ymin_, in.ymax_};
-    if (in.equal_aspect_) {
-      // Shrink towards the corner of the data box the inset's box is nearest to.
-      const double w = (ix1 - ix0) * width_mm / rw, h = (iy1 - iy0) * height_mm / rh;
-      const double want = (il[3] - il[2]) / (il[1] - il[0]);
-      const bool right = box[0] + box[1] > 1, top = box[2] + box[3] > 1;
-      if (h / w > want) {
-        const double hh = w * want * rh / height_mm;
-        if (top) iy0 = iy1 - hh;
-        else iy1 = iy0 + hh;
-      } else {
-        const double ww = h / want * rw / width_mm;
-        if (right) ix0 = ix1 - ww;
-        else ix1 = ix0 + ww;
-      }
-    }
-    pls.vpor(ix0, ix1, iy0, iy1);
-    pls.wind(0, 1, 0, 1);
-    PLFLT fx[4] = {0, 1, 1, 0}, fy[4] = {0, 0, 1, 1};
-    use_color(pls, Color{255, 255, 255});
-    pls.fill(4, fx, fy);
-    pls.wind(il[0], il[1], il[2], il[3]);
-    draw_prims(pls, in, il, line_scale);
-    use_color(pls, colors::kBlack);
-    pls.width(line_scale);
-    pls.box("bc", 0, 0, "bc", 0, 0);
-  }
+  if (p.axes_) pls.box(p.x_tick_labels_ ? "bcnst" : "bcst", lay.x_tick, 0, "bcnstv", lay.y_tick, 0);
   if (!p.xlabel_.empty()) pls.mtex("b", kXLabelDisp, 0.5, 0.5, p.xlabel_.c_str());
   if (!p.ylabel_.empty()) pls.mtex("l", lay.y_label_disp, 0.5, 0.5, p.ylabel_.c_str());
   // The title above the box, or above the legend.
@@ -562,6 +528,43 @@ PanelLayout draw_panel(plstream& pls, const Panel& p, const std::array<double, 4
       use_color(pls, colors::kBlack);
       pls.ptex(x + (kLegendSample + kLegendTextGap) * ch, y, 1, 0, 0.0, q->legend.c_str());
     }
+  }
+  // Insets over the data box: white ground, the inset's primitives, a frame.
+  for (const auto& [box, in] : p.insets()) {
+    const auto& d = lay.data_page;
+    const double bw = d[1] - d[0], bh = d[3] - d[2];
+    double ix0 = d[0] + box[0] * bw, ix1 = d[0] + box[1] * bw, iy0 = d[2] + box[2] * bh,
+           iy1 = d[2] + box[3] * bh;
+    const std::array<double, 4> il{in.xmin_, in.xmax_, in.ymin_, in.ymax_};
+    if (in.equal_aspect_) {
+      // Shrink towards the corner of the data box the inset's box is nearest to.
+      const double w = (ix1 - ix0) * width_mm / rw, h = (iy1 - iy0) * height_mm / rh;
+      const double want = (il[3] - il[2]) / (il[1] - il[0]);
+      const bool right = box[0] + box[1] > 1, top = box[2] + box[3] > 1;
+      if (h / w > want) {
+        const double hh = w * want * rh / height_mm;
+        if (top)
+          iy0 = iy1 - hh;
+        else
+          iy1 = iy0 + hh;
+      } else {
+        const double ww = h / want * rw / width_mm;
+        if (right)
+          ix0 = ix1 - ww;
+        else
+          ix1 = ix0 + ww;
+      }
+    }
+    pls.vpor(ix0, ix1, iy0, iy1);
+    pls.wind(0, 1, 0, 1);
+    PLFLT fx[4] = {0, 1, 1, 0}, fy[4] = {0, 0, 1, 1};
+    use_color(pls, Color{255, 255, 255});
+    pls.fill(4, fx, fy);
+    pls.wind(il[0], il[1], il[2], il[3]);
+    draw_prims(pls, in, il, line_scale);
+    use_color(pls, colors::kBlack);
+    pls.width(line_scale);
+    pls.box("bc", 0, 0, "bc", 0, 0);
   }
   return lay;
 }
@@ -696,7 +699,8 @@ void Figure::render(const std::filesystem::path& tmp, ImageFormat f) const {
         up[r] = std::max(up[r], g[3]);
       }
     for (int r = 0; r < rows_; ++r)
-      for (int c = 0; c < cols_; ++c) margins[r * cols_ + c] = {left[c], right[c], bottom[r], up[r]};
+      for (int c = 0; c < cols_; ++c)
+        margins[r * cols_ + c] = {left[c], right[c], bottom[r], up[r]};
     layouts_.clear();
     double top = 1.0;  // [normalised page]
     for (int r = 0; r < rows_; ++r) {

@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <type_traits>
 
 #include "awefarm/core/error.hpp"
 #include "awefarm/model/architecture.hpp"
@@ -18,7 +19,6 @@ namespace awefarm::plot {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180;
-using detail::phase_paths;
 
 bool starts_with(const std::string& s, const std::string& p) { return s.rfind(p, 0) == 0; }
 
@@ -46,17 +46,6 @@ std::vector<double> output_column(const study::OrbitSolution& s, const std::stri
 double range_pad(double lo, double hi, double frac) {
   const double d = hi - lo;
   return d > 0 ? frac * d : std::max(1.0, std::abs(hi) * frac);
-}
-
-/// Min and max of several series.
-std::pair<double, double> extent(std::initializer_list<const std::vector<double>*> series) {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const auto* s : series)
-    for (double v : *s) {
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    }
-  return {lo, hi};
 }
 
 /// The value at `t` of the polynomial through (ts[i], ys[i]) (Lagrange form).
@@ -108,110 +97,236 @@ constexpr double kJumpShare = 0.01;
 Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p) {
   AWEFARM_DEMAND(!s.time.empty());
   const bool cylinder = p.system.options.flight_cylinder;
-  const auto labels = p.tree().node_labels();
+  const auto tree = p.tree();
+  const auto labels = tree.node_labels();
   AWEFARM_DEMAND(!labels.empty());
   std::map<std::string, std::array<std::vector<double>, 3>> q;
   for (const auto& l : labels)
     for (int i = 0; i < 3; ++i) q[l][i] = x_column(s, fmt::format("q{}[{}]", l, i));
   const std::size_t last = s.time.size() - 1;  // x(T) = x(0)
   const double zmin = p.system.options.bounds.z_min;
+  const double te = s.elevation;
 
-  Figure fig(kTextWidthIn, cylinder ? 3.4 : 3.6, 1, cylinder ? 3 : 2);
-  // Side-view extents over every node and the ground station.
-  std::vector<double> ax{0}, az{0};
-  for (const auto& [l, c] : q) {
-    ax.insert(ax.end(), c[0].begin(), c[0].end());
-    az.insert(az.end(), c[2].begin(), c[2].end());
-  }
-  const auto [x0, x1] = extent({&ax});
-  const auto [z0, z1] = extent({&az});
-
-  auto tether = [&](Panel& pan, int a, int b, bool legend) {
-    bool first = legend;
-    for (const auto& l : labels) {
-      const std::string parent = l.substr(1);
-      const double pa = parent == "0" ? 0.0 : q[parent + "0"][a][last];
-      const double pb = parent == "0" ? 0.0 : q[parent + "0"][b][last];
-      // For M-AWES the parent of kites 2 and 3 is node 1 (label "10").
-      pan.line({pa, q[l][a][last]}, {pb, q[l][b][last]}, colors::kBlack, 1.2, LineStyle::kSolid,
-               first ? "tether at t = 0" : "");
-      first = false;
+  // Kites by colour, phases by line style; a juncture node thin grey.
+  std::vector<Color> color(labels.size(), colors::kGrey);
+  std::vector<std::string> kite_names;
+  for (std::size_t i = 0, k = 0; i < labels.size(); ++i)
+    if (tree.is_kite(static_cast<int>(i) + 1)) {
+      color[i] = detail::kite_color(k++);
+      kite_names.push_back(labels[i]);
     }
-    std::vector<double> ma, mb;
-    for (const auto& l : labels) {
-      ma.push_back(q[l][a][last]);
-      mb.push_back(q[l][b][last]);
+  auto paths = [&](Panel& pan, auto&& coords) {
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      const auto [a, b] = coords(q[labels[i]]);
+      detail::phase_paths(pan, s.phase, a, b, color[i],
+                          tree.is_kite(static_cast<int>(i) + 1) ? 1.6 : 0.8);
     }
-    pan.markers(ma, mb, colors::kBlack);
+  };
+  // The tether at t = 0 in the coordinates `coords` of a point {x, y, z}.
+  auto tether = [&](Panel& pan, auto&& coords, bool legend) {
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      const int parent = tree.parent(static_cast<int>(i) + 1);
+      const auto& c = q[labels[i]];
+      const std::array<double, 3> end{c[0][last], c[1][last], c[2][last]};
+      std::array<double, 3> start{0, 0, 0};
+      if (parent > 0)
+        for (int j = 0; j < 3; ++j) start[j] = q[labels[parent - 1]][j][last];
+      const auto [a0, b0] = coords(start);
+      const auto [a1, b1] = coords(end);
+      pan.line({a0, a1}, {b0, b1}, colors::kBlack, 1.0, LineStyle::kSolid,
+               legend && i == 0 ? "tether at t = 0" : "");
+    }
+  };
+  // Extents of the flying nodes in coordinates `coords`.
+  auto extents = [&](auto&& coords) {
+    double a0 = std::numeric_limits<double>::infinity(), a1 = -a0, b0 = a0, b1 = -a0;
+    for (const auto& l : labels)
+      for (std::size_t k = 0; k < s.time.size(); ++k) {
+        const auto [a, b] = coords(std::array<double, 3>{q[l][0][k], q[l][1][k], q[l][2][k]});
+        a0 = std::min(a0, a), a1 = std::max(a1, a), b0 = std::min(b0, b), b1 = std::max(b1, b);
+      }
+    const double pad = 0.08 * std::max(a1 - a0, b1 - b0) + 1.0;
+    return std::array<double, 4>{a0 - pad, a1 + pad, b0 - pad, b1 + pad};
+  };
+  auto of_columns = [](int i, int j) {
+    return [i, j](const auto& c) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(c)>, std::array<double, 3>>)
+        return std::pair<double, double>{c[i], c[j]};
+      else
+        return std::pair<std::vector<double>, std::vector<double>>{c[i], c[j]};
+    };
   };
 
-  // Side view x–z: ground station, tether and orbit (no legend: the front view has it).
+  // Text width; with the cylinder 2 × 2 (3-D and side view above, front and ellipse frame
+  // below), else one row of three. Every box is as high as the others of its row (fill_box).
+  Figure fig(kTextWidthIn, cylinder ? 6.6 : 3.2, cylinder ? 2 : 1, cylinder ? 2 : 3);
+  Panel& view3 = fig.panel(0, 0);
+  Panel& side = fig.panel(0, 1);
+  Panel& front = cylinder ? fig.panel(1, 0) : fig.panel(0, 2);
+
+  // Oblique 3-D projection (orthographic, camera at azimuth −50° and elevation 20°): the orbit
+  // with its tethers; the axes as a triad with a scale bar.
   {
-    auto& side = fig.panel(0, 0);
-    const double pad = range_pad(x0, x1, 0.08), top = z1 + range_pad(0, z1, 0.12);
-    const double left = std::min(0.0, x0) - pad;
-    side.set_limits(left, x1 + pad, 0, top, true);
-    side.set_labels("x (downwind) [m]", "z (altitude) [m]", "side view");
-    side.line({left, x1 + pad}, {zmin, zmin}, colors::kGrey, 1.0, LineStyle::kDashed);
-    side.text(left + 0.03 * (x1 + pad - left), zmin + 0.08 * top, "z_min", colors::kGrey, 0.0);
-    for (const auto& l : labels) phase_paths(side, s.phase, q[l][0], q[l][2], false);
-    tether(side, 0, 2, false);
+    const double az = -50 * kDeg, el = 20 * kDeg;
+    const std::array<double, 3> er{-std::sin(az), std::cos(az), 0},
+        eu{-std::sin(el) * std::cos(az), -std::sin(el) * std::sin(az), std::cos(el)};
+    auto proj = [&](const auto& c) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(c)>, std::array<double, 3>>) {
+        return std::pair<double, double>{er[0] * c[0] + er[1] * c[1] + er[2] * c[2],
+                                         eu[0] * c[0] + eu[1] * c[1] + eu[2] * c[2]};
+      } else {
+        std::vector<double> u(c[0].size()), v(c[0].size());
+        for (std::size_t k = 0; k < u.size(); ++k) {
+          u[k] = er[0] * c[0][k] + er[1] * c[1][k] + er[2] * c[2][k];
+          v[k] = eu[0] * c[0][k] + eu[1] * c[1][k] + eu[2] * c[2][k];
+        }
+        return std::pair<std::vector<double>, std::vector<double>>{u, v};
+      }
+    };
+    auto e = extents(proj);
+    const double span = std::max(e[1] - e[0], e[3] - e[2]);
+    // The triad (x, y, z of a nice length, labelled) below the orbit's lower right corner.
+    const double len = nice_tick_step(0.2 * span, 2);
+    std::array<std::pair<double, double>, 3> axis;
+    double tu0 = 0, tu1 = 0, tv0 = 0, tv1 = 0;
+    for (int i = 0; i < 3; ++i) {
+      std::array<double, 3> d{0, 0, 0};
+      d[i] = len;
+      axis[i] = proj(d);
+      tu0 = std::min(tu0, 1.3 * axis[i].first), tu1 = std::max(tu1, 1.3 * axis[i].first);
+      tv0 = std::min(tv0, 1.3 * axis[i].second), tv1 = std::max(tv1, 1.3 * axis[i].second);
+    }
+    const double gap = 0.05 * span;
+    const double ox = e[1] - gap - tu1, oy = e[2] - gap - tv1;
+    e[2] = oy + tv0 - 0.12 * span;  // room for the scale's text
+    view3.set_limits(e[0], e[1], e[2], e[3], true);
+    view3.fill_box();
+    view3.hide_axes();
+    view3.set_labels("", "", "oblique view (azimuth −50°, elevation 20°)");
+    if (cylinder) {
+      // The constraint's ellipse (red) and the cylinder's section (grey) in the plane ⟂ the
+      // cylinder axis e_t = (cos θe, 0, sin θe) at the kites' mean axial position.
+      const auto [ry, rz] = model::ellipse_axes(s.radius, te, study::problem_aircraft(p).b_ref,
+                                                p.system.options.ellipse_margin);
+      double lm = 0;
+      int n = 0;
+      for (const auto& l : kite_names)
+        for (std::size_t k = 0; k < s.time.size(); ++k, ++n)
+          lm += q[l][0][k] * std::cos(te) + q[l][2][k] * std::sin(te);
+      lm /= std::max(n, 1);
+      auto ring = [&](double a, double b, Color c, double w) {
+        std::array<std::vector<double>, 3> r;
+        for (int k = 0; k <= 120; ++k) {
+          const double f = 2 * std::numbers::pi * k / 120, yh = a * std::cos(f),
+                       zh = b * std::sin(f);
+          r[0].push_back(lm * std::cos(te) - zh * std::sin(te));
+          r[1].push_back(yh);
+          r[2].push_back(lm * std::sin(te) + zh * std::cos(te));
+        }
+        const auto [u, v] = proj(r);
+        view3.line(u, v, c, w);
+      };
+      ring(s.radius, s.radius * std::sin(te), colors::kGrey, 1.0);
+      if (ry > 0 && rz > 0) ring(ry, rz, colors::kRed, 1.2);
+    }
+    tether(view3, proj, false);
+    paths(view3, proj);
+    const char* names[] = {"x", "y", "z"};
+    for (int i = 0; i < 3; ++i) {
+      const auto [u, v] = axis[i];
+      view3.arrow(ox, oy, ox + u, oy + v, colors::kBlack, 1.0);
+      view3.text(ox + 1.25 * u, oy + 1.25 * v, names[i], colors::kBlack, 0.5);
+    }
+    view3.text(ox, oy + tv0 - 0.06 * span, fmt::format("axes {:g} m", len), colors::kBlack, 0.5);
+    // The legend: kites by colour, phases by line style.
+    for (std::size_t k = 0; k < kite_names.size(); ++k)
+      detail::legend_entry(view3, detail::kite_color(k), LineStyle::kSolid, 1.6,
+                           "kite " + kite_names[k]);
+    detail::legend_entry(view3, colors::kBlack, LineStyle::kSolid, 1.6, "reel-out");
+    detail::legend_entry(view3, colors::kBlack, LineStyle::kDashed, 1.6, "reel-in");
+    detail::legend_entry(view3, colors::kBlack, LineStyle::kSolid, 1.0, "tether at t = 0");
   }
-  // Front view y–z (looking upwind), zoomed to the orbit (the legend is drawn above the axes).
+
+  // Side view x–z zoomed to the orbit; the whole system (ground station, tether, z_min) as an
+  // inset in the emptiest corner, the zoomed region marked.
   {
-    auto& front = fig.panel(0, 1);
-    std::vector<double> ny, nz;  // the flying nodes only (not the ground station)
+    const auto e = extents(of_columns(0, 2));
+    side.set_limits(e[0], e[1], e[2], e[3], true);
+    side.fill_box();
+    side.set_labels("x (downwind) [m]", "z (altitude) [m]", "side view; inset: whole tether");
+    if (zmin > e[2] && zmin < e[3])
+      side.line({e[0] - 1e3, e[1] + 1e3}, {zmin, zmin}, colors::kGrey, 1.0, LineStyle::kDashed);
+    tether(side, of_columns(0, 2), false);
+    paths(side, of_columns(0, 2));
+    // Corner with the fewest grid points (fractions of the requested limits).
+    int best = 0, fewest = std::numeric_limits<int>::max();
+    for (int corner = 0; corner < 4; ++corner) {
+      int n = 0;
+      for (const auto& l : labels)
+        for (std::size_t k = 0; k < s.time.size(); ++k) {
+          const double u = (q[l][0][k] - e[0]) / (e[1] - e[0]),
+                       v = (q[l][2][k] - e[2]) / (e[3] - e[2]);
+          n += ((corner & 1) ? u > 0.55 : u < 0.45) && ((corner & 2) ? v > 0.55 : v < 0.45);
+        }
+      // The tether enters from the ground station (lower left): count it as data there.
+      if (corner == 0) n += static_cast<int>(s.time.size());
+      if (n < fewest) fewest = n, best = corner;
+    }
+    const double ix = (best & 1) ? 0.58 : 0.02, iy = (best & 2) ? 0.58 : 0.02;
+    Panel& in = side.inset({ix, ix + 0.4, iy, iy + 0.4});
+    double ax1 = 0, az1 = 0;
     for (const auto& [l, c] : q) {
-      ny.insert(ny.end(), c[1].begin(), c[1].end());
-      nz.insert(nz.end(), c[2].begin(), c[2].end());
+      ax1 = std::max(ax1, *std::max_element(c[0].begin(), c[0].end()));
+      az1 = std::max(az1, *std::max_element(c[2].begin(), c[2].end()));
     }
-    const auto [fy0, fy1] = extent({&ny});
-    const auto [fz0, fz1] = extent({&nz});
-    const double span = std::max(fy1 - fy0, fz1 - fz0), pad = 0.08 * span + 1.0;
-    const double y0 = fy0, y1 = fy1, z0 = fz0, z1 = fz1;
-    // Not narrower than 0.8 × its height (legible ticks).
-    const double zlo = z0 - pad, zhi = z1 + pad, yc = 0.5 * (y0 + y1);
-    const double yhalf = std::max(0.5 * (y1 - y0) + pad, 0.5 * (zhi - zlo));
-    front.set_limits(yc - yhalf, yc + yhalf, zlo, zhi, true);
-    front.set_labels("y [m]", "z (altitude) [m]", "front view (orbit)");
-    if (zmin > z0 - pad)
-      front.line({y0 - pad, y1 + pad}, {zmin, zmin}, colors::kGrey, 1.0, LineStyle::kDashed,
-                 fmt::format("z_min = {:g} m", zmin));
-    bool legend = true;
-    for (const auto& l : labels) {
-      phase_paths(front, s.phase, q[l][1], q[l][2], legend);
-      legend = false;
-    }
-    tether(front, 1, 2, true);
+    const double ax0 = std::min(0.0, e[0]), pad = 0.08 * std::max(ax1 - ax0, az1);
+    in.set_limits(ax0 - pad, ax1 + pad, -pad, az1 + pad, true);
+    in.line({ax0 - 2 * pad, ax1 + 2 * pad}, {0, 0}, colors::kBlack, 1.0);
+    tether(in, of_columns(0, 2), false);
+    in.polygon({e[0], e[1], e[1], e[0]}, {e[2], e[2], e[3], e[3]}, Color{214, 39, 40, 0.35});
+    in.markers({0.0}, {0.0}, colors::kBlack);
+  }
+
+  // Front view y–z (looking upwind), zoomed to the orbit.
+  {
+    const auto e = extents(of_columns(1, 2));
+    front.set_limits(e[0], e[1], e[2], e[3], true);
+    front.fill_box();
+    front.set_labels("y [m]", "z (altitude) [m]", "front view (looking upwind)");
+    if (zmin > e[2] && zmin < e[3])
+      front.line({e[0] - 1e3, e[1] + 1e3}, {zmin, zmin}, colors::kGrey, 1.0, LineStyle::kDashed,
+                 fmt::format("z#dmin#u = {:g} m", zmin));
+    tether(front, of_columns(1, 2), false);
+    paths(front, of_columns(1, 2));
   }
   // Ellipse frame ŷ = q_y, ẑ = q_z cos θe − q_x sin θe (paper eqs. (8)–(12)).
   if (cylinder) {
-    auto& ell = fig.panel(0, 2);
-    const double te = s.elevation, R = s.radius, b = study::problem_aircraft(p).b_ref;
+    auto& ell = fig.panel(1, 1);
+    const double R = s.radius, b = study::problem_aircraft(p).b_ref;
     const auto [ry, rz] = model::ellipse_axes(R, te, b, p.system.options.ellipse_margin);
-    const double lim = 1.25 * std::max({R, std::abs(ry), std::abs(rz)});
-    ell.set_limits(-lim, lim, -lim, lim, true);
-    ell.set_labels("y^ [m]", "z^ [m]",
-                   fmt::format("ellipse frame, theta_e = {:.1f} deg", te / kDeg));
+    const double lim = 1.1 * std::max({R, std::abs(ry), std::abs(rz)});
+    ell.set_limits(-lim, lim, -lim * std::sin(te) - 0.1 * lim, lim * std::sin(te) + 0.1 * lim,
+                   true);
+    ell.fill_box();
+    ell.set_labels("ŷ [m]", "ẑ [m]", fmt::format("ellipse frame, θ#de#u = {:.1f}°", te / kDeg));
     ell.ellipse(0, 0, R, R * std::sin(te), 0, colors::kGrey, false, 1.0);
-    // Zero-length lines carry the legend entries of the two ellipses.
-    ell.line({0, 0}, {0, 0}, colors::kGrey, 1.0, LineStyle::kSolid,
-             fmt::format("cylinder R = {:.1f} m", R));
+    detail::legend_entry(ell, colors::kGrey, LineStyle::kSolid, 1.0,
+                         fmt::format("cylinder R = {:.1f} m", R));
     if (ry > 0 && rz > 0) {
       ell.ellipse(0, 0, ry, rz, 0, colors::kRed, false, 1.8);
-      ell.line({0, 0}, {0, 0}, colors::kRed, 1.8, LineStyle::kSolid,
-               fmt::format("boundary ({} margin)", to_string(p.system.options.ellipse_margin)));
+      detail::legend_entry(
+          ell, colors::kRed, LineStyle::kSolid, 1.8,
+          fmt::format("boundary ({} margin)", to_string(p.system.options.ellipse_margin)));
     }
-    bool legend = false;
-    for (const auto& l : labels) {
-      std::vector<double> yh(s.time.size()), zh(s.time.size());
+    paths(ell, [&](const std::array<std::vector<double>, 3>& c) {
+      std::vector<double> yh(c[0].size()), zh(c[0].size());
       for (std::size_t k = 0; k < zh.size(); ++k) {
-        const auto c = model::cylinder_point(q[l][0][k], q[l][1][k], q[l][2][k], te);
-        yh[k] = c.y;
-        zh[k] = c.z;
+        const auto pt = model::cylinder_point(c[0][k], c[1][k], c[2][k], te);
+        yh[k] = pt.y;
+        zh[k] = pt.z;
       }
-      phase_paths(ell, s.phase, yh, zh, legend);
-    }
+      return std::pair{yh, zh};
+    });
   }
   return fig;
 }

@@ -78,11 +78,10 @@ Figure trajectories_figure(const std::vector<EllipseView>& views, const std::str
     const double lim = 1.15 * v.radius;
     p.set_limits(-lim, lim, -lim, lim, true);
     const double off = -10 * lim;  // legend-only lines, outside the plotted area
-    p.set_labels("y^ [m]", "z^ [m]", i == 0 ? fmt::format("{}: {}", title, v.label) : v.label);
+    p.set_labels("ŷ [m]", "ẑ [m]", i == 0 ? fmt::format("{}: {}", title, v.label) : v.label);
     p.ellipse(0, 0, v.radius, v.radius * std::sin(v.elevation), 0, colors::kGrey, false, 1.0);
-    p.line(
-        {off, off}, {off, off}, colors::kGrey, 1.0, LineStyle::kSolid,
-        fmt::format("cylinder R = {:.1f} m, theta_e = {:.1f} deg", v.radius, v.elevation / kDeg));
+    p.line({off, off}, {off, off}, colors::kGrey, 1.0, LineStyle::kSolid,
+           fmt::format("cylinder R = {:.1f} m, θ#de#u = {:.1f}°", v.radius, v.elevation / kDeg));
     if (v.ry > 0 && v.rz > 0) {
       p.ellipse(0, 0, v.ry, v.rz, 0, colors::kRed, false, 1.8);
       p.line({off, off}, {off, off}, colors::kRed, 1.8, LineStyle::kSolid,
@@ -92,7 +91,7 @@ Figure trajectories_figure(const std::vector<EllipseView>& views, const std::str
       // h_no = ẑ cos φ0 − ŷ sin φ0 = 0: the line through the origin along (cos φ0, sin φ0).
       const double c = std::cos(v.phi0), s = std::sin(v.phi0), L = v.radius;
       p.line({-L * c, L * c}, {-L * s, L * s}, colors::kBlack, 1.2, LineStyle::kDashed,
-             fmt::format("no-overlap plane, phi_0 = {:.0f} deg", v.phi0 / kDeg));
+             fmt::format("no-overlap plane, φ#d0#u = {:.0f}°", v.phi0 / kDeg));
     } else if (v.no_overlap) {
       // The sector edges φ0 + 2πk/N (docs/model-formulation.md §9.2): rays from the centre.
       const double L = v.radius;
@@ -100,14 +99,17 @@ Figure trajectories_figure(const std::vector<EllipseView>& views, const std::str
         const double a = v.phi0 + 2 * std::numbers::pi * k / v.kites;
         p.line({0.0, L * std::cos(a)}, {0.0, L * std::sin(a)}, colors::kBlack, 1.2,
                LineStyle::kDashed,
-               k == 0 ? fmt::format("sector edges, phi_0 = {:.0f} deg", v.phi0 / kDeg) : "");
+               k == 0 ? fmt::format("sector edges, φ#d0#u = {:.0f}°", v.phi0 / kDeg) : "");
       }
     }
-    bool legend = true;
+    // Kites by colour, the phases by line style.
+    std::size_t kite = 0;
     for (std::size_t k = 0; k < v.nodes.size(); ++k) {
       if (v.is_kite[k]) {
-        detail::phase_paths(p, v.phase, v.yh[k], v.zh[k], legend);
-        legend = false;
+        detail::phase_paths(p, v.phase, v.yh[k], v.zh[k], detail::kite_color(kite));
+        p.line({off, off}, {off, off}, detail::kite_color(kite), 1.6, LineStyle::kSolid,
+               "kite " + v.nodes[k]);
+        ++kite;
       } else {
         auto y = v.yh[k], z = v.zh[k];
         y.insert(y.begin(), y.back());
@@ -115,6 +117,8 @@ Figure trajectories_figure(const std::vector<EllipseView>& views, const std::str
         p.line(y, z, colors::kBlack, 0.8, LineStyle::kDotted, "juncture node");
       }
     }
+    p.line({off, off}, {off, off}, colors::kBlack, 1.6, LineStyle::kSolid, "reel-out");
+    p.line({off, off}, {off, off}, colors::kBlack, 1.6, LineStyle::kDashed, "reel-in");
   }
   return fig;
 }

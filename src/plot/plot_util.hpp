@@ -1,28 +1,30 @@
 #pragma once
 // Plot helpers shared by the figures (private to src/plot).
+#include <string>
 #include <vector>
 
 #include "awefarm/plot/figure.hpp"
 
 namespace awefarm::plot::detail {
 
-/// The path (a[i], b[i]) of one node as phase-coloured polylines (reel-out blue, reel-in
-/// orange), closed over the period: the last grid point is the periodic node x_N = x_0, so the
-/// path starts there. `phase[i]` is 0 on reel-out, 1 on reel-in; `legend` labels both phases.
+/// The colour of kite i (0-based) in every figure: kites are told apart by colour, the phases
+/// by line style (phase_paths).
+inline Color kite_color(std::size_t i) {
+  constexpr Color palette[] = {colors::kBlue, colors::kRed, colors::kGreen, colors::kPurple,
+                               colors::kOrange};
+  return palette[i % 5];
+}
+
+/// The path (a[i], b[i]) of one node in colour `c`, reel-out solid and reel-in dashed, closed
+/// over the period: the last grid point is the periodic node x_N = x_0, so the path starts
+/// there. `phase[i]` is 0 on reel-out, 1 on reel-in. No legend (legend_entry).
 inline void phase_paths(Panel& p, const std::vector<int>& phase, const std::vector<double>& a,
-                        const std::vector<double>& b, bool legend) {
+                        const std::vector<double>& b, Color c, double width = 1.6) {
   const std::size_t n = a.size();
   if (n == 0) return;
   std::vector<double> xa{a[n - 1]}, xb{b[n - 1]};
   int ph = phase[0];
-  bool first_ro = true, first_ri = true;
-  auto flush = [&] {
-    const bool ro = ph == 0;
-    std::string lg;
-    if (legend && ro && first_ro) lg = "reel-out", first_ro = false;
-    if (legend && !ro && first_ri) lg = "reel-in", first_ri = false;
-    p.line(xa, xb, ro ? colors::kBlue : colors::kOrange, 1.6, LineStyle::kSolid, lg);
-  };
+  auto flush = [&] { p.line(xa, xb, c, width, ph == 0 ? LineStyle::kSolid : LineStyle::kDashed); };
   for (std::size_t i = 0; i < n; ++i) {
     if (phase[i] != ph) {
       flush();
@@ -34,6 +36,12 @@ inline void phase_paths(Panel& p, const std::vector<int>& phase, const std::vect
     xb.push_back(b[i]);
   }
   flush();
+}
+
+/// A legend entry only: a zero-length line outside the panel's limits (set them first).
+inline void legend_entry(Panel& p, Color c, LineStyle style, double width, std::string text) {
+  const double x = p.xmin_ - 10 * (p.xmax_ - p.xmin_), y = p.ymin_ - 10 * (p.ymax_ - p.ymin_);
+  p.line({x, x}, {y, y}, c, width, style, std::move(text));
 }
 
 }  // namespace awefarm::plot::detail

@@ -414,30 +414,30 @@ TEST(OrbitIo, FiguresShowPathsPhasesAndTheEllipseBoundary) {
   auto fig = awefarm::plot::orbit_figure(s, p);
   const double b = awefarm::study::problem_aircraft(p).b_ref;
   bool boundary = false;
-  for (const auto& prim : fig.panel(0, 2).prims())
+  for (const auto& prim : fig.panel(1, 1).prims())  // the ellipse frame, below the side view
     if (prim.kind == awefarm::plot::Panel::Prim::kEllipse &&
         std::abs(prim.a - (60 - b / 2)) < 1e-9) {
       EXPECT_NEAR(prim.b, 60 * std::sin(35 * kDeg) - b / 2, 1e-9);
       boundary = true;
     }
   EXPECT_TRUE(boundary);
-  // Reel-out and reel-in paths in the side view, in different colours.
-  int blue = 0, orange = 0;
-  for (const auto& prim : fig.panel(0, 0).prims()) {
-    if (prim.kind != awefarm::plot::Panel::Prim::kLine) continue;
-    if (prim.color.b == awefarm::plot::colors::kBlue.b &&
-        prim.color.r == awefarm::plot::colors::kBlue.r)
-      ++blue;
-    if (prim.color.r == awefarm::plot::colors::kOrange.r &&
-        prim.color.g == awefarm::plot::colors::kOrange.g)
-      ++orange;
+  // The kite's path in the side view in its colour, reel-out solid and reel-in dashed.
+  int solid = 0, dashed = 0;
+  for (const auto& prim : fig.panel(0, 1).prims()) {
+    if (prim.kind != awefarm::plot::Panel::Prim::kLine || prim.x.size() < 3) continue;
+    EXPECT_EQ(prim.color.r, awefarm::plot::colors::kBlue.r);
+    EXPECT_EQ(prim.color.b, awefarm::plot::colors::kBlue.b);
+    solid += prim.style == awefarm::plot::LineStyle::kSolid;
+    dashed += prim.style == awefarm::plot::LineStyle::kDashed;
   }
-  EXPECT_GE(blue, 1);
-  EXPECT_GE(orange, 1);
+  EXPECT_GE(solid, 1);
+  EXPECT_GE(dashed, 1);
   p.system.options.flight_cylinder = false;
-  EXPECT_EQ(awefarm::plot::orbit_figure(s, p).cols(), 2);  // two panels only
+  const auto plain = awefarm::plot::orbit_figure(s, p);  // 3-D, side and front view
+  EXPECT_EQ(plain.rows(), 1);
+  EXPECT_EQ(plain.cols(), 3);
   auto ts = awefarm::plot::timeseries_figure(s);
-  EXPECT_EQ(ts.panel(3, 0).xlabel_, "time [s] (reel-out shaded)");
+  EXPECT_EQ(ts.panel(3, 0).xlabel_, "time t [s] (reel-out shaded)");
   // Rendered by PLplot (the folder is cleared first, not last, so the images can be looked at).
   namespace fs = std::filesystem;
   const auto dir = awefarm::testing::temp_dir("awefarm_orbit_io_test");

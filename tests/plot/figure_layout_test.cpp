@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -17,6 +18,7 @@
 #include "awefarm/io/pareto_io.hpp"
 #include "awefarm/plot/figure.hpp"
 #include "awefarm/plot/orbit_figures.hpp"
+#include "awefarm/plot/paper_figures.hpp"
 #include "awefarm/plot/pareto_figure.hpp"
 #include "png_size.hpp"
 #include "temp_dir.hpp"
@@ -118,10 +120,121 @@ study::OrbitSolution stepped_solution() {
   return s;
 }
 
+/// A solution on 8 intervals of degree 3 (Radau points 0.155, 0.645, 1) over T = 4 s whose power
+/// and tension are smooth and periodic except for the power, 20 kW lower from t = 2 (the start
+/// of interval 4) to T, so that it steps at t = 2 and at T = 0; the power's tick labels ("-100")
+/// are wider than the tension's ("5").
+study::OrbitSolution smooth_solution() {
+  study::OrbitSolution s;
+  s.succeeded = true;
+  s.period = 4;
+  s.t_ro = 2;
+  s.average_power = 0;
+  s.x_names = {"l_t", "dl_t"};
+  s.output_names = {"tension10", "power"};
+  s.output_units = {"N", "W"};
+  const double tau[] = {0.155051, 0.644949, 1.0};
+  const double w = 2 * std::acos(-1.0) / 4;
+  for (int k = 0; k < 8; ++k)
+    for (double t : tau) {
+      const double tt = 0.5 * (k + t);
+      s.time.push_back(tt);
+      s.phase.push_back(tt <= 2 ? 0 : 1);
+      s.x.push_back({400 + 2 * std::sin(w * tt), 2 * w * std::cos(w * tt)});
+      s.outputs.push_back(
+          {5500 + 400 * std::cos(w * tt), 100e3 * std::sin(w * tt) + (k >= 4 ? -20e3 : 0.0)});
+    }
+  return s;
+}
+
+/// The data boxes' frames in a written SVG: {x0, x1} [pt] of each pair of black vertical lines
+/// of equal extent, matched to the layout's data boxes by their y extent (the SVG's drawing is
+/// flipped: path y is measured from the bottom, as the layout's normalised y).
+std::vector<std::array<double, 2>> svg_box_edges(const fs::path& path, const Figure& fig) {
+  std::ifstream in(path);
+  const std::string s((std::istreambuf_iterator<char>(in)), {});
+  const auto root = s.find("<svg");
+  const auto vb = s.find("viewBox=\"", root);
+  double box[4] = {};
+  std::istringstream(s.substr(vb + 9, 64)) >> box[0] >> box[1] >> box[2] >> box[3];
+  const double units_per_pt = box[2] / (fig.width_in() * 72);
+  struct Seg {
+    double x, y0, y1;
+  };
+  std::vector<Seg> vertical;
+  const std::string black = "stroke:rgb(0%,0%,0%)";
+  for (auto at = s.find("<path style=\"fill:none;"); at != std::string::npos;
+       at = s.find("<path style=\"fill:none;", at + 1)) {
+    const auto end = s.find('>', at);
+    const std::string tag = s.substr(at, end - at);
+    if (tag.find(black) == std::string::npos) continue;
+    const auto d = tag.find(" d=\"");
+    std::istringstream line(tag.substr(d + 4));
+    std::string m, l;
+    double x0, y0, x1, y1;
+    if (!(line >> m >> x0 >> y0 >> l >> x1 >> y1) || m != "M" || l != "L") continue;
+    std::string rest;
+    line >> rest;
+    if (rest != "\"") continue;  // a polyline of more than two points
+    if (std::abs(x0 - x1) < 1e-6) vertical.push_back({x0, std::min(y0, y1), std::max(y0, y1)});
+  }
+  std::vector<std::array<double, 2>> edges;
+  for (const auto& L : fig.layouts()) {
+    const double y0 = L.data_page[2] * box[3], y1 = L.data_page[3] * box[3];
+    double lo = 1e300, hi = -1e300;
+    for (const auto& v : vertical)
+      if (std::abs(v.y0 - y0) < 2 && std::abs(v.y1 - y1) < 2) {
+        lo = std::min(lo, v.x);
+        hi = std::max(hi, v.x);
+      }
+    edges.push_back({lo / units_per_pt, hi / units_per_pt});
+  }
+  return edges;
+}
+
+TEST(FigureLayout, StackedTimeSeriesShareOneTimeAxisToAPixel) {
+  // Issue 26: the force panel's axis started 21 px (300 dpi) left of the others because each
+  // panel's left margin followed its own tick labels. Measured in the written SVG: the left and
+  // right frame lines of the four data boxes lie within 1 px (72/300 pt) of each other.
+  const auto fig = timeseries_figure(smooth_solution(), 3);
+  const auto stem = temp("aligned");
+  fig.save(stem, {ImageFormat::kSvg});
+  const auto edges = svg_box_edges(stem.string() + ".svg", fig);
+  ASSERT_EQ(edges.size(), 4u);
+  const double px = 72.0 / kPngDpi;  // one PNG pixel [pt]
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    ASSERT_LT(edges[i][0], edges[i][1]) << "panel " << i << ": no frame found in the SVG";
+    EXPECT_NEAR(edges[i][0], edges[0][0], px) << "panel " << i << ": left edge [pt]";
+    EXPECT_NEAR(edges[i][1], edges[0][1], px) << "panel " << i << ": right edge [pt]";
+  }
+}
+
+TEST(FigureLayout, AlgebraicSeriesAreContinuousExceptWhereTheyJump) {
+  // The power steps at t = 2 and t = T = 0, the tension nowhere: the power is two polylines
+  // broken at t = 2 (the first from the first collocation point on), the tension one from the
+  // periodic value at t = 0 to T.
+  const auto s = smooth_solution();
+  auto fig = timeseries_figure(s, 3);
+  std::vector<const Panel::Prim*> power, tension;
+  for (const auto& q : fig.panel(0, 0).prims())
+    if (q.kind == Panel::Prim::kLine && q.x.size() > 2) power.push_back(&q);
+  for (const auto& q : fig.panel(1, 0).prims())
+    if (q.kind == Panel::Prim::kLine && q.x.size() > 2) tension.push_back(&q);
+  ASSERT_EQ(power.size(), 2u);
+  EXPECT_DOUBLE_EQ(power[0]->x.front(), s.time.front());
+  EXPECT_DOUBLE_EQ(power[0]->x.back(), 2.0);           // the end point of interval 1
+  EXPECT_NEAR(power[1]->x.front(), 2.0775255, 1e-12);  // the first point of interval 4
+  EXPECT_DOUBLE_EQ(power[1]->x.back(), 4.0);
+  ASSERT_EQ(tension.size(), 1u);
+  EXPECT_EQ(tension[0]->x.size(), s.time.size() + 1);
+  EXPECT_DOUBLE_EQ(tension[0]->x.front(), 0.0);
+}
+
 TEST(FigureLayout, TimeseriesDrawsAlgebraicSeriesPerIntervalAndKeepsLegendsClear) {
   const auto s = stepped_solution();
   auto fig = timeseries_figure(s, 2);
-  // Power panel: one line per interval through its 2 points; none spans a boundary.
+  // Power panel (a jump at every interval start): one line per interval through its 2 points;
+  // none spans a boundary.
   int lines = 0;
   for (const auto& q : fig.panel(0, 0).prims())
     if (q.kind == Panel::Prim::kLine && q.x.size() == 2 && q.x[0] > 0) {
@@ -258,6 +371,84 @@ TEST(FigureLayout, TextIsTheTargetSizeWhenPrintedAtTheNominalWidth) {
       for (const auto& L : fig->layouts())
         EXPECT_GE((L.data_page[3] - L.data_page[2]) * fig->height_in(), 0.9) << what;
   }
+}
+
+/// The outlines ("d" of the glyph symbols, the .notdef glyphs *-0 left out) of the glyphs a
+/// written SVG draws its text with: the cairo driver draws text as glyph outlines, so equal
+/// text at equal size has equal outlines.
+std::set<std::string> glyph_outlines(const fs::path& path) {
+  std::ifstream in(path);
+  const std::string s((std::istreambuf_iterator<char>(in)), {});
+  std::set<std::string> out;
+  for (auto at = s.find("id=\"glyph"); at != std::string::npos; at = s.find("id=\"glyph", at + 1)) {
+    const auto dash = s.find('-', at), quote = s.find('"', at + 4);
+    if (s.substr(dash + 1, quote - dash - 1) == "0") continue;
+    const auto d = s.find(" d=\"", at), close = s.find("</symbol>", at);
+    if (d == std::string::npos || d > close) continue;
+    const std::string outline = s.substr(d + 4, s.find('"', d + 4) - d - 4);
+    if (!outline.empty()) out.insert(outline);
+  }
+  return out;
+}
+
+TEST(FigureLayout, GreekLettersHatsAndDotsAreDrawnAsTheirGlyphs) {
+  // Issue 26: labels were ASCII (theta_e, y^, dl_t/dt). A figure's SVG holds the outline of θ,
+  // ŷ, ẑ and the dot of l̇ exactly as a figure whose only text is that character (a title at
+  // the same size), and none of the ASCII spelling's is needed for that.
+  // As a title, or as a y-axis label (rotated text has rotated outlines).
+  auto reference = [](const std::string& text, bool y_label = false) {
+    Figure fig(kColumnWidthIn, 1.0, 1, 1);
+    auto& p = fig.panel(0, 0);
+    p.set_limits(0, 1, 0, 1);
+    p.hide_axes();
+    p.set_labels("", y_label ? text : "", y_label ? "" : text);
+    const auto stem = temp("glyph_reference");
+    fig.save(stem, {ImageFormat::kSvg});
+    return glyph_outlines(stem.string() + ".svg");
+  };
+  const auto theta = reference("θ"), y_hat = reference("ŷ"), z_hat = reference("ẑ", true);
+  const auto l_dot = reference("l\u0307"), l = reference("l");
+  ASSERT_EQ(theta.size(), 1u);
+  ASSERT_FALSE(y_hat.empty());
+  ASSERT_FALSE(z_hat.empty());
+  // The dot's outline: the glyph(s) of l̇ that l alone has not.
+  std::set<std::string> dot;
+  for (const auto& g : l_dot)
+    if (!l.count(g)) dot.insert(g);
+  ASSERT_FALSE(dot.empty());
+  auto contains = [](const std::set<std::string>& all, const std::set<std::string>& part) {
+    for (const auto& g : part)
+      if (!all.count(g)) return false;
+    return true;
+  };
+  // The ellipse frame (paper Figs. 2–3): axes ŷ, ẑ; the legend's θe.
+  EllipseView v;
+  v.label = "test";
+  v.radius = 50;
+  v.elevation = 0.6;
+  v.ry = 45;
+  v.rz = 25;
+  v.nodes = {"10"};
+  v.is_kite = {true};
+  v.yh.assign(1, {});
+  v.zh.assign(1, {});
+  for (int k = 0; k < 12; ++k) {
+    v.phase.push_back(k < 6 ? 0 : 1);
+    v.yh[0].push_back(40 * std::cos(k * 0.5236));
+    v.zh[0].push_back(20 * std::sin(k * 0.5236));
+  }
+  const auto ellipse = trajectories_figure({v}, "Fig");
+  const auto stem = temp("greek_ellipse");
+  ellipse.save(stem, {ImageFormat::kSvg});
+  const auto drawn = glyph_outlines(stem.string() + ".svg");
+  EXPECT_TRUE(contains(drawn, theta)) << "no θ in the ellipse frame's legend";
+  EXPECT_TRUE(contains(drawn, y_hat)) << "no ŷ on the ellipse frame's axis";
+  EXPECT_TRUE(contains(drawn, z_hat)) << "no ẑ on the ellipse frame's axis";
+  // The time series: the reel speed l̇_t (its title, horizontal).
+  const auto series = timeseries_figure(smooth_solution(), 3);
+  const auto ts = temp("greek_series");
+  series.save(ts, {ImageFormat::kSvg});
+  EXPECT_TRUE(contains(glyph_outlines(ts.string() + ".svg"), dot)) << "no dot of l̇ in the series";
 }
 
 }  // namespace
