@@ -14,8 +14,9 @@ def report(directory: PathLike, *, farm_case: str | None = None) -> dict[str, An
     """Writes ``directory``/report.html and report_figures/ from the results found there (a
     table, Pareto sweeps, power curves, studies; ``awefarm report DIR``) by the library's report
     writer. ``farm_case`` (A-E) chooses the unit of the farm figure. Returns the paths written
-    (``html``, ``figures``) and what was found (``tables``, ``sweeps``, ``studies``, ``cases``,
-    ``curves``)."""
+    (``html``, ``figures``) and what was found, as plot::ReportResult counts it (``tables``,
+    ``sweeps``, ``studies``, ``cases``, ``curves``, ``solutions``: solution.json files shown on
+    their own, ``farms``: farm.json files)."""
     case = ""
     if farm_case is not None:
         if not isinstance(farm_case, str):

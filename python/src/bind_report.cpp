@@ -31,6 +31,8 @@ void bind_report(py::module_& m) {
         d["studies"] = r.studies;
         d["cases"] = r.cases;
         d["curves"] = r.curves;
+        d["solutions"] = r.solutions;
+        d["farms"] = r.farms;
         return d;
       },
       py::arg("dir"), py::arg("farm_case") = "",

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "plot_util.hpp"
+
 namespace awefarm::plot {
 namespace {
 constexpr double kDeg = std::numbers::pi / 180;
@@ -22,15 +24,25 @@ Figure farm_figure(const study::FarmStudyResult& r) {
     return Eigen::Vector3d(g.x(), g.y(), 0) + l * L.tether_dir;
   };
   const double ext = p.park_diameter / 2 + p.l_min * ce;
-  Figure fig(kTextWidthIn, 3.6, 1, 2);
+  // Side-view extents: the park's upwind edge to the farthest flight, the ground to the highest.
+  const double smin = -half * 1.05, smax = ext * 1.05;
+  const double zmax = std::max(L.ellipse_highest, L.height_max) * 1.08;
+  const double lim = 1.06 * ext;
+  // Both views at equal scales and equally high boxes: the columns as wide as their data.
+  Figure fig(kTextWidthIn, 3.4, 1, 2);
+  fig.set_column_weights({1.0, (smax - smin) / zmax});
 
   // Top view.
   auto& top = fig.panel(0, 0);
-  const double lim = 1.08 * ext;
-  top.set_limits(-lim, lim, -lim, 1.5 * lim, true);  // room above for the legend
+  top.set_limits(-lim, lim, -lim, lim, true);
+  top.fill_box();
   top.set_labels("x [m]", "y [m]", "top view");
-  top.ellipse(0, 0, ext, ext, 0, colors::kLightGrey, false, 1.0);
+  // The footprint: where a unit's flight can be for any wind direction (park radius + the
+  // lowest tether's ground distance).
+  top.ellipse(0, 0, ext, ext, 0, colors::kGrey, false, 1.0);
+  detail::legend_entry(top, colors::kGrey, LineStyle::kSolid, 1.0, "footprint, any wind");
   top.ellipse(0, 0, half, half, 0, colors::kBlack, false, 1.5);
+  detail::legend_entry(top, colors::kBlack, LineStyle::kSolid, 1.5, "park");
   std::vector<double> ex, ey;
   for (int k = 0; k <= 240; ++k) {
     const double phi = 2 * std::numbers::pi * k / 240;
@@ -41,6 +53,8 @@ Figure farm_figure(const study::FarmStudyResult& r) {
   top.polygon(ex, ey, Color{160, 200, 235, 0.35});
   top.line(ex, ey, colors::kSky, 1.5, LineStyle::kSolid, "sky ellipse (projected)");
   bool first = true;
+  detail::legend_entry(top, colors::kBlue, LineStyle::kSolid, 1.0,
+                       fmt::format("ground circles d = {:.0f} m", p.unit_diameter));
   for (const auto& u : L.units) {
     top.ellipse(u.ground.x(), u.ground.y(), rd, rd, 0, colors::kBlue, false, 1.0);
     top.line({u.ground.x(), u.aircraft.x()}, {u.ground.y(), u.aircraft.y()}, colors::kGrey, 0.6,
@@ -61,18 +75,17 @@ Figure farm_figure(const study::FarmStudyResult& r) {
     gy.push_back(u.ground.y());
   }
   top.markers(gx, gy, colors::kBlue, "ground stations");
-  const Eigen::Vector2d a0(-0.8 * lim, 1.3 * lim), a1 = a0 + 0.3 * lim * w;  // top-left
+  const Eigen::Vector2d a0(-0.95 * lim, 0.9 * lim), a1 = a0 + 0.3 * lim * w;  // top-left
   top.arrow(a0.x(), a0.y(), a1.x(), a1.y(), colors::kRed, 2.0);
   // Labels beside the arrow head (text is centred vertically on its point): never across it.
   top.text(a1.x() + 0.06 * lim, a1.y(), "wind", colors::kRed, 0.0);
 
   // Side view along the wind: s = w·x, altitude z.
   auto& side = fig.panel(0, 1);
-  const double smin = -half * 1.05, smax = ext * 1.05;
-  const double zmax = std::max(L.ellipse_highest, L.height_max) * 1.15;
-  side.set_limits(smin, smax, 0, 1.7 * zmax, true);  // room above for the legend
+  side.set_limits(smin, smax, 0, zmax, true);
+  side.fill_box();
   side.set_labels("downwind distance [m]", "altitude [m]",
-                  fmt::format("side view (theta_e = {:.0f} deg)", p.elevation / kDeg));
+                  fmt::format("side view (θ#de#u = {:.0f}°)", p.elevation / kDeg));
   side.line({smin, smax}, {0, 0}, colors::kBlack, 1.5);
   side.line({-half, half}, {0, 0}, colors::kBlue, 4.0, LineStyle::kSolid, "park");
   for (const auto& u : L.units) {
@@ -90,9 +103,15 @@ Figure farm_figure(const study::FarmStudyResult& r) {
     sz.push_back(u.aircraft.z());
   }
   side.markers(sx, sz, colors::kOrange, "flight centres");
-  side.arrow(smin + 0.05 * (smax - smin), 1.2 * zmax, smin + 0.25 * (smax - smin), 1.2 * zmax,
+  std::vector<double> gs, gz;
+  for (const auto& u : L.units) {
+    gs.push_back(w.dot(u.ground));
+    gz.push_back(0);
+  }
+  side.markers(gs, gz, colors::kBlue, "ground stations");
+  side.arrow(smin + 0.05 * (smax - smin), 0.9 * zmax, smin + 0.25 * (smax - smin), 0.9 * zmax,
              colors::kRed, 2.0);
-  side.text(smin + 0.29 * (smax - smin), 1.2 * zmax, "wind", colors::kRed, 0.0);
+  side.text(smin + 0.29 * (smax - smin), 0.9 * zmax, "wind", colors::kRed, 0.0);
   return fig;
 }
 

@@ -258,7 +258,11 @@
       const w = ranges.map((r) => r[1] - r[0]), m = Math.max(...w);
       return {ranges: ranges, ratio: {x: w[0] / m, y: w[1] / m, z: w[2] / m}};
     };
-    const orbitBox = box(kites.map((n) => n.q));
+    // The orbit's box holds the whole flight cylinder (its end rings): cut by the box, the tube
+    // would look like tilted sheets.
+    const rings = cyl && cyl.surface ? [[cyl.surface.x.flat(), cyl.surface.y.flat(),
+                                         cyl.surface.z.flat()]] : [];
+    const orbitBox = box(kites.map((n) => n.q).concat(rings));
     const wholeBox = box(nodes.map((n) => n.q).concat([[[0], [0], [0]]]));
     const sceneFor = (b) => ({'scene.xaxis.range': b.ranges[0], 'scene.yaxis.range': b.ranges[1],
                               'scene.zaxis.range': b.ranges[2], 'scene.aspectratio': b.ratio});
@@ -363,17 +367,26 @@
         if (!isFinite(dmin)) { dmin = 0; dmax = 1; }
         let lo = dmin, hi = dmax;
         const spanD = Math.max(dmax - dmin, 1e-9 * Math.max(1, Math.abs(dmax)));
-        const colour = p.imposed ? '#c00' : '#e08000', dash = p.imposed ? 'solid' : 'dash';
         const offScale = [];
-        for (const [which, v] of [['lower', p.lower], ['upper', p.upper]]) {
+        // The panel's limit, or each trace's own (tether segments: p.lower/p.upper null).
+        const limits = [['lower', p.lower, p.imposed, ''], ['upper', p.upper, p.imposed, '']];
+        const own = p.traces.filter((t) => t.imposed !== undefined);
+        for (const t of own)
+          limits.push(['lower', t.lower, t.imposed, t.name], ['upper', t.upper, t.imposed, t.name]);
+        const drawn = new Set();
+        for (const [which, v, imposed, who] of limits) {
           if (v === null || v === undefined) continue;
+          const colour = imposed ? '#c00' : '#e08000', dash = imposed ? 'solid' : 'dash';
           if (v >= dmin - 1.5 * spanD && v <= dmax + 1.5 * spanD) {
             lo = Math.min(lo, v); hi = Math.max(hi, v);
+            const key = v + ':' + imposed;
+            if (drawn.has(key)) continue;
+            drawn.add(key);
             shapes.push({type: 'line', xref: 'x', yref: 'y' + ax, x0: sol.time[0],
                          x1: sol.time[sol.time.length - 1], y0: v, y1: v,
                          line: {color: colour, width: 1.5, dash: dash}});
           } else {
-            offScale.push(which + ' ' + num(v, 3));
+            offScale.push((who ? who + ' ' : '') + which + ' ' + num(v, 3));
           }
         }
         if (p.lower !== null && p.upper !== null && p.lower !== undefined && p.upper !== undefined) {
@@ -387,7 +400,15 @@
                                 title: {text: esc(p.unit), standoff: 4}, zeroline: false,
                                 showline: true, linecolor: '#999', mirror: true, ticks: 'outside'};
         let note = '';
-        if (p.lower !== null || p.upper !== null)
+        const range = (a, b) => (a !== null && a !== undefined ? num(a, 3) : '') + '…' +
+                                (b !== null && b !== undefined ? num(b, 3) : '');
+        if (own.length)
+          note = ' — limits per segment: ' + own.filter((t) => t.lower !== null || t.upper !== null)
+            .map((t) => esc(t.name) + ' ' + range(t.lower, t.upper) + ' (' +
+                 (t.imposed ? 'imposed' : 'not imposed') +
+                 (t.limit_source ? ', ' + esc(t.limit_source) : '') + ')').join('; ') +
+            (offScale.length ? '; off scale: ' + esc(offScale.join(', ')) + ' ' + esc(p.unit) : '');
+        else if (p.lower !== null || p.upper !== null)
           note = ' — limit ' + (p.imposed ? 'imposed' : 'not imposed') +
                  (p.limit_source ? ' (' + esc(p.limit_source) + ')' : '') +
                  (offScale.length ? '; off scale: ' + offScale.join(', ') + ' ' + esc(p.unit) : '');

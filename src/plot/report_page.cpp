@@ -109,6 +109,25 @@ void set_limit(Panel& p, const json& sol, std::optional<double> lower, std::opti
   p.limit_source = source;
 }
 
+/// The limit of one trace (a tether segment: `where` = "tether <label>") from the envelope entry
+/// of `quantity` at `where`, as the trace's own "lower", "upper", "imposed", "limit_source"
+/// (values times `scale`); nothing without such an entry. Segments have limits of their own
+/// (the main tether's and the secondary tethers' differ).
+void trace_limit(json& t, const json& sol, const std::string& quantity, const std::string& where,
+                 double scale) {
+  const json env = member(sol, "envelope");
+  if (!env.is_array()) return;
+  for (const auto& e : env)
+    if (member(e, "quantity") == json(quantity) && member(e, "where") == json(where)) {
+      const auto lo = number(e, "lower"), hi = number(e, "upper");
+      t["lower"] = lo ? json(*lo * scale) : json();
+      t["upper"] = hi ? json(*hi * scale) : json();
+      t["imposed"] = member(e, "imposed") == json(true);
+      t["limit_source"] = member(e, "limit_source").is_string() ? e["limit_source"] : json("");
+      return;
+    }
+}
+
 json panel_json(const Panel& p) {
   return {{"group", p.group},      {"quantity", p.quantity}, {"title", p.title},
           {"unit", p.unit},        {"traces", p.traces},     {"lower", opt(p.lower)},
@@ -424,14 +443,20 @@ json solution_page_data(const json& sol, const std::string& label) {
       std::vector<double> kn;
       for (double v : tension) kn.push_back(v * 1e-3);
       force.traces.push_back(trace(name, l, kn));
+      trace_limit(force.traces.back(), sol, "tether_force", "tether " + l, 1e-3);
       const auto diameter = theta_value(arch.parent(n) == 0 ? "diam_t" : "diam_s");
       if (diameter && *diameter > 0) {
         const double area = std::numbers::pi * *diameter * *diameter / 4;
         std::vector<double> s;
         for (double v : tension) s.push_back(v / area * 1e-6);
         stress.traces.push_back(trace(name, l, s));
+        trace_limit(stress.traces.back(), sol, "tether_stress", "tether " + l, 1.0);
       }
     }
+    // With a limit per segment, none for the panel as a whole.
+    for (auto* p : {&force, &stress})
+      if (!p->traces.empty() && p->traces[0].contains("imposed"))
+        p->lower = p->upper = std::nullopt;
     for (auto* p : {&force, &stress})
       if (!p->traces.empty()) panels.push_back(std::move(*p));
   }

@@ -157,6 +157,8 @@ def test_report_of_a_table_folder(table_b, tmp_path):
     r = awefarm.report(d)
     assert r["html"] == str(d / "report.html") and (d / "report.html").stat().st_size > 0
     assert r["tables"] == 1 and r["cases"] == 1
+    # The counts plot::ReportResult has: the table's case shown on its own, no farm.
+    assert r["solutions"] == 1 and r["farms"] == 0 and r["sweeps"] == 0 and r["curves"] == 0
     assert r["figures"] and all(os.path.exists(f) for f in r["figures"])
     with pytest.raises(awefarm.InputError) as e:
         awefarm.report(tmp_path / "empty_or_missing")
