@@ -36,13 +36,11 @@ Figure farm_figure(const study::FarmStudyResult& r) {
   auto& top = fig.panel(0, 0);
   top.set_limits(-lim, lim, -lim, lim, true);
   top.fill_box();
-  top.set_labels("x [m]", "y [m]", "top view");
+  top.set_labels("x [m]", "y [m]", fmt::format("top view (units d = {:.0f} m)", p.unit_diameter));
   // The footprint: where a unit's flight can be for any wind direction (park radius + the
   // lowest tether's ground distance).
   top.ellipse(0, 0, ext, ext, 0, colors::kGrey, false, 1.0);
-  detail::legend_entry(top, colors::kGrey, LineStyle::kSolid, 1.0, "footprint, any wind");
   top.ellipse(0, 0, half, half, 0, colors::kBlack, false, 1.5);
-  detail::legend_entry(top, colors::kBlack, LineStyle::kSolid, 1.5, "park");
   std::vector<double> ex, ey;
   for (int k = 0; k <= 240; ++k) {
     const double phi = 2 * std::numbers::pi * k / 240;
@@ -51,14 +49,10 @@ Figure farm_figure(const study::FarmStudyResult& r) {
     ey.push_back(s.y());
   }
   top.polygon(ex, ey, Color{160, 200, 235, 0.35});
-  top.line(ex, ey, colors::kSky, 1.5, LineStyle::kSolid, "sky ellipse (projected)");
-  bool first = true;
-  detail::legend_entry(top, colors::kBlue, LineStyle::kSolid, 1.0,
-                       fmt::format("ground circles d = {:.0f} m", p.unit_diameter));
+  top.line(ex, ey, colors::kSky, 1.5);
   for (const auto& u : L.units) {
     top.ellipse(u.ground.x(), u.ground.y(), rd, rd, 0, colors::kBlue, false, 1.0);
-    top.line({u.ground.x(), u.aircraft.x()}, {u.ground.y(), u.aircraft.y()}, colors::kGrey, 0.6,
-             LineStyle::kSolid, first ? "tethers" : "");
+    top.line({u.ground.x(), u.aircraft.x()}, {u.ground.y(), u.aircraft.y()}, colors::kGrey, 0.6);
     std::vector<double> ux, uy;  // the unit's flight ellipse, projected to the ground
     for (int k = 0; k <= 60; ++k) {
       const double phi = 2 * std::numbers::pi * k / 60;
@@ -66,15 +60,14 @@ Figure farm_figure(const study::FarmStudyResult& r) {
       ux.push_back(s.x());
       uy.push_back(s.y());
     }
-    top.line(ux, uy, colors::kOrange, 0.8, LineStyle::kSolid, first ? "flight ellipses" : "");
-    first = false;
+    top.line(ux, uy, colors::kOrange, 0.8);
   }
   std::vector<double> gx, gy;
   for (const auto& u : L.units) {
     gx.push_back(u.ground.x());
     gy.push_back(u.ground.y());
   }
-  top.markers(gx, gy, colors::kBlue, "ground stations");
+  top.markers(gx, gy, colors::kBlue);
   const Eigen::Vector2d a0(-0.95 * lim, 0.9 * lim), a1 = a0 + 0.3 * lim * w;  // top-left
   top.arrow(a0.x(), a0.y(), a1.x(), a1.y(), colors::kRed, 2.0);
   // Labels beside the arrow head (text is centred vertically on its point): never across it.
@@ -87,7 +80,12 @@ Figure farm_figure(const study::FarmStudyResult& r) {
   side.set_labels("downwind distance [m]", "altitude [m]",
                   fmt::format("side view (θ#de#u = {:.0f}°)", p.elevation / kDeg));
   side.line({smin, smax}, {0, 0}, colors::kBlack, 1.5);
-  side.line({-half, half}, {0, 0}, colors::kBlue, 4.0, LineStyle::kSolid, "park");
+  // One legend for both views (above the wider side view).
+  detail::legend_entry(side, colors::kGrey, LineStyle::kSolid, 1.0, "footprint");
+  detail::legend_entry(side, colors::kBlue, LineStyle::kSolid, 1.0, "ground circles");
+  detail::legend_entry(side, colors::kOrange, LineStyle::kSolid, 0.8, "flight ellipses");
+  detail::legend_entry(side, colors::kGrey, LineStyle::kSolid, 0.6, "tethers");
+  side.line({-half, half}, {0, 0}, colors::kBlack, 2.5, LineStyle::kSolid, "park");
   for (const auto& u : L.units) {
     const double s0 = w.dot(u.ground);
     const double s1 = w.dot(Eigen::Vector2d(u.aircraft.x(), u.aircraft.y()));
@@ -96,7 +94,7 @@ Figure farm_figure(const study::FarmStudyResult& r) {
   // The sky ellipse is seen edge-on: the segment from its lowest to its highest point.
   const auto lo = sky(half * w), hi = sky(-half * w);
   side.line({w.dot(Eigen::Vector2d(lo.x(), lo.y())), w.dot(Eigen::Vector2d(hi.x(), hi.y()))},
-            {lo.z(), hi.z()}, colors::kOrange, 4.0, LineStyle::kSolid, "sky ellipse");
+            {lo.z(), hi.z()}, colors::kSky, 4.0, LineStyle::kSolid, "sky ellipse");
   std::vector<double> sx, sz;
   for (const auto& u : L.units) {
     sx.push_back(w.dot(Eigen::Vector2d(u.aircraft.x(), u.aircraft.y())));

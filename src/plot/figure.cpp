@@ -668,6 +668,10 @@ void Figure::render(const std::filesystem::path& tmp, ImageFormat f) const {
     pls.smaj(kMajorTickPt * k / kUnitsPerMm, 1.0);
     pls.smin(kMinorTickPt * k / kUnitsPerMm, 1.0);
     pls.ssym(kMarkerPt * k / kUnitsPerMm, 1.0);
+    // Tick labels as plain numbers up to 6 digits ("-1000", not "-1 … 1 (x10³)"): the layout
+    // sizes the margins for the %g text of every label.
+    pls.sxax(6, 0);
+    pls.syax(6, 0);
     pls.adv(0);
     PLFLT mx0, mx1, my0, my1;
     pls.gspa(mx0, mx1, my0, my1);

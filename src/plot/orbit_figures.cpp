@@ -202,7 +202,7 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
     view3.set_limits(e[0], e[1], e[2], e[3], true);
     view3.fill_box();
     view3.hide_axes();
-    view3.set_labels("", "", "oblique view (azimuth −50°, elevation 20°)");
+    view3.set_labels("", "", "oblique view, tethers at t = 0");
     if (cylinder) {
       // The constraint's ellipse (red) and the cylinder's section (grey) in the plane ⟂ the
       // cylinder axis e_t = (cos θe, 0, sin θe) at the kites' mean axial position.
@@ -244,7 +244,7 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
                            "kite " + kite_names[k]);
     detail::legend_entry(view3, colors::kBlack, LineStyle::kSolid, 1.6, "reel-out");
     detail::legend_entry(view3, colors::kBlack, LineStyle::kDashed, 1.6, "reel-in");
-    detail::legend_entry(view3, colors::kBlack, LineStyle::kSolid, 1.0, "tether at t = 0");
+    detail::legend_entry(view3, colors::kBlack, LineStyle::kSolid, 1.0, "tether");
   }
 
   // Side view x–z zoomed to the orbit; the whole system (ground station, tether, z_min) as an
