@@ -29,3 +29,6 @@ shot "$page" "#only=sol1-series" 1400 1100 "$out/report_time_series.png"
 shot "$page" "#only=sol1-convergence" 1400 900 "$out/report_convergence.png"
 shot "$page" "" 760 1200 "$out/report_760px.png"
 shot "$work/farm/report.html" "#only=farms" 1400 800 "$out/report_farm.png"
+# The print figures of the same solve and farm (docs/figures.md).
+for f in orbit timeseries; do cp "$work/case_B/$f.png" "$out/print_$f.png"; echo "$out/print_$f.png"; done
+cp "$work/farm/farm.png" "$out/print_farm.png"; echo "$out/print_farm.png"

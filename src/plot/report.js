@@ -395,19 +395,29 @@
                        y1: Math.min(p.upper, hi + spanD), fillcolor: 'rgba(0, 150, 0, 0.06)',
                        line: {width: 0}, layer: 'below'});
         }
-        const pad = 0.08 * Math.max(hi - lo, 1e-9 * Math.max(1, Math.abs(hi)));
+        // A constant (the cycle's induction factor) gets a range of ±5 % of its value.
+        const flat = hi - lo < 1e-6 * Math.max(1, Math.abs(hi));
+        const pad = flat ? 0.05 * Math.max(Math.abs(hi), 1e-3) : 0.08 * (hi - lo);
         layout['yaxis' + ax] = {domain: [Math.max(0, bottom), top], range: [lo - pad, hi + pad],
                                 title: {text: esc(p.unit), standoff: 4}, zeroline: false,
                                 showline: true, linecolor: '#999', mirror: true, ticks: 'outside'};
         let note = '';
         const range = (a, b) => (a !== null && a !== undefined ? num(a, 3) : '') + '…' +
                                 (b !== null && b !== undefined ? num(b, 3) : '');
-        if (own.length)
-          note = ' — limits per segment: ' + own.filter((t) => t.lower !== null || t.upper !== null)
-            .map((t) => esc(t.name) + ' ' + range(t.lower, t.upper) + ' (' +
-                 (t.imposed ? 'imposed' : 'not imposed') +
-                 (t.limit_source ? ', ' + esc(t.limit_source) : '') + ')').join('; ') +
+        if (own.length) {
+          // Segments with the same limit named together.
+          const same = new Map();
+          for (const t of own) {
+            if ((t.lower === null || t.lower === undefined) && (t.upper === null || t.upper === undefined))
+              continue;
+            const key = range(t.lower, t.upper) + ' (' + (t.imposed ? 'imposed' : 'not imposed') +
+                        (t.limit_source ? ', ' + t.limit_source : '') + ')';
+            same.set(key, (same.get(key) || []).concat([t.node]));
+          }
+          note = ' — limits: ' + [...same].map(([k, nodes]) => 'segment ' + nodes.join(', ') +
+                                                 ' ' + esc(k)).join('; ') +
             (offScale.length ? '; off scale: ' + esc(offScale.join(', ')) + ' ' + esc(p.unit) : '');
+        }
         else if (p.lower !== null || p.upper !== null)
           note = ' — limit ' + (p.imposed ? 'imposed' : 'not imposed') +
                  (p.limit_source ? ' (' + esc(p.limit_source) + ')' : '') +
