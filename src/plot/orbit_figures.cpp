@@ -227,7 +227,7 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
         view3.line(u, v, c, w);
       };
       ring(s.radius, s.radius * std::sin(te), colors::kGrey, 1.0);
-      if (ry > 0 && rz > 0) ring(ry, rz, colors::kRed, 1.2);
+      if (ry > 0 && rz > 0) ring(ry, rz, detail::kBoundary, 1.2);
     }
     tether(view3, proj, false);
     paths(view3, proj);
@@ -283,7 +283,7 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
     in.set_limits(ax0 - pad, ax1 + pad, -pad, az1 + pad, true);
     in.line({ax0 - 2 * pad, ax1 + 2 * pad}, {0, 0}, colors::kBlack, 1.0);
     tether(in, of_columns(0, 2), false);
-    in.polygon({e[0], e[1], e[1], e[0]}, {e[2], e[2], e[3], e[3]}, Color{214, 39, 40, 0.35});
+    in.polygon({e[0], e[1], e[1], e[0]}, {e[2], e[2], e[3], e[3]}, Color{0, 0, 0, 0.25});
     in.markers({0.0}, {0.0}, colors::kBlack);
   }
 
@@ -313,9 +313,9 @@ Figure orbit_figure(const study::OrbitSolution& s, const study::OrbitProblem& p)
     detail::legend_entry(ell, colors::kGrey, LineStyle::kSolid, 1.0,
                          fmt::format("cylinder R = {:.1f} m", R));
     if (ry > 0 && rz > 0) {
-      ell.ellipse(0, 0, ry, rz, 0, colors::kRed, false, 1.8);
+      ell.ellipse(0, 0, ry, rz, 0, detail::kBoundary, false, 1.8);
       detail::legend_entry(
-          ell, colors::kRed, LineStyle::kSolid, 1.8,
+          ell, detail::kBoundary, LineStyle::kSolid, 1.8,
           fmt::format("boundary ({} margin)", to_string(p.system.options.ellipse_margin)));
     }
     paths(ell, [&](const std::array<std::vector<double>, 3>& c) {

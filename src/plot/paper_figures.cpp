@@ -83,21 +83,21 @@ Figure trajectories_figure(const std::vector<EllipseView>& views, const std::str
     p.line({off, off}, {off, off}, colors::kGrey, 1.0, LineStyle::kSolid,
            fmt::format("cylinder R = {:.1f} m, θ#de#u = {:.1f}°", v.radius, v.elevation / kDeg));
     if (v.ry > 0 && v.rz > 0) {
-      p.ellipse(0, 0, v.ry, v.rz, 0, colors::kRed, false, 1.8);
-      p.line({off, off}, {off, off}, colors::kRed, 1.8, LineStyle::kSolid,
+      p.ellipse(0, 0, v.ry, v.rz, 0, detail::kBoundary, false, 1.8);
+      p.line({off, off}, {off, off}, detail::kBoundary, 1.8, LineStyle::kSolid,
              "boundary (wing inside)");
     }
     if (v.no_overlap && v.kites == 2) {
       // h_no = ẑ cos φ0 − ŷ sin φ0 = 0: the line through the origin along (cos φ0, sin φ0).
       const double c = std::cos(v.phi0), s = std::sin(v.phi0), L = v.radius;
-      p.line({-L * c, L * c}, {-L * s, L * s}, colors::kBlack, 1.2, LineStyle::kDashed,
+      p.line({-L * c, L * c}, {-L * s, L * s}, colors::kGrey, 1.2, LineStyle::kDashed,
              fmt::format("no-overlap plane, φ#d0#u = {:.0f}°", v.phi0 / kDeg));
     } else if (v.no_overlap) {
       // The sector edges φ0 + 2πk/N (docs/model-formulation.md §9.2): rays from the centre.
       const double L = v.radius;
       for (int k = 0; k < v.kites; ++k) {
         const double a = v.phi0 + 2 * std::numbers::pi * k / v.kites;
-        p.line({0.0, L * std::cos(a)}, {0.0, L * std::sin(a)}, colors::kBlack, 1.2,
+        p.line({0.0, L * std::cos(a)}, {0.0, L * std::sin(a)}, colors::kGrey, 1.2,
                LineStyle::kDashed,
                k == 0 ? fmt::format("sector edges, φ#d0#u = {:.0f}°", v.phi0 / kDeg) : "");
       }

@@ -15,6 +15,10 @@ inline Color kite_color(std::size_t i) {
   return palette[i % 5];
 }
 
+/// The flight-cylinder constraint's ellipse boundary (dark slate, as on the results page; red
+/// and orange are kite colours).
+inline constexpr Color kBoundary{51, 85, 85};
+
 /// The path (a[i], b[i]) of one node in colour `c`, reel-out solid and reel-in dashed, closed
 /// over the period: the last grid point is the periodic node x_N = x_0, so the path starts
 /// there. `phase[i]` is 0 on reel-out, 1 on reel-in. No legend (legend_entry).
