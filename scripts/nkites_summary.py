@@ -95,7 +95,7 @@ def svg(rows, path, refs=()):
     """Six panels (PD, P, R, theta_e, a, ellipse shares) against N, one line per setting;
     refs: (label, PD) reference lines on the PD panel."""
     panels = [("PD", "PD [MW/km²]"), ("P_kW", "P̄ [kW]"), ("R", "R [m]"),
-              ("theta_e", "θe [°]"), ("a", "a [-]"), ("ellipse", "ellipse share swept (dashed: more than once)")]
+              ("theta_e", "θe [°]"), ("a", "a [-]"), ("ellipse", "ellipse share (dashed: swept twice)")]
     settings = list(dict.fromkeys(r["setting"] for r in rows))
     colours = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"]
     W, H, cols = 300, 210, 3
