@@ -342,7 +342,7 @@
       const div = plotDiv(host, 'series', height);
       div.setAttribute('data-group', g.name);
       const traces = [], shapes = [], annotations = [];
-      const layout = baseLayout({height: height, margin: {l: 80, r: 20, t: 40, b: 50},
+      const layout = baseLayout({height: height, margin: {l: 80, r: 20, t: 60, b: 50},
                                  showlegend: true, hovermode: 'x unified'});
       const frac = 1 / n;
       g.panels.forEach((p, r) => {
@@ -402,8 +402,9 @@
                                 title: {text: esc(p.unit), standoff: 4}, zeroline: false,
                                 showline: true, linecolor: '#999', mirror: true, ticks: 'outside'};
         let note = '';
-        const range = (a, b) => (a !== null && a !== undefined ? num(a, 3) : '') + '…' +
-                                (b !== null && b !== undefined ? num(b, 3) : '');
+        const has = (v) => v !== null && v !== undefined;
+        const range = (a, b) => has(a) && has(b) ? num(a, 3) + '…' + num(b, 3)
+                                : has(a) ? '≥ ' + num(a, 3) : '≤ ' + num(b, 3);
         if (own.length) {
           // Segments with the same limit named together.
           const same = new Map();
@@ -437,7 +438,10 @@
                       linecolor: '#999', ticks: 'outside'};
       layout.shapes = shapes;
       layout.annotations = annotations;
-      layout.legend = {orientation: 'h', y: 1, yanchor: 'bottom', x: 1, xanchor: 'right'};
+      // The legend at the top left of the figure (the mode bar is at the right), above the first
+      // panel's title line (which can run across the whole width: the limits per segment).
+      layout.legend = {orientation: 'h', yref: 'container', y: 1, yanchor: 'top', x: 0,
+                       xanchor: 'left'};
       newPlot(div, traces, layout, CONFIG);
       if (view) view.listeners.push((t) => Plotly.relayout(div, {['shapes[' + cursor + '].x0']: t,
                                                                  ['shapes[' + cursor + '].x1']: t}));
