@@ -1,7 +1,8 @@
-// Layout of plot::Figure (issue 11 item 14): legends never intersect the data box (they get a band
-// above it), tick labels never collide, and algebraic series of the time-series figure are drawn
-// per collocation interval. The boxes are the ones the renderer used (Figure::layouts() after
-// save(); the legend's size is PLplot's own, from pllegend).
+// Layout of plot::Figure (issue 11 item 14, issue 26): legends never intersect the data box (they
+// get a band above it), tick labels never collide, stacked time axes align to a pixel in the
+// written SVG, algebraic series of the time-series figure break only where they jump, and Greek
+// letters are drawn as their glyphs. The boxes are the ones the renderer used
+// (Figure::layouts() after save()).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -33,7 +33,8 @@ EllipseView ellipse_view(const nlohmann::json& solution, const std::string& labe
 
 /// Paper Figs. 2–3: one panel per view, side by side, equal aspect: the cylinder section
 /// (R, R sin θe, grey), the boundary with margin (red), the no-overlap line ẑ cos φ0 = ŷ sin φ0
-/// (dashed), every node's path (kites by phase, the M-AWES juncture node thin black).
+/// (grey dashed), every node's path (kites by colour, reel-out solid and reel-in dashed, the
+/// M-AWES juncture node thin black dotted).
 Figure trajectories_figure(const std::vector<EllipseView>& views, const std::string& title);
 
 /// Paper Fig. 1 with a computed unit: d = 2R and θe of `solution`, about `units` units, the
