@@ -411,7 +411,13 @@ json nlp_point_to_json(const study::NlpPoint& p, const study::OrbitProblem& prob
               {"scales", p.scales},
               {"lambda", p.lambda},
               {"z_l", p.z_l},
-              {"z_u", p.z_u}};
+              {"z_u", p.z_u},
+              {"scaling", p.hints ? json{{"l_t_m", p.hints->l_t},
+                                         {"l_s_m", p.hints->l_s},
+                                         {"airspeed_m_per_s", p.hints->airspeed},
+                                         {"loop_period_s", p.hints->loop_period},
+                                         {"wind_speed_m_per_s", p.hints->wind_speed}}
+                                  : json(nullptr)}};
 }
 
 study::NlpPoint load_nlp_point(const std::filesystem::path& path) {
@@ -430,6 +436,19 @@ study::NlpPoint load_nlp_point(const std::filesystem::path& path) {
     p.architecture = doc.at("architecture").get<std::string>();
     p.n_intervals = doc.at("n_intervals").get<int>();
     p.degree = doc.at("degree").get<int>();
+    if (doc.contains("scaling") && !doc["scaling"].is_null()) {
+      const json& s = doc["scaling"];
+      model::ScalingHints h;
+      h.l_t = s.at("l_t_m").get<double>();
+      h.l_s = s.at("l_s_m").get<double>();
+      h.airspeed = s.at("airspeed_m_per_s").get<double>();
+      h.loop_period = s.at("loop_period_s").get<double>();
+      h.wind_speed = s.at("wind_speed_m_per_s").get<double>();
+      for (double v : {h.l_t, h.l_s, h.airspeed, h.loop_period, h.wind_speed})
+        if (!(v > 0) || !std::isfinite(v))
+          throw InputError("start", path.string(), "has a scaling hint that is not > 0");
+      p.hints = h;
+    }
   } catch (const json::exception& e) {
     throw InputError("start", path.string(),
                      std::string("has a missing or malformed vector: ") + e.what());

@@ -26,6 +26,9 @@ SystemModel::SystemModel(Architecture arch, SystemParams params, ScalingHints hi
   require(hints_.l_s > 0, "scaling.l_s", hints_.l_s, "must be > 0 [m]");
   require(hints_.airspeed > 0, "scaling.airspeed", hints_.airspeed, "must be > 0 [m/s]");
   require(hints_.loop_period > 0, "scaling.loop_period", hints_.loop_period, "must be > 0 [s]");
+  require(hints_.wind_speed >= 0, "scaling.wind_speed", hints_.wind_speed,
+          "must be >= 0 [m/s] (0: wind.u_ref)");
+  if (hints_.wind_speed == 0) hints_.wind_speed = std::max(1.0, params_.wind.u_ref);
   const auto& ac = params_.aircraft;
   const auto& bd = params_.options.bounds;
   const int nn = arch_.num_nodes();
@@ -69,7 +72,7 @@ SystemModel::SystemModel(Architecture arch, SystemParams params, ScalingHints hi
       }
     }
   }
-  const double dl_scale = std::max(1.0, params_.wind.u_ref / 3);
+  const double dl_scale = std::max(1.0, hints_.wind_speed / 3);
   off_.l_t = add_state("l_t", 1, "m", hints_.l_t, bd.l_t_min, bd.l_t_max, "m/s", dl_scale);
   off_.dl_t =
       add_state("dl_t", 1, "m/s", dl_scale, bd.dl_t_min, bd.dl_t_max, "m/s^2", dl_scale * w_scale);

@@ -154,4 +154,54 @@ PeriodicOcp::Duals PeriodicOcp::resample_duals_from(const PeriodicOcp& from,
   return out;
 }
 
+PeriodicOcp::Duals PeriodicOcp::rescale_duals_from(PeriodicOcp& from, std::span<const double> w_si,
+                                                   std::span<const double> lambda_from,
+                                                   std::span<const double> z_l_from,
+                                                   std::span<const double> z_u_from) {
+  const auto& pa = from.jacobian_pattern();
+  const auto& pb = jacobian_pattern();
+  if (from.n_w_ != n_w_ || from.n_g_ != n_g_ || static_cast<int>(w_si.size()) != n_w_ ||
+      static_cast<int>(lambda_from.size()) != n_g_ || static_cast<int>(z_l_from.size()) != n_w_ ||
+      static_cast<int>(z_u_from.size()) != n_w_ || pa.rows != pb.rows || pa.cols != pb.cols)
+    throw std::invalid_argument(
+        "PeriodicOcp::rescale_duals_from: the two transcriptions differ in structure or the "
+        "vectors have the wrong sizes");
+  // The same point in both scalings, evaluated in the same stage.
+  from.set_stage(stage_.settings);
+  std::vector<double> wa(n_w_), wb(n_w_);
+  for (int i = 0; i < n_w_; ++i) {
+    wa[i] = w_si[i] / from.scale_[i];
+    wb[i] = w_si[i] / scale_[i];
+  }
+  std::vector<double> ja(pa.nnz()), jb(pb.nnz()), ga(n_w_), gb(n_w_);
+  from.jacobian(wa, true, ja);
+  jacobian(wb, true, jb);
+  from.gradient(wa, false, ga);
+  gradient(wb, false, gb);
+  // J_X[r, c] = ∂g_r/∂w_c^SI · s_c^X / c_r^X, so c_r^B / c_r^A = J_A / J_B · s_c^B / s_c^A.
+  std::vector<double> row_ratio(n_g_, 1.0), largest(n_g_, 0.0);
+  for (std::size_t e = 0; e < pb.nnz(); ++e) {
+    const int r = pb.rows[e], c = pb.cols[e];
+    if (std::abs(jb[e]) > largest[r] && ja[e] != 0 && std::isfinite(ja[e] / jb[e])) {
+      largest[r] = std::abs(jb[e]);
+      row_ratio[r] = ja[e] / jb[e] * scale_[c] / from.scale_[c];
+    }
+  }
+  // f_X = f / σ_X: σ_B / σ_A from the energy integral's gradient entry (1 where it is 0).
+  const int ie = idx_integral(VariableIndex::kEnergy);
+  double sigma_ratio = 1.0;  // σ_B / σ_A
+  if (gb[ie] != 0 && ga[ie] != 0) sigma_ratio = ga[ie] / gb[ie] * scale_[ie] / from.scale_[ie];
+  Duals out;
+  out.lambda.resize(n_g_);
+  out.z_l.resize(n_w_);
+  out.z_u.resize(n_w_);
+  for (int r = 0; r < n_g_; ++r) out.lambda[r] = lambda_from[r] * row_ratio[r] / sigma_ratio;
+  for (int i = 0; i < n_w_; ++i) {
+    const double f = scale_[i] / from.scale_[i] / sigma_ratio;
+    out.z_l[i] = z_l_from[i] * f;
+    out.z_u[i] = z_u_from[i] * f;
+  }
+  return out;
+}
+
 }  // namespace awefarm::ocp

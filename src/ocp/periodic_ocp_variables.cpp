@@ -35,7 +35,7 @@ void PeriodicOcp::build_variables() {
   // Integral scales from characteristic magnitudes (conditioning only).
   const auto& P = model_.params();
   const double tension = 10 * P.aircraft.m_k * P.atmosphere.g * model_.architecture().num_kites();
-  const double u_ref = std::max(1.0, P.wind.u_ref);
+  const double u_ref = model_.hints().wind_speed;           // the model's: wind.u_ref unless given
   scale_[idx_integral(0)] = tension * u_ref / 3 * t_scale;  // I_E [J]
   scale_[idx_integral(1)] = tension * t_scale;              // I_F [N s]
   scale_[idx_integral(2)] = 0.5 * 1.2 * u_ref * u_ref * P.aircraft.b_ref * model_.hints().airspeed *

@@ -241,6 +241,16 @@ physics::AircraftParams problem_aircraft(const OrbitProblem& p) {
                           p.inertia_exponent);
 }
 
+model::ScalingHints problem_scaling_hints(const OrbitProblem& p) {
+  model::ScalingHints hints = p.hints;
+  hints.l_t = p.guess.l_t;
+  hints.l_s = p.guess.l_s;
+  hints.loop_period = orbit_geometry(p.tree(), p.guess).period;
+  hints.airspeed = std::hypot(p.guess.groundspeed, p.system.wind.u_ref);
+  hints.wind_speed = std::max(1.0, p.system.wind.u_ref);
+  return hints;
+}
+
 namespace {
 
 /// Summary and grid of the solution w of `onlp` (SI units).
@@ -342,6 +352,7 @@ OrbitSolution solve_one(const OrbitProblem& problem, const OrbitProgress& progre
     fp.architecture = std::string(model::to_string(problem.architecture));
     fp.n_intervals = onlp.options().n_intervals;
     fp.degree = onlp.options().degree;
+    fp.hints = build.model().hints();
   }
   sample_solution(build, onlp, w, sol);
   detail::check_solution(build, onlp, w, sol);

@@ -32,13 +32,9 @@ auto part_of_checked_problem(F&& build) -> decltype(build()) {
 OrbitBuild::OrbitBuild(const OrbitProblem& problem) : problem_(problem), params_(problem.system) {
   params_.aircraft = part_of_checked_problem([&] { return problem_aircraft(problem); });
   const auto arch = problem.tree();
-  // Scaling hints from the guess: tether lengths, loop period and airspeed of the circular orbit.
-  model::ScalingHints hints = problem.hints;
-  const auto geo = orbit_geometry(arch, problem.guess);
-  hints.l_t = problem.guess.l_t;
-  hints.l_s = problem.guess.l_s;
-  hints.loop_period = geo.period;
-  hints.airspeed = std::hypot(problem.guess.groundspeed, params_.wind.u_ref);
+  // Scaling hints from the guess: tether lengths, loop period and airspeed of the circular
+  // orbit, the wind speed (problem_scaling_hints).
+  const model::ScalingHints hints = problem_scaling_hints(problem);
   model_ = part_of_checked_problem(
       [&] { return std::make_unique<model::SystemModel>(arch, params_, hints); });
   fns_ = std::make_unique<model::ModelFunctions>(model::ModelFunctions::record(*model_));
@@ -93,7 +89,8 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   if (problem.start) {
     // A previous solution of the same structure (Pareto sweeps): its SI values in this
     // problem's scales; the fixings then move R/θe to this problem's values. Warm-started with
-    // the point's multipliers when they belong to the same scaling (otherwise primal only).
+    // the point's multipliers: as they are in the same scaling, carried into this one when the
+    // point records its scaling hints (otherwise primal only).
     const auto& st = *problem.start;
     const auto& sc = nlp.scales();
     if (static_cast<int>(st.w_si.size()) != nlp.num_variables() || st.scales.size() != sc.size())
@@ -118,6 +115,22 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
       warm.lambda = st.lambda;
       warm.z_l = st.z_l;
       warm.z_u = st.z_u;
+    } else if (st.hints && st.lambda.size() == static_cast<std::size_t>(nlp.num_constraints())) {
+      // Other scales (a neighbouring wind speed): the point's own transcription, rebuilt from
+      // its scaling hints, gives the ratios that carry its multipliers into this scaling.
+      const model::SystemModel m(build.model().architecture(), build.params(), *st.hints);
+      const auto fns = model::ModelFunctions::record(m);
+      ocp::PeriodicOcp from(m, fns, nlp.options());
+      bool reproduced = from.scales().size() == st.scales.size();
+      for (std::size_t i = 0; reproduced && i < st.scales.size(); ++i)
+        reproduced = std::abs(st.scales[i] - from.scales()[i]) <= 1e-12 * std::abs(st.scales[i]);
+      if (reproduced) {
+        auto duals = nlp.rescale_duals_from(from, st.w_si, st.lambda, st.z_l, st.z_u);
+        warm.lambda = std::move(duals.lambda);
+        warm.z_l = std::move(duals.z_l);
+        warm.z_u = std::move(duals.z_u);
+        same_scales = true;  // multipliers of this scaling: the small barrier start below
+      }
     }
     auto stages = final_stages(schedule);
     stages.front().ipopt.mu_init = same_scales ? 1e-4 : 1e-2;

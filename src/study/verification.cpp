@@ -88,12 +88,7 @@ OrbitVerification verify_orbit(const OrbitProblem& problem, const OrbitSolution&
   model::SystemParams params = problem.system;
   params.aircraft = problem_aircraft(problem);
   const auto arch = problem.tree();
-  model::ScalingHints hints = problem.hints;
-  hints.l_t = problem.guess.l_t;
-  hints.l_s = problem.guess.l_s;
-  hints.loop_period = study::orbit_geometry(arch, problem.guess).period;
-  hints.airspeed = std::hypot(problem.guess.groundspeed, params.wind.u_ref);
-  const model::SystemModel m(arch, params, hints);
+  const model::SystemModel m(arch, params, problem_scaling_hints(problem));
   const auto fns = model::ModelFunctions::record(m);
   const auto& L = m.layout();
   const int nx = L.x.size(), nu = L.u.size();

@@ -311,5 +311,40 @@ TEST(OrbitMeshContinuation, AveragePowerStartsTheFineGridFromTheCoarseMultiplier
   EXPECT_NEAR(lost.period, cold.period, 1e-3 * cold.period);
 }
 
+TEST(OrbitWarmStart, ANeighbouringWindSpeedCarriesThePointsMultipliersIntoItsOwnScaling) {
+  // A power-curve step: the optimum at 10 m/s starts the problem at 11 m/s, whose guess gives
+  // other scales (the airspeed, reel-speed and integral scales follow u_ref). The problem keeps
+  // its own scales (the controls' regularisation is in scaled variables, so adopting the
+  // point's scales would change the optimum) and gets the point's multipliers rescaled.
+  auto at10 = testing::ap2_single_problem(12, "ap2_warm_10");
+  const auto s10 = solve_orbit(at10);
+  ASSERT_TRUE(s10.succeeded);
+  ASSERT_TRUE(s10.final_point.hints.has_value());
+  EXPECT_DOUBLE_EQ(s10.final_point.hints->wind_speed, 10.0);
+  auto at11 = testing::ap2_single_problem(12, "ap2_warm_11");
+  at11.system.wind.u_ref = 11;
+  const auto cold = solve_orbit(at11);
+  ASSERT_TRUE(cold.succeeded);
+  // The two scalings differ (else this test shows nothing).
+  ASSERT_NE(cold.final_point.scales, s10.final_point.scales);
+
+  auto warm_problem = at11;
+  warm_problem.start = s10.final_point;
+  const auto warm = solve_orbit(warm_problem);
+  ASSERT_TRUE(warm.succeeded);
+  EXPECT_EQ(warm.final_point.scales, cold.final_point.scales);
+  EXPECT_NEAR(warm.average_power, cold.average_power, 1e-6 * cold.average_power);
+
+  // The same point without its hints: primal warm start only, the same optimum, more
+  // iterations.
+  auto primal_problem = at11;
+  primal_problem.start = s10.final_point;
+  primal_problem.start->hints.reset();
+  const auto primal = solve_orbit(primal_problem);
+  ASSERT_TRUE(primal.succeeded);
+  EXPECT_NEAR(primal.average_power, cold.average_power, 1e-6 * cold.average_power);
+  EXPECT_LT(warm.homotopy.total_iterations(), primal.homotopy.total_iterations());
+}
+
 }  // namespace
 }  // namespace awefarm::study

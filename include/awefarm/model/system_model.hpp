@@ -37,6 +37,9 @@ struct ScalingHints {
   double l_s = 20.0;         ///< secondary-tether length [m]
   double airspeed = 30.0;    ///< [m/s]
   double loop_period = 3.0;  ///< [s]
+  /// Wind speed of the reel-speed and integral scales [m/s]; 0: the model's wind.u_ref (at
+  /// least 1 m/s; SystemModel::hints() reports the value it used).
+  double wind_speed = 0.0;
 };
 
 /// How a path-constraint row depends on the phase (paper Sec. IV-C, eq. (17)).

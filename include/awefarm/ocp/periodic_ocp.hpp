@@ -186,6 +186,19 @@ class PeriodicOcp final : public Nlp {
                             std::span<const double> z_l_from,
                             std::span<const double> z_u_from) const;
 
+  /// The multipliers of a solution of `from` (the same model structure and grid under other
+  /// scales: other scaling hints, e.g. a neighbouring wind speed) in this transcription's
+  /// scaling. A row's multiplier changes with the ratio of the rows' normalisations and the
+  /// objective's, a bound multiplier with the ratio of the variable scales and the objective's
+  /// (the multipliers of the unscaled problem are invariant). The row ratios are read off the
+  /// two Jacobians at the same SI point (each row's largest entry), the objective's off the
+  /// gradient's energy-integral entry (a term only the power (density) objective has). Both
+  /// transcriptions are evaluated, so both are non-const; call it before solving.
+  /// @throws std::invalid_argument if the sizes or Jacobian patterns differ.
+  Duals rescale_duals_from(PeriodicOcp& from, std::span<const double> w_si,
+                           std::span<const double> lambda_from, std::span<const double> z_l_from,
+                           std::span<const double> z_u_from);
+
   /// The point vector [ẋ, x, u, z, θ, p] (SI) of collocation point (k, j ≥ 1) at w.
   std::vector<double> point(std::span<const double> w, int k, int j) const;
   /// Power term parts at w: average power [W], period [s], PD [W/m²].

@@ -30,6 +30,11 @@ struct NlpPoint {
   /// another architecture, grid or degree is refused (OrbitProblem::validate).
   std::string architecture;
   int n_intervals = 0, degree = 0;
+  /// The scaling hints of the solve that produced it (unset: not recorded). A solve whose own
+  /// scales differ (another wind speed gives the guess other hints) rebuilds the point's
+  /// transcription from them and carries the multipliers into its own scaling
+  /// (ocp::PeriodicOcp::rescale_duals_from).
+  std::optional<model::ScalingHints> hints;
   bool empty() const { return w_si.empty(); }
 };
 
@@ -194,5 +199,9 @@ double start_merit(const OrbitProblem& problem, const OrbitSolution& solution);
 
 /// The aircraft of the problem (reference data upscaled to `span`).
 physics::AircraftParams problem_aircraft(const OrbitProblem& problem);
+
+/// The scaling hints of the problem's model, from the guess: tether lengths, the circular
+/// orbit's loop period and airspeed, the wind speed u_ref.
+model::ScalingHints problem_scaling_hints(const OrbitProblem& problem);
 
 }  // namespace awefarm::study
