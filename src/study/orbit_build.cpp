@@ -115,9 +115,13 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
       warm.lambda = st.lambda;
       warm.z_l = st.z_l;
       warm.z_u = st.z_u;
-    } else if (st.hints && st.lambda.size() == static_cast<std::size_t>(nlp.num_constraints())) {
+    } else if (st.hints && st.lambda.size() == static_cast<std::size_t>(nlp.num_constraints()) &&
+               problem.ocp.objective == ocp::ObjectiveKind::average_power) {
       // Other scales (a neighbouring wind speed): the point's own transcription, rebuilt from
       // its scaling hints, gives the ratios that carry its multipliers into this scaling.
+      // Average power only, as on the fine grid (run_continuation's FineStart): case E's power
+      // density at 6 m/s from the 7 m/s optimum's rescaled multipliers ended on another
+      // optimum, PD 1 % lower than from the primal point (docs/solver.md).
       const model::SystemModel m(build.model().architecture(), build.params(), *st.hints);
       const auto fns = model::ModelFunctions::record(m);
       ocp::PeriodicOcp from(m, fns, nlp.options());

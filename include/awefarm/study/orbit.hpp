@@ -30,9 +30,9 @@ struct NlpPoint {
   /// another architecture, grid or degree is refused (OrbitProblem::validate).
   std::string architecture;
   int n_intervals = 0, degree = 0;
-  /// The scaling hints of the solve that produced it (unset: not recorded). A solve whose own
-  /// scales differ (another wind speed gives the guess other hints) rebuilds the point's
-  /// transcription from them and carries the multipliers into its own scaling
+  /// The scaling hints of the solve that produced it (unset: not recorded). An average-power
+  /// solve whose own scales differ (another wind speed gives the guess other hints) rebuilds
+  /// the point's transcription from them and carries the multipliers into its own scaling
   /// (ocp::PeriodicOcp::rescale_duals_from).
   std::optional<model::ScalingHints> hints;
   bool empty() const { return w_si.empty(); }
