@@ -5,8 +5,10 @@
 // of the optima of each problem.
 //
 //   guess_robustness [--intervals N] [--only FROM:TO] [--json FILE] [--max-iter N] [--list]
-//                    [--simulate]
+//                    [--simulate] [--trace K]
 //   --only: the guesses FROM..TO of the family (0-based; to split a run); --list: the family only.
+//   --trace: every K-th IPOPT iteration of every stage (objective, inf_pr, inf_du, μ, step) on
+//   stderr, and each stage's last one (to see where a stage stalls).
 //
 // The family: 16 problems (S-AWES and M-AWES, b = 5.5 and 26 m, power-density and average-power
 // objectives, and two envelopes: |l̈_t| ≤ 100 m/s² with reel-out fraction 0.5, and |l̈_t| ≤
@@ -17,7 +19,8 @@
 // S-AWES, the secondary tethers of an M-AWES); a point whose guess breaks a bound
 // (OrbitProblem::validate, or the loop below bounds.z_min) is skipped and counted.
 //
-// Verified optimum: every stage succeeded, P̄ > 0, the path constraints and bounds re-evaluated
+// Verified optimum: every stage succeeded, P̄ > 0, for the PD the flight cylinder active (the
+// degenerate orbit R → ∞ is a KKT point too), the path constraints and bounds re-evaluated
 // from the grid within 1e-6, the objective and the induction relation re-evaluated by quadrature
 // within 1e-6. --simulate also re-integrates every interval with IDAS (study::verify_orbit) and
 // reports it, not counted: on these coarse grids the collocation error of an S-AWES orbit
@@ -123,7 +126,7 @@ struct Outcome {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int intervals = 10, max_iter = 1000, from = 0, to = 1 << 30;
+  int intervals = 10, max_iter = 1000, from = 0, to = 1 << 30, trace = 0;
   std::string json_file;
   bool list = false, simulate = false;
   for (int i = 1; i < argc; ++i) {
@@ -136,6 +139,8 @@ int main(int argc, char** argv) {
       list = true;
     else if (a == "--simulate")
       simulate = true;
+    else if (a == "--trace" && i + 1 < argc)
+      trace = std::max(1, std::atoi(argv[++i]));
     else if (a == "--json" && i + 1 < argc)
       json_file = argv[++i];
     else if (a == "--only" && i + 1 < argc) {
@@ -146,7 +151,7 @@ int main(int argc, char** argv) {
     } else {
       fmt::print(stderr,
                  "usage: guess_robustness [--intervals N] [--only FROM:TO] [--json FILE] "
-                 "[--max-iter N] [--list] [--simulate]\n");
+                 "[--max-iter N] [--list] [--simulate] [--trace K]\n");
       return 2;
     }
   }
@@ -198,7 +203,18 @@ int main(int argc, char** argv) {
     const auto& spec = specs[o.problem];
     auto p = base_problem(spec, intervals, max_iter);
     set_guess(p, o.r0, o.cone, o.v);
-    const auto sol = awefarm::study::solve_orbit(p);
+    awefarm::study::OrbitProgress progress;
+    if (trace > 0)
+      progress = [trace](const std::string& stage, const awefarm::solver::IterationInfo& it) {
+        if (it.iter % trace == 0)
+          fmt::print(stderr,
+                     "  {:<18} {:5d} f {:12.5e} inf_pr {:9.2e} inf_du {:9.2e} mu {:8.1e} "
+                     "alpha_pr {:8.2e}{}\n",
+                     stage, it.iter, it.objective, it.inf_pr, it.inf_du, it.mu, it.alpha_pr,
+                     it.restoration ? " r" : "");
+        return true;
+      };
+    const auto sol = awefarm::study::solve_orbit(p, progress);
     o.succeeded = sol.succeeded;
     o.iterations = sol.homotopy.total_iterations();
     o.wall = sol.solve_time;
@@ -223,6 +239,14 @@ int main(int argc, char** argv) {
           std::abs(sol.check_power_density - sol.power_density) > 1e-6 * sol.power_density) {
         ok = false;
         o.note = "PD quadrature";
+      }
+      // A PD optimum fills its cylinder (a smaller R would raise the PD): the ellipse row is
+      // active. The degenerate KKT point R → ∞, P̄ → 0 (docs/solver.md, "Lost orbit and retry")
+      // passes every other check.
+      if (ok && spec.pd && sol.max_ellipse_ratio < 1 - 1e-3) {
+        ok = false;
+        o.note = fmt::format("cylinder inactive (ellipse ratio {:.3g}, R {:.4g} m): degenerate",
+                             sol.max_ellipse_ratio, sol.radius);
       }
       if (ok && p.system.options.averaged_induction && sol.induction_residual > 1e-6) {
         ok = false;

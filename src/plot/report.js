@@ -258,7 +258,11 @@
       const w = ranges.map((r) => r[1] - r[0]), m = Math.max(...w);
       return {ranges: ranges, ratio: {x: w[0] / m, y: w[1] / m, z: w[2] / m}};
     };
-    const orbitBox = box(kites.map((n) => n.q));
+    // The orbit's box holds the whole flight cylinder (its end rings): cut by the box, the tube
+    // would look like tilted sheets.
+    const rings = cyl && cyl.surface ? [[cyl.surface.x.flat(), cyl.surface.y.flat(),
+                                         cyl.surface.z.flat()]] : [];
+    const orbitBox = box(kites.map((n) => n.q).concat(rings));
     const wholeBox = box(nodes.map((n) => n.q).concat([[[0], [0], [0]]]));
     const sceneFor = (b) => ({'scene.xaxis.range': b.ranges[0], 'scene.yaxis.range': b.ranges[1],
                               'scene.zaxis.range': b.ranges[2], 'scene.aspectratio': b.ratio});
@@ -338,7 +342,7 @@
       const div = plotDiv(host, 'series', height);
       div.setAttribute('data-group', g.name);
       const traces = [], shapes = [], annotations = [];
-      const layout = baseLayout({height: height, margin: {l: 80, r: 20, t: 40, b: 50},
+      const layout = baseLayout({height: height, margin: {l: 80, r: 20, t: 60, b: 50},
                                  showlegend: true, hovermode: 'x unified'});
       const frac = 1 / n;
       g.panels.forEach((p, r) => {
@@ -363,17 +367,26 @@
         if (!isFinite(dmin)) { dmin = 0; dmax = 1; }
         let lo = dmin, hi = dmax;
         const spanD = Math.max(dmax - dmin, 1e-9 * Math.max(1, Math.abs(dmax)));
-        const colour = p.imposed ? '#c00' : '#e08000', dash = p.imposed ? 'solid' : 'dash';
         const offScale = [];
-        for (const [which, v] of [['lower', p.lower], ['upper', p.upper]]) {
+        // The panel's limit, or each trace's own (tether segments: p.lower/p.upper null).
+        const limits = [['lower', p.lower, p.imposed, ''], ['upper', p.upper, p.imposed, '']];
+        const own = p.traces.filter((t) => t.imposed !== undefined);
+        for (const t of own)
+          limits.push(['lower', t.lower, t.imposed, t.name], ['upper', t.upper, t.imposed, t.name]);
+        const drawn = new Set();
+        for (const [which, v, imposed, who] of limits) {
           if (v === null || v === undefined) continue;
+          const colour = imposed ? '#c00' : '#e08000', dash = imposed ? 'solid' : 'dash';
           if (v >= dmin - 1.5 * spanD && v <= dmax + 1.5 * spanD) {
             lo = Math.min(lo, v); hi = Math.max(hi, v);
+            const key = v + ':' + imposed;
+            if (drawn.has(key)) continue;
+            drawn.add(key);
             shapes.push({type: 'line', xref: 'x', yref: 'y' + ax, x0: sol.time[0],
                          x1: sol.time[sol.time.length - 1], y0: v, y1: v,
                          line: {color: colour, width: 1.5, dash: dash}});
           } else {
-            offScale.push(which + ' ' + num(v, 3));
+            offScale.push((who ? who + ' ' : '') + which + ' ' + num(v, 3));
           }
         }
         if (p.lower !== null && p.upper !== null && p.lower !== undefined && p.upper !== undefined) {
@@ -382,12 +395,31 @@
                        y1: Math.min(p.upper, hi + spanD), fillcolor: 'rgba(0, 150, 0, 0.06)',
                        line: {width: 0}, layer: 'below'});
         }
-        const pad = 0.08 * Math.max(hi - lo, 1e-9 * Math.max(1, Math.abs(hi)));
+        // A constant (the cycle's induction factor) gets a range of ±5 % of its value.
+        const flat = hi - lo < 1e-6 * Math.max(1, Math.abs(hi));
+        const pad = flat ? 0.05 * Math.max(Math.abs(hi), 1e-3) : 0.08 * (hi - lo);
         layout['yaxis' + ax] = {domain: [Math.max(0, bottom), top], range: [lo - pad, hi + pad],
                                 title: {text: esc(p.unit), standoff: 4}, zeroline: false,
                                 showline: true, linecolor: '#999', mirror: true, ticks: 'outside'};
         let note = '';
-        if (p.lower !== null || p.upper !== null)
+        const has = (v) => v !== null && v !== undefined;
+        const range = (a, b) => has(a) && has(b) ? num(a, 3) + '…' + num(b, 3)
+                                : has(a) ? '≥ ' + num(a, 3) : '≤ ' + num(b, 3);
+        if (own.length) {
+          // Segments with the same limit named together.
+          const same = new Map();
+          for (const t of own) {
+            if ((t.lower === null || t.lower === undefined) && (t.upper === null || t.upper === undefined))
+              continue;
+            const key = range(t.lower, t.upper) + ' (' + (t.imposed ? 'imposed' : 'not imposed') +
+                        (t.limit_source ? ', ' + t.limit_source : '') + ')';
+            same.set(key, (same.get(key) || []).concat([t.node]));
+          }
+          note = ' — limits: ' + [...same].map(([k, nodes]) => 'segment ' + nodes.join(', ') +
+                                                 ' ' + esc(k)).join('; ') +
+            (offScale.length ? '; off scale: ' + esc(offScale.join(', ')) + ' ' + esc(p.unit) : '');
+        }
+        else if (p.lower !== null || p.upper !== null)
           note = ' — limit ' + (p.imposed ? 'imposed' : 'not imposed') +
                  (p.limit_source ? ' (' + esc(p.limit_source) + ')' : '') +
                  (offScale.length ? '; off scale: ' + offScale.join(', ') + ' ' + esc(p.unit) : '');
@@ -406,7 +438,10 @@
                       linecolor: '#999', ticks: 'outside'};
       layout.shapes = shapes;
       layout.annotations = annotations;
-      layout.legend = {orientation: 'h', y: 1, yanchor: 'bottom', x: 1, xanchor: 'right'};
+      // The legend at the top left of the figure (the mode bar is at the right), above the first
+      // panel's title line (which can run across the whole width: the limits per segment).
+      layout.legend = {orientation: 'h', yref: 'container', y: 1, yanchor: 'top', x: 0,
+                       xanchor: 'left'};
       newPlot(div, traces, layout, CONFIG);
       if (view) view.listeners.push((t) => Plotly.relayout(div, {['shapes[' + cursor + '].x0']: t,
                                                                  ['shapes[' + cursor + '].x1']: t}));
