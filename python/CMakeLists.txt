@@ -69,8 +69,14 @@ if(BUILD_TESTING)
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/powercurve.py
                    --intervals 8 --speeds 7:8:1
                    --out ${CMAKE_CURRENT_BINARY_DIR}/examples/powercurve)
+  # Each run starts from an empty folder: an earlier run's folders (another scenario text after a
+  # change) would be refused as a resume of another sweep.
+  add_test(NAME python_examples_clean
+           COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_CURRENT_BINARY_DIR}/examples)
+  set_tests_properties(python_examples_clean PROPERTIES FIXTURES_SETUP python_examples)
   set_tests_properties(python_example_case_b python_example_powercurve PROPERTIES
-    LABELS "python;slow" ENVIRONMENT "${_example_env}" TIMEOUT 900)
+    LABELS "python;slow" ENVIRONMENT "${_example_env}" TIMEOUT 900
+    FIXTURES_REQUIRED python_examples)
   # The notebook, executed where Debian's nbconvert and matplotlib are installed (not by
   # scripts/setup.sh: python3-nbconvert and python3-matplotlib pull in ~90 packages).
   find_program(AWEFARM_JUPYTER jupyter)

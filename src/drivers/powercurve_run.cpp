@@ -474,13 +474,14 @@ int run_powercurve(const PowercurveRequest& o) {
   std::set<std::string> first_steps;  // ids of the first steps of two-step points
   auto add_run = [&](std::size_t i, const std::string& id,
                      const std::vector<std::pair<std::string, double>>& keys,
-                     const std::string& warm_start) {
+                     const std::string& warm_start, bool primal_start = false) {
     runs::RunSpec s;
     s.id = id;
     s.scenario_file = fs::absolute(o.scenario);
     s.overrides = o.overrides;
     for (const auto& [key, value] : keys)
       s.overrides.push_back(fmt::format("{}={:.17g}", key, value));
+    if (primal_start) s.overrides.push_back("solver.start_multipliers=false");
     if (o.intervals) s.args.insert(s.args.end(), {"--intervals", std::to_string(*o.intervals)});
     if (o.max_iter) s.args.insert(s.args.end(), {"--max-iter", std::to_string(*o.max_iter)});
     s.tag = {{"wind_speed_m_per_s", speeds[i]}};
@@ -519,7 +520,10 @@ int run_powercurve(const PowercurveRequest& o) {
     }
     const bool operating = p.converged && p.average_power > 0;
     if (first_steps.contains(id) && operating) {  // the second step: the cylinder freed
-      add_run(i, point_id(speeds[i]), plan.point_keys(i), id);
+      // From the first step's primal point alone: with its multipliers (of the problem with R
+      // fixed) case B's free step crept, 445 iterations at 10 m/s and 905 at 12 m/s on the
+      // paper grid, against 103 and 69 to the same optimum (docs/powercurve.md).
+      add_run(i, point_id(speeds[i]), plan.point_keys(i), id, true);
       return;
     }
     if (i == d0 && !operating) design_problem = p.status;

@@ -204,6 +204,7 @@ study::OrbitProblem read_orbit_scenario(const std::string& toml_text, const std:
   p.max_iter = sv.get_int("max_iter", p.max_iter);
   p.coarse_intervals = sv.get_int("coarse_intervals", p.coarse_intervals);
   p.starts = sv.get_int("starts", p.starts);
+  p.start_multipliers = sv.get_bool("start_multipliers", p.start_multipliers);
   p.ocp.dynamics_slacks = sv.get_bool("dynamics_slacks", p.ocp.dynamics_slacks);
   if (sv.has("linear_solver"))
     p.ipopt.linear_solver = solver::linear_solver_from_string(sv.get_string("linear_solver", ""),
@@ -265,6 +266,7 @@ nlohmann::json problem_to_json(const study::OrbitProblem& p) {
   json solver_keys{{"max_iter", p.max_iter},
                    {"coarse_intervals", p.coarse_intervals},
                    {"dynamics_slacks", p.ocp.dynamics_slacks},
+                   {"start_multipliers", p.start_multipliers},
                    {"linear_solver", std::string(solver::to_string(p.ipopt.linear_solver.value_or(
                                          solver::LinearSolver::mumps)))}};
   if (!p.ipopt.hsl_library.empty()) solver_keys["hsl_library"] = p.ipopt.hsl_library;

@@ -109,14 +109,16 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
     build.prepare(nlp, std::move(w0));
     solver::WarmStart warm;
     warm.w = nlp.initial_point_ref();
-    bool same_scales = st.lambda.size() == static_cast<std::size_t>(nlp.num_constraints());
+    bool same_scales = problem.start_multipliers &&
+                       st.lambda.size() == static_cast<std::size_t>(nlp.num_constraints());
     for (std::size_t i = 0; same_scales && i < st.scales.size(); ++i)
       same_scales = std::abs(st.scales[i] - nlp.scales()[i]) <= 1e-12 * std::abs(nlp.scales()[i]);
     if (same_scales) {
       warm.lambda = st.lambda;
       warm.z_l = st.z_l;
       warm.z_u = st.z_u;
-    } else if (st.hints && st.lambda.size() == static_cast<std::size_t>(nlp.num_constraints()) &&
+    } else if (problem.start_multipliers && st.hints &&
+               st.lambda.size() == static_cast<std::size_t>(nlp.num_constraints()) &&
                problem.ocp.objective == ocp::ObjectiveKind::average_power) {
       // Other scales (a neighbouring wind speed): the point's own transcription, rebuilt from
       // its scaling hints, gives the ratios that carry its multipliers into this scaling.

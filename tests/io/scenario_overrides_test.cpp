@@ -96,6 +96,18 @@ TEST(ScenarioOverrides, PaperCasesSurviveTheTripThroughTheirScenarioText) {
   EXPECT_EQ(p.ocp.n_intervals, 40);
 }
 
+// solver.start_multipliers (docs/solve.md): on unless set, read as a boolean, in the JSON.
+TEST(ScenarioOverrides, StartMultipliersAreOnUnlessSet) {
+  io::CaseSettings s;
+  EXPECT_TRUE(io::paper_case_problem('B', s).get().start_multipliers);
+  s.overrides = {"solver.start_multipliers=false"};
+  const auto p = io::paper_case_problem('B', s).get();
+  EXPECT_FALSE(p.start_multipliers);
+  EXPECT_EQ(io::problem_to_json(p)["solver"]["start_multipliers"], false);
+  s.overrides = {"solver.start_multipliers=0"};
+  EXPECT_THROW((void)io::paper_case_problem('B', s), InputError);
+}
+
 // solver.dynamics_slacks (docs/solve.md): off unless set, read as a boolean, reported in the
 // problem's JSON.
 TEST(ScenarioOverrides, DynamicsSlacksAreOffUnlessSet) {

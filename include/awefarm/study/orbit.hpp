@@ -69,6 +69,10 @@ struct OrbitProblem {
   /// instead of the circular guess: only the homotopy's objective and final stages run, warm-
   /// started with its multipliers. Fixed R/θe of this problem override the point's values.
   std::optional<NlpPoint> start;
+  /// With `start`: warm-start from the point's multipliers (as they are or carried into this
+  /// scaling, docs/solver.md); false: from its primal values alone (μ_init 1e-2). The power
+  /// curve's second step (R freed) starts primal only (`solver.start_multipliers`).
+  bool start_multipliers = true;
   /// Multi-start: solve this many initial guesses (multistart_guess) and keep the best
   /// (start_merit); 1: the guess alone. Not with `start`.
   int starts = 1;
