@@ -100,16 +100,23 @@ TEST(FigureLayout, TickStepsLeaveRoomForEveryLabel) {
   EXPECT_DOUBLE_EQ(compute_layout(p, m).x_tick, 100);
 }
 
-/// A solution on 3 intervals of degree 2 with a power that jumps at every interval start.
-study::OrbitSolution stepped_solution() {
+/// An empty converged solution with the columns the time-series figure reads (l_t, dl_t,
+/// tension10, power).
+study::OrbitSolution synthetic_solution(double period, double t_ro, double average_power) {
   study::OrbitSolution s;
   s.succeeded = true;
-  s.period = 3;
-  s.t_ro = 1.5;
-  s.average_power = 1000;
+  s.period = period;
+  s.t_ro = t_ro;
+  s.average_power = average_power;
   s.x_names = {"l_t", "dl_t"};
   s.output_names = {"tension10", "power"};
   s.output_units = {"N", "W"};
+  return s;
+}
+
+/// A solution on 3 intervals of degree 2 with a power that jumps at every interval start.
+study::OrbitSolution stepped_solution() {
+  auto s = synthetic_solution(3, 1.5, 1000);
   const double tau[] = {1.0 / 3, 1.0};  // Radau, d = 2
   for (int k = 0; k < 3; ++k)
     for (double t : tau) {
@@ -126,14 +133,7 @@ study::OrbitSolution stepped_solution() {
 /// of interval 4) to T, so that it steps at t = 2 and at T = 0; the power's tick labels ("-100")
 /// are wider than the tension's ("5").
 study::OrbitSolution smooth_solution() {
-  study::OrbitSolution s;
-  s.succeeded = true;
-  s.period = 4;
-  s.t_ro = 2;
-  s.average_power = 0;
-  s.x_names = {"l_t", "dl_t"};
-  s.output_names = {"tension10", "power"};
-  s.output_units = {"N", "W"};
+  auto s = synthetic_solution(4, 2, 0);
   const double tau[] = {0.155051, 0.644949, 1.0};
   const double w = 2 * std::acos(-1.0) / 4;
   for (int k = 0; k < 8; ++k)
