@@ -521,8 +521,8 @@ int run_powercurve(const PowercurveRequest& o) {
     const bool operating = p.converged && p.average_power > 0;
     if (first_steps.contains(id) && operating) {  // the second step: the cylinder freed
       // From the first step's primal point alone: with its multipliers (of the problem with R
-      // fixed) case B's free step crept, 445 iterations at 10 m/s and 905 at 12 m/s on the
-      // paper grid, against 103 and 69 to the same optimum (docs/powercurve.md).
+      // fixed) case B's free step crept, 445 iterations at 10 m/s, 905 at 12 m/s and 390 at
+      // 16 m/s on the paper grid, against 103, 69 and 33 to the same optima (docs/powercurve.md).
       add_run(i, point_id(speeds[i]), plan.point_keys(i), id, true);
       return;
     }
