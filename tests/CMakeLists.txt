@@ -91,7 +91,8 @@ endif()
 
 # The docs point at things that exist (tests/docs/check_docs.py): every `file:function` of
 # docs/equations.md names a file and a definition in it; every Markdown link and #anchor of
-# README.md, CONTRIBUTING.md and docs/ resolves; every docs file named anywhere exists.
+# README.md, CONTRIBUTING.md and docs/ resolves; every docs file named anywhere exists; every
+# reason the report gives for a Table I number names a bullet of docs/paper.md.
 if(Python3_Interpreter_FOUND OR EXISTS "${Python3_EXECUTABLE}")
   set(_check_docs ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py)
   add_test(NAME docs_equations_index

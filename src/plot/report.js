@@ -523,7 +523,7 @@
     sec.appendChild(el('p', {html: 'Ours against the paper\'s published value. A number is ' +
       '<span class="within">within</span> the tolerance docs/paper.md judges the table by (a within ' +
       '0.03, R, PD and P̄ within 10 %) or <span class="outside">outside</span>; the reason of each ' +
-      'number outside it is measured in docs/paper.md, section “What the reading leaves, and why” ' +
+      'number outside it is measured in docs/paper.md, section “What the default reading leaves, and why” ' +
       '(the bullet named in the cell).'}));
     const rows = [];
     for (const r of t.rows) {

@@ -175,19 +175,21 @@ json settings_rows(const json& problem) {
 }
 
 json table_verdicts(const json& row) {
-  // docs/paper.md ("The reading on the paper's grids") judges Table I by "within 10 % (a: 0.03)".
+  // docs/paper.md ("Table I under both readings") judges Table I by "within 10 % (a: 0.03)".
   constexpr double kRelative = 0.10, kInductionAbsolute = 0.03;
   const std::string label = member(row, "case").is_string() ? row["case"].get<std::string>() : "";
-  // The section (and bullet) of docs/paper.md "What the reading leaves, and why" that gives the
-  // measured reason of a number outside the tolerance.
+  // The bullet of docs/paper.md "What the default reading leaves, and why" that gives the measured
+  // reason of a number outside the tolerance (tests/docs/check_docs.py checks that each exists).
   const auto reason = [&](const std::string& q) -> std::string {
     const std::string k = label + ":" + q;
     if (k == "C:P_kW" || k == "D:P_kW" || k == "C:PD_MW_per_km2") return "The large systems' power";
-    if (k == "B:P_kW" || k == "B:PD_MW_per_km2") return "B's power at the paper's cylinder";
+    if (q == "P_kW" || q == "PD_MW_per_km2") {
+      if (label == "A" || label == "B" || label == "E") return "The small systems' power";
+    }
     if (k == "B:a") return "B's induction factor";
     if (k == "D:a" || k == "D:R_m") return "D's a and R";
     if (k == "C:R_m") return "C's radius";
-    if (k == "A:P_kW" || k == "A:PD_MW_per_km2") return "A's P̄";
+    if (k == "A:R_m") return "A's radius";
     return "";
   };
   const json ours = member(row, "ours"), paper = member(row, "paper");

@@ -7,7 +7,8 @@
   check_docs.py links SOURCE_DIR       every Markdown link of README.md, CONTRIBUTING.md and
                                        docs/ points at a file that exists (and, with #anchor, at
                                        a heading of it); every docs file named in the docs, the
-                                       sources, tests, scripts and scenarios exists
+                                       sources, tests, scripts and scenarios exists; every reason
+                                       the report gives names a bullet of docs/paper.md
 
 Prints one line per broken reference and exits 1 if there is any.
 """
@@ -249,12 +250,47 @@ def check_links(root):
     return errors, n
 
 
+# ---------------------------------------------------------------------------------------------
+# The report's reasons (src/plot/report_page.cpp, table_verdicts): each names a bullet of
+# docs/paper.md, "What the default reading leaves, and why"
+
+
+def check_report_reasons(root):
+    code = (root / "src" / "plot" / "report_page.cpp").read_text(encoding="utf-8")
+    start = code.find("const auto reason = ")
+    end = code.find("};", start)
+    if start < 0 or end < 0:
+        return ["src/plot/report_page.cpp: the reason lambda of table_verdicts was not found"], 0
+    names = [n for n in re.findall(r'return "([^"]*)";', code[start:end]) if n]
+    doc = (root / "docs" / "paper.md").read_text(encoding="utf-8")
+    title = "## What the default reading leaves, and why"
+    at = doc.find(title)
+    if at < 0:
+        return [f"docs/paper.md: no section '{title[3:]}' (the report's reasons point at it)"], len(names)
+    following = doc.find("\n## ", at + len(title))
+    section = doc[at : following if following >= 0 else len(doc)]
+    bullets = set(re.findall(r"(?m)^- \*\*([^*]+)\*\*", section))
+    errors = [
+        f"src/plot/report_page.cpp: reason '{n}' is no bullet of docs/paper.md '{title[3:]}'"
+        for n in names
+        if n not in bullets
+    ]
+    if not names:
+        errors.append("src/plot/report_page.cpp: no reason found in table_verdicts")
+    return errors, len(names)
+
+
 def main():
     if len(sys.argv) != 3 or sys.argv[1] not in ("equations", "links"):
         print(__doc__, file=sys.stderr)
         return 2
     root = Path(sys.argv[2]).resolve()
-    errors, n = (check_equations if sys.argv[1] == "equations" else check_links)(root)
+    if sys.argv[1] == "equations":
+        errors, n = check_equations(root)
+    else:
+        errors, n = check_links(root)
+        reason_errors, n_reasons = check_report_reasons(root)
+        errors, n = errors + reason_errors, n + n_reasons
     for e in errors:
         print(e)
     print(f"{sys.argv[1]}: {n} references checked, {len(errors)} broken")

@@ -73,8 +73,8 @@ TEST(PaperCases, CaseBCoarseConvergesToItsRegressionValues) {
   // A geometric consequence of three rows, not a row itself: the no-overlap half planes swap
   // between reel-out and reel-in, so the kite-to-kite line turns through half a turn per cycle
   // and is parallel to the ellipse's minor axis at some instant; both kites are inside the
-  // ellipse then, so the anticollision distance f b fits only if 2 R̂_z ≥ f b (docs/paper.md,
-  // "Stage 3").
+  // ellipse then, so the anticollision distance f b fits only if 2 R̂_z ≥ f b
+  // (docs/notes/reading-study.md, "Stage 3").
   const auto problem = paper_case('B', 10);
   const double f = problem.system.options.bounds.anticollision_factor;
   const auto axes =
@@ -84,7 +84,8 @@ TEST(PaperCases, CaseBCoarseConvergesToItsRegressionValues) {
   // Regression values measured at commit time with the reading of docs/paper.md (u_ref 7 m/s, no
   // 12 g limit, anticollision 3.3 b, kite-tether induction force, the paper's tether safety
   // factor 3; tolerances: local-optimum paths on other machines): PD 10.70 MW/km², P̄ 15.04 kW,
-  // R 17.7 m, a 0.175, θe 45.7° (361 iterations; docs/paper.md, Stage 3 gives the same point).
+  // R 17.7 m, a 0.175, θe 45.7° (361 iterations; the same point in docs/notes/reading-study.md,
+  // Stages 3 and 7).
   EXPECT_NEAR(sol.power_density, 10.70, 0.05 * 10.70);
   EXPECT_NEAR(sol.average_power / 1e3, 15.04, 0.05 * 15.04);
   EXPECT_NEAR(sol.radius, 17.7, 0.03 * 17.7);

@@ -175,7 +175,7 @@ inline constexpr double kUpscalingExponent = 2.4;
 /// @param inertia_exponent J = J_ref (b/b_ref)^inertia_exponent; default κ + 2 (the paper).
 ///              The paper-era awebox code, when a span is overwritten without a mass and an
 ///              inertia, scales both with the wing area: κ = 2 and inertia_exponent = 2, from
-///              m_ref = 36.8 kg (docs/paper.md, "Stage 5: the upscaled inertia").
+///              m_ref = 36.8 kg (docs/notes/reading-study.md, "Stage 5").
 /// @throws InputError for b <= 0, non-finite κ or inertia exponent, m_ref <= 0 or an invalid
 ///         `ref`.
 AircraftParams upscale(const AircraftParams& ref, double b, double kappa = kUpscalingExponent,

@@ -34,7 +34,7 @@ const PaperRow& paper_row(char label);
 OrbitProblem paper_case(char label, int intervals = 0);
 
 /// The configuration shared by all cases: the settings the paper does not state, as chosen by
-/// the reading study of docs/paper.md ("The reading study"; one reading for all five cases).
+/// the reading study (docs/paper.md: the default reading; docs/notes/reading-study.md: the study).
 struct PaperSettings {
   double u_ref = 7.0;  ///< reference wind speed at 100 m [m/s] (the paper's Sec. II speed)
   bool acceleration_limit = false;  ///< 12 g node-acceleration limit (not in the paper's list)
@@ -43,16 +43,16 @@ struct PaperSettings {
   bool anticollision = true;
   /// 3.3: the largest distance the paper's own case B orbit admits (R = 18.4 m, θe ≈ 40°: the
   /// kites are at most 2 (R sin θe − b/2) = 3.3 b apart when their line crosses the ellipse's
-  /// minor axis); the paper-era awebox default of 5 b cannot have been used (docs/paper.md,
-  /// "Stage 3: the anticollision distance").
+  /// minor axis); the paper-era awebox default of 5 b cannot have been used
+  /// (docs/notes/reading-study.md, "Stage 3").
   double anticollision_factor = 3.3;
   /// The induction balance's force: the sum of the kite-tether tensions (the paper-era awebox
   /// code) instead of the main-tether tension of the paper's text.
   bool kite_tether_force = true;
   /// Tether stress safety factor SF (stress ≤ σ_max / SF on every segment): 3, the value the
   /// paper states (Sec. IV-A). The paper-era awebox default of 10 is the named alternative
-  /// reading (`--set tether.safety_factor=10`; docs/paper.md, "Stage 4: the tether stress
-  /// safety factor").
+  /// reading (`--set tether.safety_factor=10`; docs/paper.md, "The alternative reading: the
+  /// tether safety factor 10").
   double tether_safety_factor = 3.0;
   /// Body angular-rate bound per axis [rad/s]; default: the paper profile's ±360 °/s (awebox's
   /// ±50 °/s cannot fly case B's R ≈ 18 m loops; docs/paper.md).
