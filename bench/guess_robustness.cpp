@@ -5,11 +5,15 @@
 // of the optima of each problem.
 //
 //   guess_robustness [--intervals N] [--only FROM:TO] [--json FILE] [--max-iter N] [--list]
-//                    [--simulate] [--trace K] [--slacks]
+//                    [--simulate] [--trace K] [--slacks MODE] [--first-stage]
 //   --only: the guesses FROM..TO of the family (0-based; to split a run); --list: the family only.
 //   --trace: every K-th IPOPT iteration of every stage (objective, inf_pr, inf_du, μ, step) on
 //   stderr (to see where a stage stalls).
-//   --slacks: the problems with OcpOptions::dynamics_slacks (docs/solver.md, "Dynamics slacks").
+//   --slacks MODE: solver.dynamics_slacks = MODE (fallback, the default; always; off;
+//   docs/solver.md, "Dynamics slacks").
+//   --first-stage: the homotopy's first stage alone (`tracking`, or `slacks` with always):
+//   prints its iterations and status per guess (which guesses a tracking budget catches), at a
+//   small part of the family's cost; no verification.
 //
 // The family: 16 problems (S-AWES and M-AWES, b = 5.5 and 26 m, power-density and average-power
 // objectives, and two envelopes: |l̈_t| ≤ 100 m/s² with reel-out fraction 0.5, and |l̈_t| ≤
@@ -37,6 +41,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "awefarm/core/error.hpp"
@@ -118,6 +123,7 @@ struct Outcome {
   int problem = 0;
   double r0 = 0, cone = 0, v = 0;
   bool succeeded = false, verified = false, simulated = false;
+  bool fallback = false;  ///< the tracking stage was abandoned (DynamicsSlacks::fallback)
   std::string failed_stage, status, note;
   int iterations = 0;
   double merit = 0, power = 0, radius = 0;
@@ -129,7 +135,8 @@ struct Outcome {
 int main(int argc, char** argv) {
   int intervals = 10, max_iter = 1000, from = 0, to = 1 << 30, trace = 0;
   std::string json_file;
-  bool list = false, simulate = false, slacks = false;
+  bool list = false, simulate = false, first_stage = false;
+  auto slacks = awefarm::study::DynamicsSlacks::fallback;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--intervals" && i + 1 < argc)
@@ -140,8 +147,10 @@ int main(int argc, char** argv) {
       list = true;
     else if (a == "--simulate")
       simulate = true;
-    else if (a == "--slacks")
-      slacks = true;
+    else if (a == "--slacks" && i + 1 < argc)
+      slacks = awefarm::study::dynamics_slacks_from_string(argv[++i], "--slacks");
+    else if (a == "--first-stage")
+      first_stage = true;
     else if (a == "--trace" && i + 1 < argc)
       trace = std::max(1, std::atoi(argv[++i]));
     else if (a == "--json" && i + 1 < argc)
@@ -154,7 +163,8 @@ int main(int argc, char** argv) {
     } else {
       fmt::print(stderr,
                  "usage: guess_robustness [--intervals N] [--only FROM:TO] [--json FILE] "
-                 "[--max-iter N] [--list] [--simulate] [--trace K] [--slacks]\n");
+                 "[--max-iter N] [--list] [--simulate] [--trace K] [--slacks MODE] "
+                 "[--first-stage]\n");
       return 2;
     }
   }
@@ -206,7 +216,9 @@ int main(int argc, char** argv) {
     const auto& spec = specs[o.problem];
     auto p = base_problem(spec, intervals, max_iter);
     set_guess(p, o.r0, o.cone, o.v);
-    p.ocp.dynamics_slacks = slacks;
+    p.dynamics_slacks = slacks;
+    if (first_stage)
+      p.schedule_hook = [](std::vector<awefarm::study::HomotopyStage>& s) { s.resize(1); };
     awefarm::study::OrbitProgress progress;
     if (trace > 0)
       progress = [trace](const std::string& stage, const awefarm::solver::IterationInfo& it) {
@@ -219,11 +231,33 @@ int main(int argc, char** argv) {
         return true;
       };
     const auto sol = awefarm::study::solve_orbit(p, progress);
+    if (first_stage) {
+      const auto& st = sol.homotopy.stages.front();
+      fmt::print(
+          "{:3d} {:<30} r0 {:5.1f} m cone {:4.1f} deg v {:4.1f} m/s: {} {:5d} it {:6.1f} s {}\n", i,
+          spec.name(), o.r0, o.cone / kDeg, o.v, st.name, st.iterations, st.wall_time,
+          st.status_name);
+      std::fflush(stdout);
+      doc.push_back({{"index", i},
+                     {"problem", spec.name()},
+                     {"stage", st.name},
+                     {"status", st.status_name},
+                     {"succeeded", st.succeeded},
+                     {"iterations", st.iterations}});
+      continue;
+    }
     o.succeeded = sol.succeeded;
     o.iterations = sol.homotopy.total_iterations();
     o.wall = sol.solve_time;
+    // The failing stage of the attempt that ran last: the fallback's after an abandoned
+    // tracking stage (its names prefixed "fallback "), not a retry's.
+    for (const auto& st : sol.homotopy.stages)
+      o.fallback = o.fallback || st.name.starts_with("fallback ");
     for (const auto& st : sol.homotopy.stages) {
-      if (!st.succeeded && !st.name.starts_with("retry")) {
+      std::string_view name = st.name;
+      if (o.fallback && !name.starts_with("fallback ")) continue;
+      if (name.starts_with("fallback ")) name.remove_prefix(9);
+      if (!st.succeeded && !name.starts_with("retry")) {
         o.failed_stage = st.name;
         o.status = st.status_name;
         break;
@@ -268,6 +302,7 @@ int main(int argc, char** argv) {
         "{:3d} {:<30} r0 {:5.1f} m cone {:4.1f} deg v {:4.1f} m/s: {:<13} {:5d} it {:6.1f} s", i,
         spec.name(), o.r0, o.cone / kDeg, o.v,
         o.verified ? "verified" : (o.succeeded ? "unverified" : "FAILED"), o.iterations, o.wall);
+    if (o.fallback) fmt::print("  (fallback)");
     if (o.succeeded)
       fmt::print("  {} {:.6g}, P {:.4g} kW{}", spec.pd ? "PD" : "P", spec.pd ? o.merit : o.power,
                  o.power / 1e3, spec.pd ? fmt::format(", R {:.4g} m", o.radius) : "");
@@ -289,6 +324,7 @@ int main(int argc, char** argv) {
                    {"groundspeed_m_per_s", o.v},
                    {"succeeded", o.succeeded},
                    {"verified", o.verified},
+                   {"fallback", o.fallback},
                    {"simulation_passed", o.simulated},
                    {"failed_stage", o.failed_stage},
                    {"status", o.status},
@@ -300,8 +336,12 @@ int main(int argc, char** argv) {
                    {"radius_m", o.radius},
                    {"stages", stages}});
   }
+  if (first_stage) {  // no optimum to summarise
+    if (!json_file.empty()) std::ofstream(json_file) << doc.dump(2) << "\n";
+    return 0;
+  }
   // Summary over the guesses run.
-  int run = 0, verified = 0, iters = 0;
+  int run = 0, verified = 0, iters = 0, fell_back = 0;
   std::map<std::string, int> failures;
   std::map<int, std::vector<double>> optima;
   for (std::size_t i = 0; i < family.size(); ++i) {
@@ -309,6 +349,7 @@ int main(int argc, char** argv) {
     const auto& o = family[i];
     ++run;
     iters += o.iterations;
+    fell_back += o.fallback ? 1 : 0;
     if (o.verified) {
       ++verified;
       optima[o.problem].push_back(o.merit);
@@ -318,6 +359,8 @@ int main(int argc, char** argv) {
   }
   fmt::print("\nverified optima: {} of {} ({:.1f} %); {} iterations in all\n", verified, run,
              run ? 100.0 * verified / run : 0.0, iters);
+  fmt::print("tracking abandoned, the fallback with the dynamics slacks run: {} of {}\n", fell_back,
+             run);
   fmt::print("failures per stage:");
   if (failures.empty()) fmt::print(" none");
   for (const auto& [stage, n] : failures) fmt::print(" {} {};", stage, n);

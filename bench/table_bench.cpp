@@ -10,7 +10,8 @@
 //   table_bench [--reps N] [--cold] [--intervals N] [--coarse N] [--json FILE]
 //               [--set 'SEL:KEY=VALUE' ...] TARGET ...
 //   --intervals / --coarse: the fine and coarse grids instead of the target's (quick checks).
-//   --slacks: OcpOptions::dynamics_slacks on (docs/solver.md, "Dynamics slacks").
+//   --slacks MODE: solver.dynamics_slacks = MODE (fallback, the default; always; off;
+//   docs/solver.md, "Dynamics slacks").
 //   TARGET: A B C D E (paper cases), ap2 (scenarios/ap2_single_power.toml), head
 //           (scenarios/awebox_head_dual.toml), dual (scenarios/ap2_dual_power.toml), or a file.
 //   SEL:    '*' every stage, 'coarse' / 'fine' every stage of that grid (fine: the problem's
@@ -172,7 +173,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> targets;
   std::vector<Setting> settings;
   int reps = 1;
-  bool cold = false, slacks = false;
+  bool cold = false;
+  std::optional<awefarm::study::DynamicsSlacks> slacks;
   int intervals = 0, coarse_n = -1;  // --intervals N, --coarse N (0: off): another grid
   std::string json_file, linear_solver, hsl_library;
   for (int i = 1; i < argc; ++i) {
@@ -181,8 +183,8 @@ int main(int argc, char** argv) {
       reps = std::max(1, std::atoi(argv[++i]));
     else if (a == "--cold")
       cold = true;
-    else if (a == "--slacks")
-      slacks = true;
+    else if (a == "--slacks" && i + 1 < argc)
+      slacks = awefarm::study::dynamics_slacks_from_string(argv[++i], "--slacks");
     else if (a == "--intervals" && i + 1 < argc)
       intervals = std::atoi(argv[++i]);
     else if (a == "--coarse" && i + 1 < argc)
@@ -213,7 +215,7 @@ int main(int argc, char** argv) {
     if (intervals > 0) problem.ocp.n_intervals = intervals;
     if (coarse_n >= 0) problem.coarse_intervals = coarse_n;
     if (cold) problem.coarse_intervals = 0;
-    if (slacks) problem.ocp.dynamics_slacks = true;
+    if (slacks) problem.dynamics_slacks = *slacks;
     if (!linear_solver.empty())
       problem.ipopt.linear_solver =
           awefarm::solver::linear_solver_from_string(linear_solver, "--linear-solver");

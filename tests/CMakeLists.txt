@@ -5,7 +5,8 @@ file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cp
 # (scripts/test.sh) still runs everything; locally `ctest -LE slow` skips them, `ctest -L slow`
 # runs only them. Add a file here when one of its tests takes more than ~20 s.
 # Measured (ctest -j2, 2 shared cores): cli_table 169 s, paper_cases 129 s, orbit 104 + 69 s,
-# cli_pareto 100 s, dynamics 85 s (an IDAS run of the dual kite), cli_solve 22 s.
+# cli_pareto 100 s, dynamics 85 s (an IDAS run of the dual kite), cli_solve 22 s,
+# tracking_fallback 19 s (six small AP2 solves; under load).
 set(_slow_tests
     apps/cli_envelope_test.cpp
     apps/cli_mpi_study_test.cpp
@@ -17,7 +18,8 @@ set(_slow_tests
     apps/cli_table_test.cpp
     model/dynamics_test.cpp
     study/orbit_test.cpp
-    study/paper_cases_test.cpp)
+    study/paper_cases_test.cpp
+    study/tracking_fallback_test.cpp)
 # The unit tier (every test executable but the CLI end-to-end tests of apps/ and the slow ones)
 # is listed in <build>/unit_test_targets.txt, one target a line: the sanitizer stage
 # (scripts/sanitize.sh) builds and runs exactly these.

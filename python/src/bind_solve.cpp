@@ -33,16 +33,18 @@ const json& Result::full_document() const {
 namespace {
 
 /// The status of a solve: Solve_Succeeded, or the IPOPT status of the stage that failed.
+/// A succeeded solve may hold stages that did not succeed and were not its end: a tracking stage
+/// abandoned for the fallback, a fine-grid attempt stopped at the degenerate orbit before its
+/// retry (docs/solver.md).
 std::string status_of(const study::OrbitSolution& s) {
-  for (const auto& st : s.homotopy.stages)
-    if (!st.succeeded) return st.status_name;
   if (s.homotopy.stages.empty()) return "Not_Solved";
-  return s.succeeded ? "Solve_Succeeded" : s.homotopy.stages.back().status_name;
+  if (s.succeeded) return "Solve_Succeeded";
+  const auto* f = s.homotopy.failed_stage();
+  return f ? f->status_name : s.homotopy.stages.back().status_name;
 }
 std::string failed_stage(const study::OrbitSolution& s) {
-  for (const auto& st : s.homotopy.stages)
-    if (!st.succeeded) return st.name;
-  return "";
+  const auto* f = s.succeeded ? nullptr : s.homotopy.failed_stage();
+  return f ? f->name : "";
 }
 
 /// Numpy matrix [point][component] of a grid block.

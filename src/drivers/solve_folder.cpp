@@ -27,6 +27,12 @@ class ProgressPrinter {
   void operator()(const std::string& stage, const solver::IterationInfo& it) {
     if (stage != stage_) {
       flush();
+      if (stage.starts_with("fallback ") && !stage_.starts_with("fallback "))
+        fmt::print(err_,
+                   "[solve] stage '{}' abandoned after {} iterations: the homotopy starts again "
+                   "from the same guess with the dynamics slacks (solver.dynamics_slacks = "
+                   "\"fallback\")\n",
+                   stage_, last_.iter);
       stage_ = stage;
       fmt::print(err_, "[solve] stage '{}'\n", stage);
     }
@@ -148,12 +154,7 @@ SolveFolderResult solve_to_folder(const study::ValidatedProblem& checked,
   fmt::print(options.out, "\n");
   if (sol.succeeded) return result;
 
-  const solver::StageReport* failed = nullptr;
-  for (const auto& st : sol.homotopy.stages)
-    if (!st.succeeded) {
-      failed = &st;
-      break;
-    }
+  const solver::StageReport* failed = sol.homotopy.failed_stage();
   if (failed)
     fmt::print(options.err,
                "awefarm: solve failed in stage '{}': IPOPT status {}; worst constraint {} "

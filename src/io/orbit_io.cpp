@@ -39,9 +39,7 @@ json named_columns(const std::vector<std::string>& names, const std::vector<std:
 }
 
 const solver::StageReport* failed_stage(const study::OrbitSolution& s) {
-  for (const auto& st : s.homotopy.stages)
-    if (!st.succeeded) return &st;
-  return nullptr;
+  return s.homotopy.failed_stage();
 }
 
 }  // namespace
@@ -154,7 +152,8 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
   json convergence = json::array();
   for (const auto& st : s.homotopy.stages) {
     std::string_view base = st.name;
-    if (base.starts_with("retry ")) base.remove_prefix(6);
+    for (const std::string_view prefix : {"fallback ", "retry "})
+      if (base.starts_with(prefix)) base.remove_prefix(prefix.size());
     json its = json::array();
     for (const auto& it : st.history)
       its.push_back({{"iter", it.iter},

@@ -205,7 +205,14 @@ study::OrbitProblem read_orbit_scenario(const std::string& toml_text, const std:
   p.coarse_intervals = sv.get_int("coarse_intervals", p.coarse_intervals);
   p.starts = sv.get_int("starts", p.starts);
   p.start_multipliers = sv.get_bool("start_multipliers", p.start_multipliers);
-  p.ocp.dynamics_slacks = sv.get_bool("dynamics_slacks", p.ocp.dynamics_slacks);
+  // "fallback" | "always" | "off"; the booleans of the key's first form read as always / off
+  // (docs/solve.md).
+  if (const auto b = sv.get_if_bool("dynamics_slacks"))
+    p.dynamics_slacks = *b ? study::DynamicsSlacks::always : study::DynamicsSlacks::off;
+  else if (sv.has("dynamics_slacks"))
+    p.dynamics_slacks = study::dynamics_slacks_from_string(sv.get_string("dynamics_slacks", ""),
+                                                           sv.path_of("dynamics_slacks"));
+  p.tracking_budget = sv.get_int("tracking_budget", p.tracking_budget);
   if (sv.has("linear_solver"))
     p.ipopt.linear_solver = solver::linear_solver_from_string(sv.get_string("linear_solver", ""),
                                                               sv.path_of("linear_solver"));
@@ -265,7 +272,8 @@ nlohmann::json problem_to_json(const study::OrbitProblem& p) {
   const auto& G = p.guess;
   json solver_keys{{"max_iter", p.max_iter},
                    {"coarse_intervals", p.coarse_intervals},
-                   {"dynamics_slacks", p.ocp.dynamics_slacks},
+                   {"dynamics_slacks", std::string(study::to_string(p.dynamics_slacks))},
+                   {"tracking_budget", p.tracking_budget},
                    {"start_multipliers", p.start_multipliers},
                    {"linear_solver", std::string(solver::to_string(p.ipopt.linear_solver.value_or(
                                          solver::LinearSolver::mumps)))}};

@@ -98,6 +98,13 @@ bool TomlReader::get_bool(const std::string& key, bool fallback) {
   type_error(key, *n, "true or false");
 }
 
+std::optional<bool> TomlReader::get_if_bool(const std::string& key) {
+  const auto* n = table_->get(key);
+  if (!n || !n->as_boolean()) return std::nullopt;
+  used_.insert(key);
+  return n->as_boolean()->get();
+}
+
 std::string TomlReader::get_string(const std::string& key, const std::string& fallback) {
   const auto* n = node(key);
   if (!n) return fallback;

@@ -23,6 +23,9 @@ class TomlReader {
   int get_int(const std::string& key, int fallback);
   bool get_bool(const std::string& key, bool fallback);
   std::string get_string(const std::string& key, const std::string& fallback);
+  /// The value of `key` if it is a boolean (read), else nothing (not read: read it as another
+  /// type).
+  std::optional<bool> get_if_bool(const std::string& key);
   std::vector<double> get_double_array(const std::string& key);
   /// As get_double_array, and a present array must have min_size to max_size entries.
   std::vector<double> get_double_array(const std::string& key, std::size_t min_size,

@@ -30,9 +30,16 @@ constexpr EnumNames<StageId, 7> kStageNames{{{StageId::tracking, "tracking"},
                                              {StageId::final_solve, "final"},
                                              {StageId::resampled, "resampled"},
                                              {StageId::slacks, "slacks"}}};
+constexpr EnumNames<DynamicsSlacks, 3> kSlackModes{{{DynamicsSlacks::fallback, "fallback"},
+                                                    {DynamicsSlacks::always, "always"},
+                                                    {DynamicsSlacks::off, "off"}}};
 }  // namespace
 
 std::string_view to_string(StageId id) { return enum_name(kStageNames, id); }
+std::string_view to_string(DynamicsSlacks mode) { return enum_name(kSlackModes, mode); }
+DynamicsSlacks dynamics_slacks_from_string(std::string_view s, std::string_view field) {
+  return enum_from_name(kSlackModes, s, field);
+}
 
 std::string HomotopyStage::name() const {
   const std::string n(to_string(id));
@@ -48,6 +55,15 @@ double HomotopyResult::total_time() const {
   double t = 0;
   for (const auto& s : stages) t += s.wall_time;
   return t;
+}
+
+const StageReport* HomotopyResult::failed_stage() const {
+  const bool fell_back = std::any_of(stages.begin(), stages.end(), [](const StageReport& s) {
+    return s.name.starts_with("fallback ");
+  });
+  for (const auto& s : stages)
+    if (!s.succeeded && (!fell_back || s.name.starts_with("fallback "))) return &s;
+  return nullptr;
 }
 
 void IpoptOverrides::apply(solver::IpoptSettings& s) const {

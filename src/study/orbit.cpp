@@ -135,6 +135,13 @@ void OrbitProblem::validate() const {
             "ocp.fixed_elevation_deg", *fixed_elevation * 180 / std::numbers::pi,
             "must be in (0, 90)");
   require(max_iter >= 1, "solver.max_iter", max_iter, "must be >= 1");
+  require(tracking_budget >= 1 && tracking_budget <= 100000, "solver.tracking_budget",
+          tracking_budget, "must be in [1, 100000]");
+  // The transcriptions' slacks follow the mode (OrbitBuild): one switch, not two.
+  if (ocp.dynamics_slacks)
+    throw InputError("ocp.dynamics_slacks", "true",
+                     "must be false: the dynamics slacks are chosen by solver.dynamics_slacks "
+                     "(OrbitProblem::dynamics_slacks)");
   require(coarse_intervals == 0 ||
               (coarse_intervals >= ocp::kMinIntervals && coarse_intervals <= ocp::kMaxIntervals),
           "solver.coarse_intervals", coarse_intervals,
@@ -333,7 +340,9 @@ OrbitSolution solve_one(const OrbitProblem& problem, const OrbitProgress& progre
     return progress ? progress(st, it) : true;
   };
   std::unique_ptr<ocp::PeriodicOcp> coarse;
-  auto run = detail::run_continuation(build, report, coarse);
+  detail::TrackingFallback fallback;
+  auto run = detail::run_continuation_with_fallback(build, report, coarse, fallback);
+  const detail::OrbitBuild& solved_by = *run.build;  // the fallback's builder after a fallback
   sol.build_time += run.build_time;
   sol.homotopy = std::move(run.homotopy);
   const ocp::PeriodicOcp& onlp = *run.solved_on;
@@ -353,9 +362,17 @@ OrbitSolution solve_one(const OrbitProblem& problem, const OrbitProgress& progre
     fp.n_intervals = onlp.options().n_intervals;
     fp.degree = onlp.options().degree;
     fp.hints = build.model().hints();
+    if (problem.dynamics_slacks != DynamicsSlacks::always && onlp.num_slacks() > 0) {
+      // Solved by the fallback: the point of the problem without slacks (they are the last
+      // variables, at 0 in the final stage, and have no rows), which is what a start from it
+      // (Pareto, power curve, --start) transcribes.
+      const auto n = fp.w_si.size() - static_cast<std::size_t>(onlp.num_slacks());
+      for (auto* v : {&fp.w_si, &fp.scales, &fp.z_l, &fp.z_u})
+        if (v->size() > n) v->resize(n);
+    }
   }
-  sample_solution(build, onlp, w, sol);
-  detail::check_solution(build, onlp, w, sol);
+  sample_solution(solved_by, onlp, w, sol);
+  detail::check_solution(solved_by, onlp, w, sol);
   return sol;
 }
 
@@ -424,10 +441,8 @@ OrbitSolution solve_orbit(const ValidatedProblem& checked, OrbitProgress progres
     r.index = i;
     r.guess = p.guess;
     r.succeeded = sol.succeeded;
-    for (const auto& st : sol.homotopy.stages) {
-      r.iterations += st.iterations;
-      if (!st.succeeded && r.status.empty()) r.status = st.status_name;
-    }
+    r.iterations = sol.homotopy.total_iterations();
+    if (const auto* failed = sol.homotopy.failed_stage()) r.status = failed->status_name;
     if (r.status.empty() && !sol.homotopy.stages.empty())
       r.status = sol.homotopy.stages.back().status_name;
     r.solve_time = sol.solve_time;

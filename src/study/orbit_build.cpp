@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -48,6 +49,7 @@ OrbitBuild::OrbitBuild(const OrbitProblem& problem) : problem_(problem), params_
 std::unique_ptr<ocp::PeriodicOcp> OrbitBuild::transcription(int n_intervals) const {
   auto opt = problem_.ocp;
   opt.n_intervals = n_intervals;
+  opt.dynamics_slacks = problem_.dynamics_slacks == DynamicsSlacks::always;
   return part_of_checked_problem(
       [&] { return std::make_unique<ocp::PeriodicOcp>(*model_, *fns_, opt); });
 }
@@ -80,12 +82,17 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   auto& nlp = build.nlp();
   ContinuationOutcome out;
   out.solved_on = &nlp;
-  auto schedule =
-      default_schedule(problem.max_iter, problem.ocp.objective, problem.ocp.dynamics_slacks);
+  auto schedule = default_schedule(problem.max_iter, problem.ocp.objective,
+                                   problem.dynamics_slacks == DynamicsSlacks::always);
   for (auto& s : schedule) {
     s.settings.induction = build.params().options.averaged_induction;
     problem.ipopt.apply(s);
   }
+  // The fallback's budget (tracking_abandoned): IPOPT's iteration limit changes no iterate
+  // before it, so a tracking stage within the budget is the stage of `off`, bit for bit.
+  if (problem.dynamics_slacks == DynamicsSlacks::fallback &&
+      schedule.front().id == StageId::tracking)
+    schedule.front().ipopt.max_iter = std::min(problem.max_iter, problem.tracking_budget);
 
   if (problem.start) {
     // A previous solution of the same structure (Pareto sweeps): its SI values in this
@@ -217,6 +224,48 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   out.homotopy.stages.insert(out.homotopy.stages.end(), fine.stages.begin(), fine.stages.end());
   out.homotopy.last = std::move(fine.last);
   out.homotopy.succeeded = fine.succeeded;
+  return out;
+}
+
+bool tracking_abandoned(const OrbitProblem& problem, const HomotopyResult& homotopy) {
+  if (problem.dynamics_slacks != DynamicsSlacks::fallback || problem.start) return false;
+  if (homotopy.stages.size() != 1) return false;  // it got past its first stage, or never ran
+  const auto& st = homotopy.stages.front();
+  // A stop asked for by the caller (an interrupted run) is not the tracking's failure.
+  return !st.succeeded && st.status != solver::SolveStatus::kUserRequestedStop &&
+         (st.name == "tracking" || st.name == "coarse tracking");
+}
+
+ContinuationOutcome run_continuation_with_fallback(OrbitBuild& build, const StageProgress& progress,
+                                                   std::unique_ptr<ocp::PeriodicOcp>& coarse,
+                                                   TrackingFallback& fallback) {
+  auto out = run_continuation(build, progress, coarse);
+  out.build = &build;
+  if (!tracking_abandoned(build.problem(), out.homotopy)) return out;
+  // The same problem and guess with the dynamics slacks, from the start (docs/solver.md,
+  // "Dynamics slacks"); its stages are reported with the prefix "fallback ".
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  fallback.problem = std::make_unique<OrbitProblem>(build.problem());
+  fallback.problem->dynamics_slacks = DynamicsSlacks::always;
+  fallback.build = std::make_unique<OrbitBuild>(*fallback.problem);
+  const double build_time = std::chrono::duration<double>(Clock::now() - t0).count();
+  StageProgress prefixed;
+  if (progress)
+    prefixed = [&progress](const std::string& stage, const solver::IterationInfo& it) {
+      return progress("fallback " + stage, it);
+    };
+  auto again = run_continuation(*fallback.build, prefixed, fallback.coarse);
+  for (auto& st : again.homotopy.stages) {
+    st.name = "fallback " + st.name;
+    out.homotopy.stages.push_back(std::move(st));
+  }
+  out.homotopy.last = std::move(again.homotopy.last);
+  out.homotopy.succeeded = again.homotopy.succeeded;
+  out.homotopy.stopped_lost = again.homotopy.stopped_lost;
+  out.solved_on = again.solved_on;
+  out.build_time += build_time + again.build_time;
+  out.build = fallback.build.get();
   return out;
 }
 

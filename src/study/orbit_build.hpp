@@ -53,6 +53,8 @@ struct ContinuationOutcome {
   /// The transcription the last solve ran on (the coarse one if the coarse homotopy failed).
   const ocp::PeriodicOcp* solved_on = nullptr;
   double build_time = 0;  ///< transcriptions and guesses built during the strategy [s]
+  /// The builder of `solved_on` (run_continuation_with_fallback: the fallback's after one).
+  const OrbitBuild* build = nullptr;
 };
 
 /// Continuation strategy: the homotopy on the problem's grid from the circular guess; or, with
@@ -61,6 +63,29 @@ struct ContinuationOutcome {
 /// `coarse` receives the coarse transcription (it must outlive the outcome).
 ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& progress,
                                      std::unique_ptr<ocp::PeriodicOcp>& coarse);
+
+/// The fallback of the tracking stage (DynamicsSlacks::fallback; docs/solver.md, "Dynamics
+/// slacks"): a cold homotopy of a `fallback` problem that stopped in its first stage, `tracking`
+/// (coarse or not), with any status but a stop the caller asked for (User_Requested_Stop):
+/// failed, or past the tracking budget (its iteration limit).
+bool tracking_abandoned(const OrbitProblem& problem, const HomotopyResult& homotopy);
+
+/// What the fallback builds: the problem with DynamicsSlacks::always, its builder and its coarse
+/// transcription (they must outlive the outcome).
+struct TrackingFallback {
+  std::unique_ptr<OrbitProblem> problem;
+  std::unique_ptr<OrbitBuild> build;
+  std::unique_ptr<ocp::PeriodicOcp> coarse;
+};
+
+/// run_continuation, and if its tracking stage was abandoned (tracking_abandoned) the whole
+/// continuation once more from the same guess with DynamicsSlacks::always, on transcriptions with
+/// the slacks (`fallback`). Reported: the abandoned stage, then the fallback's stages with the
+/// prefix "fallback " (also in `progress`); the result, `solved_on` and `build` are the
+/// fallback's.
+ContinuationOutcome run_continuation_with_fallback(OrbitBuild& build, const StageProgress& progress,
+                                                   std::unique_ptr<ocp::PeriodicOcp>& coarse,
+                                                   TrackingFallback& fallback);
 
 /// Solution checks: every model constraint, the objective and the induction relation
 /// re-evaluated from the sampled grid of `sol` (not taken from the solver), and the swept-area

@@ -124,9 +124,12 @@ TEST_F(CliSolve, SmallRealSolveWritesEverything) {
 TEST_F(CliSolve, QuietAndOverridesFromTheCommandLine) {
   const auto s = write("small.toml", kSmall);
   const auto out = dir_ / "out";
-  // --max-iter 3 cannot finish the tracking stage: exit 3, a failure report, no figures.
-  const auto r =
-      run_cli("solve " + s.string() + " --quiet --max-iter 3 --intervals 8 --out " + out.string());
+  // --max-iter 3 cannot finish the tracking stage: exit 3, a failure report, no figures
+  // (without the fallback of the tracking stage, which would fail the same way one stage later).
+  const auto r = run_cli("solve " + s.string() +
+                         " --quiet --max-iter 3 --intervals 8 --set solver.dynamics_slacks=off "
+                         "--out " +
+                         out.string());
   ASSERT_EQ(r.exit_code, 3) << r.out;
   EXPECT_EQ(r.out.find("[solve]"), std::string::npos) << r.out;  // no progress lines
   EXPECT_NE(r.out.find("solve failed in stage 'tracking'"), std::string::npos) << r.out;
@@ -146,6 +149,44 @@ TEST_F(CliSolve, QuietAndOverridesFromTheCommandLine) {
   EXPECT_EQ(j["stages"].size(), 1u);
 }
 
+// The fallback of the tracking stage (docs/solver.md, "Dynamics slacks"): a budget of 2
+// iterations abandons the tracking stage; one progress line says so, the homotopy runs again with
+// the dynamics slacks and succeeds, and solution.json lists the abandoned stage and the fallback's.
+TEST_F(CliSolve, AnAbandonedTrackingStageFallsBackToTheDynamicsSlacks) {
+  const auto s = write("small.toml", kSmall);
+  const auto out = dir_ / "out";
+  const auto r =
+      run_cli("solve " + s.string() + " --set solver.tracking_budget=2 --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("[solve] stage 'tracking' abandoned after 2 iterations: the homotopy starts "
+                       "again from the same guess with the dynamics slacks"),
+            std::string::npos)
+      << r.out;
+  std::ifstream in(out / "solution.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_TRUE(j["succeeded"].get<bool>());
+  EXPECT_FALSE(j.contains("failure"));
+  EXPECT_EQ(j["problem"]["solver"]["dynamics_slacks"], "fallback");
+  EXPECT_EQ(j["problem"]["solver"]["tracking_budget"], 2);
+  const auto& st = j["stages"];
+  ASSERT_EQ(st.size(), 7u) << st.dump();
+  EXPECT_EQ(st[0]["name"], "tracking");
+  EXPECT_FALSE(st[0]["succeeded"].get<bool>());
+  EXPECT_EQ(st[0]["ipopt_status"], "Maximum_Iterations_Exceeded");
+  EXPECT_EQ(st[0]["iterations"], 2);
+  const char* fallback[] = {"slacks", "tracking", "fictitious", "power", "objective", "final"};
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(st[i + 1]["name"], std::string("fallback ") + fallback[i]);
+    EXPECT_TRUE(st[i + 1]["succeeded"].get<bool>()) << st[i + 1].dump();
+  }
+  EXPECT_EQ(j["convergence"][1]["grid"], "problem");
+  // The final point is one of the problem without slacks: a start from it solves.
+  const auto warm =
+      run_cli("solve " + s.string() + " --quiet --start " + (out / "nlp_point.json").string() +
+              " --out " + (dir_ / "warm").string());
+  EXPECT_EQ(warm.exit_code, 0) << warm.out;
+}
+
 struct BadCase {
   const char* name;
   const char* toml;
@@ -161,6 +202,10 @@ TEST_F(CliSolve, BadInputExitsTwoAndWritesNothing) {
       {"cross_field", "[guess]\nl_t = 5\n", "", "guess.l_t = 5: must be in [bounds.l_t_min"},
       {"bad_override", "", "--intervals 2", "--intervals = 2: must be in [4, 2000]"},
       {"bad_max_iter", "", "--max-iter 0", "--max-iter = 0: must be >= 1"},
+      {"bad_slacks", "", "--set solver.dynamics_slacks=sometimes",
+       "solver.dynamics_slacks = \"sometimes\": must be one of \"fallback\", \"always\", \"off\""},
+      {"bad_budget", "[solver]\ntracking_budget = 0\n", "",
+       "solver.tracking_budget = 0: must be in [1, 100000]"},
       // An HSL solver without its library: refused before the solve (docs/solver.md).
       {"hsl_missing", "", "--set solver.linear_solver=ma57 --set solver.hsl_library=/no/libhsl.so",
        "solver.hsl_library = \"/no/libhsl.so\": cannot be loaded as the HSL library for ma57"},

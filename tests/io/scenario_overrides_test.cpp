@@ -108,21 +108,55 @@ TEST(ScenarioOverrides, StartMultipliersAreOnUnlessSet) {
   EXPECT_THROW((void)io::paper_case_problem('B', s), InputError);
 }
 
-// solver.dynamics_slacks (docs/solve.md): off unless set, read as a boolean, reported in the
-// problem's JSON.
-TEST(ScenarioOverrides, DynamicsSlacksAreOffUnlessSet) {
+// solver.dynamics_slacks (docs/solve.md): "fallback" unless set, one of three names or the
+// booleans of the key's first form (true: always, false: off), reported in the problem's JSON;
+// anything else is refused naming the key. The transcription's own switch stays off.
+TEST(ScenarioOverrides, DynamicsSlacksAreAThreeWayChoiceDefaultingToTheFallback) {
   io::CaseSettings s;
-  EXPECT_FALSE(io::paper_case_problem('B', s).get().ocp.dynamics_slacks);
-  s.overrides = {"solver.dynamics_slacks=true"};
+  const auto dflt = io::paper_case_problem('B', s).get();
+  EXPECT_EQ(dflt.dynamics_slacks, study::DynamicsSlacks::fallback);
+  EXPECT_FALSE(dflt.ocp.dynamics_slacks);
+  EXPECT_EQ(io::problem_to_json(dflt)["solver"]["dynamics_slacks"], "fallback");
+  const std::vector<std::pair<std::string, study::DynamicsSlacks>> accepted = {
+      {"always", study::DynamicsSlacks::always},
+      {"\"off\"", study::DynamicsSlacks::off},
+      {"fallback", study::DynamicsSlacks::fallback},
+      {"true", study::DynamicsSlacks::always},
+      {"false", study::DynamicsSlacks::off}};
+  for (const auto& [value, mode] : accepted) {
+    s.overrides = {"solver.dynamics_slacks=" + value};
+    const auto p = io::paper_case_problem('B', s).get();
+    EXPECT_EQ(p.dynamics_slacks, mode) << value;
+    EXPECT_FALSE(p.ocp.dynamics_slacks) << value;
+    EXPECT_EQ(io::problem_to_json(p)["solver"]["dynamics_slacks"], std::string(to_string(mode)));
+  }
+  for (const std::string bad : {"1", "sometimes", "\"\"", "[true]"}) {
+    s.overrides = {"solver.dynamics_slacks=" + bad};
+    try {
+      (void)io::paper_case_problem('B', s);
+      ADD_FAILURE() << "solver.dynamics_slacks = " << bad << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "solver.dynamics_slacks") << e.what();
+    }
+  }
+}
+
+// solver.tracking_budget (docs/solve.md): the default budget unless set, an integer >= 1.
+TEST(ScenarioOverrides, TrackingBudgetIsAPositiveInteger) {
+  io::CaseSettings s;
+  EXPECT_EQ(io::paper_case_problem('B', s).get().tracking_budget, study::kTrackingBudget);
+  s.overrides = {"solver.tracking_budget=7"};
   const auto p = io::paper_case_problem('B', s).get();
-  EXPECT_TRUE(p.ocp.dynamics_slacks);
-  EXPECT_EQ(io::problem_to_json(p)["solver"]["dynamics_slacks"], true);
-  s.overrides = {"solver.dynamics_slacks=1"};
-  try {
-    (void)io::paper_case_problem('B', s);
-    ADD_FAILURE() << "solver.dynamics_slacks = 1 accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("solver.dynamics_slacks"), std::string::npos) << e.what();
+  EXPECT_EQ(p.tracking_budget, 7);
+  EXPECT_EQ(io::problem_to_json(p)["solver"]["tracking_budget"], 7);
+  for (const std::string bad : {"0", "-3", "2.5", "\"many\""}) {
+    s.overrides = {"solver.tracking_budget=" + bad};
+    try {
+      (void)io::paper_case_problem('B', s);
+      ADD_FAILURE() << "solver.tracking_budget = " << bad << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "solver.tracking_budget") << e.what();
+    }
   }
 }
 

@@ -33,6 +33,31 @@ enum class StageId { tracking, fictitious, power, objective, final_solve, resamp
 /// "resampled", "slacks".
 std::string_view to_string(StageId id);
 
+/// When the homotopy solves with the dynamics slacks (scenario key `solver.dynamics_slacks`,
+/// OrbitProblem::dynamics_slacks; docs/solver.md, "Dynamics slacks"):
+enum class DynamicsSlacks {
+  /// The default: the homotopy without them; when its first stage (`tracking`, on the coarse
+  /// grid of a mesh continuation or on the problem's) does not succeed within the tracking
+  /// budget (OrbitProblem::tracking_budget), the continuation runs again from the same guess as
+  /// with `always`. A solve from a start point never falls back.
+  fallback,
+  /// The `slacks` stage first, then the schedule on the transcription with slacks.
+  always,
+  /// Never (the homotopy without them; a failed tracking stage fails the solve).
+  off
+};
+/// "fallback", "always", "off".
+std::string_view to_string(DynamicsSlacks mode);
+/// The mode named `s`. @throws InputError(field, "\"s\"", "must be one of …").
+DynamicsSlacks dynamics_slacks_from_string(std::string_view s, std::string_view field);
+
+/// The default tracking budget (OrbitProblem::tracking_budget, `solver.tracking_budget`): the
+/// iterations after which the `fallback` mode abandons the tracking stage. Measured
+/// (docs/solver.md, "Dynamics slacks"): the paper cases' coarse tracking takes 17–39
+/// iterations, the 64 guesses of bench/guess_robustness 27–224 except two runaways (931, and
+/// 1000 at the iteration limit).
+inline constexpr int kTrackingBudget = 300;
+
 /// Where a stage runs: on the problem's grid, or on the coarse grid of a mesh continuation
 /// (reported with the prefix "coarse ").
 enum class StageGrid { problem, coarse };
@@ -66,6 +91,10 @@ struct HomotopyResult {
   bool stopped_lost = false;
   int total_iterations() const;
   double total_time() const;
+  /// The first stage that did not succeed, of the continuation that ran last: after an
+  /// abandoned tracking stage (the fallback, stages prefixed "fallback "), the fallback's.
+  /// nullptr if none failed.
+  const StageReport* failed_stage() const;
 };
 
 /// IPOPT options by type, applied to every stage on top of the schedule's settings.

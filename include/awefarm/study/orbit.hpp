@@ -61,6 +61,14 @@ struct OrbitProblem {
   std::optional<double> fixed_elevation;  ///< fixes θe [rad]
   bool fixed_tether_diameter = false;     ///< keep diam_t at guess.diam_t
   int max_iter = 1000;                    ///< per homotopy stage
+  /// When the homotopy solves with dynamics slacks (`solver.dynamics_slacks`): the default
+  /// `fallback` restarts a cold homotopy whose tracking stage failed or ran past
+  /// `tracking_budget` iterations with them (docs/solver.md, "Dynamics slacks"). It sets the
+  /// transcriptions' OcpOptions::dynamics_slacks; `ocp.dynamics_slacks` itself must stay false.
+  DynamicsSlacks dynamics_slacks = DynamicsSlacks::fallback;
+  /// The tracking stage's iteration budget of the `fallback` mode (`solver.tracking_budget`):
+  /// the stage's max_iter is min(max_iter, tracking_budget).
+  int tracking_budget = kTrackingBudget;
   /// Mesh continuation: run the homotopy on this many intervals first, then resample its
   /// optimum onto ocp.n_intervals and run only the objective and final stages there.
   /// 0 (or ≥ n_intervals): off.
