@@ -14,8 +14,9 @@ import awefarm
 def tiny() -> awefarm.Scenario:
     """Case B on 6 intervals with 12 iterations per stage: a short run that ends in the first
     homotopy stage with Maximum_Iterations_Exceeded (what matters is that it is the same run
-    every time)."""
-    return awefarm.paper_case("B", intervals=6).set("solver.max_iter", 12)
+    every time; without the tracking stage's fallback, which would run a second homotopy)."""
+    return (awefarm.paper_case("B", intervals=6).set("solver.max_iter", 12)
+            .set("solver.dynamics_slacks", "off"))
 
 
 def test_progress_false_stops_the_solve():
