@@ -24,6 +24,8 @@
 // S-AWES, the secondary tethers of an M-AWES); a point whose guess breaks a bound
 // (OrbitProblem::validate, or the loop below bounds.z_min) is skipped and counted.
 //
+// Every optimum's flight-envelope warnings (study::flight_envelope: an aircraft or tether limit
+// the problem does not impose, exceeded) are printed and kept in the JSON, not counted.
 // Verified optimum: every stage succeeded, P̄ > 0, for the PD the flight cylinder active (the
 // degenerate orbit R → ∞ is a KKT point too), the path constraints and bounds re-evaluated
 // from the grid within 1e-6, the objective and the induction relation re-evaluated by quadrature
@@ -45,6 +47,7 @@
 #include <vector>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/study/envelope.hpp"
 #include "awefarm/study/orbit.hpp"
 #include "awefarm/study/paper_cases.hpp"
 #include "awefarm/study/verification.hpp"
@@ -125,6 +128,7 @@ struct Outcome {
   bool succeeded = false, verified = false, simulated = false;
   bool fallback = false;  ///< the tracking stage was abandoned (DynamicsSlacks::fallback)
   std::string failed_stage, status, note;
+  std::vector<std::string> warnings;  ///< flight_envelope's warnings of the optimum
   int iterations = 0;
   double merit = 0, power = 0, radius = 0;
   double wall = 0;
@@ -297,6 +301,10 @@ int main(int argc, char** argv) {
         if (!ver.passed) o.note = "simulation: " + ver.note;
       }
       if (!ok) o.failed_stage = "verification";
+      // The flight envelope (docs/envelope.md): limits of the aircraft and tether data that the
+      // problem does not impose, exceeded. Reported, not counted in "verified".
+      for (const auto& w : awefarm::study::flight_envelope(p, sol).warnings)
+        o.warnings.push_back(w.message);
     }
     fmt::print(
         "{:3d} {:<30} r0 {:5.1f} m cone {:4.1f} deg v {:4.1f} m/s: {:<13} {:5d} it {:6.1f} s", i,
@@ -306,6 +314,7 @@ int main(int argc, char** argv) {
     if (o.succeeded)
       fmt::print("  {} {:.6g}, P {:.4g} kW{}", spec.pd ? "PD" : "P", spec.pd ? o.merit : o.power,
                  o.power / 1e3, spec.pd ? fmt::format(", R {:.4g} m", o.radius) : "");
+    if (!o.warnings.empty()) fmt::print("  {} envelope warning(s)", o.warnings.size());
     if (!o.verified || !o.note.empty())
       fmt::print("  [{}{}{}]", o.failed_stage, o.status.empty() ? "" : ": " + o.status,
                  o.note.empty() ? "" : ", " + o.note);
@@ -325,6 +334,7 @@ int main(int argc, char** argv) {
                    {"succeeded", o.succeeded},
                    {"verified", o.verified},
                    {"fallback", o.fallback},
+                   {"envelope_warnings", o.warnings},
                    {"simulation_passed", o.simulated},
                    {"failed_stage", o.failed_stage},
                    {"status", o.status},

@@ -108,6 +108,18 @@ TEST(ScenarioOverrides, StartMultipliersAreOnUnlessSet) {
   EXPECT_THROW((void)io::paper_case_problem('B', s), InputError);
 }
 
+/// `--set key=value` on case B is refused, naming `key`.
+void expect_refused(const std::string& key, const std::string& value) {
+  io::CaseSettings s;
+  s.overrides = {key + "=" + value};
+  try {
+    (void)io::paper_case_problem('B', s);
+    ADD_FAILURE() << key << " = " << value << " accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), key) << e.what();
+  }
+}
+
 // solver.dynamics_slacks (docs/solve.md): "fallback" unless set, one of three names or the
 // booleans of the key's first form (true: always, false: off), reported in the problem's JSON;
 // anything else is refused naming the key. The transcription's own switch stays off.
@@ -130,15 +142,8 @@ TEST(ScenarioOverrides, DynamicsSlacksAreAThreeWayChoiceDefaultingToTheFallback)
     EXPECT_FALSE(p.ocp.dynamics_slacks) << value;
     EXPECT_EQ(io::problem_to_json(p)["solver"]["dynamics_slacks"], std::string(to_string(mode)));
   }
-  for (const std::string bad : {"1", "sometimes", "\"\"", "[true]"}) {
-    s.overrides = {"solver.dynamics_slacks=" + bad};
-    try {
-      (void)io::paper_case_problem('B', s);
-      ADD_FAILURE() << "solver.dynamics_slacks = " << bad << " accepted";
-    } catch (const InputError& e) {
-      EXPECT_EQ(e.field(), "solver.dynamics_slacks") << e.what();
-    }
-  }
+  for (const std::string bad : {"1", "sometimes", "\"\"", "[true]"})
+    expect_refused("solver.dynamics_slacks", bad);
 }
 
 // solver.tracking_budget (docs/solve.md): the default budget unless set, an integer >= 1.
@@ -149,15 +154,8 @@ TEST(ScenarioOverrides, TrackingBudgetIsAPositiveInteger) {
   const auto p = io::paper_case_problem('B', s).get();
   EXPECT_EQ(p.tracking_budget, 7);
   EXPECT_EQ(io::problem_to_json(p)["solver"]["tracking_budget"], 7);
-  for (const std::string bad : {"0", "-3", "2.5", "\"many\""}) {
-    s.overrides = {"solver.tracking_budget=" + bad};
-    try {
-      (void)io::paper_case_problem('B', s);
-      ADD_FAILURE() << "solver.tracking_budget = " << bad << " accepted";
-    } catch (const InputError& e) {
-      EXPECT_EQ(e.field(), "solver.tracking_budget") << e.what();
-    }
-  }
+  for (const std::string bad : {"0", "-3", "2.5", "\"many\""})
+    expect_refused("solver.tracking_budget", bad);
 }
 
 }  // namespace
