@@ -53,9 +53,10 @@ DynamicsSlacks dynamics_slacks_from_string(std::string_view s, std::string_view 
 
 /// The default tracking budget (OrbitProblem::tracking_budget, `solver.tracking_budget`): the
 /// iterations after which the `fallback` mode abandons the tracking stage. Measured
-/// (docs/solver.md, "Dynamics slacks"): the paper cases' coarse tracking takes 17–39
-/// iterations, the 64 guesses of bench/guess_robustness 27–224 except two runaways (931, and
-/// 1000 at the iteration limit).
+/// (docs/solver.md, "Dynamics slacks"): the paper cases' and example scenarios' coarse tracking
+/// takes 12–39 iterations, 61 of the 64 guesses of bench/guess_robustness 15–224; the other
+/// three run away (885, 931, and more than 1000 iterations) and reach verified optima with the
+/// fallback.
 inline constexpr int kTrackingBudget = 300;
 
 /// Where a stage runs: on the problem's grid, or on the coarse grid of a mesh continuation
