@@ -442,7 +442,10 @@ OrbitSolution solve_orbit(const ValidatedProblem& checked, OrbitProgress progres
     r.guess = p.guess;
     r.succeeded = sol.succeeded;
     r.iterations = sol.homotopy.total_iterations();
-    if (const auto* failed = sol.homotopy.failed_stage()) r.status = failed->status_name;
+    // A succeeded start's status is its last stage's, whatever stages it abandoned on the way
+    // (a tracking stage before the fallback, a fine attempt before its retry).
+    if (const auto* failed = sol.succeeded ? nullptr : sol.homotopy.failed_stage())
+      r.status = failed->status_name;
     if (r.status.empty() && !sol.homotopy.stages.empty())
       r.status = sol.homotopy.stages.back().status_name;
     r.solve_time = sol.solve_time;
