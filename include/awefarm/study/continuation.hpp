@@ -33,6 +33,32 @@ enum class StageId { tracking, fictitious, power, objective, final_solve, resamp
 /// "resampled", "slacks".
 std::string_view to_string(StageId id);
 
+/// When the homotopy solves with the dynamics slacks (scenario key `solver.dynamics_slacks`,
+/// OrbitProblem::dynamics_slacks; docs/solver.md, "Dynamics slacks"):
+enum class DynamicsSlacks {
+  /// The default: the homotopy without them; when its first stage (`tracking`, on the coarse
+  /// grid of a mesh continuation or on the problem's) does not succeed within the tracking
+  /// budget (OrbitProblem::tracking_budget), the continuation runs again from the same guess as
+  /// with `always`. A solve from a start point never falls back.
+  fallback,
+  /// The `slacks` stage first, then the schedule on the transcription with slacks.
+  always,
+  /// Never (the homotopy without them; a failed tracking stage fails the solve).
+  off
+};
+/// "fallback", "always", "off".
+std::string_view to_string(DynamicsSlacks mode);
+/// The mode named `s`. @throws InputError(field, "\"s\"", "must be one of …").
+DynamicsSlacks dynamics_slacks_from_string(std::string_view s, std::string_view field);
+
+/// The default tracking budget (OrbitProblem::tracking_budget, `solver.tracking_budget`): the
+/// iterations after which the `fallback` mode abandons the tracking stage. Measured
+/// (docs/solver.md, "Dynamics slacks"): the paper cases' and example scenarios' coarse tracking
+/// takes 12–39 iterations, 61 of the 64 guesses of bench/guess_robustness 15–224; the other
+/// three run away (885, 931, and more than 1000 iterations) and reach verified optima with the
+/// fallback.
+inline constexpr int kTrackingBudget = 300;
+
 /// Where a stage runs: on the problem's grid, or on the coarse grid of a mesh continuation
 /// (reported with the prefix "coarse ").
 enum class StageGrid { problem, coarse };
@@ -66,6 +92,10 @@ struct HomotopyResult {
   bool stopped_lost = false;
   int total_iterations() const;
   double total_time() const;
+  /// The first stage that did not succeed, of the continuation that ran last: after an
+  /// abandoned tracking stage (the fallback, stages prefixed "fallback "), the fallback's.
+  /// nullptr if none failed.
+  const StageReport* failed_stage() const;
 };
 
 /// IPOPT options by type, applied to every stage on top of the schedule's settings.
