@@ -32,6 +32,14 @@ Command* add_powercurve_command(CLI::App& app, const GlobalOptions& global) {
                   "farm scenario with the wind resource ([site.wind]: weibull or table, height) "
                   "and farm.packing_density (default: Weibull k 2, mean 7 m/s at 100 m)")
       ->check(CLI::ExistingFile);
+  sub->add_option("--predictor", opts->predictor,
+                  "free cylinder: secant (a point whose side has two operating points starts "
+                  "from their secant, watched, the two steps its fallback) or off (the two steps "
+                  "at every point)")
+      ->capture_default_str();
+  sub->add_option("--predicted-max-iter", opts->predicted_max_iter,
+                  "the predicted step's iteration limit per stage (above it: the two steps)")
+      ->capture_default_str();
   sub->add_option("-o,--out", opts->out,
                   "folder (powercurve.json, powercurve.csv, powercurve.*, resource.*, points/)")
       ->capture_default_str();

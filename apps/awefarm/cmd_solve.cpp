@@ -27,6 +27,7 @@ struct SolveOptions {
   std::string start;
   std::vector<std::string> overrides;  // --set KEY=VALUE
   bool dry_run = false;
+  bool no_verify = false, no_figures = false;
 };
 
 int run_solve(const SolveOptions& o, const GlobalOptions& g) {
@@ -50,7 +51,11 @@ int run_solve(const SolveOptions& o, const GlobalOptions& g) {
     fmt::print("{}", io::resolved_scenario_text(checked.get(), o.scenario, overrides));
     return 0;
   }
-  return drivers::solve_to_folder(checked, o.out, {"awefarm solve", g.quiet}).exit_code;
+  drivers::SolveFolderOptions fo;
+  fo.quiet = g.quiet;
+  fo.verify = !o.no_verify;
+  fo.figures = !o.no_figures;
+  return drivers::solve_to_folder(checked, o.out, fo).exit_code;
 }
 
 }  // namespace
@@ -80,6 +85,9 @@ Command* add_solve_command(CLI::App& app, const GlobalOptions& global) {
                   "the circular guess; runs only the objective and final stages")
       ->check(CLI::ExistingFile);
   sub->add_flag("--dry-run", opts->dry_run, "print the resolved problem; solve and write nothing");
+  sub->add_flag("--no-verify", opts->no_verify,
+                "skip the IDAS verification of the optimum (checks.verified is null)");
+  sub->add_flag("--no-figures", opts->no_figures, "write no figures (orbit.*, timeseries.*)");
   set_examples(sub, {{"awefarm solve scenarios/paper_case_B.toml --intervals 20 --out out/B",
                       "case B on a coarse grid of 20 intervals: solution.json, trajectory.csv, "
                       "figures"},

@@ -66,7 +66,8 @@ def run_pareto(*, scenario: str, out: str, radii: str, jobs: int, resume: bool, 
 def run_powercurve(*, scenario: str, out: str, wind_speeds: str, radius: str,
                    fixed_radius: Optional[float], elevation_deg: Optional[float], design: str,
                    site: str, jobs: int, resume: bool, quiet: bool, intervals: Optional[int],
-                   max_iter: Optional[int], overrides: list[str]) -> int: ...
+                   max_iter: Optional[int], overrides: list[str], predictor: str = ...,
+                   predicted_max_iter: int = ...) -> int: ...
 def run_study(*, study_file: str, out: str, jobs: int, resume: bool, force: bool,
               quiet: bool) -> int: ...
 

@@ -234,6 +234,7 @@ def powercurve(scenario: Scenario | PathLike | Mapping[str, Any], *,
                site: PathLike | Mapping[str, Any] | None = None, out: PathLike | None = None,
                jobs: int | None = None, resume: bool = False, intervals: int | None = None,
                max_iter: int | None = None, overrides: Mapping[str, Any] | None = None,
+               predictor: str = "secant", predicted_max_iter: int | None = None,
                verbose: bool = False) -> SweepResult:
     """The power curve of a unit and its annual energy (``awefarm powercurve``,
     drivers::run_powercurve; docs/powercurve.md), returned as powercurve.json's document
@@ -244,7 +245,9 @@ def powercurve(scenario: Scenario | PathLike | Mapping[str, Any], *,
     outward both ways, each warm-started from its side's last operating point. The cylinder is
     fixed (``fixed_radius`` [m] and ``elevation_deg``, or the R and θe of a ``design`` solution,
     or the scenario's ocp.fixed_radius) or free (``radius="free"``). ``site`` is a farm scenario
-    (file or dict) with the wind resource (None: Weibull k 2, mean 7 m/s at 100 m). Raises
+    (file or dict) with the wind resource (None: Weibull k 2, mean 7 m/s at 100 m).
+    ``predictor`` ("secant" or "off") and ``predicted_max_iter`` are ``--predictor`` and
+    ``--predicted-max-iter`` (the free cylinder's predicted step). Raises
     :class:`SolverError` if the design point fails."""
     folder = _Folder(out, "powercurve")
     with folder.preparing():
@@ -271,7 +274,10 @@ def powercurve(scenario: Scenario | PathLike | Mapping[str, Any], *,
                     radius=radius or "",
                     fixed_radius=_convert.optional_number("fixed_radius", fixed_radius),
                     elevation_deg=_convert.optional_number("elevation", elevation_deg),
-                    design=design_file, site=site_file)
+                    design=design_file, site=site_file, predictor=predictor)
+        if predicted_max_iter is not None:
+            args["predicted_max_iter"] = _convert.integer("predicted_max_iter",
+                                                          predicted_max_iter, 1)
     return folder.run("powercurve", lambda o: _core.run_powercurve(out=o, **args))
 
 

@@ -87,7 +87,8 @@ void bind_sweeps(py::module_& m) {
          const std::string& radius, std::optional<double> fixed_radius,
          std::optional<double> elevation_deg, const std::string& design, const std::string& site,
          int jobs, bool resume, bool quiet, std::optional<int> intervals,
-         std::optional<int> max_iter, const std::vector<std::string>& overrides) {
+         std::optional<int> max_iter, const std::vector<std::string>& overrides,
+         const std::string& predictor, int predicted_max_iter) {
         drivers::PowercurveRequest r;
         common(r, out, jobs, resume, quiet);
         r.scenario = scenario;
@@ -97,6 +98,8 @@ void bind_sweeps(py::module_& m) {
         r.elevation_deg = elevation_deg;
         r.design = design;
         r.site = site;
+        r.predictor = predictor;
+        r.predicted_max_iter = predicted_max_iter;
         r.intervals = intervals;
         r.max_iter = max_iter;
         r.overrides = overrides;
@@ -106,7 +109,8 @@ void bind_sweeps(py::module_& m) {
       py::kw_only(), py::arg("scenario"), py::arg("out"), py::arg("wind_speeds"), py::arg("radius"),
       py::arg("fixed_radius"), py::arg("elevation_deg"), py::arg("design"), py::arg("site"),
       py::arg("jobs"), py::arg("resume"), py::arg("quiet"), py::arg("intervals"),
-      py::arg("max_iter"), py::arg("overrides"),
+      py::arg("max_iter"), py::arg("overrides"), py::arg("predictor") = "secant",
+      py::arg("predicted_max_iter") = drivers::kPredictedMaxIter,
       "drivers::run_powercurve (`awefarm powercurve`) on threads; returns its exit code.");
   m.def(
       "run_study",

@@ -28,6 +28,8 @@ namespace {
 std::string point_id(double u) { return fmt::format("points/u_{:07.3f}", u); }
 /// The suffix of the first step of a two-step point (PowercurvePlan::two_step).
 constexpr const char* kFirstStep = "_at_neighbour_cylinder";
+/// The suffix of a free-cylinder point's predicted step (docs/powercurve.md "Predicted step").
+constexpr const char* kPredicted = "_predicted";
 
 double get(const json& o, const char* key) {
   return o.is_object() && o.contains(key) && o[key].is_number() ? o[key].get<double>() : 0.0;
@@ -73,6 +75,10 @@ json point_to_json(const study::PowerCurvePoint& p) {
           {"verified", p.verified ? json(*p.verified) : json(nullptr)},
           {"iterations", p.iterations},
           {"solve_time_s", p.solve_time},
+          {"path", p.path},
+          {"folder", p.folder},
+          {"path_iterations", p.path_iterations},
+          {"path_solve_time_s", p.path_solve_time},
           {"warnings", io::warnings_to_json(p.warnings)}};
 }
 
@@ -147,6 +153,38 @@ std::vector<std::pair<std::string, double>> PowercurvePlan::start_keys(std::size
   keys.emplace_back("ocp.fixed_radius", radius_m);
   keys.emplace_back("ocp.fixed_elevation_deg", elevation);
   return keys;
+}
+
+PredictedCheck check_predicted(const study::PowerCurvePoint& p, double predicted_pd,
+                               double neighbour_radius) {
+  if (!p.converged) return {false, p.status};
+  if (!(p.average_power > 0)) return {false, "no power (P <= 0)"};
+  if (p.verified && !*p.verified) return {false, "the IDAS verification failed"};
+  if (predicted_pd > 0 && p.power_density < kPredictedMinPdShare * predicted_pd)
+    return {false, fmt::format("PD {:.6g} W/m2 below {:g} x the predicted {:.6g}", p.power_density,
+                               kPredictedMinPdShare, predicted_pd)};
+  if (p.radius > kPredictedMaxRadiusRatio * neighbour_radius)
+    return {false, fmt::format("R {:.4g} m above {:g} x the neighbour's {:.4g} m", p.radius,
+                               kPredictedMaxRadiusRatio, neighbour_radius)};
+  return {true, ""};
+}
+
+study::NlpPoint predicted_start(const study::NlpPoint& near, double u_near,
+                                const study::NlpPoint& far, double u_far, double u) {
+  if (near.architecture != far.architecture || near.n_intervals != far.n_intervals ||
+      near.degree != far.degree)
+    throw InputError("predictor", fmt::format("{} and {}", near.architecture, far.architecture),
+                     "needs two points of one problem structure");
+  study::NlpPoint p;
+  p.w_si = study::secant_extrapolate(near.w_si, u_near, far.w_si, u_far, u);
+  p.scales = near.scales;
+  p.z_l.assign(p.w_si.size(), 0.0);
+  p.z_u.assign(p.w_si.size(), 0.0);
+  p.architecture = near.architecture;
+  p.n_intervals = near.n_intervals;
+  p.degree = near.degree;
+  p.hints = near.hints;
+  return p;
 }
 
 PowercurvePlan plan_powercurve(study::OrbitProblem& problem, const std::string& wind_speeds,
@@ -416,6 +454,9 @@ int run_powercurve(const PowercurveRequest& o) {
   const io::SolveSettings settings{o.intervals, o.max_iter};
   settings.apply(problem);
   require(o.jobs >= 0, "jobs", o.jobs, "must be >= 0 (0: number of cores)");
+  if (o.predictor != "secant" && o.predictor != "off")
+    throw InputError("predictor", o.predictor, "must be \"secant\" or \"off\"");
+  require(o.predicted_max_iter >= 1, "predicted_max_iter", o.predicted_max_iter, "must be >= 1");
   if (o.out.empty()) throw InputError("out", "\"\"", "must name a folder");
   PowercurveCylinder cylinder{o.radius, o.fixed_radius, o.elevation_deg, std::nullopt,
                               o.design.string()};
@@ -440,7 +481,9 @@ int run_powercurve(const PowercurveRequest& o) {
       {"radius_m", plan.fixed_mode ? json(*plan.radius) : json(nullptr)},
       {"elevation_deg",
        plan.fixed_mode && plan.elevation_deg ? json(*plan.elevation_deg) : json(nullptr)},
-      {"site_text", site_text}};
+      {"site_text", site_text},
+      {"predictor", o.predictor},
+      {"predicted_max_iter", o.predicted_max_iter}};
   // Resume only with the same settings: every key of the manifest (runs::check_manifest).
   runs::DriverManifest sweep{"powercurve_sweep.json",
                              "power curve",
@@ -472,9 +515,21 @@ int run_powercurve(const PowercurveRequest& o) {
   std::vector<std::optional<study::PowerCurvePoint>> done(speeds.size());
   std::map<std::string, std::size_t> index_of;
   std::set<std::string> first_steps;  // ids of the first steps of two-step points
+  std::set<std::string> predicted;    // ids of predicted steps
+  // Per point: the run whose solution is the point (its folder), the steps taken, their
+  // iterations and solve time, and for a predicted step its neighbour, predicted PD and the
+  // neighbour's R (check_predicted).
+  std::vector<std::string> point_run(speeds.size()), path(speeds.size());
+  std::vector<int> path_iterations(speeds.size(), 0);
+  std::vector<double> path_time(speeds.size(), 0.0);
+  std::vector<std::size_t> neighbour(speeds.size(), 0);
+  std::vector<double> predicted_pd(speeds.size(), 0.0);
+  const bool use_predictor = !plan.fixed_mode && o.predictor == "secant";
+  const int predicted_max_iter = std::min(problem.max_iter, o.predicted_max_iter);
   auto add_run = [&](std::size_t i, const std::string& id,
                      const std::vector<std::pair<std::string, double>>& keys,
-                     const std::string& warm_start, bool primal_start = false) {
+                     const std::string& warm_start, bool primal_start = false,
+                     const fs::path& start_file = {}, bool intermediate = false) {
     runs::RunSpec s;
     s.id = id;
     s.scenario_file = fs::absolute(o.scenario);
@@ -483,24 +538,61 @@ int run_powercurve(const PowercurveRequest& o) {
       s.overrides.push_back(fmt::format("{}={:.17g}", key, value));
     if (primal_start) s.overrides.push_back("solver.start_multipliers=false");
     if (o.intervals) s.args.insert(s.args.end(), {"--intervals", std::to_string(*o.intervals)});
-    if (o.max_iter) s.args.insert(s.args.end(), {"--max-iter", std::to_string(*o.max_iter)});
+    if (!start_file.empty()) {
+      // The predicted step: watched for the degenerate orbit, with an iteration cap.
+      s.overrides.push_back("solver.watch_lost_orbit=true");
+      s.args.insert(s.args.end(), {"--max-iter", std::to_string(predicted_max_iter)});
+    } else if (o.max_iter) {
+      s.args.insert(s.args.end(), {"--max-iter", std::to_string(*o.max_iter)});
+    }
+    // The first step of two only starts the second (its nlp_point.json): no IDAS verification,
+    // no figures.
+    if (intermediate) s.args.insert(s.args.end(), {"--no-verify", "--no-figures"});
     s.tag = {{"wind_speed_m_per_s", speeds[i]}};
     s.warm_start = warm_start;
+    s.start_file = start_file;
     speed_of[s.id] = speeds[i];
     index_of[s.id] = i;
     engine.add(std::move(s));
+  };
+  // The first step of a two-step point i from its neighbour j: the new speed on j's cylinder.
+  auto add_first_step = [&](std::size_t i, std::size_t j) {
+    const auto& from = *done[j];
+    const std::string id = point_id(speeds[i]) + kFirstStep;
+    first_steps.insert(id);
+    add_run(i, id, plan.start_keys(i, from.radius, from.elevation_deg), point_run[j], false, {},
+            true);
+  };
+  // The predicted step of point i: the secant through its side's last two operating points j
+  // (the neighbour) and k, then R free from that point alone, watched for the degenerate orbit.
+  auto add_predicted = [&](std::size_t i, std::size_t j, std::size_t k) {
+    const auto near = io::load_nlp_point(out / point_run[j] / "nlp_point.json");
+    const auto far = io::load_nlp_point(out / point_run[k] / "nlp_point.json");
+    const auto start = predicted_start(near, speeds[j], far, speeds[k], speeds[i]);
+    const std::string id = point_id(speeds[i]) + kPredicted;
+    const fs::path file = out / (id + "_start.json");
+    io::write_text(file, io::nlp_point_to_json(start, problem).dump() + "\n");
+    predicted.insert(id);
+    neighbour[i] = j;
+    predicted_pd[i] = study::secant_extrapolate({done[j]->power_density}, speeds[j],
+                                                {done[k]->power_density}, speeds[k], speeds[i])
+                          .front();
+    add_run(i, id, plan.point_keys(i), "", true, file);
   };
   auto add_ready = [&] {
     for (const auto& t : schedule.take_ready()) {
       const std::string id = point_id(speeds[t.index]);
       if (plan.two_step(t.warm_start)) {
-        const auto& from = *done[*t.warm_start];
-        first_steps.insert(id + kFirstStep);
-        add_run(t.index, id + kFirstStep, plan.start_keys(t.index, from.radius, from.elevation_deg),
-                point_id(speeds[*t.warm_start]));
+        if (use_predictor && t.secant_from) {
+          add_predicted(t.index, *t.warm_start, *t.secant_from);
+        } else {
+          path[t.index] = "two steps";
+          add_first_step(t.index, *t.warm_start);
+        }
       } else {
+        path[t.index] = t.warm_start ? "warm start" : "cold";
         add_run(t.index, id, plan.point_keys(t.index),
-                t.warm_start ? point_id(speeds[*t.warm_start]) : std::string());
+                t.warm_start ? point_run[*t.warm_start] : std::string());
       }
     }
   };
@@ -518,7 +610,19 @@ int run_powercurve(const PowercurveRequest& o) {
       p.wind_speed = speeds[i];
       p.status = fmt::format("{}: {}", to_string(rec.outcome), rec.detail);
     }
+    path_iterations[i] += p.iterations;
+    path_time[i] += p.solve_time;
     const bool operating = p.converged && p.average_power > 0;
+    if (predicted.contains(id)) {
+      const auto check = check_predicted(p, predicted_pd[i], done[neighbour[i]]->radius);
+      if (!check.accepted) {
+        // The fallback: today's two steps from the same neighbour.
+        path[i] = "predicted step rejected (" + check.reason + "), then two steps";
+        add_first_step(i, neighbour[i]);
+        return;
+      }
+      path[i] = "predicted";
+    }
     if (first_steps.contains(id) && operating) {  // the second step: the cylinder freed
       // From the first step's primal point alone: with its multipliers (of the problem with R
       // fixed) case B's free step crept, 445 iterations at 10 m/s, 905 at 12 m/s and 390 at
@@ -526,6 +630,11 @@ int run_powercurve(const PowercurveRequest& o) {
       add_run(i, point_id(speeds[i]), plan.point_keys(i), id, true);
       return;
     }
+    point_run[i] = id;
+    p.path = path[i];
+    p.folder = id;
+    p.path_iterations = path_iterations[i];
+    p.path_solve_time = path_time[i];
     if (i == d0 && !operating) design_problem = p.status;
     // Fixed mode without a given θe: the other points fly at the design point's θe.
     if (i == d0 && operating && plan.fixed_mode && !plan.elevation_deg)

@@ -127,9 +127,13 @@ SolveFolderResult solve_to_folder(const study::ValidatedProblem& checked,
 
   // A-posteriori check of the optimum by simulation (study/verification.hpp; not run for a
   // failed solve).
-  if (err && sol.succeeded)
+  if (err && sol.succeeded && options.verify)
     fmt::print(err, "[solve] verifying the optimum: every interval re-integrated with IDAS\n");
-  result.verification = study::verify_orbit(problem, sol);
+  if (options.verify) {
+    result.verification = study::verify_orbit(problem, sol);
+  } else {
+    result.verification.note = "not run (solve --no-verify)";
+  }
   if (err)
     for (const auto& s : sol.starts)  // multi-start (docs/solve.md): every start, the best marked
       fmt::print(err,
@@ -148,7 +152,8 @@ SolveFolderResult solve_to_folder(const study::ValidatedProblem& checked,
   for (const auto& w : io::envelope_to_json(sol, problem).second)
     if (w.is_object() && w.contains("message") && w["message"].is_string())
       fmt::print(options.err, "warning: {}\n", w["message"].get<std::string>());
-  result.files = write_solution_folder(sol, problem, result.verification, out, true, err);
+  result.files =
+      write_solution_folder(sol, problem, result.verification, out, options.figures, err);
   fmt::print(options.out, "  files                   ");
   for (const auto& f : result.files) fmt::print(options.out, " {}", f.string());
   fmt::print(options.out, "\n");
@@ -187,6 +192,11 @@ SolveRequest parse_solve_command(const std::vector<std::string>& argv) {
   r.scenario = argv[2];
   for (std::size_t i = 3; i < argv.size(); i += 2) {
     const std::string& flag = argv[i];
+    if (flag == "--no-verify" || flag == "--no-figures") {  // the flags without a value
+      (flag == "--no-verify" ? r.verify : r.figures) = false;
+      --i;
+      continue;
+    }
     if (i + 1 >= argv.size()) throw InternalError("thread backend: " + flag + " without a value");
     const std::string& v = argv[i + 1];
     if (flag == "--out")
@@ -218,6 +228,8 @@ int solve_command(const std::vector<std::string>& argv, std::FILE* out, std::FIL
     const auto problem = solve_request_problem(request);
     SolveFolderOptions options{"awefarm solve", false, out, err,
                                [&stop] { return stop.load() == 0; }};
+    options.verify = request.verify;
+    options.figures = request.figures;
     return solve_to_folder(problem, request.out, options).exit_code;
   } catch (const InputError& e) {  // as the CLI's main() reports them
     fmt::print(err, "awefarm: error: {}\n", e.what());

@@ -100,7 +100,10 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
       doc["failure"] = {{"stage", f->name},
                         {"ipopt_status", f->status_name},
                         {"worst_constraint", f->worst_constraint},
-                        {"worst_violation", num(f->worst_violation)}};
+                        {"worst_violation", num(f->worst_violation)},
+                        // Stopped by the watch for the degenerate orbit (solver.watch_lost_orbit,
+                        // docs/solver.md "Lost orbit and retry").
+                        {"stopped_at_degenerate_orbit", s.homotopy.stopped_lost}};
   }
   doc["problem"] = problem_to_json(problem);
 

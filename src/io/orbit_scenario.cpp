@@ -205,6 +205,7 @@ study::OrbitProblem read_orbit_scenario(const std::string& toml_text, const std:
   p.coarse_intervals = sv.get_int("coarse_intervals", p.coarse_intervals);
   p.starts = sv.get_int("starts", p.starts);
   p.start_multipliers = sv.get_bool("start_multipliers", p.start_multipliers);
+  p.watch_lost_orbit = sv.get_bool("watch_lost_orbit", p.watch_lost_orbit);
   // "fallback" | "always" | "off"; the booleans of the key's first form read as always / off
   // (docs/solve.md).
   if (const auto b = sv.get_if_bool("dynamics_slacks"))
@@ -275,6 +276,7 @@ nlohmann::json problem_to_json(const study::OrbitProblem& p) {
                    {"dynamics_slacks", std::string(study::to_string(p.dynamics_slacks))},
                    {"tracking_budget", p.tracking_budget},
                    {"start_multipliers", p.start_multipliers},
+                   {"watch_lost_orbit", p.watch_lost_orbit},
                    {"linear_solver", std::string(solver::to_string(p.ipopt.linear_solver.value_or(
                                          solver::LinearSolver::mumps)))}};
   if (!p.ipopt.hsl_library.empty()) solver_keys["hsl_library"] = p.ipopt.hsl_library;

@@ -276,6 +276,9 @@ struct RunEngine::Impl {
         args.insert(args.end(), {"--start", (dep.dir / "nlp_point.json").string()});
         r.warm_start_used = s.warm_start;
       }
+    } else if (!s.start_file.empty()) {
+      args.insert(args.end(), {"--start", fs::absolute(s.start_file).string()});
+      r.warm_start_used = s.start_file.string();
     }
     const fs::path log = tmp / "solve.log";
     const long h = launcher->start(args, log);

@@ -359,9 +359,11 @@ void HomotopyRun::run_through(std::optional<StageId> until) {
     solver::ProgressCallback cb;
     if (progress_) cb = [&](const solver::IterationInfo& it) { return progress_(name, it); };
     int degenerate = 0;
-    if (lost_reference_ && st.id == StageId::objective) {
-      cb = [&, reference = *lost_reference_](const solver::IterationInfo& it) {
-        if (near_degenerate_orbit(reference, it) && ++degenerate >= kDegenerateIterations) {
+    if ((lost_reference_ || watch_from_start_) && st.id == StageId::objective) {
+      cb = [&](const solver::IterationInfo& it) {
+        if (!lost_reference_ && it.iter == 0) lost_reference_ = it.objective;
+        if (lost_reference_ && near_degenerate_orbit(*lost_reference_, it) &&
+            ++degenerate >= kDegenerateIterations) {
           result_.stopped_lost = true;
           return false;
         }

@@ -149,7 +149,10 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
     auto stages = final_stages(schedule);
     stages.front().ipopt.mu_init = same_scales ? 1e-4 : 1e-2;
     if (problem.schedule_hook) problem.schedule_hook(stages);
-    out.homotopy = solve_homotopy(nlp, stages, progress, &warm);
+    HomotopyRun run(nlp, stages, progress, &warm);
+    if (problem.watch_lost_orbit) run.watch_lost_orbit_from_start();
+    run.run_through(std::nullopt);
+    out.homotopy = run.result();
     return out;
   }
 

@@ -70,7 +70,8 @@ std::size_t design_index(const std::vector<double>& speeds, double design_speed)
 CurveSchedule::CurveSchedule(std::size_t n_speeds, std::size_t design)
     : n_(n_speeds),
       design_(design),
-      sides_{{+1, static_cast<long>(design) + 1, {}}, {-1, static_cast<long>(design) - 1, {}}},
+      sides_{{+1, static_cast<long>(design) + 1, {}, {}},
+             {-1, static_cast<long>(design) - 1, {}, {}}},
       attempted_(n_speeds, false) {
   AWEFARM_DEMAND(design < n_speeds);
 }
@@ -81,7 +82,7 @@ std::vector<CurveSchedule::Task> CurveSchedule::take_ready() {
     design_taken_ = true;
     attempted_[design_] = true;
     ++running_;
-    out.push_back({design_, std::nullopt});
+    out.push_back({design_, std::nullopt, std::nullopt});
     return out;
   }
   if (!design_ok_) return out;
@@ -92,7 +93,7 @@ std::vector<CurveSchedule::Task> CurveSchedule::take_ready() {
     sd.busy = true;
     attempted_[i] = true;
     ++running_;
-    out.push_back({i, sd.from});
+    out.push_back({i, sd.from, sd.before});
   }
   return out;
 }
@@ -109,6 +110,7 @@ void CurveSchedule::finished(std::size_t index, bool operating) {
   Side& sd = index > design_ ? sides_[0] : sides_[1];
   sd.busy = false;
   if (operating) {
+    sd.before = sd.from;
     sd.from = index;
     sd.failures = 0;
   } else if (++sd.failures >= 2) {
@@ -123,6 +125,20 @@ bool CurveSchedule::done() const {
   for (const auto& sd : sides_)
     if (!sd.ended && sd.next >= 0 && sd.next < static_cast<long>(n_)) return false;
   return true;
+}
+
+std::vector<double> secant_extrapolate(const std::vector<double>& near, double p_near,
+                                       const std::vector<double>& far, double p_far, double p) {
+  if (near.size() != far.size())
+    throw InputError("predictor", fmt::format("{} and {} values", near.size(), far.size()),
+                     "needs two points of one size (the same problem structure)");
+  if (!(p_near != p_far) || !std::isfinite(p_near) || !std::isfinite(p_far) || !std::isfinite(p))
+    throw InputError("predictor", fmt::format("{:g} and {:g}", p_near, p_far),
+                     "needs two different finite parameter values");
+  const double s = (p - p_near) / (p_near - p_far);
+  std::vector<double> out(near.size());
+  for (std::size_t i = 0; i < near.size(); ++i) out[i] = near[i] + s * (near[i] - far[i]);
+  return out;
 }
 
 std::string to_string(CurveRegion r) {

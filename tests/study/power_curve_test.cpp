@@ -262,3 +262,47 @@ TEST(PowerCurve, ScheduleStopsAtAFailedDesignPoint) {
   EXPECT_TRUE(s.done());
   EXPECT_FALSE(s.design_operating());
 }
+
+// The secant of the predicted step (docs/powercurve.md "Predicted step"): each side's last two
+// operating points. The design point is one of them on both sides; a failed point is not.
+TEST(PowerCurve, ScheduleGivesEachTaskTheSidesTwoLastOperatingPoints) {
+  awefarm::study::CurveSchedule s(7, 3);
+  auto take = [&s] {
+    std::vector<std::pair<std::size_t, long>> out;  // (index, secant_from or -1)
+    for (const auto& t : s.take_ready())
+      out.emplace_back(t.index, t.secant_from ? static_cast<long>(*t.secant_from) : -1L);
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  using V = std::vector<std::pair<std::size_t, long>>;
+  EXPECT_EQ(take(), (V{{3, -1}}));
+  s.finished(3, true);
+  EXPECT_EQ(take(), (V{{2, -1}, {4, -1}}));  // one neighbour only: the design point
+  s.finished(4, true);
+  s.finished(2, true);
+  EXPECT_EQ(take(), (V{{1, 3}, {5, 3}}));  // the secant through 2, 3 and through 4, 3
+  s.finished(5, false);                    // a failure is no point of the secant
+  EXPECT_EQ(take(), (V{{6, 3}}));
+  s.finished(1, true);
+  EXPECT_EQ(take(), (V{{0, 2}}));
+}
+
+// The secant by hand: w(p) = near + (p − p_near)/(p_near − p_far) (near − far), per component;
+// forward (s = 1 for equal steps), backward, uneven steps, and between the two points.
+TEST(PowerCurve, SecantExtrapolatesEveryComponentLinearly) {
+  using awefarm::study::secant_extrapolate;
+  const std::vector<double> at8{22.6, 17.57, 1.12}, at7{15.1, 17.62, 1.27};
+  auto v = secant_extrapolate(at8, 8, at7, 7, 9);  // s = 1: 2·near − far
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_NEAR(v[0], 30.1, 1e-12);
+  EXPECT_NEAR(v[1], 17.52, 1e-12);
+  EXPECT_NEAR(v[2], 0.97, 1e-12);
+  v = secant_extrapolate(at7, 7, at8, 8, 5);  // downward two steps: s = 2
+  EXPECT_NEAR(v[0], 15.1 - 2 * 7.5, 1e-12);
+  v = secant_extrapolate(at8, 8, at7, 7, 7.5);  // between them: the mean
+  EXPECT_NEAR(v[1], 0.5 * (17.57 + 17.62), 1e-12);
+  v = secant_extrapolate(at8, 8, at7, 6, 9);  // uneven: s = 1/2
+  EXPECT_NEAR(v[0], 22.6 + 0.5 * 7.5, 1e-12);
+  EXPECT_THROW(secant_extrapolate(at8, 8, {1.0}, 7, 9), awefarm::InputError);
+  EXPECT_THROW(secant_extrapolate(at8, 8, at7, 8, 9), awefarm::InputError);
+}

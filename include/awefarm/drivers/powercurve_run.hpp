@@ -22,6 +22,11 @@
 
 namespace awefarm::drivers {
 
+/// The predicted step's default iteration limit per stage: measured on case B's paper-grid
+/// curve (docs/powercurve.md "Predicted step"), a step that needs more is cheaper handed to the
+/// two steps.
+inline constexpr int kPredictedMaxIter = 150;
+
 struct PowercurveRequest {
   std::filesystem::path scenario;
   std::filesystem::path out = "awefarm-out/powercurve";
@@ -39,7 +44,39 @@ struct PowercurveRequest {
   std::optional<int> intervals, max_iter;
   std::vector<std::string> overrides;  ///< KEY=VALUE (--set) for every point
   std::shared_ptr<runs::RunLauncher> launcher;
+  /// Free cylinder: "secant" (default) starts a point whose side has two operating points from
+  /// their secant, watched, with the two steps as its fallback (docs/powercurve.md "Predicted
+  /// step"); "off": the two steps at every point.
+  std::string predictor = "secant";
+  /// The predicted step's iteration limit per stage (the smaller of this and the problem's
+  /// max_iter; --predicted-max-iter).
+  int predicted_max_iter = kPredictedMaxIter;
 };
+
+/// A predicted step is rejected if its PD is below this share of the secant's prediction of the
+/// PD (the degenerate orbit has PD → 0) …
+inline constexpr double kPredictedMinPdShare = 0.9;
+/// … or its R above this multiple of the neighbour's R (the degenerate orbit has R → ∞).
+inline constexpr double kPredictedMaxRadiusRatio = 1.5;
+
+/// Whether a predicted step's point is kept (docs/powercurve.md "Predicted step"): converged
+/// (not stopped at the degenerate orbit, not at the iteration limit), P̄ > 0, not failing its IDAS
+/// verification, PD ≥ kPredictedMinPdShare × `predicted_pd` (if that is > 0) and
+/// R ≤ kPredictedMaxRadiusRatio × `neighbour_radius`. Otherwise `reason` says why.
+struct PredictedCheck {
+  bool accepted = false;
+  std::string reason;
+};
+PredictedCheck check_predicted(const study::PowerCurvePoint& point, double predicted_pd,
+                               double neighbour_radius);
+
+/// The predicted start of a speed u from the optima `near` (at u_near, the neighbour) and `far`
+/// (at u_far) of its side: every primal variable in SI units (nlp_point.json's w_si: states,
+/// controls, algebraic variables at every node, the period, R, θe, the diameters, a, …)
+/// extrapolated along the secant (study::secant_extrapolate); the scales and scaling hints of
+/// `near`, no multipliers (a primal start). @throws InputError for points of two structures.
+study::NlpPoint predicted_start(const study::NlpPoint& near, double u_near,
+                                const study::NlpPoint& far, double u_far, double u);
 
 /// How the cylinder is set at each speed: `radius` "" (fixed if the scenario fixes R or a
 /// fixed radius or design is given, free otherwise) or "free"; `design` a solution.json document

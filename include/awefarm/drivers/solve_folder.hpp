@@ -30,6 +30,7 @@ struct SolveRequest {
   std::optional<double> fixed_radius;
   std::filesystem::path start;         ///< nlp_point.json to start from ("" = the guess)
   std::vector<std::string> overrides;  ///< KEY=VALUE (--set)
+  bool verify = true, figures = true;  ///< false: --no-verify, --no-figures
 };
 
 /// The problem of a request, checked once, complete (the scenario with its options applied).
@@ -43,6 +44,12 @@ struct SolveFolderOptions {
   std::FILE* err = stderr;              ///< progress and the failure line (the command's stderr)
   /// Asked at every IPOPT iteration (if set); false stops the solve (User_Requested_Stop).
   std::function<bool()> keep_going;
+  /// The IDAS verification of the optimum (false: not run, solution.json's checks.verified is
+  /// null with the reason) and the figures orbit.* and timeseries.* (`solve --no-verify`,
+  /// `--no-figures`: the intermediate first step of a power-curve point, whose solution only
+  /// starts the next step; docs/powercurve.md).
+  bool verify = true;
+  bool figures = true;
 };
 
 struct SolveFolderResult {

@@ -48,6 +48,10 @@ struct RunSpec {
   /// Id of the run whose nlp_point.json starts this one (`solve --start`); "" for a cold start.
   /// Not part of the identity (it changes the path to the optimum, not the problem).
   std::string warm_start;
+  /// A start point file (nlp_point.json schema) made by the caller, passed as `solve --start`
+  /// when `warm_start` is empty (the power curve's predicted start, docs/powercurve.md). Not
+  /// part of the identity either; the caller writes it before it adds the run.
+  std::filesystem::path start_file;
   /// When the warm start did not converge: false (default) skips this run (outcome skipped),
   /// true solves it from its cold start instead.
   bool cold_if_warm_start_failed = false;

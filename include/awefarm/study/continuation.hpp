@@ -173,9 +173,15 @@ class HomotopyRun : public StageSequence {
   /// `coarse_objective`'s problem (near_degenerate_orbit in kDegenerateIterations iterations):
   /// it ends with User_Requested_Stop and HomotopyResult::stopped_lost set.
   void watch_lost_orbit(double coarse_objective) { lost_reference_ = coarse_objective; }
+  /// The same watch with the objective of the objective stage's own start (its first iterate,
+  /// IPOPT's iteration 0) as the reference: for a solve warm-started from a point near a
+  /// power-producing orbit (the power curve's predicted step, docs/powercurve.md), which has no
+  /// coarse optimum. No watch if that objective is ≥ 0 (no orbit to lose).
+  void watch_lost_orbit_from_start() { watch_from_start_ = true; }
 
  private:
   std::optional<double> lost_reference_;
+  bool watch_from_start_ = false;
   ocp::PeriodicOcp& ocp_;
   std::vector<HomotopyStage> schedule_;
   StageProgress progress_;

@@ -81,6 +81,11 @@ struct OrbitProblem {
   /// scaling, docs/solver.md); false: from its primal values alone (μ_init 1e-2). The power
   /// curve's second step (R freed) starts primal only (`solver.start_multipliers`).
   bool start_multipliers = true;
+  /// With `start`: the objective stage stops once its iterates sit at the degenerate orbit
+  /// (R → ∞, P̄ → 0; HomotopyRun::watch_lost_orbit_from_start, the reference being its own start's
+  /// objective), and the solve fails with User_Requested_Stop there (`solver.watch_lost_orbit`).
+  /// The power curve's predicted step sets it (docs/powercurve.md).
+  bool watch_lost_orbit = false;
   /// Multi-start: solve this many initial guesses (multistart_guess) and keep the best
   /// (start_merit); 1: the guess alone. Not with `start`.
   int starts = 1;

@@ -37,6 +37,10 @@ class CurveSchedule {
   struct Task {
     std::size_t index = 0;                  ///< speed index to solve
     std::optional<std::size_t> warm_start;  ///< index of the point it starts from (none: cold)
+    /// The operating point before `warm_start` on the same side (the design point counts on
+    /// both): with it a secant predictor through the two (secant_extrapolate) can start the
+    /// task. None for the design point and the first point of each side.
+    std::optional<std::size_t> secant_from;
   };
   CurveSchedule(std::size_t n_speeds, std::size_t design);
   /// The tasks that can start now, each returned once (the design point first).
@@ -55,7 +59,7 @@ class CurveSchedule {
   struct Side {
     int step;
     long next;
-    std::optional<std::size_t> from;
+    std::optional<std::size_t> from, before;  ///< the last two operating points of the side
     int failures = 0;
     bool ended = false;
     bool busy = false;
@@ -66,6 +70,14 @@ class CurveSchedule {
   std::vector<bool> attempted_;
   int running_ = 0;
 };
+
+/// The secant predictor of a sweep in one parameter p (the power curve's wind speed,
+/// docs/powercurve.md "Predicted step"): from the solutions `near` at p_near and `far` at p_far,
+/// every component linearly extrapolated (or interpolated) to p:
+/// near + s (near − far), s = (p − p_near)/(p_near − p_far).
+/// @throws InputError("predictor", …) if the two differ in size or p_near == p_far.
+std::vector<double> secant_extrapolate(const std::vector<double>& near, double p_near,
+                                       const std::vector<double>& far, double p_far, double p);
 
 /// Where a point lies on the curve.
 enum class CurveRegion {
@@ -94,8 +106,15 @@ struct PowerCurvePoint {
   double max_airspeed = 0;        ///< [m/s]
   double max_reel_out_power = 0;  ///< peak λ10 l_t l̇_t [W]
   std::optional<bool> verified;   ///< the IDAS verification (none: not run)
-  int iterations = 0;
-  double solve_time = 0;  ///< [s]
+  int iterations = 0;             ///< of the run whose solution is the point (`folder`)
+  double solve_time = 0;          ///< [s], of that run
+  /// How the point was solved (docs/powercurve.md): "cold" (the design point), "warm start"
+  /// (fixed cylinder), "two steps", "predicted", or "predicted step rejected (why), then two
+  /// steps"; the run folder of its solution (relative to the curve's folder); the iterations and
+  /// solve time of all its runs.
+  std::string path, folder;
+  int path_iterations = 0;
+  double path_solve_time = 0;  ///< [s]
   /// The run's envelope warnings (solution.json "warnings", docs/envelope.md).
   std::vector<EnvelopeWarning> warnings;
 };
