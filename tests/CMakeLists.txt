@@ -13,6 +13,7 @@ set(_slow_tests
     apps/cli_nkites_test.cpp
     apps/cli_pareto_test.cpp
     apps/cli_powercurve_test.cpp
+    apps/cli_powercurve_sweep_test.cpp
     apps/cli_report_page_test.cpp
     apps/cli_solve_test.cpp
     apps/cli_table_test.cpp

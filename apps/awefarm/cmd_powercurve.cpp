@@ -33,9 +33,9 @@ Command* add_powercurve_command(CLI::App& app, const GlobalOptions& global) {
                   "and farm.packing_density (default: Weibull k 2, mean 7 m/s at 100 m)")
       ->check(CLI::ExistingFile);
   sub->add_option("--predictor", opts->predictor,
-                  "free cylinder: secant (a point whose side has two operating points starts "
-                  "from their secant, watched, the two steps its fallback) or off (the two steps "
-                  "at every point)")
+                  "free cylinder: off (the two steps at every point) or secant (a point whose "
+                  "side has two operating points starts from their secant, watched, the two "
+                  "steps its fallback; docs/powercurve.md)")
       ->capture_default_str();
   sub->add_option("--predicted-max-iter", opts->predicted_max_iter,
                   "the predicted step's iteration limit per stage (above it: the two steps)")

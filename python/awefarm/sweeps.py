@@ -234,7 +234,7 @@ def powercurve(scenario: Scenario | PathLike | Mapping[str, Any], *,
                site: PathLike | Mapping[str, Any] | None = None, out: PathLike | None = None,
                jobs: int | None = None, resume: bool = False, intervals: int | None = None,
                max_iter: int | None = None, overrides: Mapping[str, Any] | None = None,
-               predictor: str = "secant", predicted_max_iter: int | None = None,
+               predictor: str = "off", predicted_max_iter: int | None = None,
                verbose: bool = False) -> SweepResult:
     """The power curve of a unit and its annual energy (``awefarm powercurve``,
     drivers::run_powercurve; docs/powercurve.md), returned as powercurve.json's document
@@ -246,7 +246,7 @@ def powercurve(scenario: Scenario | PathLike | Mapping[str, Any], *,
     fixed (``fixed_radius`` [m] and ``elevation_deg``, or the R and θe of a ``design`` solution,
     or the scenario's ocp.fixed_radius) or free (``radius="free"``). ``site`` is a farm scenario
     (file or dict) with the wind resource (None: Weibull k 2, mean 7 m/s at 100 m).
-    ``predictor`` ("secant" or "off") and ``predicted_max_iter`` are ``--predictor`` and
+    ``predictor`` ("off" or "secant") and ``predicted_max_iter`` are ``--predictor`` and
     ``--predicted-max-iter`` (the free cylinder's predicted step). Raises
     :class:`SolverError` if the design point fails."""
     folder = _Folder(out, "powercurve")

@@ -109,7 +109,7 @@ void bind_sweeps(py::module_& m) {
       py::kw_only(), py::arg("scenario"), py::arg("out"), py::arg("wind_speeds"), py::arg("radius"),
       py::arg("fixed_radius"), py::arg("elevation_deg"), py::arg("design"), py::arg("site"),
       py::arg("jobs"), py::arg("resume"), py::arg("quiet"), py::arg("intervals"),
-      py::arg("max_iter"), py::arg("overrides"), py::arg("predictor") = "secant",
+      py::arg("max_iter"), py::arg("overrides"), py::arg("predictor") = "off",
       py::arg("predicted_max_iter") = drivers::kPredictedMaxIter,
       "drivers::run_powercurve (`awefarm powercurve`) on threads; returns its exit code.");
   m.def(

@@ -44,10 +44,12 @@ struct PowercurveRequest {
   std::optional<int> intervals, max_iter;
   std::vector<std::string> overrides;  ///< KEY=VALUE (--set) for every point
   std::shared_ptr<runs::RunLauncher> launcher;
-  /// Free cylinder: "secant" (default) starts a point whose side has two operating points from
-  /// their secant, watched, with the two steps as its fallback (docs/powercurve.md "Predicted
-  /// step"); "off": the two steps at every point.
-  std::string predictor = "secant";
+  /// Free cylinder: "off" (default) solves every point but the design point in the two steps;
+  /// "secant" starts a point whose side has two operating points from their secant, watched,
+  /// with the two steps as its fallback (docs/powercurve.md "Predicted step": measured, it saves
+  /// iterations but ends on other points of the flat PD(R) valley, some lower than the two
+  /// steps' by more than 1e-6, so it is not the default).
+  std::string predictor = "off";
   /// The predicted step's iteration limit per stage (the smaller of this and the problem's
   /// max_iter; --predicted-max-iter).
   int predicted_max_iter = kPredictedMaxIter;
