@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "awefarm/core/error.hpp"
+#include "awefarm/io/atomic_file.hpp"
 #include "awefarm/io/farm_io.hpp"
 #include "awefarm/io/output_dir.hpp"
 #include "awefarm/io/pareto_io.hpp"
@@ -614,8 +615,15 @@ ReportResult write_report(const fs::path& dir, char farm_label) {
   }
   html = interactive_page("awefarm report", html, data);
   io::write_text(out.stage("report.html"), html);
-  out.add(fig_dir);
+  // report_figures/ only when the page has print figures; an older one is replaced by it, or
+  // removed (the new page no longer refers to it, and it would pass for this run's figures).
+  if (!figures.empty()) out.add(fig_dir);
   out.commit();
+  if (figures.empty()) {
+    std::error_code ec;
+    fs::remove_all(dir / "report_figures", ec);
+    if (ec) throw io::WriteError(ec, dir / "report_figures", "remove the older report figures");
+  }
   res.html = dir / "report.html";
   return res;
 }

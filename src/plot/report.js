@@ -18,6 +18,8 @@
   console.error = (...args) => { errors.push(args.map(String).join(' ')); consoleError(...args); };
   const views = [];  // one per solution: {index, setIndex(i), sceneDiv, solution}
   const drawn = [];  // the promises of Plotly.newPlot and of the slider's restyles
+  const seriesPlots = [];  // {label, group, div}: the time-series figures (read by the self-test)
+  const convergencePlots = [];  // {label, div, offScale}: the convergence figures (self-test)
   const newPlot = (...args) => { const p = Plotly.newPlot(...args); drawn.push(p); return p; };
 
   // ---- small helpers ----
@@ -341,6 +343,7 @@
       const height = rowH * n + 70;
       const div = plotDiv(host, 'series', height);
       div.setAttribute('data-group', g.name);
+      seriesPlots.push({label: sol.label, group: g.name, div: div});
       const traces = [], shapes = [], annotations = [];
       const layout = baseLayout({height: height, margin: {l: 80, r: 20, t: 60, b: 50},
                                  showlegend: true, hovermode: 'x unified'});
@@ -464,6 +467,11 @@
     }
     const x = [], obj = [], pr = [], du = [], mu = [], text = [];
     const shapes = [], annotations = [];
+    const total = conv.reduce((n, st) => n + st.iterations.length, 0);
+    // Stage names horizontal above the panels, each on the lowest line where it does not run
+    // into an earlier one (short stages' names would otherwise overprint each other).
+    const perIteration = Math.max(host.clientWidth - 100, 300) / Math.max(total, 1);  // [px]
+    const lineEnds = [];  // per line of labels: where its last label ends [iterations]
     let k = 0;
     conv.forEach((st, si) => {
       const start = k;
@@ -474,11 +482,42 @@
       x.push(null); obj.push(null); pr.push(null); du.push(null); mu.push(null); text.push('');
       shapes.push({type: 'line', xref: 'x', yref: 'paper', x0: start - 0.5, x1: start - 0.5, y0: 0, y1: 1,
                    line: {color: '#bbb', width: 1}});
-      annotations.push({xref: 'x', yref: 'paper', x: start, y: 1, xanchor: 'left', yanchor: 'bottom',
-                        text: esc(st.stage) + (st.grid === 'coarse' ? '' : '') , showarrow: false,
-                        textangle: -30, font: {size: 10, color: si % 2 ? '#555' : '#000'}});
+      let line = lineEnds.findIndex((end) => end < start);
+      if (line < 0) { line = lineEnds.length; lineEnds.push(0); }
+      lineEnds[line] = start + (String(st.stage).length * 6 + 8) / perIteration;
+      annotations.push({xref: 'x', yref: 'paper', x: start - 0.5, y: 1, xanchor: 'left', yanchor: 'bottom',
+                        yshift: 14 * line, text: esc(st.stage), showarrow: false,
+                        font: {size: 10, color: si % 2 ? '#555' : '#000'}});
     });
-    const div = plotDiv(host, 'convergence', 520);
+    // Every stage solves its own problem, so their objectives can differ by orders of magnitude
+    // (a `slacks` stage's penalty on the dynamics slacks reaches 1e6 and more, where the power
+    // density is of order 1-10): one linear axis over all of them would show the others as a flat
+    // line. The axis covers the stages whose largest |objective| is within 1e3 of the median
+    // stage's; the others run off it and are named above the panel (their values: the table and
+    // the hover of the points in range).
+    const magnitude = conv.map((st) => st.iterations.reduce(
+      (m, it) => (Number.isFinite(it.objective) ? Math.max(m, Math.abs(it.objective)) : m), 0));
+    const sorted = magnitude.slice().sort((a, b) => a - b);
+    const median = sorted.length ? sorted[Math.floor((sorted.length - 1) / 2)] : 0;
+    const offScale = conv.filter((st, i) => median > 0 && magnitude[i] > 1e3 * median);
+    const objAxis = {domain: [0, 0.34], title: {text: 'objective'}};
+    if (offScale.length) {
+      let lo = Infinity, hi = -Infinity;
+      conv.forEach((st) => {
+        if (offScale.includes(st)) return;
+        for (const it of st.iterations)
+          if (Number.isFinite(it.objective)) { lo = Math.min(lo, it.objective); hi = Math.max(hi, it.objective); }
+      });
+      const pad = 0.05 * Math.max(hi - lo, 1e-9 * Math.max(1, Math.abs(hi)));
+      objAxis.range = [lo - pad, hi + pad];
+      objAxis.autorange = false;
+      annotations.push({xref: 'paper', yref: 'paper', x: 0, y: 0.35, xanchor: 'left', yanchor: 'bottom',
+        showarrow: false, font: {size: 11, color: '#a40'},
+        text: 'off scale: ' + offScale.map((st) => esc(st.stage) + ' (objective up to ' +
+          sci(magnitude[conv.indexOf(st)]) + ')').join(', ')});
+    }
+    const div = plotDiv(host, 'convergence', 560);
+    convergencePlots.push({label: sol.label, div: div, offScale: offScale.map((st) => st.stage)});
     const traces = [
       {type: 'scatter', mode: 'lines', x: x, y: pr, name: 'primal infeasibility inf_pr', yaxis: 'y', text: text,
        hovertemplate: '%{text}<br>inf_pr %{y:.2e}<extra></extra>', line: {color: '#c00'}},
@@ -489,11 +528,11 @@
       {type: 'scatter', mode: 'lines', x: x, y: obj, name: 'objective', yaxis: 'y2', text: text,
        hovertemplate: '%{text}<br>objective %{y:.6g}<extra></extra>', line: {color: '#222'}}];
     newPlot(div, traces, baseLayout({
-      margin: {l: 80, r: 20, t: 90, b: 50}, shapes: shapes, annotations: annotations,
+      margin: {l: 80, r: 20, t: 40 + 14 * lineEnds.length, b: 70}, shapes: shapes, annotations: annotations,
       xaxis: {title: {text: 'IPOPT iteration (stages in the order they ran)'}, anchor: 'y2'},
       yaxis: {type: 'log', domain: [0.42, 1], title: {text: 'infeasibility, μ'}, exponentformat: 'power'},
-      yaxis2: {domain: [0, 0.34], title: {text: 'objective'}},
-      legend: {orientation: 'h', y: -0.15, x: 0}}), CONFIG);
+      yaxis2: objAxis,
+      legend: {orientation: 'h', y: -0.22, x: 0}}), CONFIG);
   }
 
   function fmtValue(v) {
@@ -723,7 +762,15 @@
         kites: v.sol.nodes.filter((n) => n.kite).length,
         traces3d: d.filter((x) => x.type === 'scatter3d').length,
         series: (v.sol.panels || []).map((p) => p.quantity),
-        slider_index: v.index, tether_moved: before !== after, tether_at_slider: at});
+        slider_index: v.index, tether_moved: before !== after, tether_at_slider: at,
+        segments: v.sol.nodes.length,
+        // The legend of each group of time series: the names shown (one per line drawn).
+        legends: Object.fromEntries(seriesPlots.filter((p) => p.label === v.sol.label).map((p) =>
+          [p.group, p.div.data.filter((t) => t.showlegend !== false && t.name).map((t) => t.name)])),
+        convergence: convergencePlots.filter((p) => p.label === v.sol.label).map((p) => ({
+          off_scale: p.offScale, objective_range: (p.div.layout.yaxis2 || {}).range || null,
+          objective_min: Math.min(...p.div.data[3].y.filter((y) => y !== null)),
+          objective_max: Math.max(...p.div.data[3].y.filter((y) => y !== null))}))});
     }
     document.body.appendChild(el('pre', {id: 'selftest', text: JSON.stringify(result)}));
   }

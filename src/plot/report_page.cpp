@@ -474,7 +474,8 @@ json solution_page_data(const json& sol, const std::string& label) {
     const auto upper = limit(hi);
     set_limit(p, sol, sym ? (upper ? std::optional(-*upper) : std::nullopt) : limit(lo), upper,
               true, "scenario bounds");
-    p.traces.push_back(trace("main tether", "10", values(*c)));
+    // The name of the main tether's segment in the force and stress panels: one legend entry.
+    p.traces.push_back(trace("main tether " + arch.label(1), arch.label(1), values(*c)));
     panels.push_back(std::move(p));
   }
   // Power and induction.

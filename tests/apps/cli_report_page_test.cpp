@@ -121,6 +121,17 @@ class ReportPage : public ::testing::Test {
     solve("case B --intervals 10 --quiet --out " + (root_ / "mawes").string());
     solve("case A --intervals 10 --quiet --out " + (root_ / "sawes").string());
     solve("farm --quiet --out " + (root_ / "farm").string());
+    // case B's solve as the dynamics slacks' fallback reports it: a first stage whose objective
+    // (the slack penalty) is 1e6 times the others' (measured: up to 7.3e6 against at most 24).
+    if (setup_error_.empty()) {
+      fs::create_directories(root_ / "fallback");
+      json sol = json::parse(slurp(root_ / "mawes" / "solution.json"));
+      json slacks = sol["convergence"][0];
+      slacks["stage"] = "fallback coarse slacks";
+      for (auto& it : slacks["iterations"]) it["objective"] = it["objective"].get<double>() * 1e6;
+      sol["convergence"].insert(sol["convergence"].begin(), slacks);
+      std::ofstream(root_ / "fallback" / "solution.json") << sol.dump();
+    }
     write_synthetic_results(root_ / "table");
     // A sweep, a power curve and a study folder of their own (the documents the report reads).
     fs::create_directories(root_ / "pareto");
@@ -132,7 +143,7 @@ class ReportPage : public ::testing::Test {
     for (const char* k : {"mawes", "sawes", "farm", "pareto", "powercurve", "study"})
       fs::copy(root_ / k, root_ / "all" / k, fs::copy_options::recursive);
     for (const char* k :
-         {"mawes", "sawes", "farm", "table", "pareto", "powercurve", "study", "all"}) {
+         {"mawes", "sawes", "fallback", "farm", "table", "pareto", "powercurve", "study", "all"}) {
       solve(std::string("report --quiet ") + (root_ / k).string());
     }
   }
@@ -212,7 +223,34 @@ void orbit_pages(const fs::path& root_) {
     EXPECT_TRUE(s["tether_moved"].get<bool>()) << kind << ": the slider did not move the tethers";
     EXPECT_TRUE(s["tether_at_slider"].get<bool>())
         << kind << ": the tethers are not drawn at the kites' positions of the slider's time";
+    // One legend entry per line: the reel panels' main tether is the force panel's segment.
+    for (const auto& [group, names] : s["legends"].items()) {
+      const auto v = names.get<std::vector<std::string>>();
+      EXPECT_EQ(std::set<std::string>(v.begin(), v.end()).size(), v.size())
+          << kind << ", " << group << ": " << names.dump();
+    }
+    ASSERT_TRUE(s["legends"].contains("Tether")) << kind;
+    EXPECT_EQ(s["legends"]["Tether"].size(), s["segments"].get<std::size_t>())
+        << kind << ": " << s["legends"]["Tether"].dump();
+    // Without an outlying stage the objective axis holds every iterate.
+    ASSERT_EQ(s["convergence"].size(), 1u) << kind;
+    const json& c = s["convergence"][0];
+    EXPECT_TRUE(c["off_scale"].empty()) << kind << ": " << c.dump();
+    EXPECT_LE(c["objective_range"][0].get<double>(), c["objective_min"].get<double>()) << kind;
+    EXPECT_GE(c["objective_range"][1].get<double>(), c["objective_max"].get<double>()) << kind;
   }
+  // The fallback's penalty stage runs off the objective axis, named; the other stages fill it.
+  const auto r = load(page("fallback"), root_);
+  expect_clean(r, "fallback");
+  ASSERT_EQ(r.selftest["solutions"].size(), 1u);
+  const json& c = r.selftest["solutions"][0]["convergence"][0];
+  EXPECT_EQ(c["off_scale"], json::array({"fallback coarse slacks"})) << c.dump();
+  const double lo = c["objective_range"][0], hi = c["objective_range"][1];
+  EXPECT_LT(hi, 1e-3 * c["objective_max"].get<double>()) << c.dump();
+  EXPECT_LE(lo, c["objective_min"].get<double>()) << c.dump();
+  EXPECT_GT(hi, lo);
+  EXPECT_FALSE(fs::exists(root_ / "fallback" / "report_figures"))
+      << "a page without print figures leaves no figure folder";
 }
 
 void several_kinds(const fs::path& root_) {

@@ -41,5 +41,21 @@ TEST_F(CliReport, ReadableFolderGivesTheReport) {
   EXPECT_TRUE(fs::exists(dir_ / "report.html"));
 }
 
+TEST_F(CliReport, APageWithoutPrintFiguresLeavesNoFigureFolder) {
+  // A table's report has print figures; a single solution's has none, and the figures of the
+  // earlier report in the same folder must not pass for its own.
+  write_synthetic_results(dir_);
+  ASSERT_EQ(run_cli("report " + dir_.string() + " --quiet").exit_code, 0);
+  ASSERT_FALSE(fs::is_empty(dir_ / "report_figures"));
+  const fs::path one = dir_ / "one";
+  fs::create_directories(one);
+  fs::copy(dir_ / "case_B" / "solution.json", one / "solution.json");
+  fs::copy(dir_ / "report_figures", one / "report_figures");
+  const auto r = run_cli("report " + one.string() + " --quiet");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(one / "report.html"));
+  EXPECT_FALSE(fs::exists(one / "report_figures")) << "the older report's figures were kept";
+}
+
 }  // namespace
 }  // namespace awefarm::testing
