@@ -10,12 +10,15 @@
 //   table_bench [--reps N] [--cold] [--intervals N] [--coarse N] [--json FILE]
 //               [--set 'SEL:KEY=VALUE' ...] TARGET ...
 //   --intervals / --coarse: the fine and coarse grids instead of the target's (quick checks).
+//   --levels N,M,...: the mesh continuation's intermediate grids (solver.intermediate_intervals;
+//           "none": without them); SEL 'intermediate' selects their stages ('grid N objective').
 //   --slacks MODE: solver.dynamics_slacks = MODE (fallback, the default; always; off;
 //   docs/solver.md, "Dynamics slacks").
 //   TARGET: A B C D E (paper cases), ap2 (scenarios/ap2_single_power.toml), head
 //           (scenarios/awebox_head_dual.toml), dual (scenarios/ap2_dual_power.toml), or a file.
 //   SEL:    '*' every stage, 'coarse' / 'fine' every stage of that grid (fine: the problem's
-//           grid), or a stage's report name ('coarse tracking', 'objective', 'final', ...).
+//           grid), or a stage's report name ('coarse tracking', 'objective', 'final',
+//           'retry objective', ...).
 //   KEY:    tol, mu_init, mu_target, mu_strategy, warm_start (0/1), acceptable_iter,
 //           acceptable_tol, max_iter, print_level, allow_acceptable (0/1), start_duals
 //           (0/1: the multipliers of the start, e.g. the resampled coarse optimum's), drop
@@ -29,6 +32,7 @@
 //           pivots and factorisation time, the stage in the name (bench/kkt_bench reads them).
 // Default: B ap2. Run with OPENBLAS_NUM_THREADS=1 and state the machine load.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <chrono>
@@ -99,7 +103,8 @@ bool selects(const std::string& sel, const HomotopyStage& st) {
   if (sel == "*") return true;
   if (sel == "coarse") return st.grid == StageGrid::coarse;
   if (sel == "fine") return st.grid == StageGrid::problem;
-  return sel == st.name();
+  if (sel == "intermediate") return st.grid == StageGrid::intermediate;
+  return sel == (st.retry ? "retry " : "") + st.name();  // the report's name
 }
 
 void apply_settings(const std::vector<Setting>& settings, std::vector<HomotopyStage>& stages) {
@@ -175,7 +180,8 @@ int main(int argc, char** argv) {
   int reps = 1;
   bool cold = false;
   std::optional<awefarm::study::DynamicsSlacks> slacks;
-  int intervals = 0, coarse_n = -1;  // --intervals N, --coarse N (0: off): another grid
+  int intervals = 0, coarse_n = -1;        // --intervals N, --coarse N (0: off): another grid
+  std::optional<std::vector<int>> levels;  // --levels N,M,... (or "none"): intermediate grids
   std::string json_file, linear_solver, hsl_library;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -189,7 +195,15 @@ int main(int argc, char** argv) {
       intervals = std::atoi(argv[++i]);
     else if (a == "--coarse" && i + 1 < argc)
       coarse_n = std::atoi(argv[++i]);
-    else if (a == "--json" && i + 1 < argc)
+    else if (a == "--levels" && i + 1 < argc) {
+      levels.emplace();
+      std::string v = argv[++i];
+      for (std::size_t p = 0; v != "none" && p < v.size();) {
+        const auto q = std::min(v.find(',', p), v.size());
+        levels->push_back(std::stoi(v.substr(p, q - p)));
+        p = q + 1;
+      }
+    } else if (a == "--json" && i + 1 < argc)
       json_file = argv[++i];
     else if (a == "--linear-solver" && i + 1 < argc)
       linear_solver = argv[++i];
@@ -214,7 +228,11 @@ int main(int argc, char** argv) {
     auto problem = target_problem(t);
     if (intervals > 0) problem.ocp.n_intervals = intervals;
     if (coarse_n >= 0) problem.coarse_intervals = coarse_n;
-    if (cold) problem.coarse_intervals = 0;
+    if (levels) problem.intermediate_intervals = *levels;
+    if (cold) {
+      problem.coarse_intervals = 0;
+      problem.intermediate_intervals.clear();
+    }
     if (slacks) problem.dynamics_slacks = *slacks;
     if (!linear_solver.empty())
       problem.ipopt.linear_solver =
@@ -252,7 +270,11 @@ int main(int argc, char** argv) {
     all_ok = all_ok && sol.succeeded;
     fmt::print("{} [{}] ({} intervals{}, d = {}): {}\n", t, problem.name, problem.ocp.n_intervals,
                problem.coarse_intervals > 0
-                   ? fmt::format(", mesh continuation from {}", problem.coarse_intervals)
+                   ? fmt::format(", mesh continuation from {}{}", problem.coarse_intervals,
+                                 problem.intermediate_intervals.empty()
+                                     ? std::string()
+                                     : fmt::format(" via {}",
+                                                   fmt::join(problem.intermediate_intervals, ", ")))
                    : std::string(", cold"),
                problem.ocp.degree, sol.succeeded ? "converged" : "FAILED");
     fmt::print("  {:<18} {:<26} {:>5} {:>8} {:>7} {:>6} {:>7} {:>6} {:>8} {:>5} {:>8} {:>6}\n",

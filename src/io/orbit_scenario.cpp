@@ -1,6 +1,7 @@
 #include "awefarm/io/orbit_scenario.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include "awefarm/core/error.hpp"
 #include "awefarm/io/aircraft_file.hpp"
 #include "awefarm/io/atomic_file.hpp"
+#include "awefarm/ocp/intervals.hpp"
 #include "awefarm/physics/params.hpp"
 #include "toml_overrides.hpp"
 #include "toml_reader.hpp"
@@ -203,6 +205,19 @@ study::OrbitProblem read_orbit_scenario(const std::string& toml_text, const std:
   auto sv = root.table("solver");
   p.max_iter = sv.get_int("max_iter", p.max_iter);
   p.coarse_intervals = sv.get_int("coarse_intervals", p.coarse_intervals);
+  if (sv.has("intermediate_intervals")) {
+    // Whole numbers of intervals here; their order against coarse_intervals and n_intervals is
+    // the problem's rule (OrbitProblem::validate).
+    const auto v = sv.get_double_array("intermediate_intervals", 0, 16);
+    p.intermediate_intervals.clear();
+    for (const double n : v) {
+      if (!(n == std::floor(n) && n >= 1 && n <= ocp::kMaxIntervals))
+        throw InputError(
+            sv.path_of("intermediate_intervals"), fmt::format("[{}]", fmt::join(v, ", ")),
+            fmt::format("must be whole numbers of intervals in [1, {}]", ocp::kMaxIntervals));
+      p.intermediate_intervals.push_back(static_cast<int>(n));
+    }
+  }
   p.starts = sv.get_int("starts", p.starts);
   p.start_multipliers = sv.get_bool("start_multipliers", p.start_multipliers);
   // "fallback" | "always" | "off"; the booleans of the key's first form read as always / off
@@ -272,6 +287,7 @@ nlohmann::json problem_to_json(const study::OrbitProblem& p) {
   const auto& G = p.guess;
   json solver_keys{{"max_iter", p.max_iter},
                    {"coarse_intervals", p.coarse_intervals},
+                   {"intermediate_intervals", p.intermediate_intervals},
                    {"dynamics_slacks", std::string(study::to_string(p.dynamics_slacks))},
                    {"tracking_budget", p.tracking_budget},
                    {"start_multipliers", p.start_multipliers},

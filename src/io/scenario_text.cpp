@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -41,6 +42,10 @@ std::string scenario_toml(const study::OrbitProblem& p) {
         if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
       } else if (v.is_string()) {
         text = v.dump();
+      } else if (v.is_array() && std::all_of(v.begin(), v.end(), [](const json& e) {
+                   return e.is_number_integer() || e.is_number_unsigned();
+                 })) {
+        text = v.dump();  // a list of whole numbers (solver.intermediate_intervals): TOML too
       } else {
         throw InternalError("scenario_toml: unexpected value of " + std::string(table) + "." + key);
       }

@@ -43,6 +43,7 @@ DynamicsSlacks dynamics_slacks_from_string(std::string_view s, std::string_view 
 
 std::string HomotopyStage::name() const {
   const std::string n(to_string(id));
+  if (grid == StageGrid::intermediate) return "grid " + std::to_string(intervals) + " " + n;
   return grid == StageGrid::coarse ? "coarse " + n : n;
 }
 
@@ -245,11 +246,12 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
     AWEFARM_DEMAND(!fine.empty());
     fine.front().ipopt.warm_start = true;
     fine.front().ipopt.mu_init = 1e-2;
-    // It starts at the optimum of another grid and leaves its active bounds: pushed 1e-3 off
-    // them, as the coarse power and objective stages (coarse_grid_stages). The awebox-HEAD
-    // scenario's retry 59 → 27 iterations, M-AWES AP2 167 → 159, AP2 114 → 128, the same optima
-    // (docs/solver.md, "Fine-grid settings").
-    set_warm_start_push(fine.front().ipopt, 1e-3);
+    // It starts at the optimum of another grid and leaves its active bounds: pushed 1e-2 off
+    // them (IPOPT's 1e-9 → 1e-3: M-AWES AP2 167 → 159 iterations; 1e-3 → 1e-2: AP2's objective
+    // stage 40 → 18, with 3e-3 20, 3e-2 19, 1e-1 18; M-AWES AP2 18 → 17; the same optima to
+    // 2e-9; docs/solver.md, "Fine-grid settings"). The power density's retry keeps IPOPT's
+    // pushes (retry_grid_stages).
+    set_warm_start_push(fine.front().ipopt, 1e-2);
     fine_grid_settings(fine);
     return fine;
   }
@@ -293,15 +295,29 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
 
 std::vector<HomotopyStage> retry_grid_stages(const std::vector<HomotopyStage>& schedule,
                                              FineStart first) {
-  if (first == FineStart::multipliers) return fine_grid_stages(schedule, FineStart::tracked);
+  if (first == FineStart::multipliers) {
+    auto retry = fine_grid_stages(schedule, FineStart::tracked);
+    for (auto& st : retry) st.retry = true;
+    return retry;
+  }
   auto retry = fine_grid_stages(schedule, FineStart::multipliers);
   const solver::IpoptSettings ipopt_default;
   for (auto& st : retry) {
+    st.retry = true;
     if (st.id != StageId::objective) continue;
     set_warm_start_push(st.ipopt, ipopt_default.warm_start_bound_push);
     if (st.fallback) set_warm_start_push(*st.fallback, ipopt_default.warm_start_bound_push);
   }
   return retry;
+}
+
+std::vector<HomotopyStage> intermediate_grid_stages(std::vector<HomotopyStage> stages,
+                                                    int intervals) {
+  for (auto& st : stages) {
+    st.grid = StageGrid::intermediate;
+    st.intervals = intervals;
+  }
+  return stages;
 }
 
 HomotopyResult solve_homotopy(ocp::PeriodicOcp& ocp, const std::vector<HomotopyStage>& schedule,

@@ -1,6 +1,7 @@
 #include "awefarm/study/orbit.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <chrono>
@@ -146,6 +147,24 @@ void OrbitProblem::validate() const {
               (coarse_intervals >= ocp::kMinIntervals && coarse_intervals <= ocp::kMaxIntervals),
           "solver.coarse_intervals", coarse_intervals,
           fmt::format("must be 0 (off) or in [{}, {}]", ocp::kMinIntervals, ocp::kMaxIntervals));
+  if (!intermediate_intervals.empty()) {
+    const std::string key = "solver.intermediate_intervals";
+    const std::string list = fmt::format("[{}]", fmt::join(intermediate_intervals, ", "));
+    if (!(coarse_intervals > 0 && coarse_intervals < ocp.n_intervals))
+      throw InputError(key, list,
+                       fmt::format("needs the mesh continuation: solver.coarse_intervals in "
+                                   "[{}, {}] (here {})",
+                                   ocp::kMinIntervals, ocp.n_intervals - 1, coarse_intervals));
+    int below = coarse_intervals;
+    for (const int n : intermediate_intervals) {
+      if (!(n > below && n < ocp.n_intervals))
+        throw InputError(key, list,
+                         fmt::format("must ascend strictly between solver.coarse_intervals ({}) "
+                                     "and ocp.n_intervals ({}); {} does not",
+                                     coarse_intervals, ocp.n_intervals, n));
+      below = n;
+    }
+  }
   require(starts >= 1 && starts <= 16, "solver.starts", starts, "must be in [1, 16]");
   if (start) {
     // The point's structure, where recorded (nlp_point.json, a solve's final point).
@@ -222,9 +241,11 @@ void OrbitProblem::validate() const {
             fmt::format("must be in [bounds.elevation_min_deg, bounds.elevation_max_deg] = "
                         "[{:g}, {:g}]",
                         B.elevation_min / kDeg, B.elevation_max / kDeg));
-  // Both phases on every grid the continuation solves on (the problem's, and the coarse grid of
-  // the mesh continuation).
-  for (const int n : {ocp.n_intervals, coarse_intervals}) {
+  // Both phases on every grid the continuation solves on (the problem's, and the coarse and
+  // intermediate grids of the mesh continuation; a grid between two that pass passes too).
+  std::vector<int> grids{ocp.n_intervals, coarse_intervals};
+  grids.insert(grids.end(), intermediate_intervals.begin(), intermediate_intervals.end());
+  for (const int n : grids) {
     if (n == 0 || n > ocp.n_intervals) continue;  // coarse_intervals: 0 or ≥ N is off
     const int n_ro = static_cast<int>(std::lround(n * ocp.reel_out_fraction));
     require(n_ro >= 1 && n_ro <= n - 1, "ocp.reel_out_fraction", ocp.reel_out_fraction,

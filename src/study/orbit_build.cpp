@@ -175,55 +175,82 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
   const FineStart start = problem.ocp.objective == ocp::ObjectiveKind::average_power
                               ? FineStart::multipliers
                               : FineStart::tracked;
-  auto fine_stages = fine_grid_stages(schedule, start);
-  auto retry_stages = retry_grid_stages(schedule, start);
+  // One level per intermediate grid (OrbitProblem::intermediate_intervals), then the problem's
+  // grid; each runs the fine-grid stages and their retry from the previous level's resampled
+  // optimum.
+  struct Level {
+    int intervals = 0;
+    std::vector<HomotopyStage> stages, retry;
+  };
+  std::vector<Level> levels;
+  for (const int n : problem.intermediate_intervals)
+    levels.push_back({n, intermediate_grid_stages(fine_grid_stages(schedule, start), n),
+                      intermediate_grid_stages(retry_grid_stages(schedule, start), n)});
+  levels.push_back({problem.ocp.n_intervals, fine_grid_stages(schedule, start),
+                    retry_grid_stages(schedule, start)});
   schedule = coarse_grid_stages(std::move(schedule));
   // The problem's IPOPT overrides win over the fine grid's own settings too.
-  for (auto& s : fine_stages) problem.ipopt.apply(s);
-  for (auto& s : retry_stages) problem.ipopt.apply(s);
+  for (auto& level : levels) {
+    for (auto& s : level.stages) problem.ipopt.apply(s);
+    for (auto& s : level.retry) problem.ipopt.apply(s);
+  }
   if (problem.schedule_hook) {
     problem.schedule_hook(schedule);
-    problem.schedule_hook(fine_stages);
-    problem.schedule_hook(retry_stages);
+    for (auto& level : levels) {
+      problem.schedule_hook(level.stages);
+      problem.schedule_hook(level.retry);
+    }
   }
   out.solved_on = coarse.get();
   out.homotopy = solve_homotopy(*coarse, schedule, progress);
   if (!out.homotopy.succeeded) return out;
-  const auto t1 = Clock::now();
-  build.prepare(nlp, nlp.resample_from(*coarse, out.homotopy.last.w));
-  out.build_time += std::chrono::duration<double>(Clock::now() - t1).count();
-  solver::WarmStart warm;
-  warm.w = nlp.initial_point_ref();
-  {
-    // The coarse optimum's multipliers on the fine grid, for the stages that ask for them
-    // (HomotopyStage::start_duals, or a first stage with ipopt.warm_start).
-    const auto& last = out.homotopy.last;
-    if (!last.lambda.empty() && !last.z_l.empty() && !last.z_u.empty()) {
-      auto duals = nlp.resample_duals_from(*coarse, last.lambda, last.z_l, last.z_u);
-      warm.lambda = std::move(duals.lambda);
-      warm.z_l = std::move(duals.z_l);
-      warm.z_u = std::move(duals.z_u);
+  for (auto& level : levels) {
+    // The previous level's optimum (on `coarse`) resampled onto this level's grid.
+    const bool last_level = &level == &levels.back();
+    const auto t1 = Clock::now();
+    std::unique_ptr<ocp::PeriodicOcp> grid =
+        last_level ? nullptr : build.transcription(level.intervals);
+    ocp::PeriodicOcp& target = last_level ? nlp : *grid;
+    build.prepare(target, target.resample_from(*coarse, out.homotopy.last.w));
+    solver::WarmStart warm;
+    warm.w = target.initial_point_ref();
+    {
+      // The previous optimum's multipliers on this grid, for the stages that ask for them
+      // (HomotopyStage::start_duals, or a first stage with ipopt.warm_start).
+      const auto& last = out.homotopy.last;
+      if (!last.lambda.empty() && !last.z_l.empty() && !last.z_u.empty()) {
+        auto duals = target.resample_duals_from(*coarse, last.lambda, last.z_l, last.z_u);
+        warm.lambda = std::move(duals.lambda);
+        warm.z_l = std::move(duals.z_l);
+        warm.z_u = std::move(duals.z_u);
+      }
     }
+    out.build_time += std::chrono::duration<double>(Clock::now() - t1).count();
+    // A fine-grid attempt that loses the previous grid's orbit (study::lost_orbit) is not
+    // finished: the check runs after its objective stage, before its final stage (and once more
+    // at its end). Measured: case D with the anticollision distance 3.3 b, 10 → 40 intervals,
+    // left the coarse orbit (PD 9.1) within ten iterations of the tracked start's objective stage
+    // and converged to R = 2056 m, PD 0.00 (248 iterations; its final stage then took 275 more);
+    // from the coarse optimum's multipliers the same stages reach PD 9.15 (docs/solver.md, "Lost
+    // orbit and retry"). The retry is the other start from the same resampled point and
+    // multipliers.
+    HomotopyRun first(target, level.stages, progress, &warm);
+    HomotopyRun retry(target, level.retry, progress, &warm);
+    // The first attempt's objective stage stops at the degenerate orbit (the awebox-HEAD
+    // scenario's spent 272 iterations there, 159 of them after its tenth iterate at it;
+    // docs/solver.md, "Lost orbit and retry"); the retry runs to its end.
+    const double reference = out.homotopy.last.objective;
+    first.watch_lost_orbit(reference);
+    auto fine = solve_fine_attempts(first, retry, reference);
+    if (!fine.last.w.empty()) target.set_initial_point(fine.last.w);  // the kept attempt's point
+    out.homotopy.stages.insert(out.homotopy.stages.end(), fine.stages.begin(), fine.stages.end());
+    out.homotopy.last = std::move(fine.last);
+    out.homotopy.succeeded = fine.succeeded;
+    // The next level resamples from this one (and a failed level is the one solved on).
+    if (grid) coarse = std::move(grid);
+    out.solved_on = &target;
+    if (!fine.succeeded) return out;
   }
-  // A fine-grid attempt that loses the coarse orbit (study::lost_orbit) is not finished: the
-  // check runs after its objective stage, before its final stage (and once more at its end).
-  // Measured: case D with the anticollision distance 3.3 b, 10 → 40 intervals, left the coarse
-  // orbit (PD 9.1) within ten iterations of the tracked start's objective stage and converged to
-  // R = 2056 m, PD 0.00 (248 iterations; its final stage then took 275 more); from the coarse
-  // optimum's multipliers the same stages reach PD 9.15 (docs/solver.md, "Lost orbit and retry").
-  // The retry is the other start from the same resampled point and coarse multipliers.
-  HomotopyRun first(nlp, fine_stages, progress, &warm);
-  HomotopyRun retry(nlp, retry_stages, progress, &warm);
-  // The first attempt's objective stage stops at the degenerate orbit (the awebox-HEAD
-  // scenario's spent 272 iterations there, 159 of them after its tenth iterate at it;
-  // docs/solver.md, "Lost orbit and retry"); the retry runs to its end.
-  first.watch_lost_orbit(out.homotopy.last.objective);
-  auto fine = solve_fine_attempts(first, retry, out.homotopy.last.objective);
-  if (!fine.last.w.empty()) nlp.set_initial_point(fine.last.w);  // the kept attempt's point
-  out.solved_on = &nlp;
-  out.homotopy.stages.insert(out.homotopy.stages.end(), fine.stages.begin(), fine.stages.end());
-  out.homotopy.last = std::move(fine.last);
-  out.homotopy.succeeded = fine.succeeded;
   return out;
 }
 

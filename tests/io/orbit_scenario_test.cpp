@@ -263,6 +263,20 @@ TEST(OrbitScenario, TheLinearSolverIsReadEchoedAndMumpsByDefault) {
   EXPECT_EQ(parse_orbit_scenario(text).ipopt.linear_solver, awefarm::solver::LinearSolver::mumps);
 }
 
+TEST(OrbitScenario, IntermediateGridsAreReadEchoedAndNoneByDefault) {
+  EXPECT_TRUE(parse_orbit_scenario("").intermediate_intervals.empty());
+  const auto p =
+      parse_orbit_scenario("[solver]\ncoarse_intervals = 10\nintermediate_intervals = [20, 30]\n");
+  EXPECT_EQ(p.intermediate_intervals, (std::vector<int>{20, 30}));
+  // The resolved scenario (awefarm check) carries the list and reads back to it.
+  const std::string text = awefarm::io::scenario_toml(p);
+  EXPECT_NE(text.find("intermediate_intervals = [20,30]"), std::string::npos) << text;
+  EXPECT_EQ(parse_orbit_scenario(text).intermediate_intervals, p.intermediate_intervals);
+  EXPECT_EQ(parse_orbit_scenario(awefarm::io::scenario_toml(parse_orbit_scenario("")))
+                .intermediate_intervals,
+            std::vector<int>{});
+}
+
 struct BadCase {
   const char* toml;
   const char* message;  // expected part of the error message
@@ -312,6 +326,15 @@ TEST(OrbitScenario, BadInputNamesFieldValueAndRule) {
        "routine ma27id"},
       {"[solver]\nhsl_library = \"libm.so.6\"\n",
        "solver.hsl_library = \"libm.so.6\": needs an HSL solver.linear_solver"},
+      {"[solver]\ncoarse_intervals = 10\nintermediate_intervals = [20.5]\n",
+       "solver.intermediate_intervals = [20.5]: must be whole numbers of intervals in [1, 2000]"},
+      {"[solver]\ncoarse_intervals = 10\nintermediate_intervals = 20\n",
+       "solver.intermediate_intervals = 20: must be an array"},
+      {"[solver]\ncoarse_intervals = 10\nintermediate_intervals = [30, 20]\n",
+       "solver.intermediate_intervals = [30, 20]: must ascend strictly between "
+       "solver.coarse_intervals (10) and ocp.n_intervals (40); 20 does not"},
+      {"[solver]\nintermediate_intervals = [20]\n",
+       "solver.intermediate_intervals = [20]: needs the mesh continuation"},
       {"[ocp\nn_intervals = 4\n", "TOML syntax error"},
       {"ocp = 3\n", "ocp = 3: must be a table"},
   };

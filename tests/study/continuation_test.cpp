@@ -295,11 +295,13 @@ TEST(RetryStages, KeepIpoptsWarmStartPushesOnTheMultiplierStartsObjectiveStage) 
   bool objective_seen = false;
   for (std::size_t i = 0; i < retry.size(); ++i) {
     EXPECT_EQ(retry[i].id, first[i].id);
+    EXPECT_TRUE(retry[i].retry);
+    EXPECT_FALSE(first[i].retry);
     EXPECT_EQ(retry[i].ipopt.mu_init, first[i].ipopt.mu_init) << retry[i].name();
     EXPECT_EQ(retry[i].ipopt.double_options, first[i].ipopt.double_options) << retry[i].name();
     if (retry[i].id != StageId::objective) continue;
     objective_seen = true;
-    EXPECT_TRUE(pushes_are(first[i].ipopt, 1e-3));  // the average power's first attempt
+    EXPECT_TRUE(pushes_are(first[i].ipopt, 1e-2));  // the average power's first attempt
     EXPECT_TRUE(pushes_are(retry[i].ipopt, ipopt_default.warm_start_bound_push));
     ASSERT_TRUE(retry[i].fallback);
     EXPECT_TRUE(pushes_are(*retry[i].fallback, ipopt_default.warm_start_bound_push));
@@ -312,6 +314,23 @@ TEST(RetryStages, KeepIpoptsWarmStartPushesOnTheMultiplierStartsObjectiveStage) 
     EXPECT_EQ(retry_of_power[i].id, tracked[i].id);
     EXPECT_TRUE(pushes_are(retry_of_power[i].ipopt, tracked[i].ipopt.warm_start_bound_push));
   }
+}
+
+// The stages of an intermediate grid of the mesh continuation
+// (OrbitProblem::intermediate_intervals) are the fine grid's, with their settings, named by their
+// grid.
+TEST(IntermediateGridStages, AreTheFineGridsStagesNamedByTheirGrid) {
+  const auto schedule = default_schedule(3000, ocp::ObjectiveKind::power_density);
+  const auto fine = fine_grid_stages(schedule, FineStart::tracked);
+  const auto mid = intermediate_grid_stages(fine, 20);
+  ASSERT_EQ(mid.size(), fine.size());
+  for (std::size_t i = 0; i < mid.size(); ++i) {
+    EXPECT_EQ(mid[i].grid, StageGrid::intermediate);
+    EXPECT_EQ(mid[i].name(), "grid 20 " + fine[i].name());
+    EXPECT_EQ(mid[i].ipopt.double_options, fine[i].ipopt.double_options);
+    EXPECT_EQ(mid[i].ipopt.mu_init, fine[i].ipopt.mu_init);
+  }
+  EXPECT_EQ(mid.front().name(), "grid 20 resampled");
 }
 
 }  // namespace

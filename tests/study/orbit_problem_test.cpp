@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "awefarm/core/error.hpp"
 #include "awefarm/study/orbit.hpp"
@@ -93,6 +94,40 @@ TEST(OrbitProblem, RulesThePartsBuiltFromItUsedToFindAreTheProblemCheck) {
             "wind.exponent");
   EXPECT_EQ(failing_field(with([](OrbitProblem& p) { p.system.tether.rho = -1; })),
             "tether.density");
+}
+
+/// The message of the InputError that validating `p` throws ("<none>" if it passes).
+std::string failing_message(const OrbitProblem& p) {
+  try {
+    const ValidatedProblem checked(p);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "<none>";
+}
+
+TEST(OrbitProblem, IntermediateGridsAscendBetweenTheCoarseAndTheProblemsGrid) {
+  // solver.intermediate_intervals (docs/solve.md): strictly ascending, each above
+  // solver.coarse_intervals and below ocp.n_intervals, and only with the mesh continuation.
+  const auto levels = [](int coarse, std::vector<int> mid) {
+    return with([coarse, mid](OrbitProblem& p) {
+      p.ocp.n_intervals = 40;
+      p.coarse_intervals = coarse;
+      p.intermediate_intervals = mid;
+    });
+  };
+  EXPECT_EQ(failing_field(levels(10, {})), "<none>");
+  EXPECT_EQ(failing_field(levels(10, {20})), "<none>");
+  EXPECT_EQ(failing_field(levels(10, {15, 25, 39})), "<none>");
+  EXPECT_EQ(failing_message(levels(10, {10})),
+            "solver.intermediate_intervals = [10]: must ascend strictly between "
+            "solver.coarse_intervals (10) and ocp.n_intervals (40); 10 does not");
+  EXPECT_EQ(failing_field(levels(10, {40})), "solver.intermediate_intervals");
+  EXPECT_EQ(failing_field(levels(10, {30, 20})), "solver.intermediate_intervals");
+  EXPECT_EQ(failing_field(levels(10, {20, 20})), "solver.intermediate_intervals");
+  EXPECT_EQ(failing_message(levels(0, {20})),
+            "solver.intermediate_intervals = [20]: needs the mesh continuation: "
+            "solver.coarse_intervals in [4, 39] (here 0)");
 }
 
 TEST(OrbitProblem, SolveOrbitChecksBeforeBuilding) {

@@ -59,9 +59,10 @@ DynamicsSlacks dynamics_slacks_from_string(std::string_view s, std::string_view 
 /// fallback.
 inline constexpr int kTrackingBudget = 300;
 
-/// Where a stage runs: on the problem's grid, or on the coarse grid of a mesh continuation
-/// (reported with the prefix "coarse ").
-enum class StageGrid { problem, coarse };
+/// Where a stage runs: on the problem's grid, on the coarse grid of a mesh continuation
+/// (reported with the prefix "coarse "), or on one of its intermediate grids
+/// (OrbitProblem::intermediate_intervals; reported with the prefix "grid N ", N its intervals).
+enum class StageGrid { problem, coarse, intermediate };
 
 struct HomotopyStage {
   StageId id = StageId::tracking;
@@ -78,7 +79,11 @@ struct HomotopyStage {
   /// the previous stage's; the primal point is still the previous stage's. Needs
   /// ipopt.warm_start and a start with multipliers (else the previous stage's are used).
   bool start_duals = false;
-  /// The name in reports and progress: to_string(id), prefixed "coarse " on the coarse grid.
+  int intervals = 0;  ///< the intervals of an intermediate grid (StageGrid::intermediate)
+  /// A stage of the fine grid's retry (retry_grid_stages; reported with the prefix "retry ").
+  bool retry = false;
+  /// The name in reports and progress: to_string(id), prefixed "coarse " on the coarse grid and
+  /// "grid N " on an intermediate grid of N intervals.
   std::string name() const;
 };
 
@@ -241,7 +246,7 @@ enum class FineStart {
 /// factorisations per stage; identical iterates) and its pivot tolerance 1e-3, with the
 /// stage's settings before that as the fallback if the stage fails; on the stage and its
 /// fallback IPOPT's barrier parameter capped at their mu_init (mu_max = mu_init). The objective
-/// stage of `multipliers` is warm-started 1e-3 off its bounds (docs/solver.md, "Fine-grid
+/// stage of `multipliers` is warm-started 1e-2 off its bounds (docs/solver.md, "Fine-grid
 /// settings").
 std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& schedule,
                                             FineStart start = FineStart::tracked);
@@ -254,5 +259,10 @@ std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& sc
 /// 9.15142; docs/solver.md, "Lost orbit and retry").
 std::vector<HomotopyStage> retry_grid_stages(const std::vector<HomotopyStage>& schedule,
                                              FineStart first);
+
+/// `stages` (fine_grid_stages, retry_grid_stages) on an intermediate grid of `intervals`
+/// intervals of the mesh continuation (StageGrid::intermediate).
+std::vector<HomotopyStage> intermediate_grid_stages(std::vector<HomotopyStage> stages,
+                                                    int intervals);
 
 }  // namespace awefarm::study

@@ -73,6 +73,12 @@ struct OrbitProblem {
   /// optimum onto ocp.n_intervals and run only the objective and final stages there.
   /// 0 (or ≥ n_intervals): off.
   int coarse_intervals = 0;
+  /// Intermediate grids of the mesh continuation (`solver.intermediate_intervals`): the coarse
+  /// optimum is resampled onto the first, the fine-grid stages (with their retry) run there, its
+  /// optimum is resampled onto the next, …, and the last one's onto ocp.n_intervals. Strictly
+  /// ascending, between coarse_intervals and ocp.n_intervals; needs coarse_intervals.
+  /// Empty (the default): the coarse grid's optimum straight onto the problem's grid.
+  std::vector<int> intermediate_intervals;
   /// Start from this point (a solution of the same problem structure, e.g. at another fixed R)
   /// instead of the circular guess: only the homotopy's objective and final stages run, warm-
   /// started with its multipliers. Fixed R/θe of this problem override the point's values.
