@@ -5,6 +5,8 @@
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <future>
 #include <numbers>
 #include <system_error>
 
@@ -70,26 +72,48 @@ study::ValidatedProblem solve_request_problem(const SolveRequest& o) {
   return io::SolveSettings{o.intervals, o.max_iter}.check(std::move(problem));
 }
 
-std::vector<std::filesystem::path> write_solution_folder(
+namespace {
+
+/// The figures of a solved orbit, drawn into `staging`: orbit.* and timeseries.*, in this order.
+std::vector<std::filesystem::path> draw_figures(const study::OrbitSolution& sol,
+                                                const study::OrbitProblem& problem,
+                                                const std::filesystem::path& staging) {
+  auto files = plot::orbit_figure(sol, problem).save(staging / "orbit");
+  for (auto& f : plot::timeseries_figure(sol, problem.ocp.degree).save(staging / "timeseries"))
+    files.push_back(std::move(f));
+  return files;
+}
+
+/// write_solution_folder with the figures' files from `figures` (empty: none).
+std::vector<std::filesystem::path> write_folder(
     const study::OrbitSolution& sol, const study::OrbitProblem& problem,
-    const study::OrbitVerification& verification, io::OutputDir& out, bool figures,
-    std::FILE* progress) {
+    const study::OrbitVerification& verification, io::OutputDir& out,
+    const std::function<std::vector<std::filesystem::path>()>& figures) {
   io::write_text(out.stage("solution.json"),
                  io::to_json(sol, problem, &verification).dump(1) + "\n");
   if (sol.succeeded) {
     io::write_text(out.stage("trajectory.csv"), io::trajectory_csv(sol));
     io::write_text(out.stage("nlp_point.json"),
                    io::nlp_point_to_json(sol.final_point, problem).dump() + "\n");
-    if (figures) {
-      if (progress) fmt::print(progress, "[solve] drawing the figures\n");
-      for (const auto& f : plot::orbit_figure(sol, problem).save(out.staging() / "orbit"))
-        out.add(f);
-      for (const auto& f :
-           plot::timeseries_figure(sol, problem.ocp.degree).save(out.staging() / "timeseries"))
-        out.add(f);
-    }
+    if (figures)
+      for (const auto& f : figures()) out.add(f);
   }
   return out.commit();
+}
+
+}  // namespace
+
+std::vector<std::filesystem::path> write_solution_folder(
+    const study::OrbitSolution& sol, const study::OrbitProblem& problem,
+    const study::OrbitVerification& verification, io::OutputDir& out, bool figures,
+    std::FILE* progress) {
+  std::function<std::vector<std::filesystem::path>()> draw;
+  if (figures)
+    draw = [&] {
+      if (progress) fmt::print(progress, "[solve] drawing the figures\n");
+      return draw_figures(sol, problem, out.staging());
+    };
+  return write_folder(sol, problem, verification, out, draw);
 }
 
 SolveFolderResult solve_to_folder(const study::ValidatedProblem& checked,
@@ -125,6 +149,14 @@ SolveFolderResult solve_to_folder(const study::ValidatedProblem& checked,
                                             st.worst_constraint, st.worst_violation));
   }
 
+  // The figures need the solution alone: drawn on another thread while the optimum is verified
+  // (AP2's orbit: 0.45 s of figures beside 0.32 s of verification, measured under load); their
+  // files are staged, committed with the others below. Declared after `out`: a throw below
+  // waits for the drawing before the staging folder goes.
+  std::future<std::vector<std::filesystem::path>> drawn;
+  if (sol.succeeded)
+    drawn =
+        std::async(std::launch::async, [&] { return draw_figures(sol, problem, out.staging()); });
   // A-posteriori check of the optimum by simulation (study/verification.hpp; not run for a
   // failed solve).
   if (err && sol.succeeded)
@@ -148,7 +180,13 @@ SolveFolderResult solve_to_folder(const study::ValidatedProblem& checked,
   for (const auto& w : io::envelope_to_json(sol, problem).second)
     if (w.is_object() && w.contains("message") && w["message"].is_string())
       fmt::print(options.err, "warning: {}\n", w["message"].get<std::string>());
-  result.files = write_solution_folder(sol, problem, result.verification, out, true, err);
+  std::function<std::vector<std::filesystem::path>()> figures;
+  if (drawn.valid())
+    figures = [&] {
+      if (err) fmt::print(err, "[solve] drawing the figures\n");
+      return drawn.get();
+    };
+  result.files = write_folder(sol, problem, result.verification, out, figures);
   fmt::print(options.out, "  files                   ");
   for (const auto& f : result.files) fmt::print(options.out, " {}", f.string());
   fmt::print(options.out, "\n");
