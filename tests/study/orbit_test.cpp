@@ -311,6 +311,41 @@ TEST(OrbitMeshContinuation, AveragePowerStartsTheFineGridFromTheCoarseMultiplier
   EXPECT_NEAR(lost.period, cold.period, 1e-3 * cold.period);
 }
 
+// Intermediate grids (OrbitProblem::intermediate_intervals, docs/solver.md "Mesh continuation"):
+// the coarse optimum goes to 12 intervals first, the fine-grid stages run there, and that
+// optimum goes to the problem's 16. The same NLP on 16 intervals is then solved from another
+// start; both end at Solve_Succeeded with tol 1e-8, where P̄ (stationary at the optimum) agrees
+// far below 1e-6 relative, while AP2's neighbouring optima differ by 1e-3 (the 10 → 11 m/s
+// scaling in docs/solver.md, 4906.5 against 4913.6 W): 1e-6 tells the same optimum from another.
+TEST(OrbitMeshContinuation, IntermediateGridsReachTheOptimumOfTheDirectContinuation) {
+  auto problem = testing::ap2_single_problem(16, "ap2_mesh_levels");
+  problem.coarse_intervals = 8;
+  const auto direct = solve_orbit(problem);
+  ASSERT_TRUE(direct.succeeded);
+  problem.intermediate_intervals = {12};
+  std::vector<StageGrid> grids;  // the grid of every stage list the hook sees
+  problem.schedule_hook = [&](std::vector<HomotopyStage>& stages) {
+    grids.push_back(stages.front().grid);
+  };
+  const auto sol = solve_orbit(problem);
+  ASSERT_TRUE(sol.succeeded);
+  std::vector<std::string> names;
+  for (const auto& s : sol.homotopy.stages) names.push_back(s.name);
+  const std::vector<std::string> expected = {
+      "coarse tracking",  "coarse fictitious", "coarse power",
+      "coarse objective", "coarse final",      "grid 12 objective",
+      "grid 12 final",    "objective",         "final"};
+  EXPECT_EQ(names, expected);
+  // The coarse schedule, then each level's first attempt and retry.
+  const std::vector<StageGrid> expected_grids = {StageGrid::coarse, StageGrid::intermediate,
+                                                 StageGrid::intermediate, StageGrid::problem,
+                                                 StageGrid::problem};
+  EXPECT_EQ(grids, expected_grids);
+  EXPECT_EQ(sol.time.size(), 16u * 4u) << "the solution is on the problem's grid";
+  EXPECT_NEAR(sol.average_power, direct.average_power, 1e-6 * direct.average_power);
+  EXPECT_NEAR(sol.period, direct.period, 1e-4 * direct.period);
+}
+
 TEST(OrbitWarmStart, ANeighbouringWindSpeedCarriesThePointsMultipliersIntoItsOwnScaling) {
   // A power-curve step: the optimum at 10 m/s starts the problem at 11 m/s, whose guess gives
   // other scales (the airspeed, reel-speed and integral scales follow u_ref). The problem keeps
