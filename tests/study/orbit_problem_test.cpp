@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "awefarm/core/error.hpp"
@@ -13,15 +14,17 @@
 namespace awefarm::study {
 namespace {
 
-/// The field of the InputError that validating `p` throws ("<none>" if it passes).
-std::string failing_field(const OrbitProblem& p) {
+/// The field and the message of the InputError that validating `p` throws ("<none>" if it
+/// passes).
+std::pair<std::string, std::string> failure(const OrbitProblem& p) {
   try {
     const ValidatedProblem checked(p);
   } catch (const InputError& e) {
-    return e.field();
+    return {e.field(), e.what()};
   }
-  return "<none>";
+  return {"<none>", "<none>"};
 }
+std::string failing_field(const OrbitProblem& p) { return failure(p).first; }
 
 OrbitProblem with(const std::function<void(OrbitProblem&)>& change) {
   OrbitProblem p;
@@ -96,15 +99,7 @@ TEST(OrbitProblem, RulesThePartsBuiltFromItUsedToFindAreTheProblemCheck) {
             "tether.density");
 }
 
-/// The message of the InputError that validating `p` throws ("<none>" if it passes).
-std::string failing_message(const OrbitProblem& p) {
-  try {
-    const ValidatedProblem checked(p);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "<none>";
-}
+std::string failing_message(const OrbitProblem& p) { return failure(p).second; }
 
 TEST(OrbitProblem, IntermediateGridsAscendBetweenTheCoarseAndTheProblemsGrid) {
   // solver.intermediate_intervals (docs/solve.md): strictly ascending, each above
