@@ -148,7 +148,7 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
                       {"attempts", st.attempts}});
   doc["stages"] = stages;
   // Every IPOPT iteration per stage (docs/solve.md "solution.json"): the stage's name, the grid it
-  // ran on (the homotopy's coarse grid or the problem's) and its status.
+  // ran on (the homotopy's coarse grid, an intermediate grid or the problem's) and its status.
   json convergence = json::array();
   for (const auto& st : s.homotopy.stages) {
     std::string_view base = st.name;
@@ -164,7 +164,9 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
                      {"alpha_pr", num(it.alpha_pr)},
                      {"restoration", it.restoration}});
     convergence.push_back({{"stage", st.name},
-                           {"grid", base.starts_with("coarse ") ? "coarse" : "problem"},
+                           {"grid", base.starts_with("coarse ") ? "coarse"
+                                    : base.starts_with("grid ") ? "intermediate"
+                                                                : "problem"},
                            {"status", st.status_name},
                            {"attempts", st.attempts},
                            {"iterations", its}});

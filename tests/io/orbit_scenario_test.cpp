@@ -417,6 +417,25 @@ TEST(OrbitIo, JsonHasSummaryStagesChecksAndGrid) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21);
 }
 
+// convergence[].grid names the grid each stage ran on, by the stage's report name (prefixes of
+// the fallback and the retry aside): coarse, an intermediate grid ("grid N …"), the problem's.
+TEST(OrbitIo, ConvergenceNamesTheGridOfEveryStage) {
+  auto sol = synthetic_solution(true);
+  const auto one = sol.homotopy.stages.front();
+  sol.homotopy.stages.clear();
+  for (const char* name : {"coarse final", "grid 20 objective", "retry grid 20 final",
+                           "fallback grid 20 resampled", "objective", "retry final"}) {
+    sol.homotopy.stages.push_back(one);
+    sol.homotopy.stages.back().name = name;
+  }
+  const auto j = awefarm::io::to_json(sol, parse_orbit_scenario(""));
+  std::vector<std::string> grids;
+  for (const auto& c : j["convergence"]) grids.push_back(c["grid"].get<std::string>());
+  const std::vector<std::string> expected = {"coarse",       "intermediate", "intermediate",
+                                             "intermediate", "problem",      "problem"};
+  EXPECT_EQ(grids, expected);
+}
+
 TEST(OrbitIo, FailedSolveIsReportedAsSuch) {
   const auto p = parse_orbit_scenario("");
   const auto s = synthetic_solution(false);
