@@ -263,6 +263,20 @@ TEST(OrbitScenario, TheLinearSolverIsReadEchoedAndMumpsByDefault) {
   EXPECT_EQ(parse_orbit_scenario(text).ipopt.linear_solver, awefarm::solver::LinearSolver::mumps);
 }
 
+TEST(OrbitScenario, IntermediateGridsAreReadEchoedAndNoneByDefault) {
+  EXPECT_TRUE(parse_orbit_scenario("").intermediate_intervals.empty());
+  const auto p =
+      parse_orbit_scenario("[solver]\ncoarse_intervals = 10\nintermediate_intervals = [20, 30]\n");
+  EXPECT_EQ(p.intermediate_intervals, (std::vector<int>{20, 30}));
+  // The resolved scenario (awefarm check) carries the list and reads back to it.
+  const std::string text = awefarm::io::scenario_toml(p);
+  EXPECT_NE(text.find("intermediate_intervals = [20,30]"), std::string::npos) << text;
+  EXPECT_EQ(parse_orbit_scenario(text).intermediate_intervals, p.intermediate_intervals);
+  EXPECT_EQ(parse_orbit_scenario(awefarm::io::scenario_toml(parse_orbit_scenario("")))
+                .intermediate_intervals,
+            std::vector<int>{});
+}
+
 struct BadCase {
   const char* toml;
   const char* message;  // expected part of the error message
@@ -312,6 +326,15 @@ TEST(OrbitScenario, BadInputNamesFieldValueAndRule) {
        "routine ma27id"},
       {"[solver]\nhsl_library = \"libm.so.6\"\n",
        "solver.hsl_library = \"libm.so.6\": needs an HSL solver.linear_solver"},
+      {"[solver]\ncoarse_intervals = 10\nintermediate_intervals = [20.5]\n",
+       "solver.intermediate_intervals = [20.5]: must be whole numbers of intervals in [1, 2000]"},
+      {"[solver]\ncoarse_intervals = 10\nintermediate_intervals = 20\n",
+       "solver.intermediate_intervals = 20: must be an array"},
+      {"[solver]\ncoarse_intervals = 10\nintermediate_intervals = [30, 20]\n",
+       "solver.intermediate_intervals = [30, 20]: must ascend strictly between "
+       "solver.coarse_intervals (10) and ocp.n_intervals (40); 20 does not"},
+      {"[solver]\nintermediate_intervals = [20]\n",
+       "solver.intermediate_intervals = [20]: needs the mesh continuation"},
       {"[ocp\nn_intervals = 4\n", "TOML syntax error"},
       {"ocp = 3\n", "ocp = 3: must be a table"},
   };
@@ -392,6 +415,25 @@ TEST(OrbitIo, JsonHasSummaryStagesChecksAndGrid) {
             "time [s],phase [-],q10[0] [m],q10[1] [m],q10[2] [m],l_t [m],dl_t [m/s],"
             "lambda10 [N/m],ddl_t [m/s^2],tension10 [N],power [W]");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21);
+}
+
+// convergence[].grid names the grid each stage ran on, by the stage's report name (prefixes of
+// the fallback and the retry aside): coarse, an intermediate grid ("grid N …"), the problem's.
+TEST(OrbitIo, ConvergenceNamesTheGridOfEveryStage) {
+  auto sol = synthetic_solution(true);
+  const auto one = sol.homotopy.stages.front();
+  sol.homotopy.stages.clear();
+  for (const char* name : {"coarse final", "grid 20 objective", "retry grid 20 final",
+                           "fallback grid 20 resampled", "objective", "retry final"}) {
+    sol.homotopy.stages.push_back(one);
+    sol.homotopy.stages.back().name = name;
+  }
+  const auto j = awefarm::io::to_json(sol, parse_orbit_scenario(""));
+  std::vector<std::string> grids;
+  for (const auto& c : j["convergence"]) grids.push_back(c["grid"].get<std::string>());
+  const std::vector<std::string> expected = {"coarse",       "intermediate", "intermediate",
+                                             "intermediate", "problem",      "problem"};
+  EXPECT_EQ(grids, expected);
 }
 
 TEST(OrbitIo, FailedSolveIsReportedAsSuch) {
