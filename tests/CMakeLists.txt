@@ -5,7 +5,7 @@ file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cp
 # (scripts/test.sh) still runs everything; locally `ctest -LE slow` skips them, `ctest -L slow`
 # runs only them. Add a file here when one of its tests takes more than ~20 s.
 # Measured (ctest -j2, 2 shared cores): cli_table 169 s, paper_cases 129 s, orbit 104 + 69 s,
-# cli_pareto 100 s, dynamics 85 s (an IDAS run of the dual kite), cli_solve 22 s,
+# cli_pareto 100 s, cli_powercurve_sweep 131 s (82 + 49, load 3-4), dynamics 85 s (an IDAS run of the dual kite), cli_solve 22 s,
 # tracking_fallback 19 s (six small AP2 solves; under load).
 set(_slow_tests
     apps/cli_envelope_test.cpp

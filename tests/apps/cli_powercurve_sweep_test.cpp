@@ -30,9 +30,10 @@ class CliPowercurveSweep : public TempDirTest {};
 
 TEST_F(CliPowercurveSweep, FreeCurveOfThirteenSpeedsTakesThePredictedStepAndResumes) {
   const fs::path a = dir_ / "curve";
-  const std::string cmd =
-      fmt::format("powercurve {} --radius free --wind-speeds 4:16:1 --intervals 10 --jobs 2 --predictor secant --out {}",
-                  kCaseB, a.string());
+  const std::string cmd = fmt::format(
+      "powercurve {} --radius free --wind-speeds 4:16:1 --intervals 10 --jobs 2 --predictor secant "
+      "--out {}",
+      kCaseB, a.string());
   const auto r = run_cli(cmd + " --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   std::printf("%s", r.out.c_str());
@@ -93,9 +94,10 @@ TEST_F(CliPowercurveSweep, FreeCurveOfThirteenSpeedsTakesThePredictedStepAndResu
 TEST_F(CliPowercurveSweep, ARejectedPredictedStepFallsBackToTheTwoSteps) {
   const auto curve = [&](const std::string& name, const std::string& options) {
     const fs::path out = dir_ / name;
-    const auto r = run_cli(fmt::format(
-        "powercurve {} --radius free --wind-speeds 6:9:1 --intervals 8 --jobs 2 --quiet {} --out {}",
-        kCaseB, options, out.string()));
+    const auto r =
+        run_cli(fmt::format("powercurve {} --radius free --wind-speeds 6:9:1 --intervals 8 --jobs "
+                            "2 --quiet {} --out {}",
+                            kCaseB, options, out.string()));
     EXPECT_EQ(r.exit_code, 0) << r.out;
     return out;
   };
