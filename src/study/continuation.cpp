@@ -374,10 +374,12 @@ void HomotopyRun::run_through(std::optional<StageId> until) {
     const std::string name = st.name();
     solver::ProgressCallback cb;
     if (progress_) cb = [&](const solver::IterationInfo& it) { return progress_(name, it); };
-    int degenerate = 0;
+    // One watch for the stage and its fallback.
+    std::optional<DegenerateOrbitWatch> watch;
     if (lost_reference_ && st.id == StageId::objective) {
-      cb = [&, reference = *lost_reference_](const solver::IterationInfo& it) {
-        if (near_degenerate_orbit(reference, it) && ++degenerate >= kDegenerateIterations) {
+      watch.emplace(*lost_reference_);
+      cb = [&](const solver::IterationInfo& it) {
+        if (watch->lost(it)) {
           result_.stopped_lost = true;
           return false;
         }
@@ -434,8 +436,7 @@ bool lost_orbit(double coarse_objective, double fine_objective) {
 }
 
 bool near_degenerate_orbit(double coarse_objective, const solver::IterationInfo& it) {
-  return coarse_objective < 0 && it.inf_pr <= 1e-2 &&
-         std::abs(it.objective) <= 0.05 * std::abs(coarse_objective);
+  return coarse_objective < 0 && std::abs(it.objective) <= 0.05 * std::abs(coarse_objective);
 }
 
 HomotopyResult solve_fine_attempts(StageSequence& first, StageSequence& retry,

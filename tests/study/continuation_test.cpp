@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ocp/test_problems.hpp"
@@ -96,15 +97,50 @@ solver::IterationInfo iterate(double objective, double inf_pr) {
   return it;
 }
 
-TEST(LostOrbit, InTheStageIsANearlyFeasibleIterateWithAnObjectiveNearZero) {
+TEST(LostOrbit, InTheStageIsAnIterateWithAnObjectiveNearZero) {
   EXPECT_TRUE(near_degenerate_orbit(-9.0, iterate(0.3, 1e-3)));
   EXPECT_TRUE(near_degenerate_orbit(-9.0, iterate(-0.4, 1e-2)));
   EXPECT_FALSE(near_degenerate_orbit(-9.0, iterate(0.5, 1e-3)));  // 5.6 % of |−9|
-  EXPECT_FALSE(near_degenerate_orbit(-9.0, iterate(0.1, 2e-2)));  // not nearly feasible
+  // Feasible or not: case D's lost attempt reaches zero at inf_pr 0.07–2.5.
+  EXPECT_TRUE(near_degenerate_orbit(-9.0, iterate(0.1, 2.5)));
   // Case E's fine objective stage passes a feasible point with objective +6.7 (a strongly
   // power-consuming orbit, not the degenerate one) on its way to its optimum.
   EXPECT_FALSE(near_degenerate_orbit(-2.4, iterate(6.7, 4e-6)));
   EXPECT_FALSE(near_degenerate_orbit(0.0, iterate(0.0, 0.0)));  // nothing to lose
+}
+
+/// The iterate at which a watch fed `history` (objective, inf_pr) says lost, or -1.
+int lost_at(double coarse_objective, const std::vector<std::pair<double, double>>& history) {
+  DegenerateOrbitWatch watch(coarse_objective);
+  for (std::size_t k = 0; k < history.size(); ++k)
+    if (watch.lost(iterate(history[k].first, history[k].second))) return static_cast<int>(k);
+  return -1;
+}
+
+TEST(LostOrbit, AWatchStopsAnAttemptThatStaysAtZeroAndNotOneThatCrossesIt) {
+  // Shaped like case D's lost first attempt (coarse −0.082 scaled to −1): the objective falls
+  // from 0.87 of the coarse one to zero within a few iterates, far from feasible, and stays
+  // there. The watch fires at the fifth iterate near zero, not before.
+  const std::vector<std::pair<double, double>> lost = {
+      {-0.89, 0.5}, {-0.87, 0.3}, {-0.65, 0.9},  {-0.37, 2.1},   {-0.12, 1.7}, {-0.03, 0.28},
+      {0.01, 0.07}, {0.048, 2.5}, {0.046, 0.26}, {0.048, 0.014}, {0.05, 0.03}};
+  EXPECT_EQ(lost_at(-1.0, lost), 9);
+  // Not necessarily consecutive: iterates away from zero in between do not reset the count.
+  const std::vector<std::pair<double, double>> back_and_forth = {
+      {-0.9, 0.5}, {0.0, 1.0},  {0.0, 1.0}, {0.15, 1.0},
+      {0.0, 1.0},  {0.18, 1.0}, {0.0, 1.0}, {0.0, 1.0}};
+  EXPECT_EQ(lost_at(-1.0, back_and_forth), 7);
+  // A kept attempt that passes a strongly power-consuming orbit (case E in an earlier round:
+  // +6.7 against the coarse −2.4) crosses zero twice, one iterate near it each way, and ends at
+  // its optimum: never stopped.
+  const std::vector<std::pair<double, double>> crossing = {
+      {-2.2, 0.4}, {-1.0, 0.9}, {-0.1, 1.2},  {2.0, 0.8},   {6.7, 4e-6},   {6.7, 4e-6},
+      {3.0, 0.1},  {0.05, 0.3}, {-1.5, 0.05}, {-2.3, 1e-3}, {-2.41, 1e-6}, {-2.41, 1e-9}};
+  EXPECT_EQ(lost_at(-2.4, crossing), -1);
+  // Nor an attempt that never comes near zero (the kept attempts measured: 0.47 of the coarse
+  // objective at the closest).
+  std::vector<std::pair<double, double>> kept(200, {-0.47, 1e-3});
+  EXPECT_EQ(lost_at(-1.0, kept), -1);
 }
 
 TEST(FineAttempts, AnAttemptStoppedAtTheDegenerateOrbitIsRetried) {

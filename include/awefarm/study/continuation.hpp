@@ -175,7 +175,7 @@ class HomotopyRun : public StageSequence {
   const HomotopyResult& result() const override { return result_; }
   std::size_t size() const override { return schedule_.size(); }
   /// The objective stage stops once its iterates have reached the degenerate orbit of
-  /// `coarse_objective`'s problem (near_degenerate_orbit in kDegenerateIterations iterations):
+  /// `coarse_objective`'s problem (DegenerateOrbitWatch):
   /// it ends with User_Requested_Stop and HomotopyResult::stopped_lost set.
   void watch_lost_orbit(double coarse_objective) { lost_reference_ = coarse_objective; }
 
@@ -198,14 +198,33 @@ class HomotopyRun : public StageSequence {
 /// ≥ 0 (no power-producing reference to lose).
 bool lost_orbit(double coarse_objective, double fine_objective);
 
-/// The in-stage form of lost_orbit: a nearly feasible iterate (inf_pr ≤ 1e-2) whose objective
-/// is within 5 % of the coarse optimum's magnitude from zero sits at the degenerate orbit.
-/// Never true for a coarse objective ≥ 0.
+/// The in-stage form of lost_orbit: an iterate whose objective is within 5 % of the coarse
+/// optimum's magnitude from zero is at the degenerate orbit, feasible or not (case D's lost
+/// attempt reaches it at inf_pr 0.07–2.5, 67 iterations before a nearly feasible one). Never
+/// true for a coarse objective ≥ 0.
 bool near_degenerate_orbit(double coarse_objective, const solver::IterationInfo& it);
 /// Iterations at the degenerate orbit (not necessarily consecutive) after which a watched stage
-/// stops. Measured (docs/solver.md, "Lost orbit and retry"): the paper cases' attempts that kept
-/// their orbit had none; the lost ones reached 10 after 72–151 of their 273–917 iterations.
-inline constexpr int kDegenerateIterations = 10;
+/// stops. Measured (docs/solver.md, "Lost orbit and retry"): the attempts that kept their orbit
+/// had none (none of their iterates came nearer zero than 47 % of the coarse objective); the
+/// lost ones reached 5 at their iterations 17–91 (case D 17, the awebox-HEAD scenario 26).
+inline constexpr int kDegenerateIterations = 5;
+
+/// The watch of one stage: fed every iterate in order, it says when the stage has lost the
+/// orbit of `coarse_objective`'s problem (the kDegenerateIterations-th iterate with
+/// near_degenerate_orbit).
+class DegenerateOrbitWatch {
+ public:
+  explicit DegenerateOrbitWatch(double coarse_objective) : reference_(coarse_objective) {}
+  /// True from the kDegenerateIterations-th iterate at the degenerate orbit on.
+  bool lost(const solver::IterationInfo& it) {
+    if (near_degenerate_orbit(reference_, it)) ++count_;
+    return count_ >= kDegenerateIterations;
+  }
+
+ private:
+  double reference_;
+  int count_ = 0;
+};
 
 /// The fine grid of the mesh continuation with its retry (docs/solver.md, "Lost orbit and retry"):
 /// `first` runs through its objective stage; if that kept the orbit (lost_orbit against
