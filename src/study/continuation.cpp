@@ -376,10 +376,11 @@ void HomotopyRun::run_through(std::optional<StageId> until) {
     if (progress_) cb = [&](const solver::IterationInfo& it) { return progress_(name, it); };
     // One watch for the stage and its fallback.
     std::optional<DegenerateOrbitWatch> watch;
-    if (lost_reference_ && st.id == StageId::objective) {
-      watch.emplace(*lost_reference_);
+    if ((lost_reference_ || watch_from_start_) && st.id == StageId::objective) {
       cb = [&](const solver::IterationInfo& it) {
-        if (watch->lost(it)) {
+        if (!lost_reference_ && it.iter == 0) lost_reference_ = it.objective;
+        if (lost_reference_ && !watch) watch.emplace(*lost_reference_);
+        if (watch && watch->lost(it)) {
           result_.stopped_lost = true;
           return false;
         }
