@@ -374,12 +374,13 @@ void HomotopyRun::run_through(std::optional<StageId> until) {
     const std::string name = st.name();
     solver::ProgressCallback cb;
     if (progress_) cb = [&](const solver::IterationInfo& it) { return progress_(name, it); };
-    int degenerate = 0;
+    // One watch for the stage and its fallback.
+    std::optional<DegenerateOrbitWatch> watch;
     if ((lost_reference_ || watch_from_start_) && st.id == StageId::objective) {
       cb = [&](const solver::IterationInfo& it) {
         if (!lost_reference_ && it.iter == 0) lost_reference_ = it.objective;
-        if (lost_reference_ && near_degenerate_orbit(*lost_reference_, it) &&
-            ++degenerate >= kDegenerateIterations) {
+        if (lost_reference_ && !watch) watch.emplace(*lost_reference_);
+        if (watch && watch->lost(it)) {
           result_.stopped_lost = true;
           return false;
         }
@@ -436,8 +437,7 @@ bool lost_orbit(double coarse_objective, double fine_objective) {
 }
 
 bool near_degenerate_orbit(double coarse_objective, const solver::IterationInfo& it) {
-  return coarse_objective < 0 && it.inf_pr <= 1e-2 &&
-         std::abs(it.objective) <= 0.05 * std::abs(coarse_objective);
+  return coarse_objective < 0 && std::abs(it.objective) <= 0.05 * std::abs(coarse_objective);
 }
 
 HomotopyResult solve_fine_attempts(StageSequence& first, StageSequence& retry,
