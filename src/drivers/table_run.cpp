@@ -236,8 +236,10 @@ int run_table(const TableRequest& o) {
   };
   const auto t0 = std::chrono::steady_clock::now();
   runs::RunEngine engine(o.out, eo);
-  // The S-AWES cases (100 intervals) take longest: A and C start first, then B, D, E.
-  const std::map<char, double> cost = {{'A', 5}, {'C', 4}, {'B', 3}, {'D', 2}, {'E', 1}};
+  // Longest first, so that the last case to start is a short one: the solve times measured on an
+  // idle machine with 2 jobs (docs/notes/speed-targets.md) are B 30.9, C 28.9, E 28.3, A 24.1 and
+  // D 21.3 s; A and C (100 intervals) start first, then B, E, and D last.
+  const std::map<char, double> cost = {{'A', 5}, {'C', 4}, {'B', 3}, {'E', 2}, {'D', 1}};
   for (char l : labels) {
     runs::RunSpec s;
     s.id = fmt::format("case_{}", l);
