@@ -242,30 +242,15 @@ int main(int argc, char** argv) {
       problem.schedule_hook = [&](std::vector<HomotopyStage>& s) { apply_settings(settings, s); };
     std::vector<double> walls;
     awefarm::study::OrbitSolution sol;
-    std::vector<std::vector<int>> regularised;  // per rep, per stage
-    nlohmann::json history;                     // last rep: per stage, every iteration
     for (int r = 0; r < reps; ++r) {
-      std::vector<int> reg;
-      std::string cur;
-      history = nlohmann::json::array();
       awefarm::study::OrbitProgress progress = [&](const std::string& st,
-                                                   const awefarm::solver::IterationInfo& it) {
-        if (st != cur) {
-          cur = st;
-          kkt_dump.stage = st;
-          reg.push_back(0);
-          history.push_back(nlohmann::json::array());
-        }
-        if (it.regularization > 0) ++reg.back();
-        history.back().push_back({it.iter, it.objective, it.inf_pr, it.inf_du, it.mu,
-                                  it.regularization, it.alpha_pr, it.alpha_du, it.ls_trials,
-                                  it.restoration});
+                                                   const awefarm::solver::IterationInfo&) {
+        kkt_dump.stage = st;
         return true;
       };
       const auto t0 = std::chrono::steady_clock::now();
       sol = awefarm::study::solve_orbit(problem, progress);
       walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-      regularised.push_back(reg);
     }
     all_ok = all_ok && sol.succeeded;
     fmt::print("{} [{}] ({} intervals{}, d = {}): {}\n", t, problem.name, problem.ocp.n_intervals,
@@ -285,7 +270,15 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < sol.homotopy.stages.size(); ++k) {
       const auto& s = sol.homotopy.stages[k];
       const double n = std::max(1, s.iterations);
-      const int reg = k < regularised.back().size() ? regularised.back()[k] : 0;
+      // Per stage every iteration of its attempts, from the stage's own report (the progress
+      // names of the retry's stages are the first attempt's: grouping by them merged the two).
+      int reg = 0;
+      nlohmann::json history = nlohmann::json::array();
+      for (const auto& it : s.history) {
+        if (it.regularization > 0) ++reg;
+        history.push_back({it.iter, it.objective, it.inf_pr, it.inf_du, it.mu, it.regularization,
+                           it.alpha_pr, it.alpha_du, it.ls_trials, it.restoration});
+      }
       fmt::print(
           "  {:<18} {:<26} {:>5} {:>8.2f} {:>7.1f} {:>6.2f} {:>7.1f} {:>6.1f} {:>8.1f} {:>5} "
           "{:>8.1f} {:>6.2f}\n",
@@ -312,7 +305,7 @@ int main(int argc, char** argv) {
                         {"delayed_pivots", s.delayed_pivots},
                         {"regularised_iterations", reg},
                         {"attempts", s.attempts},
-                        {"history", k < history.size() ? history[k] : nlohmann::json()}});
+                        {"history", history}});
     }
     const double wmed = median(walls);
     fmt::print(
