@@ -154,9 +154,11 @@ SolveFolderResult solve_to_folder(const study::ValidatedProblem& checked,
   // files are staged, committed with the others below. Declared after `out`: a throw below
   // waits for the drawing before the staging folder goes.
   std::future<std::vector<std::filesystem::path>> drawn;
-  if (sol.succeeded && options.figures)
+  if (sol.succeeded && options.figures) {
+    if (err) fmt::print(err, "[solve] drawing the figures\n");
     drawn =
         std::async(std::launch::async, [&] { return draw_figures(sol, problem, out.staging()); });
+  }
   // A-posteriori check of the optimum by simulation (study/verification.hpp; not run for a
   // failed solve).
   if (err && sol.succeeded && options.verify)
@@ -185,11 +187,7 @@ SolveFolderResult solve_to_folder(const study::ValidatedProblem& checked,
     if (w.is_object() && w.contains("message") && w["message"].is_string())
       fmt::print(options.err, "warning: {}\n", w["message"].get<std::string>());
   std::function<std::vector<std::filesystem::path>()> figures;
-  if (drawn.valid())
-    figures = [&] {
-      if (err) fmt::print(err, "[solve] drawing the figures\n");
-      return drawn.get();
-    };
+  if (drawn.valid()) figures = [&] { return drawn.get(); };
   result.files = write_folder(sol, problem, result.verification, out, figures);
   fmt::print(options.out, "  files                   ");
   for (const auto& f : result.files) fmt::print(options.out, " {}", f.string());

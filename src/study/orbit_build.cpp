@@ -239,9 +239,9 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
     // multipliers.
     HomotopyRun first(target, level.stages, progress, &warm);
     HomotopyRun retry(target, level.retry, progress, &warm);
-    // The first attempt's objective stage stops at the degenerate orbit (the awebox-HEAD
-    // scenario's spent 272 iterations there, 159 of them after its tenth iterate at it;
-    // docs/solver.md, "Lost orbit and retry"); the retry runs to its end.
+    // The first attempt's objective stage stops at the degenerate orbit (DegenerateOrbitWatch:
+    // the awebox-HEAD scenario's spent 272 iterations there unwatched, now 26; docs/solver.md,
+    // "Lost orbit and retry"); the retry runs to its end.
     const double reference = out.homotopy.last.objective;
     first.watch_lost_orbit(reference);
     auto fine = solve_fine_attempts(first, retry, reference);
