@@ -4,6 +4,7 @@
 #include <coin/HSLLoader.h>
 #include <dlfcn.h>
 #include <fmt/format.h>
+#include <malloc.h>
 
 #include <algorithm>
 #include <chrono>
@@ -84,6 +85,29 @@ void single_threaded_blas() {
     if (auto f = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
       f(1);
   });
+}
+
+// The heap kept between factorisations. glibc starts with a mmap threshold and a trim threshold
+// of 128 KiB and raises them only as mmapped blocks are freed, so during a solve the MUMPS and
+// IPOPT work arrays of a few MiB are mapped, freed, trimmed and faulted in again, page by page.
+// Fixed from the first solve at 32 MiB (the largest mmap threshold glibc's own rule reaches) and
+// 64 MiB (twice that, its trim rule): the AP2 orbit's solve 41.8k -> 13.3k page faults, solve
+// 1.76 -> 1.47 s on the development machine (docs/solver.md, "BLAS / MUMPS setup"). Left alone
+// when the user tunes malloc (GLIBC_TUNABLES with glibc.malloc, or MALLOC_*_ variables).
+void retained_heap() {
+#if defined(__GLIBC__)
+  static std::once_flag once;
+  std::call_once(once, [] {
+    const char* tunables = std::getenv("GLIBC_TUNABLES");
+    if (tunables != nullptr && std::string(tunables).find("glibc.malloc") != std::string::npos)
+      return;
+    for (const char* v : {"MALLOC_MMAP_THRESHOLD_", "MALLOC_TRIM_THRESHOLD_", "MALLOC_TOP_PAD_",
+                          "MALLOC_MMAP_MAX_"})
+      if (std::getenv(v) != nullptr) return;
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 64 << 20);
+  });
+#endif
 }
 }  // namespace
 
@@ -437,6 +461,7 @@ SolveResult solve(ocp::Nlp& nlp, const IpoptSettings& settings, const WarmStart*
   // An HSL solver's library is found and checked before IPOPT starts (InputError naming it).
   const std::string hsl = hsl_library_for(settings.linear_solver, settings.hsl_library);
   single_threaded_blas();
+  retained_heap();
   const int n = nlp.num_variables(), m = nlp.num_constraints();
   bool has_duals = false;
   if (warm != nullptr) check_warm_start(*warm, n, m, has_duals);
