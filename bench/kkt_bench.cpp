@@ -35,6 +35,8 @@ void dsytrf_(const char*, const int*, double*, const int*, int*, double*, const 
              std::size_t);
 void dsytrs_(const char*, const int*, const int*, const double*, const int*, const int*, double*,
              const int*, int*, std::size_t);
+void dsytrs2_(const char*, const int*, const int*, double*, const int*, const int*, double*,
+              const int*, double*, int*, std::size_t);
 void dgemm_(const char*, const char*, const int*, const int*, const int*, const double*,
             const double*, const int*, const double*, const int*, const double*, double*,
             const int*, std::size_t, std::size_t);
@@ -225,7 +227,8 @@ void block_kernels(int m, int b, int intervals, int reps) {
       if (std::uniform_real_distribution<double>(0, 1)(rng) < 0.1)
         a0[i + static_cast<std::size_t>(j) * m] = g(rng);
   for (auto& x : border) x = g(rng);
-  std::vector<double> tf, ts, tg;
+  std::vector<double> tf, ts, ts2, tg;
+  double max_diff = 0;  // dsytrs against dsytrs2
   for (int r = 0; r < reps; ++r) {
     auto a = a0;
     auto y = border;
@@ -238,6 +241,13 @@ void block_kernels(int m, int b, int intervals, int reps) {
     t0 = std::chrono::steady_clock::now();
     dsytrs_("L", &m, &b, a.data(), &m, ipiv.data(), y.data(), &m, &info, 1);
     ts.push_back(seconds_since(t0));
+    // The same solve in LAPACK's BLAS-3 form (dsytrs2: the factor converted, then dtrsm).
+    auto y2 = border;
+    t0 = std::chrono::steady_clock::now();
+    dsytrs2_("L", &m, &b, a.data(), &m, ipiv.data(), y2.data(), &m, work.data(), &info, 1);
+    ts2.push_back(seconds_since(t0));
+    for (std::size_t i = 0; i < y.size(); ++i)
+      max_diff = std::max(max_diff, std::abs(y[i] - y2[i]) / (1.0 + std::abs(y[i])));
     const double one = 1, zero = 0;
     t0 = std::chrono::steady_clock::now();
     dgemm_("T", "N", &b, &b, &m, &one, border.data(), &m, y.data(), &m, &zero, c.data(), &b, 1, 1);
@@ -245,12 +255,15 @@ void block_kernels(int m, int b, int intervals, int reps) {
   }
   const double ops = std::pow(m, 3) / 3 + 2.0 * m * m * b + 2.0 * m * b * b;
   const double t = median(tf) + median(ts) + median(tg);
+  const double t2 = median(tf) + median(ts2) + median(tg);
   fmt::print(
-      "interval block m = {}, border b = {}: dsytrf {:.2f} ms, dsytrs ({} columns) {:.2f} ms, "
-      "dgemm {:.2f} ms; {:.3g} operations, {:.2f} Gflop/s; {} intervals: {:.1f} ms, {:.3g} "
-      "operations\n",
-      m, b, 1e3 * median(tf), b, 1e3 * median(ts), 1e3 * median(tg), ops, 1e-9 * ops / t, intervals,
-      1e3 * t * intervals, ops * intervals);
+      "interval block m = {}, border b = {}: dsytrf {:.2f} ms, dsytrs ({} columns) {:.2f} ms "
+      "(dsytrs2 {:.2f} ms, relative difference {:.1e}), dgemm {:.2f} ms; {:.3g} operations, "
+      "{:.2f} Gflop/s ({:.2f} with dsytrs2); {} intervals: {:.1f} ms ({:.1f} with dsytrs2), "
+      "{:.3g} operations\n",
+      m, b, 1e3 * median(tf), b, 1e3 * median(ts), 1e3 * median(ts2), max_diff, 1e3 * median(tg),
+      ops, 1e-9 * ops / t, 1e-9 * ops / t2, intervals, 1e3 * t * intervals, 1e3 * t2 * intervals,
+      ops * intervals);
 }
 
 }  // namespace

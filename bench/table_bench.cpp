@@ -39,6 +39,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -81,6 +82,8 @@ void dump_kkt(int n, long nz, const int* irn, const int* jcn, const double* a, i
   out.write(reinterpret_cast<const char*>(irn), static_cast<std::streamsize>(nz * sizeof(int)));
   out.write(reinterpret_cast<const char*>(jcn), static_cast<std::streamsize>(nz * sizeof(int)));
   out.write(reinterpret_cast<const char*>(a), static_cast<std::streamsize>(nz * sizeof(double)));
+  out.close();
+  if (!out) throw std::runtime_error("--dump-kkt: cannot write " + file);
   ++d.written;
 }
 
@@ -221,7 +224,10 @@ int main(int argc, char** argv) {
       targets.push_back(a);
   }
   if (targets.empty()) targets = {"B", "ap2"};
-  if (!kkt_dump.dir.empty()) awefarm_observe_factorisations(&dump_kkt);
+  if (!kkt_dump.dir.empty()) {
+    std::filesystem::create_directories(kkt_dump.dir);
+    awefarm_observe_factorisations(&dump_kkt);
+  }
   nlohmann::json doc = nlohmann::json::array();
   bool all_ok = true;
   for (const auto& t : targets) {
