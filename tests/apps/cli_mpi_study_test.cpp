@@ -12,6 +12,7 @@
 
 namespace {
 namespace fs = std::filesystem;
+using awefarm::testing::read_json;
 using awefarm::testing::run_cli;
 using awefarm::testing::TempDirTest;
 using nlohmann::json;
@@ -55,11 +56,6 @@ json without_timings(json j, const std::string& root) {
     return s;
   }
   return j;
-}
-
-json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return json::parse(in);
 }
 
 /// study.csv without its timing columns.

@@ -22,17 +22,13 @@ extern char** environ;
 namespace {
 namespace fs = std::filesystem;
 using awefarm::testing::png_size;
+using awefarm::testing::read_json;
 using awefarm::testing::run_cli;
 using awefarm::testing::TempDirTest;
 using nlohmann::json;
 
 const std::string kScenario = std::string(AWEFARM_SOURCE_DIR) + "/scenarios/paper_case_A.toml";
 const std::string kSweep = "--intervals 8 --radii 3 --jobs 2";
-
-json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return json::parse(in);
-}
 
 /// R → (PD, P̄) of the non-seed points of a finished sweep; fails on a duplicate radius.
 std::map<double, std::pair<double, double>> points_of(const fs::path& dir) {

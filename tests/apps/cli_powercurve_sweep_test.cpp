@@ -15,16 +15,12 @@
 
 namespace {
 namespace fs = std::filesystem;
+using awefarm::testing::read_json;
 using awefarm::testing::run_cli;
 using awefarm::testing::TempDirTest;
 using nlohmann::json;
 
 const std::string kCaseB = std::string(AWEFARM_SOURCE_DIR) + "/scenarios/paper_case_B.toml";
-
-json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return json::parse(in);
-}
 
 class CliPowercurveSweep : public TempDirTest {};
 

@@ -21,17 +21,13 @@ extern char** environ;
 
 namespace {
 namespace fs = std::filesystem;
+using awefarm::testing::read_json;
 using awefarm::testing::run_cli;
 using awefarm::testing::TempDirTest;
 using nlohmann::json;
 
 const std::string kScenario = std::string(AWEFARM_SOURCE_DIR) + "/scenarios/paper_case_E.toml";
 const std::string kCurve = "--wind-speeds 6:8:1 --intervals 8";
-
-json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return json::parse(in);
-}
 
 /// u → P̄ [kW] of a finished curve.
 std::map<double, double> power_of(const fs::path& dir) {

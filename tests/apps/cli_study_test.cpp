@@ -19,14 +19,10 @@ extern char** environ;
 
 namespace {
 namespace fs = std::filesystem;
+using awefarm::testing::read_json;
 using awefarm::testing::run_cli;
 using awefarm::testing::TempDirTest;
 using nlohmann::json;
-
-json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return json::parse(in);
-}
 
 std::string study_text() {
   return fmt::format(R"([study]

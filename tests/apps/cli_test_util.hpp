@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 
 #include "temp_dir.hpp"
@@ -18,6 +20,13 @@ struct RunResult {
   int exit_code;
   std::string out;  // stdout + stderr
 };
+
+/// A JSON file the CLI wrote (solution.json, powercurve.json, ...), parsed.
+inline nlohmann::json read_json(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  if (!in) throw std::runtime_error("cannot open " + p.string());
+  return nlohmann::json::parse(in);
+}
 
 /// Runs `awefarm <args>` (the binary under test, AWEFARM_CLI) and returns its exit code and
 /// combined output.
