@@ -5,8 +5,10 @@
 
 #include <dlfcn.h>
 #include <gtest/gtest.h>
+#include <malloc.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -335,6 +337,42 @@ TEST(IpoptSolver, TheStandardHslSearchNamesBothLibrariesWhenNeitherIsInstalled) 
         << e.rule();
     EXPECT_NE(e.rule().find("set ipopt.hsl_library = PATH"), std::string::npos) << e.rule();
   }
+}
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define AWEFARM_TEST_ASAN 1
+#endif
+#endif
+#ifndef AWEFARM_TEST_ASAN
+#define AWEFARM_TEST_ASAN 0
+#endif
+
+// The heap setting of solve() (docs/solver.md, "BLAS / MUMPS setup"): after a solve a block of
+// 16 MiB comes from the heap, not from a mapping of its own (glibc's starting threshold is
+// 128 KiB, and nothing in HS071 frees a mapped block that would raise it), and one of 48 MiB,
+// above the 32 MiB threshold, is still mapped.
+TEST(IpoptSolver, AfterASolveWorkArraysOfAFewMibComeFromTheHeap) {
+#if defined(__SANITIZE_ADDRESS__) || AWEFARM_TEST_ASAN
+  GTEST_SKIP() << "AddressSanitizer's allocator does not take mallopt";
+#elif !defined(__GLIBC__)
+  GTEST_SKIP() << "glibc only";
+#else
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  if (tunables != nullptr && std::string(tunables).find("glibc.malloc") != std::string::npos)
+    GTEST_SKIP() << "the user's malloc tunables are left alone";
+  test::Hs071 nlp;
+  ASSERT_TRUE(solve(nlp, IpoptSettings{}).succeeded());
+  auto mapped_blocks_for = [](std::size_t bytes) {
+    const auto before = mallinfo2().hblks;
+    void* volatile p = std::malloc(bytes);  // volatile: the pair is not optimised away
+    const auto after = mallinfo2().hblks;
+    std::free(p);
+    return after - before;
+  };
+  EXPECT_EQ(mapped_blocks_for(16u << 20), 0u);
+  EXPECT_EQ(mapped_blocks_for(48u << 20), 1u);
+#endif
 }
 
 }  // namespace
