@@ -136,7 +136,12 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
   }
 
   json stages = json::array();
-  for (const auto& st : s.homotopy.stages)
+  for (const auto& st : s.homotopy.stages) {
+    // MUMPS's factorisations and solves, counted where the process serialises MUMPS's calls
+    // (the CLI); every iteration factorises at least once, so none with iterations means "not
+    // counted here": null.
+    const bool counted = st.factorizations > 0 || st.iterations == 0;
+    auto counted_or_null = [counted](auto v) { return counted ? json(v) : json(nullptr); };
     stages.push_back({{"name", st.name},
                       {"succeeded", st.succeeded},
                       {"ipopt_status", st.status_name},
@@ -148,7 +153,12 @@ json to_json(const study::OrbitSolution& s, const study::OrbitProblem& problem,
                       {"dual_infeasibility", num(st.dual_infeasibility)},
                       {"worst_constraint", st.worst_constraint},
                       {"worst_violation", num(st.worst_violation)},
-                      {"attempts", st.attempts}});
+                      {"attempts", st.attempts},
+                      {"factorizations", counted_or_null(st.factorizations)},
+                      {"factorization_time_s", counted_or_null(st.factorization_time)},
+                      {"linear_solves", counted_or_null(st.linear_solves)},
+                      {"linear_solve_time_s", counted_or_null(st.linear_solve_time)}});
+  }
   doc["stages"] = stages;
   // Every IPOPT iteration per stage (docs/solve.md "solution.json"): the stage's name, the grid it
   // ran on (the homotopy's coarse grid, an intermediate grid or the problem's) and its status.

@@ -78,6 +78,15 @@ TEST_F(CliSolve, SmallRealSolveWritesEverything) {
   for (const auto& st : j["stages"]) {
     EXPECT_TRUE(st["succeeded"].get<bool>()) << st.dump();
     EXPECT_GT(st["iterations"].get<int>(), 0) << st.dump();
+    // The CLI counts MUMPS's calls: at least one factorisation and one solve per iteration,
+    // with their time.
+    ASSERT_TRUE(st["factorizations"].is_number_integer()) << st.dump();
+    EXPECT_GE(st["factorizations"].get<int>(), st["iterations"].get<int>()) << st.dump();
+    EXPECT_GE(st["linear_solves"].get<int>(), st["iterations"].get<int>()) << st.dump();
+    EXPECT_GT(st["factorization_time_s"].get<double>(), 0) << st.dump();
+    EXPECT_LE(st["factorization_time_s"].get<double>() + st["linear_solve_time_s"].get<double>(),
+              st["wall_time_s"].get<double>())
+        << st.dump();
   }
   EXPECT_EQ(j["stages"].back()["ipopt_status"], "Solve_Succeeded");
   EXPECT_LT(j["checks"]["max_path_violation"].get<double>(), 1e-4);
