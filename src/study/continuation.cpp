@@ -237,6 +237,15 @@ void fine_grid_settings(std::vector<HomotopyStage>& fine) {
 }
 }  // namespace
 
+std::vector<HomotopyStage> start_point_stages(const std::vector<HomotopyStage>& schedule,
+                                              bool with_multipliers) {
+  auto stages = final_stages(schedule);
+  AWEFARM_DEMAND(!stages.empty());
+  stages.front().ipopt.mu_init = with_multipliers ? 1e-4 : 1e-2;
+  if (!with_multipliers) fine_grid_settings(stages);
+  return stages;
+}
+
 std::vector<HomotopyStage> fine_grid_stages(const std::vector<HomotopyStage>& schedule,
                                             FineStart start) {
   if (start == FineStart::multipliers) {

@@ -146,8 +146,8 @@ ContinuationOutcome run_continuation(OrbitBuild& build, const StageProgress& pro
         same_scales = true;  // multipliers of this scaling: the small barrier start below
       }
     }
-    auto stages = final_stages(schedule);
-    stages.front().ipopt.mu_init = same_scales ? 1e-4 : 1e-2;
+    auto stages = start_point_stages(schedule, same_scales);
+    for (auto& s : stages) problem.ipopt.apply(s);  // the problem's overrides win, as on the grids
     if (problem.schedule_hook) problem.schedule_hook(stages);
     HomotopyRun run(nlp, stages, progress, &warm);
     if (problem.watch_lost_orbit) run.watch_lost_orbit_from_start();

@@ -370,15 +370,17 @@ TEST(OrbitWarmStart, ANeighbouringWindSpeedCarriesThePointsMultipliersIntoItsOwn
   EXPECT_EQ(warm.final_point.scales, cold.final_point.scales);
   EXPECT_NEAR(warm.average_power, cold.average_power, 1e-6 * cold.average_power);
 
-  // The same point without its hints: primal warm start only, the same optimum, more
-  // iterations.
+  // The same point without its hints: a primal warm start only (with the fine grid's settings,
+  // docs/solver.md "Warm starts from a solution"), the same optimum. Both starts take a fraction
+  // of the cold solve's iterations.
   auto primal_problem = at11;
   primal_problem.start = s10.final_point;
   primal_problem.start->hints.reset();
   const auto primal = solve_orbit(primal_problem);
   ASSERT_TRUE(primal.succeeded);
   EXPECT_NEAR(primal.average_power, cold.average_power, 1e-6 * cold.average_power);
-  EXPECT_LT(warm.homotopy.total_iterations(), primal.homotopy.total_iterations());
+  EXPECT_LT(2 * warm.homotopy.total_iterations(), cold.homotopy.total_iterations());
+  EXPECT_LT(2 * primal.homotopy.total_iterations(), cold.homotopy.total_iterations());
 }
 
 }  // namespace
