@@ -252,15 +252,15 @@ std::vector<HomotopyStage> coarse_grid_stages(std::vector<HomotopyStage> schedul
 /// The schedule of a solve started from a solution: the objective and final stages only.
 std::vector<HomotopyStage> final_stages(const std::vector<HomotopyStage>& schedule);
 
-/// The schedule of a solve started from a solution on the problem's grid (the steps of power
-/// curves, Pareto fronts and studies): final_stages. With the start's multipliers
-/// (`with_multipliers`) the objective stage's barrier starts at 1e-4 and the stages keep the
-/// schedule's settings. From its primal values alone the start is what the fine grid's objective
-/// stage starts from in the mesh continuation (a primal point, μ_init 1e-2), and the stages get
-/// that stage's settings (fine_grid_stages: MUMPS pivot tolerance 1e-3 with the stage's settings
-/// before it as the fallback, workspace 80 %, mu_max = mu_init). Case B's free-cylinder power
-/// curve (primal starts): 1,543 → 993 iterations; its Pareto front (multiplier starts) measured
-/// worse with them (docs/solver.md, "Warm starts from a solution").
+/// The schedule of a solve started from a solution on the problem's grid (`awefarm solve
+/// --start`: the steps of power curves and Pareto fronts): final_stages. With the start's
+/// multipliers (`with_multipliers`) the objective stage's barrier starts at 1e-4 and the stages
+/// keep the schedule's settings. From its primal values alone the start is what the fine grid's
+/// objective stage starts from in the mesh continuation (a primal point, μ_init 1e-2), and the
+/// stages get that stage's settings (fine_grid_stages: MUMPS pivot tolerance 1e-3 with the
+/// stage's settings before it as the fallback, workspace 80 %, mu_max = mu_init). Case B's
+/// free-cylinder power curve (primal starts): 1,543 → 993 iterations; its Pareto front
+/// (multiplier starts) measured worse with them (docs/solver.md, "Warm starts from a solution").
 std::vector<HomotopyStage> start_point_stages(const std::vector<HomotopyStage>& schedule,
                                               bool with_multipliers);
 
