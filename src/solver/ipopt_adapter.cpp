@@ -91,8 +91,8 @@ void single_threaded_blas() {
 // of 128 KiB and raises them only as mmapped blocks are freed, so during a solve the MUMPS and
 // IPOPT work arrays of a few MiB are mapped, freed, trimmed and faulted in again, page by page.
 // Fixed from the first solve at 32 MiB (the largest mmap threshold glibc's own rule reaches) and
-// 64 MiB (twice that, its trim rule): the AP2 orbit's solve 41.8k -> 13.3k page faults, solve
-// 1.76 -> 1.47 s on the development machine (docs/solver.md, "BLAS / MUMPS setup"). Left alone
+// 64 MiB (twice that, its trim rule): the AP2 orbit 41.8k -> 13.8k page faults, 2.06 -> 1.80 s
+// wall on the development machine (docs/solver.md, "BLAS / MUMPS setup"). Left alone
 // when the user tunes malloc (GLIBC_TUNABLES with glibc.malloc, or MALLOC_*_ variables).
 void retained_heap() {
 #if defined(__GLIBC__)
